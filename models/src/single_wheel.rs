@@ -155,8 +155,8 @@ squeal_model_dsl::model! {
         }
 
         states {
-            /// Wheel rotation speed.
-            omega_w: "rad/s",
+            /// Wheel rotation speed (free rolling, S = 0, as the starting guess).
+            omega_w: "rad/s", init = v / R_r,
         }
 
         /// Net hydraulic force on the stator.

@@ -131,6 +131,11 @@ pub trait Model: Send + Sync + 'static {
     /// The embedded default parameter file (TOML text), if the model text names one.
     fn default_toml() -> Option<&'static str>;
 
+    /// Nominal state: each DOF and first-order state from its `init = EXPR` clause in the model
+    /// text (0 where none is given), all rates q̇ zero. The starting guess of operating-point
+    /// searches (e.g. Ω_w = v / R_r for free rolling) and the default start of time histories.
+    fn initial_state(p: &Self::Params, state: &mut [f64]);
+
     /// Diagonal of the mass matrix M (length n2): masses in lb·s²/in, inertias in lb·in·s².
     fn mass_diag(p: &Self::Params, out: &mut [f64]);
 

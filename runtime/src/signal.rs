@@ -1,0 +1,1 @@
+//! Signal post-processing of time histories.
