@@ -91,7 +91,14 @@ pub enum Constraint {
 /// A parameter set generated from the model text: a plain serde struct with one `f64` field per
 /// parameter, `Default` = the model text's defaults.
 pub trait ParamSet:
-    Clone + std::fmt::Debug + Default + Send + Sync + serde::Serialize + serde::de::DeserializeOwned + 'static
+    Clone
+    + std::fmt::Debug
+    + Default
+    + Send
+    + Sync
+    + serde::Serialize
+    + serde::de::DeserializeOwned
+    + 'static
 {
     /// All parameters in declaration order.
     fn info() -> &'static [ParamInfo];
@@ -140,10 +147,10 @@ pub trait Model: Send + Sync + 'static {
     fn mass_diag(p: &Self::Params, out: &mut [f64]);
 
     /// Constant linear stiffness matrix K assembled from the model's springs and stiffness
-    /// blocks, row-major n2 × n2 (the [K] of Eq. 29; contact stiffness is not included).
+    /// blocks, row-major n2 × n2 (the `[K]` of Eq. 29; contact stiffness is not included).
     fn stiffness_matrix(p: &Self::Params, out: &mut [f64]);
 
-    /// Constant linear viscous damping matrix C, row-major n2 × n2 (the [C] of Eq. 29).
+    /// Constant linear viscous damping matrix C, row-major n2 × n2 (the `[C]` of Eq. 29).
     fn damping_matrix(p: &Self::Params, out: &mut [f64]);
 
     /// Generalized forces and first-order rates at a state.

@@ -1,0 +1,318 @@
+//! The first-order right-hand side of the equations of motion and its exact Jacobians.
+//!
+//! With the state `s = [q, q̇, z]` (lengths n2, n2, n1) the equations of motion (paper Eq. 29)
+//!
+//! ```text
+//! M q̈ = F(q, q̇, z),   ż = G(q, q̇, z),   M = diag(m)   (m in lb·s²/in or lb·in·s²)
+//! ```
+//!
+//! are written as `ṡ = f(s) = [q̇, M⁻¹ F, G]`. Jacobians are exact: the model's force code is
+//! evaluated with `num_dual::Dual64` scalars, one directional pass per column (`s + ε e_j`).
+//! [`Workspace`] owns every buffer, so neither [`Workspace::rhs`] nor the Jacobians allocate.
+
+use crate::model::{Model, Regime};
+use num_dual::Dual64;
+use std::marker::PhantomData;
+
+/// A parameter set the runtime cannot evaluate, or a state of the wrong length.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EvalError {
+    /// A mass or inertia (Model::mass_diag) that is not finite and positive.
+    #[error("mass of DOF `{dof}` is {value}, expected finite and > 0")]
+    BadMass { dof: &'static str, value: f64 },
+    /// A state or output slice of the wrong length.
+    #[error("{what} has length {got}, expected {expected}")]
+    Length {
+        what: &'static str,
+        got: usize,
+        expected: usize,
+    },
+}
+
+/// Evaluation context of one model and one parameter set: the parameters, the inverse masses and
+/// all scratch buffers (f64 and `Dual64`). Create once per parameter set and reuse; it is
+/// `Send + Sync`, so sweeps make one per worker.
+pub struct Workspace<M: Model> {
+    params: M::Params,
+    inv_mass: Vec<f64>,
+    force: Vec<f64>,
+    rate: Vec<f64>,
+    state_buf: Vec<f64>,
+    dstate: Vec<Dual64>,
+    dforce: Vec<Dual64>,
+    drate: Vec<Dual64>,
+    _model: PhantomData<fn() -> M>,
+}
+
+impl<M: Model> Clone for Workspace<M> {
+    fn clone(&self) -> Self {
+        Workspace {
+            params: self.params.clone(),
+            inv_mass: self.inv_mass.clone(),
+            force: self.force.clone(),
+            rate: self.rate.clone(),
+            state_buf: self.state_buf.clone(),
+            dstate: self.dstate.clone(),
+            dforce: self.dforce.clone(),
+            drate: self.drate.clone(),
+            _model: PhantomData,
+        }
+    }
+}
+
+impl<M: Model> std::fmt::Debug for Workspace<M> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Workspace")
+            .field("model", &M::NAME)
+            .field("params", &self.params)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<M: Model> Workspace<M> {
+    /// Build the workspace for `params`; fails if a mass is not finite and positive.
+    pub fn new(params: M::Params) -> Result<Self, EvalError> {
+        let (n2, n1, n) = (M::N2, M::N1, M::N_STATE);
+        let mut ws = Workspace {
+            params,
+            inv_mass: vec![0.0; n2],
+            force: vec![0.0; n2],
+            rate: vec![0.0; n1],
+            state_buf: vec![0.0; n],
+            dstate: vec![Dual64::from(0.0); n],
+            dforce: vec![Dual64::from(0.0); n2],
+            drate: vec![Dual64::from(0.0); n1],
+            _model: PhantomData,
+        };
+        ws.refresh_mass()?;
+        Ok(ws)
+    }
+
+    fn refresh_mass(&mut self) -> Result<(), EvalError> {
+        let mut m = vec![0.0; M::N2];
+        M::mass_diag(&self.params, &mut m);
+        for (i, (&mi, inv)) in m.iter().zip(self.inv_mass.iter_mut()).enumerate() {
+            if !(mi.is_finite() && mi > 0.0) {
+                return Err(EvalError::BadMass {
+                    dof: M::dofs().get(i).map(|d| d.name).unwrap_or("?"),
+                    value: mi,
+                });
+            }
+            *inv = 1.0 / mi;
+        }
+        Ok(())
+    }
+
+    /// The parameter set.
+    pub fn params(&self) -> &M::Params {
+        &self.params
+    }
+
+    /// Replace the parameter set (recomputes the masses).
+    pub fn set_params(&mut self, params: M::Params) -> Result<(), EvalError> {
+        self.params = params;
+        self.refresh_mass()
+    }
+
+    /// Inverse masses 1/m_i (length n2).
+    pub fn inv_mass(&self) -> &[f64] {
+        &self.inv_mass
+    }
+
+    /// `dstate = f(state) = [q̇, M⁻¹ F(q, q̇, z), G(q, q̇, z)]` (Eq. 29 as a first-order system).
+    /// Slice lengths must be `N_STATE` (checked in debug builds only: this is the RK4 hot path).
+    #[inline]
+    pub fn rhs(&mut self, regime: Regime, state: &[f64], dstate: &mut [f64]) {
+        let n2 = M::N2;
+        debug_assert_eq!(state.len(), M::N_STATE);
+        debug_assert_eq!(dstate.len(), M::N_STATE);
+        M::forces(&self.params, regime, state, &mut self.force, &mut self.rate);
+        dstate[..n2].copy_from_slice(&state[n2..2 * n2]);
+        for ((d, f), im) in dstate[n2..2 * n2]
+            .iter_mut()
+            .zip(&self.force)
+            .zip(&self.inv_mass)
+        {
+            *d = f * im;
+        }
+        dstate[2 * n2..].copy_from_slice(&self.rate);
+    }
+
+    /// Generalized forces F (length n2) and rates ż (length n1) at `state`, as the model
+    /// computes them (lb or lb·in; unit of z per second).
+    pub fn forces(&mut self, regime: Regime, state: &[f64]) -> (&[f64], &[f64]) {
+        M::forces(&self.params, regime, state, &mut self.force, &mut self.rate);
+        (&self.force, &self.rate)
+    }
+
+    /// One directional pass: evaluate the forces at `state + ε e_j`; afterwards `dforce[i].eps`
+    /// = ∂F_i/∂s_j and `drate[k].eps` = ∂G_k/∂s_j.
+    #[inline]
+    fn directional(&mut self, regime: Regime, j: usize) {
+        self.dstate[j].eps = 1.0;
+        M::forces(
+            &self.params,
+            regime,
+            &self.dstate,
+            &mut self.dforce,
+            &mut self.drate,
+        );
+        self.dstate[j].eps = 0.0;
+    }
+
+    fn load_dual_state(&mut self, state: &[f64]) {
+        for (d, &s) in self.dstate.iter_mut().zip(state) {
+            *d = Dual64::new(s, 0.0);
+        }
+    }
+
+    /// Exact state Jacobian `A = ∂f/∂s` (N_STATE × N_STATE, row-major, `jac[i*n + j] = ∂f_i/∂s_j`):
+    ///
+    /// ```text
+    ///      ⎡ 0           I           0        ⎤
+    /// A =  ⎢ M⁻¹ ∂F/∂q   M⁻¹ ∂F/∂q̇   M⁻¹ ∂F/∂z ⎥      (paper Eq. 39 when regime = Linearized)
+    ///      ⎣ ∂G/∂q       ∂G/∂q̇       ∂G/∂z     ⎦
+    /// ```
+    pub fn jacobian(
+        &mut self,
+        regime: Regime,
+        state: &[f64],
+        jac: &mut [f64],
+    ) -> Result<(), EvalError> {
+        let (n2, n) = (M::N2, M::N_STATE);
+        check_len("state", state.len(), n)?;
+        check_len("jacobian buffer", jac.len(), n * n)?;
+        self.load_dual_state(state);
+        for j in 0..n {
+            self.directional(regime, j);
+            for i in 0..n2 {
+                jac[i * n + j] = if j == n2 + i { 1.0 } else { 0.0 };
+                jac[(n2 + i) * n + j] = self.dforce[i].eps * self.inv_mass[i];
+            }
+            for (k, r) in self.drate.iter().enumerate() {
+                jac[(2 * n2 + k) * n + j] = r.eps;
+            }
+        }
+        Ok(())
+    }
+
+    /// Operating-point residual (paper Eq. 35) at the unknowns `x = [q, z]` (length n2 + n1):
+    /// `r = [F(q, 0, z), G(q, 0, z)]` with `q̇ = 0`, evaluated in Regime::Linearized by the caller's
+    /// choice of `regime`. Units: force rows lb or lb·in, rate rows unit of z per second.
+    pub fn residual(&mut self, regime: Regime, x: &[f64], r: &mut [f64]) -> Result<(), EvalError> {
+        let (n2, n1) = (M::N2, M::N1);
+        check_len("operating-point unknowns", x.len(), n2 + n1)?;
+        check_len("residual buffer", r.len(), n2 + n1)?;
+        expand_unknowns::<M>(x, &mut self.state_buf);
+        M::forces(
+            &self.params,
+            regime,
+            &self.state_buf,
+            &mut self.force,
+            &mut self.rate,
+        );
+        r[..n2].copy_from_slice(&self.force);
+        r[n2..].copy_from_slice(&self.rate);
+        Ok(())
+    }
+
+    /// Residual and its exact Jacobian `∂r/∂x` ((n2+n1)², row-major) at `x = [q, z]`, `q̇ = 0`.
+    /// No allocation.
+    pub fn residual_jacobian(
+        &mut self,
+        regime: Regime,
+        x: &[f64],
+        r: &mut [f64],
+        jac: &mut [f64],
+    ) -> Result<(), EvalError> {
+        let (n2, n1) = (M::N2, M::N1);
+        let m = n2 + n1;
+        check_len("operating-point unknowns", x.len(), m)?;
+        check_len("residual buffer", r.len(), m)?;
+        check_len("residual Jacobian buffer", jac.len(), m * m)?;
+        for d in self.dstate.iter_mut() {
+            *d = Dual64::new(0.0, 0.0);
+        }
+        for (d, &xi) in self.dstate[..n2].iter_mut().zip(&x[..n2]) {
+            d.re = xi;
+        }
+        for (d, &xk) in self.dstate[2 * n2..].iter_mut().zip(&x[n2..]) {
+            d.re = xk;
+        }
+        for c in 0..m {
+            let j = if c < n2 { c } else { n2 + c };
+            self.directional(regime, j);
+            for i in 0..n2 {
+                jac[i * m + c] = self.dforce[i].eps;
+            }
+            for k in 0..n1 {
+                jac[(n2 + k) * m + c] = self.drate[k].eps;
+            }
+        }
+        if m == 0 {
+            return Ok(());
+        }
+        for (ri, f) in r[..n2].iter_mut().zip(&self.dforce) {
+            *ri = f.re;
+        }
+        for (rk, g) in r[n2..].iter_mut().zip(&self.drate) {
+            *rk = g.re;
+        }
+        Ok(())
+    }
+}
+
+fn check_len(what: &'static str, got: usize, expected: usize) -> Result<(), EvalError> {
+    if got == expected {
+        Ok(())
+    } else {
+        Err(EvalError::Length {
+            what,
+            got,
+            expected,
+        })
+    }
+}
+
+/// `state = [q, 0, z]` from the operating-point unknowns `x = [q, z]`.
+pub fn expand_unknowns<M: Model>(x: &[f64], state: &mut [f64]) {
+    let n2 = M::N2;
+    state.fill(0.0);
+    state[..n2].copy_from_slice(&x[..n2]);
+    state[2 * n2..].copy_from_slice(&x[n2..]);
+}
+
+/// Operating-point unknowns `x = [q, z]` from a full state (the rates are dropped).
+pub fn reduce_state<M: Model>(state: &[f64], x: &mut [f64]) {
+    let n2 = M::N2;
+    x[..n2].copy_from_slice(&state[..n2]);
+    x[n2..].copy_from_slice(&state[2 * n2..]);
+}
+
+/// Convenience: `dstate = f(state)` with a throw-away workspace (allocates; use [`Workspace`] in
+/// loops).
+pub fn rhs<M: Model>(
+    p: &M::Params,
+    regime: Regime,
+    state: &[f64],
+    dstate: &mut [f64],
+) -> Result<(), EvalError> {
+    check_len("state", state.len(), M::N_STATE)?;
+    check_len("state derivative", dstate.len(), M::N_STATE)?;
+    let mut ws = Workspace::<M>::new(p.clone())?;
+    ws.rhs(regime, state, dstate);
+    Ok(())
+}
+
+/// Convenience: the exact state Jacobian as an `nalgebra::DMatrix` (allocates).
+pub fn state_jacobian<M: Model>(
+    p: &M::Params,
+    regime: Regime,
+    state: &[f64],
+) -> Result<nalgebra::DMatrix<f64>, EvalError> {
+    let n = M::N_STATE;
+    let mut ws = Workspace::<M>::new(p.clone())?;
+    let mut jac = vec![0.0; n * n];
+    ws.jacobian(regime, state, &mut jac)?;
+    Ok(nalgebra::DMatrix::from_row_slice(n, n, &jac))
+}
