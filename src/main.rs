@@ -1,1 +1,148 @@
-fn main() {}
+//! `squeal` binary: connects the models and the numerical runtime to the command-line library.
+//!
+//! Everything user-facing lives in the `squeal` library (`src/lib.rs`); this file supplies the
+//! [`Catalog`] of compiled models (the `squeal-models` registry) and turns the result into an
+//! exit code (0 success, 1 analysis/output failure, 2 usage/input error).
+
+use std::marker::PhantomData;
+use std::path::Path;
+
+use squeal::commands::{Analysis, Catalog, ModelSummary};
+use squeal::progress::Progress;
+use squeal::report::{GridPoint, ModesResult, OperatingPoint, Simulation};
+use squeal::spec::{Assignment, RangeSpec};
+use squeal::CliError;
+use squeal_models::{with_model, ModelVisitor, MODELS};
+use squeal_runtime::{Model, ParamInfo, ParamSet};
+
+/// The models of `squeal-models`.
+struct RuntimeCatalog;
+
+struct Dims;
+impl ModelVisitor for Dims {
+    type Output = (usize, usize);
+    fn visit<M: Model>(self) -> (usize, usize) {
+        (M::N2, M::N1)
+    }
+}
+
+struct Info;
+impl ModelVisitor for Info {
+    type Output = (&'static [ParamInfo], Option<&'static str>);
+    fn visit<M: Model>(self) -> Self::Output {
+        (M::Params::info(), M::default_toml())
+    }
+}
+
+struct Open<'a> {
+    file: Option<&'a Path>,
+    sets: &'a [Assignment],
+}
+impl ModelVisitor for Open<'_> {
+    type Output = Result<Box<dyn Analysis>, CliError>;
+    fn visit<M: Model>(self) -> Self::Output {
+        let params = squeal::params::resolve::<M::Params>(self.file, self.sets)?;
+        Ok(Box::new(RuntimeAnalysis::<M> {
+            params,
+            _model: PhantomData,
+        }))
+    }
+}
+
+fn unknown(model: &str) -> CliError {
+    CliError::input(format!("--model `{model}`: no such model"))
+}
+
+impl Catalog for RuntimeCatalog {
+    fn models(&self) -> Vec<ModelSummary> {
+        MODELS
+            .iter()
+            .filter_map(|(name, doc)| {
+                with_model(name, Dims).map(|(n2, n1)| ModelSummary {
+                    name: name.to_string(),
+                    doc: doc.to_string(),
+                    n2,
+                    n1,
+                })
+            })
+            .collect()
+    }
+    fn param_info(&self, model: &str) -> &'static [ParamInfo] {
+        with_model(model, Info).map_or(&[], |i| i.0)
+    }
+    fn default_toml(&self, model: &str) -> Option<&'static str> {
+        with_model(model, Info).and_then(|i| i.1)
+    }
+    fn open(
+        &self,
+        model: &str,
+        params_file: Option<&Path>,
+        sets: &[Assignment],
+    ) -> Result<Box<dyn Analysis>, CliError> {
+        with_model(
+            model,
+            Open {
+                file: params_file,
+                sets,
+            },
+        )
+        .unwrap_or_else(|| Err(unknown(model)))
+    }
+}
+
+/// The analyses of model `M` with a resolved parameter set.
+///
+/// Integration point: the numerical methods call the runtime (operating points, eigen/modal
+/// analysis, sweeps with `squeal::grid::map_rows`, RK4 + signal post-processing) and convert
+/// its results into the plain `squeal::report` types. Until that wiring is done they report
+/// that the command is not connected, as an analysis error (exit code 1).
+struct RuntimeAnalysis<M: Model> {
+    params: M::Params,
+    _model: PhantomData<M>,
+}
+
+fn not_connected(what: &str) -> CliError {
+    CliError::analysis(format!(
+        "{what}: the numerical runtime is not connected to the command line in this build"
+    ))
+}
+
+impl<M: Model> Analysis for RuntimeAnalysis<M> {
+    fn parameters(&self) -> Vec<(&'static str, f64)> {
+        squeal::params::values(&self.params)
+    }
+    fn operating_points(&self) -> Result<Vec<OperatingPoint>, CliError> {
+        Err(not_connected("operating points"))
+    }
+    fn map(
+        &self,
+        _x: &RangeSpec,
+        _y: &RangeSpec,
+        _progress: &Progress,
+    ) -> Result<Vec<GridPoint>, CliError> {
+        Err(not_connected("stability map"))
+    }
+    fn sweep(&self, _param: &RangeSpec, _progress: &Progress) -> Result<Vec<GridPoint>, CliError> {
+        Err(not_connected("sweep"))
+    }
+    fn modes(&self) -> Result<Vec<ModesResult>, CliError> {
+        Err(not_connected("modes"))
+    }
+    fn simulate(
+        &self,
+        _t_end: f64,
+        _dt: f64,
+        _progress: &Progress,
+    ) -> Result<Simulation, CliError> {
+        Err(not_connected("time integration"))
+    }
+}
+
+fn main() {
+    // A panic is a bug, never the user's fault: report it on one line, no backtrace dump.
+    std::panic::set_hook(Box::new(|info| {
+        eprintln!("error: internal error (please report): {info}");
+    }));
+    let code = squeal::main_with(std::env::args_os(), &RuntimeCatalog, &mut std::io::stdout());
+    std::process::exit(code);
+}

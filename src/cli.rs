@@ -1,0 +1,418 @@
+//! The command-line definition (clap derive).
+//!
+//! `squeal` with no subcommand runs the default stability map ([`Command::Map`] with
+//! [`MapArgs::default`]): paper Fig. 4, P_net × mu_brk for `single_wheel`.
+//!
+//! Grid and override values are taken as text here and parsed by [`crate::spec`] in the
+//! handlers, so malformed values get squeal's own one-line messages naming the flag.
+
+use std::path::PathBuf;
+
+use clap::{Args, Parser, Subcommand};
+
+/// Model used when `--model` is not given.
+pub const DEFAULT_MODEL: &str = "single_wheel";
+/// Default `--x` of `squeal map`: net brake pressure, 100–3000 psi in 50 psi steps.
+pub const DEFAULT_MAP_X: &str = "P_net=100:3000:59";
+/// Default `--y` of `squeal map`: brake friction coefficient, 0.1–0.7 in steps of 0.0125.
+pub const DEFAULT_MAP_Y: &str = "mu_brk=0.1:0.7:49";
+/// Default `--param` of `squeal sweep`.
+pub const DEFAULT_SWEEP: &str = "P_net=100:3000:59";
+/// Parent of the default output directories: `squeal-out/<command>/`, relative to the cwd.
+pub const DEFAULT_OUT_ROOT: &str = "squeal-out";
+/// Default end time of `squeal simulate` (s).
+pub const DEFAULT_T_END: f64 = 0.5;
+/// Default RK4 step of `squeal simulate` (s).
+pub const DEFAULT_DT: f64 = 1e-5;
+
+const AFTER_HELP: &str = "\
+Units are the paper's: lb, in, s, rad (pressure psi, mass lb·s²/in, inertia lb·in·s²);
+`squeal params MODEL` lists every parameter with its unit.
+
+Examples:
+  squeal                                   default Fig. 4 map of single_wheel into squeal-out/map/
+  squeal params single_wheel               parameters, defaults, units and docs
+  squeal point --set P_net=1500 --json     operating points and eigenvalues as JSON
+  squeal map --x P_net=100:3000:30 --y mu_brk=0.1:0.7:25 --out fig4
+  squeal sweep --param K3=1e5:2e6:40 --set mu_brk=0.5
+  squeal simulate --set P_net=800 --t-end 1 --dt 1e-5 --json
+
+Exit codes: 0 success, 1 analysis or output failure, 2 usage or input error.
+CSV files start with `#` comment lines (model, software, parameters, grid).";
+
+/// squeal — aircraft brake-squeal analysis (Liu, Gordon & Özbek, J. Aircraft 1998).
+///
+/// Finds steady-state operating points of a brake model, linearizes, computes eigenvalues and
+/// mode shapes, maps stability over parameter grids and integrates the nonlinear equations in
+/// time. Without a subcommand it runs the default stability map (paper Fig. 4: P_net × mu_brk
+/// for single_wheel) and prints where the files are.
+#[derive(Debug, Clone, Parser)]
+#[command(name = "squeal", version, after_help = AFTER_HELP, propagate_version = true)]
+pub struct Cli {
+    #[command(flatten)]
+    pub global: GlobalArgs,
+    #[command(subcommand)]
+    pub command: Option<Command>,
+}
+
+/// Options accepted by every command, before or after the subcommand name. Given on both
+/// sides, `--set` values accumulate (those before the subcommand first) and the other options
+/// after the subcommand win ([`Cli::effective_global`]).
+#[derive(Debug, Clone, Default, Args)]
+#[command(next_help_heading = "Common options")]
+pub struct GlobalArgs {
+    /// Model to analyse; `squeal models` lists them [default: single_wheel]
+    #[arg(long, value_name = "NAME")]
+    pub model: Option<String>,
+
+    /// TOML file of parameter values replacing the model's defaults (unknown keys are errors;
+    /// parameters it omits keep their defaults)
+    #[arg(long, value_name = "FILE.toml")]
+    pub params: Option<PathBuf>,
+
+    /// Override one parameter, in its own unit (see `squeal params`), e.g. `--set P_net=1500`
+    /// (psi); repeatable, applied after --params, later ones win
+    #[arg(long = "set", value_name = "NAME=VALUE")]
+    pub set: Vec<String>,
+
+    /// Worker threads for maps and sweeps [default: all cores]
+    #[arg(long, value_name = "N")]
+    pub jobs: Option<usize>,
+
+    /// No progress bar and no informational messages on stderr
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+impl GlobalArgs {
+    /// `self` (options before the subcommand) combined with `later` (after it).
+    pub fn merged(&self, later: &GlobalArgs) -> GlobalArgs {
+        GlobalArgs {
+            model: later.model.clone().or_else(|| self.model.clone()),
+            params: later.params.clone().or_else(|| self.params.clone()),
+            set: self.set.iter().chain(&later.set).cloned().collect(),
+            jobs: later.jobs.or(self.jobs),
+            quiet: self.quiet || later.quiet,
+        }
+    }
+
+    /// The model name, `single_wheel` when `--model` was not given.
+    pub fn model_name(&self) -> &str {
+        self.model.as_deref().unwrap_or(DEFAULT_MODEL)
+    }
+}
+
+impl Cli {
+    /// The common options in force for the command: those before the subcommand merged with
+    /// those after it.
+    pub fn effective_global(&self) -> GlobalArgs {
+        match &self.command {
+            None | Some(Command::Models) => self.global.clone(),
+            Some(c) => self.global.merged(c.common()),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Subcommand)]
+pub enum Command {
+    /// List the available models
+    Models,
+    /// List a model's parameters: name, default value, unit and description
+    Params(ParamsArgs),
+    /// Steady-state operating points (Eq. 35) and their eigenvalues (Eq. 39)
+    Point(PointArgs),
+    /// Eigenvalues and mode shapes at the operating point(s), with mode-shape plots
+    Modes(ModesArgs),
+    /// Stability map over a 2-D parameter grid (paper Fig. 4): CSV, JSON and plots
+    Map(MapArgs),
+    /// One-parameter sweep of the eigenvalues (root locus): CSV, JSON and plots
+    Sweep(SweepArgs),
+    /// Integrate the nonlinear equations of motion in time (RK4): growth rate, dominant
+    /// frequency, rod load, limit cycle; CSV, JSON and plots
+    Simulate(SimulateArgs),
+}
+
+#[derive(Debug, Clone, Default, Args)]
+pub struct ParamsArgs {
+    /// Model whose parameters to list (overrides --model)
+    #[arg(id = "model_positional", value_name = "MODEL")]
+    pub model: Option<String>,
+    /// Print the parameters as JSON (name, default, unit, doc, constraint)
+    #[arg(long, conflicts_with = "toml")]
+    pub json: bool,
+    /// Print the model's default parameter file (TOML), a starting point for --params
+    #[arg(long)]
+    pub toml: bool,
+    #[command(flatten)]
+    pub common: GlobalArgs,
+}
+
+#[derive(Debug, Clone, Default, Args)]
+pub struct PointArgs {
+    /// Print a JSON object with an `operating_points` array (state, residual, eigenvalues
+    /// with re (1/s), im (rad/s), freq_hz (Hz), damping_ratio (-)) instead of a table
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub common: GlobalArgs,
+}
+
+#[derive(Debug, Clone, Args)]
+pub struct ModesArgs {
+    /// Print the modes as JSON instead of a table
+    #[arg(long)]
+    pub json: bool,
+    /// Number of oscillatory modes to report and plot, least stable first
+    #[arg(long, value_name = "N", default_value_t = 6)]
+    pub count: usize,
+    /// Output directory for modes.json, modes.csv and mode-shape plots
+    /// [default: squeal-out/modes]
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub common: GlobalArgs,
+}
+
+impl Default for ModesArgs {
+    fn default() -> Self {
+        ModesArgs {
+            common: GlobalArgs::default(),
+            json: false,
+            count: 6,
+            out: None,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Args)]
+pub struct MapArgs {
+    /// Horizontal grid axis: parameter NAME from START to STOP in COUNT linearly spaced values
+    /// (inclusive; COUNT=1 means START only), in the parameter's unit
+    #[arg(long, value_name = "NAME=START:STOP:COUNT", default_value = DEFAULT_MAP_X)]
+    pub x: String,
+    /// Vertical grid axis, same syntax as --x
+    #[arg(long, value_name = "NAME=START:STOP:COUNT", default_value = DEFAULT_MAP_Y)]
+    pub y: String,
+    /// Output directory: map.csv (one row per grid point), map.json, map.png, map.svg; replaced
+    /// atomically, only when the whole map succeeded [default: squeal-out/map]
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Also print the map summary (stamp, grid, counts, output files) as JSON on stdout
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub common: GlobalArgs,
+}
+
+impl Default for MapArgs {
+    fn default() -> Self {
+        MapArgs {
+            common: GlobalArgs::default(),
+            x: DEFAULT_MAP_X.to_string(),
+            y: DEFAULT_MAP_Y.to_string(),
+            out: None,
+            json: false,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Args)]
+pub struct SweepArgs {
+    /// Swept parameter: NAME from START to STOP in COUNT linearly spaced values (inclusive),
+    /// in the parameter's unit
+    #[arg(long, value_name = "NAME=START:STOP:COUNT", default_value = DEFAULT_SWEEP)]
+    pub param: String,
+    /// Only modes up to this frequency (Hz) are drawn in the root-locus plot [default: all]
+    #[arg(long, value_name = "HZ")]
+    pub max_freq: Option<f64>,
+    /// Output directory: sweep.csv, eigenvalues.csv, sweep.json, root_locus.png/.svg
+    /// [default: squeal-out/sweep]
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Also print the sweep summary as JSON on stdout
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub common: GlobalArgs,
+}
+
+impl Default for SweepArgs {
+    fn default() -> Self {
+        SweepArgs {
+            common: GlobalArgs::default(),
+            param: DEFAULT_SWEEP.to_string(),
+            max_freq: None,
+            out: None,
+            json: false,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Args)]
+pub struct SimulateArgs {
+    /// End time of the integration (s)
+    #[arg(long, value_name = "SECONDS", default_value_t = DEFAULT_T_END)]
+    pub t_end: f64,
+    /// Fixed RK4 time step (s)
+    #[arg(long, value_name = "SECONDS", default_value_t = DEFAULT_DT)]
+    pub dt: f64,
+    /// Print the summary as JSON: growth_rate (1/s), dominant_freq_hz (Hz),
+    /// rod_load_amplitude (lb), limit_cycle (true/false)
+    #[arg(long)]
+    pub json: bool,
+    /// Output directory: time_history.csv, spectrum.csv, simulate.json, time_history.png/.svg,
+    /// spectrum.png/.svg [default: squeal-out/simulate]
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub common: GlobalArgs,
+}
+
+impl Default for SimulateArgs {
+    fn default() -> Self {
+        SimulateArgs {
+            common: GlobalArgs::default(),
+            t_end: DEFAULT_T_END,
+            dt: DEFAULT_DT,
+            json: false,
+            out: None,
+        }
+    }
+}
+
+impl Command {
+    /// The common options given after this subcommand's name.
+    pub fn common(&self) -> &GlobalArgs {
+        static NONE: GlobalArgs = GlobalArgs {
+            model: None,
+            params: None,
+            set: Vec::new(),
+            jobs: None,
+            quiet: false,
+        };
+        match self {
+            Command::Models => &NONE,
+            Command::Params(a) => &a.common,
+            Command::Point(a) => &a.common,
+            Command::Modes(a) => &a.common,
+            Command::Map(a) => &a.common,
+            Command::Sweep(a) => &a.common,
+            Command::Simulate(a) => &a.common,
+        }
+    }
+}
+
+/// Default output directory of a command: `squeal-out/<command>`.
+pub fn default_out(command: &str) -> PathBuf {
+    PathBuf::from(DEFAULT_OUT_ROOT).join(command)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use clap::CommandFactory;
+
+    fn parse(args: &[&str]) -> Cli {
+        Cli::try_parse_from(std::iter::once("squeal").chain(args.iter().copied())).unwrap()
+    }
+
+    #[test]
+    fn definition_is_consistent() {
+        Cli::command().debug_assert();
+    }
+
+    #[test]
+    fn no_arguments_means_default_map() {
+        let cli = parse(&[]);
+        assert!(cli.command.is_none());
+        assert_eq!(cli.global.model_name(), "single_wheel");
+    }
+
+    #[test]
+    fn global_flags_before_and_after_subcommand() {
+        let cli = parse(&[
+            "--set",
+            "a=1",
+            "map",
+            "--set",
+            "b=2",
+            "--model",
+            "negative_damping",
+        ]);
+        let g = cli.effective_global();
+        assert_eq!(g.set, vec!["a=1", "b=2"]);
+        assert_eq!(g.model_name(), "negative_damping");
+        let c2 = parse(&["--model", "a", "-q", "point", "--model", "b"]);
+        let g = c2.effective_global();
+        assert_eq!((g.model_name(), g.quiet), ("b", true));
+        let c3 = parse(&["--jobs", "3", "--set", "x=1"]);
+        assert_eq!(c3.effective_global().set, vec!["x=1"]);
+        assert_eq!(c3.effective_global().jobs, Some(3));
+        match cli.command {
+            Some(Command::Map(m)) => {
+                assert_eq!(m.x, DEFAULT_MAP_X);
+                assert_eq!(m.y, DEFAULT_MAP_Y);
+            }
+            other => panic!("{other:?}"),
+        }
+    }
+
+    #[test]
+    fn subcommand_flags() {
+        match parse(&["simulate", "--t-end", "2", "--dt", "5e-6", "--json"]).command {
+            Some(Command::Simulate(s)) => {
+                assert_eq!((s.t_end, s.dt, s.json), (2.0, 5e-6, true));
+            }
+            other => panic!("{other:?}"),
+        }
+        match parse(&["params", "negative_damping", "--json"]).command {
+            Some(Command::Params(p)) => {
+                assert_eq!(p.model.as_deref(), Some("negative_damping"));
+                assert!(p.json);
+            }
+            other => panic!("{other:?}"),
+        }
+        match parse(&["sweep", "--param", "K3=1:2:3", "--out", "d"]).command {
+            Some(Command::Sweep(s)) => {
+                assert_eq!(s.param, "K3=1:2:3");
+                assert_eq!(s.out, Some(PathBuf::from("d")));
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(Cli::try_parse_from(["squeal", "map", "--bogus"]).is_err());
+        assert!(Cli::try_parse_from(["squeal", "simulate", "--dt", "abc"]).is_err());
+    }
+
+    #[test]
+    fn defaults_match_clap_defaults() {
+        let Some(Command::Map(m)) = parse(&["map"]).command else {
+            panic!()
+        };
+        let d = MapArgs::default();
+        assert_eq!((m.x, m.y, m.out, m.json), (d.x, d.y, d.out, d.json));
+        let Some(Command::Sweep(m)) = parse(&["sweep"]).command else {
+            panic!()
+        };
+        assert_eq!(m.param, SweepArgs::default().param);
+        let Some(Command::Simulate(m)) = parse(&["simulate"]).command else {
+            panic!()
+        };
+        let d = SimulateArgs::default();
+        assert_eq!((m.t_end, m.dt), (d.t_end, d.dt));
+        let Some(Command::Modes(m)) = parse(&["modes"]).command else {
+            panic!()
+        };
+        assert_eq!(m.count, ModesArgs::default().count);
+    }
+
+    #[test]
+    fn help_mentions_units() {
+        let help = Cli::command().render_long_help().to_string();
+        assert!(help.contains("lb, in, s, rad"));
+        let mut cmd = Cli::command();
+        let sim = cmd.find_subcommand_mut("simulate").unwrap();
+        let h = sim.render_long_help().to_string();
+        assert!(h.contains("End time of the integration (s)"), "{h}");
+        assert!(h.contains("rod_load_amplitude (lb)"), "{h}");
+    }
+}

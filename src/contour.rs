@@ -1,0 +1,198 @@
+//! Zero-level contours of a field sampled on a rectilinear grid (marching squares).
+//!
+//! Used for the stability boundary `max Re λ = 0` of the stability map (paper Fig. 4). The field
+//! is given row-major, `f[iy * nx + ix]` at `(xs[ix], ys[iy])`. Each grid cell whose four corner
+//! values are finite is classified by which corners lie above `level`; the contour crosses an
+//! edge at the linearly interpolated point. Ambiguous (saddle) cells are resolved by the mean of
+//! the four corners. Crossing points are computed per grid edge in one fixed orientation, so the
+//! segments of neighbouring cells share endpoints exactly and form closed or boundary-ending
+//! polylines.
+
+/// A contour segment between two points in data coordinates `(x, y)`.
+pub type Segment = [(f64, f64); 2];
+
+/// Segments of the contour `f = level`. Cells with a non-finite corner are skipped.
+///
+/// Panics only if `f.len() != xs.len() * ys.len()` (a programming error; callers validate).
+pub fn contour_segments(xs: &[f64], ys: &[f64], f: &[f64], level: f64) -> Vec<Segment> {
+    let nx = xs.len();
+    let ny = ys.len();
+    assert_eq!(f.len(), nx * ny, "field length must be nx * ny");
+    let mut out = Vec::new();
+    if nx < 2 || ny < 2 {
+        return out;
+    }
+    let at = |ix: usize, iy: usize| f[iy * nx + ix];
+    // Crossing on the edge from grid node a to grid node b (canonical orientation: b has the
+    // larger index), linear interpolation of f − level.
+    let cross = |(ax, ay): (usize, usize), (bx, by): (usize, usize)| -> (f64, f64) {
+        let fa = at(ax, ay) - level;
+        let fb = at(bx, by) - level;
+        let t = if fb == fa { 0.5 } else { fa / (fa - fb) };
+        (
+            xs[ax] + t * (xs[bx] - xs[ax]),
+            ys[ay] + t * (ys[by] - ys[ay]),
+        )
+    };
+    for iy in 0..ny - 1 {
+        for ix in 0..nx - 1 {
+            let v = [
+                at(ix, iy),
+                at(ix + 1, iy),
+                at(ix + 1, iy + 1),
+                at(ix, iy + 1),
+            ];
+            if v.iter().any(|x| !x.is_finite()) {
+                continue;
+            }
+            let mut case = 0u8;
+            for (bit, &val) in v.iter().enumerate() {
+                if val > level {
+                    case |= 1 << bit;
+                }
+            }
+            // Edges: 0 bottom (v0-v1), 1 right (v1-v2), 2 top (v3-v2), 3 left (v0-v3).
+            let edge = |e: u8| match e {
+                0 => cross((ix, iy), (ix + 1, iy)),
+                1 => cross((ix + 1, iy), (ix + 1, iy + 1)),
+                2 => cross((ix, iy + 1), (ix + 1, iy + 1)),
+                _ => cross((ix, iy), (ix, iy + 1)),
+            };
+            let center_above = v.iter().sum::<f64>() / 4.0 > level;
+            let pairs: &[(u8, u8)] = match case {
+                0 | 15 => &[],
+                1 | 14 => &[(3, 0)],
+                2 | 13 => &[(0, 1)],
+                3 | 12 => &[(3, 1)],
+                4 | 11 => &[(1, 2)],
+                6 | 9 => &[(0, 2)],
+                7 | 8 => &[(3, 2)],
+                5 => {
+                    if center_above {
+                        &[(0, 1), (2, 3)]
+                    } else {
+                        &[(3, 0), (1, 2)]
+                    }
+                }
+                10 => {
+                    if center_above {
+                        &[(3, 0), (1, 2)]
+                    } else {
+                        &[(0, 1), (2, 3)]
+                    }
+                }
+                _ => unreachable!("4-bit case"),
+            };
+            for &(a, b) in pairs {
+                out.push([edge(a), edge(b)]);
+            }
+        }
+    }
+    out
+}
+
+/// Total length of a set of segments (data units).
+pub fn total_length(segments: &[Segment]) -> f64 {
+    segments
+        .iter()
+        .map(|[(x0, y0), (x1, y1)]| (x1 - x0).hypot(y1 - y0))
+        .sum()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::HashMap;
+
+    fn linspace(a: f64, b: f64, n: usize) -> Vec<f64> {
+        (0..n)
+            .map(|i| a + (b - a) * i as f64 / (n - 1) as f64)
+            .collect()
+    }
+
+    fn field(xs: &[f64], ys: &[f64], g: impl Fn(f64, f64) -> f64) -> Vec<f64> {
+        ys.iter()
+            .flat_map(|&y| xs.iter().map(move |&x| (x, y)))
+            .map(|(x, y)| g(x, y))
+            .collect()
+    }
+
+    #[test]
+    fn circle_contour_has_known_radius_length_and_is_closed() {
+        let r = 1.3;
+        // Non-square, non-uniform-count grid so x/y mix-ups would show.
+        let xs = linspace(-2.0, 2.1, 83);
+        let ys = linspace(-1.9, 2.0, 71);
+        let f = field(&xs, &ys, |x, y| x * x + y * y - r * r);
+        let segs = contour_segments(&xs, &ys, &f, 0.0);
+        assert!(segs.len() > 100);
+        let h = 0.06;
+        for s in &segs {
+            for &(x, y) in s {
+                let rad = x.hypot(y);
+                // linear interpolation of a quadratic: error ≤ h²/(8r) per edge
+                assert!((rad - r).abs() < h * h / (4.0 * r), "radius {rad}");
+            }
+        }
+        let len = total_length(&segs);
+        let exact = 2.0 * std::f64::consts::PI * r;
+        assert!(
+            (len - exact).abs() / exact < 2e-3,
+            "length {len} vs {exact}"
+        );
+        // Closed curve: every endpoint is shared by exactly two segments.
+        let mut degree: HashMap<(u64, u64), usize> = HashMap::new();
+        for s in &segs {
+            for &(x, y) in s {
+                *degree.entry((x.to_bits(), y.to_bits())).or_default() += 1;
+            }
+        }
+        assert!(degree.values().all(|&d| d == 2), "open contour");
+    }
+
+    #[test]
+    fn straight_boundary_and_level() {
+        // f = x - 0.37 on the unit square: contour x = 0.37, length 1; level shifts it.
+        let xs = linspace(0.0, 1.0, 11);
+        let ys = linspace(0.0, 1.0, 5);
+        let f = field(&xs, &ys, |x, _| x);
+        let segs = contour_segments(&xs, &ys, &f, 0.37);
+        assert_eq!(segs.len(), 4);
+        for s in &segs {
+            for &(x, _) in s {
+                assert!((x - 0.37).abs() < 1e-12);
+            }
+        }
+        assert!((total_length(&segs) - 1.0).abs() < 1e-12);
+        // No crossing when the whole field is on one side.
+        assert!(contour_segments(&xs, &ys, &f, 5.0).is_empty());
+    }
+
+    #[test]
+    fn saddle_and_missing_values() {
+        // Checkerboard cell f = x*y on [-1,1]^2 (row-major: (-1,-1), (1,-1), (-1,1), (1,1)).
+        // The mean is 0 (not above the level), so the two positive corners are cut off
+        // separately: segments left–bottom and right–top through the edge midpoints.
+        let xs = [-1.0, 1.0];
+        let ys = [-1.0, 1.0];
+        let f = [1.0, -1.0, -1.0, 1.0];
+        let segs = contour_segments(&xs, &ys, &f, 0.0);
+        assert_eq!(
+            segs,
+            vec![[(-1.0, 0.0), (0.0, -1.0)], [(1.0, 0.0), (0.0, 1.0)]]
+        );
+        // Raising the centre above the level joins the positive corners instead.
+        let segs = contour_segments(&xs, &ys, &[1.5, -1.0, -1.0, 1.5], 0.0);
+        assert_eq!(segs.len(), 2);
+        let near = |a: (f64, f64), b: (f64, f64)| (a.0 - b.0).abs() + (a.1 - b.1).abs() < 1e-12;
+        assert!(
+            near(segs[0][0], (0.2, -1.0)) && near(segs[0][1], (1.0, -0.2)),
+            "{segs:?}"
+        );
+        // NaN corner: cell skipped, no panic.
+        let f = [1.0, f64::NAN, 1.0, -1.0];
+        assert!(contour_segments(&xs, &ys, &f, 0.0).is_empty());
+        // Degenerate grids have no cells.
+        assert!(contour_segments(&[0.0], &ys, &[1.0, -1.0], 0.0).is_empty());
+    }
+}

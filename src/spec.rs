@@ -1,0 +1,304 @@
+//! Parsing of the command-line value syntaxes:
+//!
+//! * grid axes `NAME=START:STOP:COUNT` (`--x`, `--y`, `--param`): COUNT ≥ 1 linearly spaced
+//!   values from START to STOP inclusive; COUNT = 1 means START only;
+//! * parameter overrides `name=value` (`--set`).
+//!
+//! Errors quote the flag and the offending text and say what was expected, e.g.
+//! ``--x `P_net=100:3000`: expected NAME=START:STOP:COUNT, got 2 fields after `=` ``.
+
+use std::fmt;
+
+/// A malformed command-line value. Its `Display` is the complete one-line message.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct SpecError {
+    /// The flag the value was given to, e.g. `"--x"`.
+    pub flag: String,
+    /// The offending text exactly as given.
+    pub text: String,
+    /// What was expected instead.
+    pub expected: String,
+}
+
+impl fmt::Display for SpecError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{} `{}`: {}", self.flag, self.text, self.expected)
+    }
+}
+
+impl std::error::Error for SpecError {}
+
+fn err(flag: &str, text: &str, expected: impl Into<String>) -> SpecError {
+    SpecError {
+        flag: flag.to_string(),
+        text: text.to_string(),
+        expected: expected.into(),
+    }
+}
+
+/// One swept axis: `count` linearly spaced values of parameter `name` from `start` to `stop`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RangeSpec {
+    pub name: String,
+    pub start: f64,
+    pub stop: f64,
+    pub count: usize,
+}
+
+impl RangeSpec {
+    /// Build a range, checking the same rules as [`parse_range`] (`flag` is for messages).
+    pub fn new(
+        flag: &str,
+        name: &str,
+        start: f64,
+        stop: f64,
+        count: usize,
+    ) -> Result<RangeSpec, SpecError> {
+        let text = format!("{name}={start}:{stop}:{count}");
+        check_name(flag, &text, name)?;
+        if !start.is_finite() || !stop.is_finite() {
+            return Err(err(flag, &text, "START and STOP must be finite numbers"));
+        }
+        if count == 0 {
+            return Err(err(flag, &text, "COUNT must be an integer ≥ 1"));
+        }
+        Ok(RangeSpec {
+            name: name.to_string(),
+            start,
+            stop,
+            count,
+        })
+    }
+
+    /// The grid values: `start + i·(stop − start)/(count − 1)` for `i = 0..count`, the last one
+    /// exactly `stop`; `[start]` when `count == 1`.
+    pub fn values(&self) -> Vec<f64> {
+        if self.count == 1 {
+            return vec![self.start];
+        }
+        let n = (self.count - 1) as f64;
+        (0..self.count)
+            .map(|i| {
+                if i == self.count - 1 {
+                    self.stop
+                } else {
+                    self.start + (self.stop - self.start) * (i as f64 / n)
+                }
+            })
+            .collect()
+    }
+
+    /// JSON description used in output stamps: `{"name", "start", "stop", "count"}`.
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::json!({
+            "name": self.name,
+            "start": self.start,
+            "stop": self.stop,
+            "count": self.count,
+        })
+    }
+}
+
+impl fmt::Display for RangeSpec {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}={}:{}:{}",
+            self.name, self.start, self.stop, self.count
+        )
+    }
+}
+
+/// One `--set name=value` override.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Assignment {
+    pub name: String,
+    pub value: f64,
+}
+
+fn check_name(flag: &str, text: &str, name: &str) -> Result<(), SpecError> {
+    let mut chars = name.chars();
+    let ok = match chars.next() {
+        Some(c) if c.is_ascii_alphabetic() || c == '_' => {
+            chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+        }
+        _ => false,
+    };
+    if ok {
+        Ok(())
+    } else if name.is_empty() {
+        Err(err(flag, text, "missing parameter NAME before `=`"))
+    } else {
+        Err(err(
+            flag,
+            text,
+            format!("parameter NAME `{name}` must be an identifier (letters, digits, `_`)"),
+        ))
+    }
+}
+
+fn parse_number(flag: &str, text: &str, what: &str, s: &str) -> Result<f64, SpecError> {
+    let t = s.trim();
+    match t.parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(v),
+        Ok(_) => Err(err(
+            flag,
+            text,
+            format!("{what} `{t}` must be a finite number"),
+        )),
+        Err(_) => Err(err(flag, text, format!("{what} `{t}` is not a number"))),
+    }
+}
+
+fn split_name<'a>(
+    flag: &str,
+    text: &'a str,
+    expected: &str,
+) -> Result<(&'a str, &'a str), SpecError> {
+    let (name, rest) = text
+        .split_once('=')
+        .ok_or_else(|| err(flag, text, format!("expected {expected} (no `=` found)")))?;
+    let name = name.trim();
+    check_name(flag, text, name)?;
+    Ok((name, rest))
+}
+
+/// Parse `NAME=START:STOP:COUNT` given to `flag` (used in messages).
+pub fn parse_range(flag: &str, text: &str) -> Result<RangeSpec, SpecError> {
+    const EXPECTED: &str = "NAME=START:STOP:COUNT";
+    let (name, rest) = split_name(flag, text, EXPECTED)?;
+    let fields: Vec<&str> = rest.split(':').collect();
+    if fields.len() != 3 {
+        return Err(err(
+            flag,
+            text,
+            format!(
+                "expected {EXPECTED}, got {} field{} after `=`",
+                fields.len(),
+                if fields.len() == 1 { "" } else { "s" }
+            ),
+        ));
+    }
+    let start = parse_number(flag, text, "START", fields[0])?;
+    let stop = parse_number(flag, text, "STOP", fields[1])?;
+    let c = fields[2].trim();
+    let count: usize = c
+        .parse()
+        .map_err(|_| err(flag, text, format!("COUNT `{c}` must be an integer ≥ 1")))?;
+    if count == 0 {
+        return Err(err(flag, text, "COUNT must be an integer ≥ 1, got 0"));
+    }
+    Ok(RangeSpec {
+        name: name.to_string(),
+        start,
+        stop,
+        count,
+    })
+}
+
+/// Parse `name=value` given to `flag` (used in messages).
+pub fn parse_assignment(flag: &str, text: &str) -> Result<Assignment, SpecError> {
+    let (name, rest) = split_name(flag, text, "name=value")?;
+    if rest.trim().is_empty() {
+        return Err(err(flag, text, "expected name=value, the value is missing"));
+    }
+    let value = parse_number(flag, text, "value", rest)?;
+    Ok(Assignment {
+        name: name.to_string(),
+        value,
+    })
+}
+
+/// Parse every `--set` value, in order (later ones win when applied in order).
+pub fn parse_assignments(flag: &str, texts: &[String]) -> Result<Vec<Assignment>, SpecError> {
+    texts.iter().map(|t| parse_assignment(flag, t)).collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn parses_ranges() {
+        let r = parse_range("--x", "P_net=100:3000:30").unwrap();
+        assert_eq!(r.name, "P_net");
+        assert_eq!((r.start, r.stop, r.count), (100.0, 3000.0, 30));
+        let v = r.values();
+        assert_eq!(v.len(), 30);
+        assert_eq!(v[0], 100.0);
+        assert_eq!(v[29], 3000.0);
+        assert!((v[1] - 200.0).abs() < 1e-12);
+        let r = parse_range("--y", " mu_brk = 0.1 : 7e-1 : 7 ").unwrap();
+        assert_eq!(r.name, "mu_brk");
+        for (a, b) in r.values().iter().zip([0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]) {
+            assert!((a - b).abs() < 1e-15, "{a} vs {b}");
+        }
+    }
+
+    #[test]
+    fn count_one_is_start_only_and_descending_ranges_work() {
+        assert_eq!(
+            parse_range("--param", "K3=5:9:1").unwrap().values(),
+            vec![5.0]
+        );
+        assert_eq!(
+            parse_range("--param", "a=3:1:3").unwrap().values(),
+            vec![3.0, 2.0, 1.0]
+        );
+    }
+
+    #[test]
+    fn range_errors_quote_text_and_expectation() {
+        let e = parse_range("--x", "P_net=100:3000").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "--x `P_net=100:3000`: expected NAME=START:STOP:COUNT, got 2 fields after `=`"
+        );
+        let e = parse_range("--x", "100:3000:5").unwrap_err();
+        assert!(e.to_string().contains("no `=` found"), "{e}");
+        let e = parse_range("--x", "P=1:2:0").unwrap_err();
+        assert!(
+            e.to_string().contains("COUNT must be an integer ≥ 1"),
+            "{e}"
+        );
+        let e = parse_range("--x", "P=1:2:2.5").unwrap_err();
+        assert!(e.to_string().contains("COUNT `2.5`"), "{e}");
+        let e = parse_range("--x", "P=1:inf:3").unwrap_err();
+        assert!(e.to_string().contains("STOP `inf` must be a finite"), "{e}");
+        let e = parse_range("--x", "P=abc:2:3").unwrap_err();
+        assert!(e.to_string().contains("START `abc` is not a number"), "{e}");
+        let e = parse_range("--x", "=1:2:3").unwrap_err();
+        assert!(e.to_string().contains("missing parameter NAME"), "{e}");
+        let e = parse_range("--x", "1P=1:2:3").unwrap_err();
+        assert!(e.to_string().contains("must be an identifier"), "{e}");
+        assert!(RangeSpec::new("--x", "P", 1.0, f64::NAN, 3).is_err());
+        assert!(RangeSpec::new("--x", "P", 1.0, 2.0, 0).is_err());
+    }
+
+    #[test]
+    fn parses_assignments() {
+        let a = parse_assignment("--set", "K3=9.5e5").unwrap();
+        assert_eq!(
+            a,
+            Assignment {
+                name: "K3".into(),
+                value: 9.5e5
+            }
+        );
+        assert!(parse_assignment("--set", "K3")
+            .unwrap_err()
+            .to_string()
+            .contains("expected name=value"));
+        assert!(parse_assignment("--set", "K3=")
+            .unwrap_err()
+            .to_string()
+            .contains("value is missing"));
+        assert_eq!(
+            parse_assignment("--set", "K3=x").unwrap_err().to_string(),
+            "--set `K3=x`: value `x` is not a number"
+        );
+        assert!(parse_assignment("--set", "K3=NaN").is_err());
+        let all = parse_assignments("--set", &["a=1".into(), "a=2".into()]).unwrap();
+        assert_eq!(all.len(), 2);
+    }
+}
