@@ -1,0 +1,308 @@
+//! Typed intermediate representation of a model.
+//!
+//! Every expression node carries a [`Ty`]: parameter-only expressions are plain `f64` in the
+//! generated code, state-dependent ones are of the generic dual-number type `D`.
+
+use crate::assemble::Matrix;
+use crate::ast::{BinOp, CmpOp, ConstraintKw, DofKindKw, Sp};
+use proc_macro2::Ident;
+
+/// Type of an expression in the generated code.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ty {
+    /// Depends on parameters only: `f64`.
+    Const,
+    /// Depends on the state: the generic scalar `D`.
+    Dyn,
+}
+
+impl Ty {
+    /// The join of two types (`Dyn` wins).
+    pub fn join(self, o: Ty) -> Ty {
+        if self == Ty::Dyn || o == Ty::Dyn {
+            Ty::Dyn
+        } else {
+            Ty::Const
+        }
+    }
+}
+
+/// Built-in functions of the expression language.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Func {
+    Sin,
+    Cos,
+    Tan,
+    Asin,
+    Acos,
+    Atan,
+    Sinh,
+    Cosh,
+    Tanh,
+    Exp,
+    Ln,
+    Sqrt,
+    Abs,
+}
+
+/// `(name in the DSL, function)` for every built-in.
+pub const FUNCS: &[(&str, Func)] = &[
+    ("sin", Func::Sin),
+    ("cos", Func::Cos),
+    ("tan", Func::Tan),
+    ("asin", Func::Asin),
+    ("acos", Func::Acos),
+    ("atan", Func::Atan),
+    ("sinh", Func::Sinh),
+    ("cosh", Func::Cosh),
+    ("tanh", Func::Tanh),
+    ("exp", Func::Exp),
+    ("ln", Func::Ln),
+    ("sqrt", Func::Sqrt),
+    ("abs", Func::Abs),
+];
+
+impl Func {
+    /// The method name shared by `f64` and `DualNum`.
+    pub fn method(self) -> &'static str {
+        FUNCS
+            .iter()
+            .find(|(_, f)| *f == self)
+            .map(|(n, _)| *n)
+            .expect("every Func is listed in FUNCS")
+    }
+}
+
+/// What a name refers to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Ref {
+    /// Parameter `i`.
+    Param(usize),
+    /// Displacement of second-order DOF `i` (state index `i`).
+    Q(usize),
+    /// Velocity of second-order DOF `i` (state index `n2 + i`).
+    V(usize),
+    /// First-order state `i` (state index `2 n2 + i`).
+    Z(usize),
+    /// `let` number `i`.
+    Let(usize),
+    /// Output `k` (0 normal, 1 moment, 2 torque) of contact `c`.
+    Out(usize, usize),
+    /// Local relative normal displacement inside a contact stress.
+    X,
+    /// Local relative normal velocity inside a contact stress.
+    Xdot,
+}
+
+/// A typed expression.
+#[derive(Clone, Debug)]
+pub struct TExpr {
+    pub kind: TKind,
+    pub ty: Ty,
+    pub sp: Sp,
+}
+
+/// Typed expression nodes.
+#[derive(Clone, Debug)]
+pub enum TKind {
+    Num(f64),
+    Ref(Ref),
+    Call(Func, Box<TExpr>),
+    Neg(Box<TExpr>),
+    Bin(BinOp, Box<TExpr>, Box<TExpr>),
+    Pow(Box<TExpr>, i32),
+}
+
+impl TExpr {
+    /// The first state-dependent reference in the expression, for error messages.
+    pub fn first_dyn_ref(&self) -> Option<(Ref, Sp)> {
+        if self.ty == Ty::Const {
+            return None;
+        }
+        match &self.kind {
+            TKind::Num(_) => None,
+            TKind::Ref(r) => Some((*r, self.sp)),
+            TKind::Call(_, a) | TKind::Neg(a) | TKind::Pow(a, _) => a.first_dyn_ref(),
+            TKind::Bin(_, a, b) => a.first_dyn_ref().or_else(|| b.first_dyn_ref()),
+        }
+    }
+
+    /// Every parameter the expression refers to (directly).
+    pub fn params(&self, out: &mut Vec<usize>) {
+        match &self.kind {
+            TKind::Num(_) => {}
+            TKind::Ref(Ref::Param(i)) => {
+                if !out.contains(i) {
+                    out.push(*i)
+                }
+            }
+            TKind::Ref(_) => {}
+            TKind::Call(_, a) | TKind::Neg(a) | TKind::Pow(a, _) => a.params(out),
+            TKind::Bin(_, a, b) => {
+                a.params(out);
+                b.params(out);
+            }
+        }
+    }
+
+    /// A numeric literal node.
+    pub fn num(v: f64, sp: Sp) -> TExpr {
+        TExpr {
+            kind: TKind::Num(v),
+            ty: Ty::Const,
+            sp,
+        }
+    }
+
+    /// A reference node of the given type.
+    pub fn reference(r: Ref, ty: Ty, sp: Sp) -> TExpr {
+        TExpr {
+            kind: TKind::Ref(r),
+            ty,
+            sp,
+        }
+    }
+}
+
+/// A parameter.
+#[derive(Clone, Debug)]
+pub struct Param {
+    pub name: Ident,
+    pub unit: String,
+    pub docs: Vec<String>,
+    pub default: f64,
+    pub constraint: ConstraintKw,
+}
+
+/// A second-order DOF.
+#[derive(Clone, Debug)]
+pub struct Dof {
+    pub name: Ident,
+    pub kind: DofKindKw,
+    pub docs: Vec<String>,
+    pub init: Option<TExpr>,
+}
+
+impl Dof {
+    /// Unit of the DOF value.
+    pub fn unit(&self) -> &'static str {
+        match self.kind {
+            DofKindKw::Translation => "in",
+            DofKindKw::Rotation => "rad",
+        }
+    }
+}
+
+/// A first-order state.
+#[derive(Clone, Debug)]
+pub struct State {
+    pub name: Ident,
+    pub unit: String,
+    pub docs: Vec<String>,
+    pub init: Option<TExpr>,
+}
+
+/// A named intermediate quantity.
+#[derive(Clone, Debug)]
+pub struct Let {
+    pub name: Ident,
+    pub unit: String,
+    pub docs: Vec<String>,
+    pub expr: TExpr,
+}
+
+/// A `check` clause of `validate()`.
+#[derive(Clone, Debug)]
+pub struct Check {
+    pub lhs: TExpr,
+    pub op: CmpOp,
+    pub rhs: TExpr,
+    pub msg: String,
+    /// Source text of the condition, e.g. `R_i < R_o`.
+    pub text: String,
+    pub params: Vec<usize>,
+}
+
+/// A rotor–stator contact patch (paper Eqs. 3–14).
+#[derive(Clone, Debug)]
+pub struct Contact {
+    pub name: Ident,
+    pub docs: Vec<String>,
+    /// (translation DOF, yaw DOF) of the stator.
+    pub stator: (usize, usize),
+    /// (translation DOF, yaw DOF) of the rotor.
+    pub rotor: (usize, usize),
+    pub r_in: TExpr,
+    pub r_out: TExpr,
+    /// The stress polynomial in x, xdot (param-only coefficients).
+    pub stress: TExpr,
+    pub friction: TExpr,
+    /// Sliding speed and regularization width; `None` = sliding direction always +1.
+    pub sliding: Option<(TExpr, TExpr)>,
+    /// Output names: normal force, yaw moment, torque.
+    pub outs: [Ident; 3],
+}
+
+/// A quantity evaluated in dependency order.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Quantity {
+    Let(usize),
+    Contact(usize),
+}
+
+/// A Coulomb friction term on the left-hand side of a second-order equation.
+#[derive(Clone, Debug)]
+pub struct Coulomb {
+    pub force: TExpr,
+    pub rate: TExpr,
+    pub eps: TExpr,
+    pub equiv: TExpr,
+}
+
+/// One model output.
+#[derive(Clone, Debug)]
+pub struct Output {
+    pub name: String,
+    pub unit: String,
+    pub doc: String,
+    pub src: Ref,
+}
+
+/// The typed model.
+#[derive(Clone, Debug)]
+pub struct Model {
+    pub vis: syn::Visibility,
+    pub ident: Ident,
+    pub docs: Vec<String>,
+    pub name: String,
+    pub defaults: Option<String>,
+    pub params: Vec<Param>,
+    pub checks: Vec<Check>,
+    pub dofs: Vec<Dof>,
+    pub states: Vec<State>,
+    pub lets: Vec<Let>,
+    pub contacts: Vec<Contact>,
+    /// Evaluation order of lets and contacts (dependencies first).
+    pub order: Vec<Quantity>,
+    /// Mass / inertia of each second-order DOF.
+    pub mass: Vec<TExpr>,
+    pub stiffness: Matrix,
+    pub damping: Matrix,
+    pub coulombs: Vec<Vec<Coulomb>>,
+    /// Right-hand-side `force` lines of each second-order DOF.
+    pub forces: Vec<Vec<TExpr>>,
+    /// Rate expression of each first-order state.
+    pub rates: Vec<TExpr>,
+    pub outputs: Vec<Output>,
+}
+
+impl Model {
+    /// Number of second-order DOFs.
+    pub fn n2(&self) -> usize {
+        self.dofs.len()
+    }
+    /// Number of first-order states.
+    pub fn n1(&self) -> usize {
+        self.states.len()
+    }
+}

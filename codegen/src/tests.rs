@@ -1,0 +1,317 @@
+//! Parser / IR / emission unit tests on token text.
+
+use crate::{ast, check, ctxt::Ctxt, expand_in, ir};
+use proc_macro2::TokenStream;
+use quote::quote;
+use std::path::{Path, PathBuf};
+
+fn models_dir() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../models")
+}
+
+/// The token body of the `model! { ... }` invocation in a models/src file.
+fn model_tokens(file: &str) -> TokenStream {
+    let text = std::fs::read_to_string(models_dir().join("src").join(file)).expect("model file");
+    let f: syn::File = syn::parse_file(&text).expect("model file parses");
+    for it in f.items {
+        if let syn::Item::Macro(m) = it {
+            return m.mac.tokens;
+        }
+    }
+    panic!("no model! invocation in {file}");
+}
+
+fn lower(ts: TokenStream) -> Result<ir::Model, Vec<String>> {
+    let decl: ast::ModelDecl = syn::parse2(ts).map_err(|e| vec![e.to_string()])?;
+    let cx = Ctxt::new();
+    let m = check::lower(&decl, &cx);
+    cx.check()
+        .map_err(|e| e.into_iter().map(|e| e.to_string()).collect::<Vec<_>>())?;
+    Ok(m.expect("no errors"))
+}
+
+fn errors(ts: TokenStream) -> Vec<String> {
+    match expand_in(ts, None) {
+        Ok(_) => Vec::new(),
+        Err(e) => e.into_iter().map(|e| e.to_string()).collect(),
+    }
+}
+
+#[test]
+fn paper_models_expand() {
+    for (file, n2, n1) in [("single_wheel.rs", 8, 1), ("negative_damping.rs", 1, 0)] {
+        let ts = model_tokens(file);
+        let m = lower(ts.clone()).unwrap_or_else(|e| panic!("{file}: {e:?}"));
+        assert_eq!((m.n2(), m.n1()), (n2, n1), "{file}");
+        let out = expand_in(ts, Some(&models_dir())).unwrap_or_else(|e| panic!("{file}: {e}"));
+        let text = out.to_string();
+        if let Some(dir) = std::env::var_os("SQUEAL_DUMP_EXPANSION") {
+            std::fs::write(Path::new(&dir).join(format!("{file}.expanded")), &text).unwrap();
+        }
+        assert!(text.contains("impl :: squeal_runtime :: Model for"));
+        if n1 == 1 {
+            // each annulus constant A_k is emitted once per function that evaluates the contact
+            let forces = text
+                .split("fn forces")
+                .nth(1)
+                .unwrap()
+                .split("fn outputs")
+                .next()
+                .unwrap();
+            for k in 2..=6 {
+                let needle = format!("let __A{k}_0 : f64");
+                assert_eq!(forces.matches(&needle).count(), 1, "A{k} in forces");
+            }
+            assert!(!forces.contains("__A7_0"), "a cubic needs A2..A6 only");
+        }
+        syn::parse_file(&text).expect("generated code is valid Rust syntax");
+    }
+}
+
+/// A small valid model to mutate in the tests below.
+fn base(extra: TokenStream) -> TokenStream {
+    quote! {
+        /// Test model.
+        pub model T {
+            name = "t";
+            params {
+                /// Stiffness.
+                k: "lb/in" = 2.0 (positive),
+                /// Mass.
+                m: "lb*s^2/in" = 1.0 (positive),
+                /// Offset.
+                d: "in" = -0.5,
+            }
+            dofs { q: translation, r: rotation }
+            #extra
+        }
+    }
+}
+
+#[test]
+fn parser_keeps_docs_units_constraints_and_negative_defaults() {
+    let decl: ast::ModelDecl = syn::parse2(base(quote! {
+        eq q { mass m; spring k; }
+        eq r { mass m; spring k to q; }
+    }))
+    .unwrap();
+    assert_eq!(decl.docs, ["Test model."]);
+    assert_eq!(decl.params.len(), 3);
+    assert_eq!(decl.params[0].unit.value(), "lb/in");
+    assert_eq!(decl.params[0].constraint, ast::ConstraintKw::Positive);
+    assert_eq!(decl.params[2].default, -0.5);
+    assert_eq!(decl.params[2].constraint, ast::ConstraintKw::Finite);
+    assert_eq!(decl.params[1].docs, ["Mass."]);
+    assert_eq!(decl.eqs.len(), 2);
+}
+
+#[test]
+fn expression_precedence_and_powers() {
+    // -a^2 = -(a^2); a - b - c = (a - b) - c; a * b ^ 2 = a * (b^2)
+    let e: ast::Expr = syn::parse2(quote!(-k ^ 2 - m - d * k ^ 2 / m)).unwrap();
+    let text = format!("{:?}", e.kind);
+    assert!(text.starts_with("Bin(Sub, Expr { kind: Bin(Sub, Expr { kind: Neg(Expr { kind: Pow("));
+    let m = lower(base(quote! {
+        let a: "-" = -k^2 - m - d * k^2 / m;
+        eq q { mass m; force a; }
+        eq r { mass m; }
+    }))
+    .unwrap();
+    assert_eq!(m.lets[0].expr.ty, ir::Ty::Const);
+    assert!(syn::parse2::<ast::Expr>(quote!(k ^ 1.5)).is_err());
+    assert!(syn::parse2::<ast::Expr>(quote!(k * )).is_err());
+    assert!(syn::parse2::<ast::Expr>(quote!(k ^ (-2))).is_ok());
+}
+
+#[test]
+fn types_follow_state_dependence() {
+    let m = lower(base(quote! {
+        let a: "lb" = k * d;
+        let b: "lb" = a * q;
+        let c: "lb" = a + der(r);
+        eq q { mass m; force b + c; }
+        eq r { mass m; }
+    }))
+    .unwrap();
+    let tys: Vec<_> = m.lets.iter().map(|l| l.expr.ty).collect();
+    assert_eq!(tys, [ir::Ty::Const, ir::Ty::Dyn, ir::Ty::Dyn]);
+    let names: Vec<_> = m.outputs.iter().map(|o| o.name.clone()).collect();
+    assert_eq!(names, ["a", "b", "c"]);
+}
+
+#[test]
+fn lets_are_evaluated_in_dependency_order() {
+    let m = lower(base(quote! {
+        let late: "lb" = early * 2.0;
+        let early: "lb" = k * q;
+        eq q { mass m; force late; }
+        eq r { mass m; }
+    }))
+    .unwrap();
+    assert_eq!(m.order, [ir::Quantity::Let(1), ir::Quantity::Let(0)]);
+    // outputs stay in declaration order
+    assert_eq!(m.outputs[0].name, "late");
+}
+
+#[test]
+fn elements_assemble_into_k_and_c() {
+    let m = lower(base(quote! {
+        eq q { mass m; spring k; damper 3.0 to r; }
+        eq r { mass m; spring k to q; }
+        stiffness (q, r) = [1.0, d; d, 0.0];
+    }))
+    .unwrap();
+    let k: Vec<_> = m
+        .stiffness
+        .entries
+        .iter()
+        .map(|(ij, v)| (*ij, v.len()))
+        .collect();
+    // q–ground k, q–r spring k (4 entries), block: (0,0) 1.0, (0,1) d, (1,0) d, (1,1) zero skipped
+    assert_eq!(k, [((0, 0), 3), ((0, 1), 2), ((1, 0), 2), ((1, 1), 1)]);
+    let c: Vec<_> = m.damping.entries.keys().copied().collect();
+    assert_eq!(c, [(0, 0), (0, 1), (1, 0), (1, 1)]);
+    assert!(
+        m.damping.entries[&(0, 1)][0].0,
+        "off-diagonal of an element is negated"
+    );
+}
+
+#[test]
+fn all_errors_are_reported_together() {
+    let errs = errors(base(quote! {
+        eq q { mass m * q; spring k; }
+        eq z { mass m; }
+        eq r { mass m; force unknown_thing; }
+    }));
+    assert_eq!(errs.len(), 4, "{errs:?}");
+    assert!(errs[0].contains("a mass must depend on parameters only"));
+    assert!(errs
+        .iter()
+        .any(|e| e.contains("unknown DOF `z`; expected one of q, r")));
+    assert!(errs
+        .iter()
+        .any(|e| e.contains("unknown name `unknown_thing`")));
+}
+
+#[test]
+fn block_shape_and_coulomb_options_are_checked() {
+    let errs = errors(base(quote! {
+        eq q { mass m; coulomb k, eps = 0.1; }
+        eq r { mass m; }
+        stiffness (q, r) = [k, k; k];
+    }));
+    assert!(
+        errs.iter().any(|e| e.contains("needs `equiv = EXPR`")),
+        "{errs:?}"
+    );
+    assert!(
+        errs.iter().any(|e| e.contains("needs a 2×2 matrix")),
+        "{errs:?}"
+    );
+}
+
+#[test]
+fn generated_forces_have_no_allocation_and_only_nonzero_entries() {
+    let out = expand_in(
+        base(quote! {
+            eq q { mass m; spring k; }
+            eq r { mass m; force d * q; }
+        }),
+        None,
+    )
+    .unwrap()
+    .to_string();
+    let forces = out
+        .split("fn forces")
+        .nth(1)
+        .unwrap()
+        .split("fn outputs")
+        .next()
+        .unwrap();
+    assert!(
+        !forces.contains("vec !") && !forces.contains("Vec"),
+        "no allocation in forces"
+    );
+    assert!(!forces.contains("for "), "no loops in forces");
+    // K has the one ground spring only: force[1] has no stiffness term
+    assert!(forces.contains("__K_0_0"));
+    assert!(!forces.contains("__K_1_1"));
+    assert!(!forces.contains("__C_"));
+}
+
+#[test]
+fn defaults_file_keys_are_checked() {
+    let dir = std::env::temp_dir().join(format!("squeal-codegen-test-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("params")).unwrap();
+    std::fs::write(
+        dir.join("params/t.toml"),
+        "[a]\nk = 1.0\nm = 2\n\n[b]\nd = -1.0\nK_typo = 3.0\n",
+    )
+    .unwrap();
+    let model = |file: &str| {
+        let lit = syn::LitStr::new(file, proc_macro2::Span::call_site());
+        quote! {
+            /// Test model.
+            pub model T {
+                name = "t";
+                defaults = #lit;
+                params { k: "lb/in" = 2.0, m: "lb*s^2/in" = 1.0 (positive), d: "in" = -0.5 }
+                dofs { q: translation }
+                eq q { mass m; spring k; force d; }
+            }
+        }
+    };
+    let err = expand_in(model("params/t.toml"), Some(&dir))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("unknown parameter `K_typo`"), "{err}");
+    assert!(err.contains("line 7"), "{err}");
+    let err = expand_in(model("params/missing.toml"), Some(&dir))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("cannot read the defaults file"), "{err}");
+    std::fs::write(dir.join("params/ok.toml"), "k = 1.0\n[x]\nm = 2.0\nd = 0\n").unwrap();
+    let out = expand_in(model("params/ok.toml"), Some(&dir))
+        .unwrap()
+        .to_string();
+    assert!(out.contains("include_str"));
+    std::fs::write(dir.join("params/dup.toml"), "[x]\nm = 2.0\n[y]\nm = 3.0\n").unwrap();
+    let err = expand_in(model("params/dup.toml"), Some(&dir))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("appears twice"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn cantilever_beam_reproduces_the_axle_block() {
+    // the single-wheel axle block K11 = 12EI/L³, K12 = −6EI/L², K22 = 4EI/L (z outboard,
+    // clamped inboard) from a beam element
+    let m = lower(base(quote! {
+        eq q { mass m; }
+        eq r { mass m; }
+        beam ground -- (q, r) EI = k * 1.0e9, L = 18.0;
+    }))
+    .unwrap();
+    let keys: Vec<_> = m.stiffness.entries.keys().copied().collect();
+    assert_eq!(keys, [(0, 0), (0, 1), (1, 0), (1, 1)]);
+    let negs: Vec<bool> = m.stiffness.entries.values().map(|v| v[0].0).collect();
+    assert_eq!(negs, [false, true, true, false]);
+    let errs = errors(base(quote! {
+        eq q { mass m; }
+        eq r { mass m; }
+        beam (q, r) -- ground EI = k * q, L = 18.0;
+    }));
+    assert!(
+        errs.iter()
+            .any(|e| e.contains("a beam `EI` must depend on parameters only")),
+        "{errs:?}"
+    );
+    let errs = errors(base(quote! {
+        eq q { mass m; }
+        eq r { mass m; }
+        beam (q, r) - ground EI = k, L = 1.0;
+    }));
+    assert!(errs.iter().any(|e| e.contains("expected `--`")), "{errs:?}");
+}

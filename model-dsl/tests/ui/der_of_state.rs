@@ -1,0 +1,19 @@
+//! der() applied to a first-order state.
+squeal_model_dsl::model! {
+    /// Compile-fail case.
+    pub model Case {
+        name = "case";
+        params {
+            /// Stiffness.
+            k: "lb/in" = 1.0 (positive),
+            /// Mass.
+            m: "lb*s^2/in" = 1.0 (positive),
+        }
+        dofs { q: translation }
+        states { w: "rad/s" }
+        eq q { mass m; spring k; force der(w); }
+        eq w { rate -w; }
+    }
+}
+
+fn main() {}

@@ -1,0 +1,18 @@
+//! Several independent errors are all reported at once.
+squeal_model_dsl::model! {
+    /// Compile-fail case.
+    pub model Case {
+        name = "case";
+        params {
+            /// Stiffness.
+            k: "lb/in" = 1.0 (positive),
+            /// Mass.
+            m: "lb*s^2/in" = 1.0 (positive),
+        }
+        dofs { q: translation, r: translation }
+        eq q { mass m; spring k to s; }
+        eq r { damper k; }
+    }
+}
+
+fn main() {}

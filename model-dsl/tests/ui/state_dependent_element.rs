@@ -1,0 +1,17 @@
+//! A spring coefficient that depends on the state.
+squeal_model_dsl::model! {
+    /// Compile-fail case.
+    pub model Case {
+        name = "case";
+        params {
+            /// Stiffness.
+            k: "lb/in" = 1.0 (positive),
+            /// Mass.
+            m: "lb*s^2/in" = 1.0 (positive),
+        }
+        dofs { q: translation }
+        eq q { mass m; spring k * q; }
+    }
+}
+
+fn main() {}

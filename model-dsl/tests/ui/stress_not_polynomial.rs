@@ -1,0 +1,30 @@
+//! A stress that is not a polynomial in x.
+squeal_model_dsl::model! {
+    /// Compile-fail case.
+    pub model Case {
+        name = "case";
+        params {
+            /// Stiffness.
+            k: "lb/in" = 1.0 (positive),
+            /// Mass.
+            m: "lb*s^2/in" = 1.0 (positive),
+        }
+        dofs { q: translation, phi: rotation, r: translation, psi: rotation }
+        contact pad {
+            stator = (q, phi);
+            rotor = (r, psi);
+            annulus = 1.0..2.0;
+            stress = k * exp(x);
+            friction = 0.4;
+            normal = F_n;
+            moment = M_b;
+            torque = T;
+        }
+        eq q { mass m; spring k; force F_n; }
+        eq phi { mass m; spring k; force M_b; }
+        eq r { mass m; spring k; force T; }
+        eq psi { mass m; spring k; }
+    }
+}
+
+fn main() {}

@@ -1,0 +1,189 @@
+//! For every model of the registry, the dual-number Jacobian of `forces`/`rate` (both regimes)
+//! equals central finite differences (Richardson-extrapolated) at random states and randomly
+//! perturbed parameter sets.
+//!
+//! The Jacobian is computed here directly with `num_dual::Dual64` directional passes over
+//! `Model::forces`, one pass per state component.
+
+use num_dual::Dual64;
+use squeal_models::{with_model, ModelVisitor, MODELS};
+use squeal_runtime::{DofKind, Model, ParamInfo, ParamSet, Regime};
+
+/// splitmix64 → uniform [0, 1).
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        z ^= z >> 31;
+        (z >> 11) as f64 / (1u64 << 53) as f64
+    }
+    fn range(&mut self, lo: f64, hi: f64) -> f64 {
+        lo + (hi - lo) * self.next()
+    }
+}
+
+/// `[force; rate]` at a state, f64.
+fn rhs<M: Model>(p: &M::Params, regime: Regime, s: &[f64]) -> Vec<f64> {
+    let mut f = vec![0.0; M::N2];
+    let mut r = vec![0.0; M::N1];
+    M::forces(p, regime, s, &mut f, &mut r);
+    f.extend(r);
+    f
+}
+
+/// Dual-number Jacobian, row-major (N2 + N1) × N_STATE.
+fn jacobian_dual<M: Model>(p: &M::Params, regime: Regime, s: &[f64]) -> Vec<f64> {
+    let (nr, nc) = (M::N2 + M::N1, M::N_STATE);
+    let mut jac = vec![0.0; nr * nc];
+    let mut f = vec![Dual64::from(0.0); M::N2];
+    let mut r = vec![Dual64::from(0.0); M::N1];
+    for j in 0..nc {
+        let sd: Vec<Dual64> = s
+            .iter()
+            .enumerate()
+            .map(|(k, &v)| Dual64::new(v, if k == j { 1.0 } else { 0.0 }))
+            .collect();
+        M::forces(p, regime, &sd, &mut f, &mut r);
+        for (i, v) in f.iter().chain(r.iter()).enumerate() {
+            jac[i * nc + j] = v.eps;
+        }
+    }
+    jac
+}
+
+/// Perturb every parameter of the defaults randomly (keeping the declared constraints).
+fn random_params<P: ParamSet>(rng: &mut Rng) -> P {
+    loop {
+        let mut p = P::default();
+        for info in P::info() {
+            let ParamInfo { name, default, .. } = *info;
+            let v = p.get_mut(name).expect("every info entry is gettable");
+            *v = if default == 0.0 {
+                match info.constraint {
+                    squeal_runtime::Constraint::Finite => rng.range(-0.1, 0.1),
+                    _ => rng.range(0.0, 1.0),
+                }
+            } else {
+                default * rng.range(0.8, 1.2)
+            };
+        }
+        if p.validate().is_ok() {
+            return p;
+        }
+    }
+}
+
+/// A random state around the model's nominal state.
+fn random_state<M: Model>(p: &M::Params, rng: &mut Rng) -> Vec<f64> {
+    let mut s = vec![0.0; M::N_STATE];
+    M::initial_state(p, &mut s);
+    for (i, d) in M::dofs().iter().enumerate() {
+        match d.kind {
+            DofKind::Translation => {
+                s[i] += rng.range(-0.01, 0.05);
+                s[M::N2 + i] += rng.range(-2.0, 2.0);
+            }
+            DofKind::Rotation => {
+                s[i] += rng.range(-2e-3, 2e-3);
+                s[M::N2 + i] += rng.range(-0.5, 0.5);
+            }
+            DofKind::FirstOrder => {
+                let k = 2 * M::N2 + (i - M::N2);
+                s[k] += rng.range(-0.1, 0.1) * (s[k].abs() + 1.0);
+            }
+        }
+    }
+    s
+}
+
+struct FdCheck {
+    seed: u64,
+    states: usize,
+}
+
+impl ModelVisitor for FdCheck {
+    /// (entries compared, largest relative error)
+    type Output = (usize, f64);
+    fn visit<M: Model>(self) -> (usize, f64) {
+        let mut rng = Rng(self.seed);
+        let (nr, nc) = (M::N2 + M::N1, M::N_STATE);
+        let mut compared = 0;
+        let mut worst: f64 = 0.0;
+        for _ in 0..self.states {
+            let p: M::Params = random_params(&mut rng);
+            let s = random_state::<M>(&p, &mut rng);
+            for regime in [Regime::Linearized, Regime::Nonlinear] {
+                let jd = jacobian_dual::<M>(&p, regime, &s);
+                let f0 = rhs::<M>(&p, regime, &s);
+                let row_max: Vec<f64> = (0..nr)
+                    .map(|i| (0..nc).map(|j| jd[i * nc + j].abs()).fold(0.0, f64::max))
+                    .collect();
+                for j in 0..nc {
+                    let h = 1e-4 * s[j].abs().max(1e-2);
+                    let central = |h: f64| -> (Vec<f64>, f64) {
+                        let (mut sp, mut sm) = (s.clone(), s.clone());
+                        sp[j] += h;
+                        sm[j] -= h;
+                        let (fp, fm) = (rhs::<M>(&p, regime, &sp), rhs::<M>(&p, regime, &sm));
+                        let mag = fp
+                            .iter()
+                            .chain(fm.iter())
+                            .fold(0.0f64, |m, v| m.max(v.abs()));
+                        (
+                            fp.iter()
+                                .zip(&fm)
+                                .map(|(a, b)| (a - b) / (2.0 * h))
+                                .collect(),
+                            mag,
+                        )
+                    };
+                    let (d1, mag1) = central(h);
+                    let (d2, _) = central(h / 2.0);
+                    for i in 0..nr {
+                        // Richardson: O(h^4)
+                        let fd = (4.0 * d2[i] - d1[i]) / 3.0;
+                        let dual = jd[i * nc + j];
+                        // round-off of the difference quotients, and a floor relative to the row
+                        let roundoff = 50.0 * f64::EPSILON * mag1.max(f0[i].abs()) / h;
+                        let floor = 1e-10 * row_max[i];
+                        let err = (dual - fd).abs();
+                        assert!(
+                            err <= 1e-6 * dual.abs() + roundoff + floor,
+                            "{} {:?}: ∂F[{i}]/∂s[{j}] dual {dual:e} vs FD {fd:e} (state {s:?})",
+                            M::NAME,
+                            regime
+                        );
+                        // entries where round-off cannot hide an error: relative 1e-6 alone
+                        if roundoff + floor <= 1e-7 * dual.abs() {
+                            compared += 1;
+                            worst = worst.max(err / dual.abs());
+                        }
+                    }
+                }
+            }
+        }
+        (compared, worst)
+    }
+}
+
+#[test]
+fn dual_jacobian_equals_finite_differences_for_every_model() {
+    assert!(MODELS.len() >= 2);
+    for (k, (name, _)) in MODELS.iter().enumerate() {
+        let (compared, worst) = with_model(
+            name,
+            FdCheck {
+                seed: 1000 + k as u64,
+                states: 120,
+            },
+        )
+        .expect("registered model");
+        eprintln!("{name}: {compared} Jacobian entries compared, worst relative error {worst:e}");
+        // every model has non-trivial Jacobian entries that are actually compared
+        assert!(compared >= 120, "{name}: only {compared} entries compared");
+        assert!(worst <= 1e-6);
+    }
+}
