@@ -251,13 +251,58 @@ impl Default for SweepArgs {
 #[derive(Debug, Clone, Args)]
 pub struct SimulateArgs {
     /// End time of the integration (s)
-    #[arg(long, value_name = "SECONDS", default_value_t = DEFAULT_T_END)]
+    #[arg(long, allow_hyphen_values = true, value_name = "SECONDS", default_value_t = DEFAULT_T_END)]
     pub t_end: f64,
-    /// Fixed RK4 time step (s)
-    #[arg(long, value_name = "SECONDS", default_value_t = DEFAULT_DT)]
+    /// Fixed RK4 time step (s); with --method dopri the output sample interval. A warning is
+    /// printed when it exceeds 1/20 of the period of the highest natural frequency
+    #[arg(long, allow_hyphen_values = true, value_name = "SECONDS", default_value_t = DEFAULT_DT)]
     pub dt: f64,
+    /// Integrator: rk4 (fixed step, the paper's method) or dopri (adaptive Dormand–Prince 5(4)
+    /// reference, tolerances --rtol/--atol)
+    #[arg(long, value_name = "METHOD", default_value = "rk4", value_parser = ["rk4", "dopri"])]
+    pub method: String,
+    /// Relative tolerance of --method dopri (-)
+    #[arg(long, value_name = "TOL", default_value_t = 1e-9)]
+    pub rtol: f64,
+    /// Absolute tolerance of --method dopri (state units: in, rad, in/s, rad/s)
+    #[arg(long, value_name = "TOL", default_value_t = 1e-13)]
+    pub atol: f64,
+    /// Start from the operating point with one state component changed by SIZE: a DOF (e.g.
+    /// theta_s=1e-5, in its unit), a rate (theta_s_dot=0.01, unit/s) or a first-order state
+    #[arg(long, value_name = "DOF=SIZE", conflicts_with_all = ["mode_amplitude", "from_state"])]
+    pub perturb: Option<String>,
+    /// Start from the operating point plus the most unstable mode shape, scaled so its largest
+    /// displacement component is A (in or rad) [default start: 1e-6]
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "A",
+        conflicts_with = "from_state"
+    )]
+    pub mode_amplitude: Option<f64>,
+    /// Start from the state in a JSON file {"name": value, ...} (DOFs, <dof>_dot rates,
+    /// first-order states; components not given are the operating point's)
+    #[arg(long, value_name = "FILE.json")]
+    pub from_state: Option<PathBuf>,
+    /// Time-history columns, comma separated: DOFs, <dof>_dot, <dof>_ddot (accelerations),
+    /// model outputs (F_rod, F_n, T, M_b, F_drag, S, ...) [default: every DOF and state, F_rod,
+    /// F_n, T, M_b, F_drag, S]
+    #[arg(long, value_name = "NAME,...", value_delimiter = ',')]
+    pub output: Vec<String>,
+    /// Write every K-th step to time_history.csv [default: automatic, at most 20000 rows]
+    #[arg(long, value_name = "K")]
+    pub every: Option<u64>,
+    /// Window T0:T1 (s) of the growth-rate fit [default: automatic, after the first 20 % of the
+    /// run and before the envelope reaches 10 % of its maximum]
+    #[arg(long, value_name = "T0:T1")]
+    pub fit_window: Option<String>,
+    /// Run an ensemble instead: one simulation per value of parameter NAME (in parallel),
+    /// writing ensemble.csv, ensemble.json and ensemble.png/.svg
+    #[arg(long, value_name = "NAME=START:STOP:COUNT")]
+    pub ensemble: Option<String>,
     /// Print the summary as JSON: growth_rate (1/s), dominant_freq_hz (Hz),
-    /// rod_load_amplitude (lb), limit_cycle (true/false)
+    /// rod_load_amplitude (lb), limit_cycle (null or {amplitude, freq_hz, mean, t_settled}),
+    /// rim_separation (s or null), stopped
     #[arg(long)]
     pub json: bool,
     /// Output directory: time_history.csv, spectrum.csv, simulate.json, time_history.png/.svg,
@@ -274,6 +319,16 @@ impl Default for SimulateArgs {
             common: GlobalArgs::default(),
             t_end: DEFAULT_T_END,
             dt: DEFAULT_DT,
+            method: "rk4".to_string(),
+            rtol: 1e-9,
+            atol: 1e-13,
+            perturb: None,
+            mode_amplitude: None,
+            from_state: None,
+            output: Vec::new(),
+            every: None,
+            fit_window: None,
+            ensemble: None,
             json: false,
             out: None,
         }

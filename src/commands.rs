@@ -81,10 +81,23 @@ pub trait Analysis {
     ) -> Result<Vec<GridPoint>, CliError>;
     /// One-parameter sweep, one [`GridPoint`] per value of `param.values()`.
     fn sweep(&self, param: &RangeSpec, progress: &Progress) -> Result<Vec<GridPoint>, CliError>;
+    /// One line saying how a map point is computed (continuation, what `n_operating_points`
+    /// counts), recorded in the `grid` stamp of map.csv / map.json; `None` if not stated.
+    fn map_method(&self) -> Option<String> {
+        None
+    }
     /// Eigenvalues and eigenvectors at each operating point.
     fn modes(&self) -> Result<Vec<ModesResult>, CliError>;
-    /// RK4 integration to `t_end` with step `dt` (s), with post-processing.
-    fn simulate(&self, t_end: f64, dt: f64, progress: &Progress) -> Result<Simulation, CliError>;
+    /// Time integration of the nonlinear equations as `req` says (start, method, columns,
+    /// decimation; or an ensemble over `req.ensemble`), streaming the time-history rows into
+    /// `sink` while integrating, with post-processing ([`crate::simulation`]). A run stopped by
+    /// a non-finite state is `Ok` with `summary.stopped` set (the rows written stay valid).
+    fn simulate(
+        &self,
+        req: &crate::simulation::SimRequest,
+        sink: &mut dyn crate::simulation::RowSink,
+        progress: &Progress,
+    ) -> Result<Simulation, CliError>;
 }
 
 fn write_out(out: &mut dyn Write, text: &str) -> Result<(), CliError> {
@@ -252,6 +265,9 @@ pub fn operating_point_json(p: &OperatingPoint) -> Value {
         "max_real": finite_or_null(least_stable(&p.eigenvalues).map_or(f64::NAN, |i| p.eigenvalues[i].re)),
         "eigenvalues": serde_json::to_value(&p.eigenvalues).expect("eigenvalues serialize"),
         "outputs": obj(&p.outputs),
+        "primary": p.primary,
+        "compressive": p.compressive,
+        "min_contact_compression": p.min_contact_compression.map_or(Value::Null, finite_or_null),
     })
 }
 
@@ -265,14 +281,20 @@ pub fn operating_points_text(model: &str, points: &[OperatingPoint]) -> String {
     );
     for (k, p) in points.iter().enumerate() {
         s.push_str(&format!(
-            "\noperating point {} — {} (residual {:.3e})\n  state:\n",
+            "\noperating point {}{} — {} (relative residual {:.3e}; contact {})\n  state:\n",
             k + 1,
+            if p.primary { " (primary)" } else { "" },
             if is_unstable(&p.eigenvalues) {
                 "UNSTABLE"
             } else {
                 "stable"
             },
-            p.residual
+            p.residual,
+            match p.min_contact_compression {
+                None => "none".to_string(),
+                Some(c) if p.compressive => format!("compressive everywhere, min a − R_o|b| = {c:.4e} in"),
+                Some(c) => format!("NOT compressive everywhere: min a − R_o|b| = {c:.4e} in (the rim would separate)"),
+            }
         ));
         for (n, v) in &p.state {
             s.push_str(&format!("    {n:<12} {v:>14.6e}\n"));
@@ -290,6 +312,11 @@ pub fn operating_points_text(model: &str, points: &[OperatingPoint]) -> String {
             "    {:>14} {:>14} {:>11} {:>10}\n",
             "re (1/s)", "im (rad/s)", "freq (Hz)", "damping"
         ));
+        let rho = p
+            .eigenvalues
+            .iter()
+            .map(|e| e.re.hypot(e.im))
+            .fold(0.0, f64::max);
         for e in eigs {
             s.push_str(&format!(
                 "    {:>14.6e} {:>14.6e} {:>11.3} {:>10.5}{}\n",
@@ -297,7 +324,11 @@ pub fn operating_points_text(model: &str, points: &[OperatingPoint]) -> String {
                 e.im,
                 e.freq_hz,
                 e.damping_ratio,
-                if e.re > 0.0 { "  <- unstable" } else { "" }
+                if e.re > crate::report::STABILITY_REL_TOL * rho {
+                    "  <- unstable"
+                } else {
+                    ""
+                }
             ));
         }
     }
@@ -418,7 +449,11 @@ pub fn cmd_map(
             s.model.name
         )));
     }
-    let stamp = s.stamp().with_grid(result.grid_json());
+    let mut grid = result.grid_json();
+    if let (Some(m), Some(obj)) = (s.analysis.map_method(), grid.as_object_mut()) {
+        obj.insert("method".into(), Value::String(m));
+    }
+    let stamp = s.stamp().with_grid(grid);
     dir.write_csv("map.csv", &stamp, &result.csv())?;
     let pd = result.plot_data(&s.model.name, &|n| unit_of(s.info, n));
     let boundary = contour_segments(&pd.xs, &pd.ys, &pd.max_real, 0.0);
@@ -592,10 +627,16 @@ pub fn cmd_modes(
     for (k, set) in sets.iter().enumerate() {
         let selected = set.selected(args.count);
         text.push_str(&format!(
-            "operating point {}: {} oscillatory mode{} (least stable first)\n",
+            "operating point {}{}: {} oscillatory mode{} (least stable first); {}\n",
             k + 1,
+            if set.point.primary { " (primary)" } else { "" },
             selected.len(),
-            if selected.len() == 1 { "" } else { "s" }
+            if selected.len() == 1 { "" } else { "s" },
+            if set.normalization.is_empty() {
+                "amplitudes relative to the largest component"
+            } else {
+                set.normalization.as_str()
+            }
         ));
         let mut jm = Vec::new();
         for (j, m) in selected.iter().enumerate() {
@@ -609,7 +650,14 @@ pub fn cmd_modes(
             }
             let re: Vec<f64> = m.shape.iter().map(|c| c.0).collect();
             let im: Vec<f64> = m.shape.iter().map(|c| c.1).collect();
-            let (amp, phase) = plot::normalize_mode(&re, &im).ok_or_else(|| {
+            // Shapes arrive normalized by the analysis (`set.normalization`); only when none
+            // is stated are they normalized here to the largest component.
+            let (amp, phase) = if set.normalization.is_empty() {
+                plot::normalize_mode(&re, &im)
+            } else {
+                shape_polar(&re, &im)
+            }
+            .ok_or_else(|| {
                 CliError::analysis(format!("mode {} has a zero or non-finite shape", j + 1))
             })?;
             let mut row: Vec<crate::output::Cell> = vec![
@@ -627,17 +675,35 @@ pub fn cmd_modes(
                 }
                 table.push(row)?;
             }
-            let dominant = amp
-                .iter()
-                .enumerate()
-                .max_by(|a, b| a.1.total_cmp(b.1))
-                .map_or("", |(i, _)| set.dofs[i].0.as_str());
+            // Dominant DOFs by kinetic-energy share (unit-consistent) when the analysis gives
+            // it, else by normalized amplitude.
+            let dominant = if m.energy.len() == set.dofs.len() {
+                dominant_dofs(&set.dofs, &m.energy)
+            } else {
+                dominant_dofs(&set.dofs, &amp)
+            };
             text.push_str(&format!(
-                "  mode {}: {:9.3} Hz  re {:+.4e} 1/s  ζ {:+.5}  dominant DOF {dominant}\n",
+                "  mode {}: {:9.3} Hz  re {:+.4e} 1/s  ζ {:+.5}  {}  dominant DOFs {}{}\n",
                 j + 1,
                 m.eigen.freq_hz,
                 m.eigen.re,
-                m.eigen.damping_ratio
+                m.eigen.damping_ratio,
+                if is_unstable(&set.point.eigenvalues)
+                    && Some(m.eigen)
+                        == least_stable(&set.point.eigenvalues).map(|i| set.point.eigenvalues[i])
+                {
+                    "UNSTABLE (most unstable mode)"
+                } else if m.eigen.re > 0.0 {
+                    "growing"
+                } else {
+                    "decaying"
+                },
+                dominant.join(", "),
+                if m.energy.len() == set.dofs.len() {
+                    " (by kinetic energy)"
+                } else {
+                    ""
+                }
             ));
             let shape = plot::ModeShape {
                 title: format!(
@@ -648,7 +714,11 @@ pub fn cmd_modes(
                     m.eigen.freq_hz,
                     m.eigen.re,
                     m.eigen.damping_ratio
-                ),
+                ) + if set.normalization.is_empty() {
+                    ""
+                } else {
+                    " (amplitudes per DOF kind)"
+                },
                 dofs: set.dofs.iter().map(|d| d.0.clone()).collect(),
                 amplitude: amp.clone(),
                 phase_deg: phase.clone(),
@@ -661,13 +731,16 @@ pub fn cmd_modes(
             plot_both(&mut dir, &stem, &shape, plot::mode_shape)?;
             jm.push(json!({
                 "eigenvalue": m.eigen,
-                "shape": set.dofs.iter().zip(amp.iter().zip(&phase)).map(|((n, u), (a, p))| json!({
-                    "dof": n, "unit": u, "amplitude": a, "phase_deg": p
+                "dominant_dofs": dominant,
+                "shape": set.dofs.iter().zip(amp.iter().zip(&phase)).enumerate().map(|(i, ((n, u), (a, p)))| json!({
+                    "dof": n, "unit": u, "amplitude": a, "phase_deg": p,
+                    "kinetic_energy_share": m.energy.get(i).map_or(Value::Null, |e| finite_or_null(*e)),
                 })).collect::<Vec<_>>(),
             }));
         }
         json_sets.push(json!({
             "operating_point": operating_point_json(&set.point),
+            "normalization": set.normalization,
             "modes": jm,
         }));
     }
@@ -686,6 +759,46 @@ pub fn cmd_modes(
         dir,
         &format!("{}: modes", s.model.name),
     )
+}
+
+/// Fraction of the largest (normalized) amplitude that makes a DOF dominant in a mode.
+pub const DOMINANT_FRACTION: f64 = 0.3;
+
+/// Names of the DOFs with amplitude ≥ [`DOMINANT_FRACTION`] of the largest, largest first.
+pub fn dominant_dofs(dofs: &[(String, String)], amp: &[f64]) -> Vec<String> {
+    let top = amp.iter().copied().fold(0.0, f64::max);
+    let mut v: Vec<(f64, &str)> = dofs
+        .iter()
+        .zip(amp)
+        .filter(|(_, a)| **a >= DOMINANT_FRACTION * top && **a > 0.0)
+        .map(|(d, a)| (*a, d.0.as_str()))
+        .collect();
+    v.sort_by(|a, b| b.0.total_cmp(&a.0));
+    v.into_iter().map(|(_, n)| n.to_string()).collect()
+}
+
+/// Amplitude and phase (degrees, (−180, 180]) of already-normalized complex components.
+pub fn shape_polar(re: &[f64], im: &[f64]) -> Option<(Vec<f64>, Vec<f64>)> {
+    if re.is_empty() || re.len() != im.len() || re.iter().chain(im).any(|v| !v.is_finite()) {
+        return None;
+    }
+    let amp: Vec<f64> = re.iter().zip(im).map(|(a, b)| a.hypot(*b)).collect();
+    if amp.iter().all(|a| *a == 0.0) {
+        return None;
+    }
+    let phase = re
+        .iter()
+        .zip(im)
+        .map(|(a, b)| {
+            let p = b.atan2(*a).to_degrees();
+            if p <= -180.0 {
+                p + 360.0
+            } else {
+                p
+            }
+        })
+        .collect();
+    Some((amp, phase))
 }
 
 /// Check `--t-end` and `--dt`.
@@ -714,21 +827,130 @@ pub fn check_time_args(t_end: f64, dt: f64) -> Result<(), CliError> {
     Ok(())
 }
 
-/// `squeal simulate`.
+/// Build the [`crate::simulation::SimRequest`] of `squeal simulate` from its flags (reads
+/// `--from-state`). Errors name the flag (usage/input errors, exit code 2).
+pub fn simulate_request(args: &SimulateArgs) -> Result<crate::simulation::SimRequest, CliError> {
+    use crate::simulation::{Method, SimRequest, Start, DEFAULT_MODE_AMPLITUDE};
+    check_time_args(args.t_end, args.dt)?;
+    let method = match args.method.as_str() {
+        "rk4" => Method::Rk4,
+        "dopri" => Method::Dopri {
+            rtol: args.rtol,
+            atol: args.atol,
+        },
+        m => {
+            return Err(CliError::usage(format!(
+                "--method `{m}`: expected rk4 or dopri"
+            )))
+        }
+    };
+    let start = if let Some(p) = &args.perturb {
+        let a = crate::spec::parse_assignment("--perturb", p)?;
+        Start::Perturb {
+            name: a.name,
+            size: a.value,
+        }
+    } else if let Some(path) = &args.from_state {
+        let origin = format!("--from-state `{}`", path.display());
+        let text =
+            std::fs::read_to_string(path).map_err(|e| CliError::input(format!("{origin}: {e}")))?;
+        let v: Value = serde_json::from_str(&text).map_err(|e| {
+            CliError::input(format!(
+                "{origin}: invalid JSON at line {}, column {}: {e}",
+                e.line(),
+                e.column()
+            ))
+        })?;
+        let Value::Object(map) = v else {
+            return Err(CliError::input(format!(
+                "{origin}: expected a JSON object {{\"name\": value, ...}}"
+            )));
+        };
+        let mut values = Vec::new();
+        for (k, x) in map {
+            let x = x.as_f64().ok_or_else(|| {
+                CliError::input(format!("{origin}: `{k}` is {x}, expected a number"))
+            })?;
+            values.push((k, x));
+        }
+        Start::FromState { origin, values }
+    } else {
+        Start::ModeAmplitude(args.mode_amplitude.unwrap_or(DEFAULT_MODE_AMPLITUDE))
+    };
+    let fit_window = match &args.fit_window {
+        None => None,
+        Some(w) => {
+            let bad = || CliError::usage(format!("--fit-window `{w}`: expected T0:T1 in s"));
+            let (a, b) = w.split_once(':').ok_or_else(bad)?;
+            let a: f64 = a.trim().parse().map_err(|_| bad())?;
+            let b: f64 = b.trim().parse().map_err(|_| bad())?;
+            Some((a, b))
+        }
+    };
+    let ensemble = match &args.ensemble {
+        None => None,
+        Some(e) => {
+            let r = parse_range("--ensemble", e)?;
+            if r.count > MAX_GRID_POINTS {
+                return Err(CliError::usage(format!(
+                    "--ensemble `{e}`: too many values (at most {MAX_GRID_POINTS})"
+                )));
+            }
+            Some(r)
+        }
+    };
+    let req = SimRequest {
+        t_end: args.t_end,
+        dt: args.dt,
+        method,
+        start,
+        outputs: (!args.output.is_empty()).then(|| args.output.clone()),
+        every: args.every,
+        fit_window,
+        ensemble,
+    };
+    crate::simulation::check_request(&req)?;
+    Ok(req)
+}
+
+/// `squeal simulate`: one time history (streamed to time_history.csv), or an ensemble with
+/// `--ensemble`. A run stopped by a non-finite state still writes (and commits) its partial
+/// results, then fails with exit code 1.
 pub fn cmd_simulate(
     global: &GlobalArgs,
     args: &SimulateArgs,
     catalog: &dyn Catalog,
     out: &mut dyn Write,
 ) -> Result<PathBuf, CliError> {
-    check_time_args(args.t_end, args.dt)?;
+    use crate::simulation::{CsvSink, Method};
+    let req = simulate_request(args)?;
     let s = open(global, catalog)?;
+    let mut grid = json!({ "t_end": req.t_end, "dt": req.dt, "method": req.method.name() });
+    if let Method::Dopri { rtol, atol } = req.method {
+        grid["rtol"] = json!(rtol);
+        grid["atol"] = json!(atol);
+    }
+    if let Some(e) = &req.ensemble {
+        grid["ensemble"] = e.to_json();
+        return cmd_ensemble(global, args, &req, &s, grid, out);
+    }
     let mut dir = OutputDir::create(&out_dir(&args.out, "simulate"))?;
-    let steps = (args.t_end / args.dt).ceil() as u64;
+    let steps = (req.t_end / req.dt).ceil() as u64;
+    let stamp = s.stamp().with_grid(grid);
+    let csv_path = dir.path_for("time_history.csv")?;
+    let file = std::fs::File::create(&csv_path)
+        .map_err(|e| CliError::io("cannot create", &csv_path, &e))?;
+    let mut sink = CsvSink::new(
+        std::io::BufWriter::with_capacity(1 << 16, file),
+        stamp.clone(),
+        csv_path.display().to_string(),
+    );
+    sink.echo_warnings = true;
     let progress = Progress::new(steps, "simulate", global.quiet);
-    let sim = s.analysis.simulate(args.t_end, args.dt, &progress);
+    let sim = s.analysis.simulate(&req, &mut sink, &progress);
     progress.finish();
     let sim = sim?;
+    drop(sink);
     if let Some(bad) = sim.series.iter().find(|x| x.values.len() != sim.t.len()) {
         return Err(CliError::analysis(format!(
             "series `{}` has {} samples for {} times",
@@ -737,62 +959,189 @@ pub fn cmd_simulate(
             sim.t.len()
         )));
     }
-    if let Some(&i) = sim.plotted.iter().find(|&&i| i >= sim.series.len()) {
-        return Err(CliError::analysis(format!(
-            "plotted series index {i} out of range"
-        )));
-    }
-    let stamp = s
-        .stamp()
-        .with_grid(json!({ "t_end": args.t_end, "dt": args.dt, "method": "rk4" }));
-    dir.write_csv("time_history.csv", &stamp, &sim.csv())?;
-    dir.write_csv("spectrum.csv", &stamp, &sim.spectrum_csv())?;
-    let summary_json = json!({
-        "growth_rate": finite_or_null(sim.summary.growth_rate),
-        "dominant_freq_hz": finite_or_null(sim.summary.dominant_freq_hz),
-        "rod_load_amplitude": finite_or_null(sim.summary.rod_load_amplitude),
-        "limit_cycle": sim.summary.limit_cycle,
-        "spectrum_signal": sim.spectrum.signal,
-        "n_samples": sim.t.len(),
-    });
-    dir.write_json("simulate.json", &stamp, &summary_json)?;
-    let history = plot::TimeHistory {
-        title: format!("{}: time history (RK4, dt = {} s)", s.model.name, args.dt),
-        t: sim.t.clone(),
-        series: sim.plotted.iter().map(|&i| sim.series[i].clone()).collect(),
+    let sm = &sim.summary;
+    let nyquist = sim.spectrum.freq_hz.last().copied().unwrap_or(0.0);
+    let f_csv = if sm.max_natural_freq_hz.is_finite() {
+        (2.0 * sm.max_natural_freq_hz).min(nyquist)
+    } else {
+        nyquist
     };
-    if !history.series.is_empty() {
+    dir.write_csv("spectrum.csv", &stamp, &sim.spectrum_csv(f_csv))?;
+    let mut summary_json = serde_json::to_value(sm)
+        .map_err(|e| CliError::output(format!("cannot serialize the summary: {e}")))?;
+    summary_json["spectrum_signal"] = json!(sim.spectrum.signal);
+    summary_json["method"] = json!(sim.method);
+    summary_json["start"] = sim.start.clone();
+    summary_json["columns"] = json!(sim.columns.iter().map(|c| &c.0).collect::<Vec<_>>());
+    summary_json["initial_state"] = Value::Object(
+        sim.initial_state
+            .iter()
+            .map(|(k, v)| (k.clone(), finite_or_null(*v)))
+            .collect(),
+    );
+    summary_json["warnings"] = json!(sim.warnings);
+    dir.write_json("simulate.json", &stamp, &summary_json)?;
+    let method = if sim.method == "dopri" {
+        "Dormand–Prince 5(4)"
+    } else {
+        "RK4"
+    };
+    if sim.t.len() >= 2 && !sim.series.is_empty() {
+        let history = plot::TimeHistory {
+            title: format!(
+                "{}: time history ({method}, dt = {} s){}",
+                s.model.name,
+                req.dt,
+                if sm.stopped.is_some() {
+                    " — stopped: non-finite state"
+                } else {
+                    ""
+                }
+            ),
+            t: sim.t.clone(),
+            series: sim.series.clone(),
+        };
         plot_both(&mut dir, "time_history", &history, plot::time_history)?;
     }
-    let spec = plot::Spectrum {
-        title: format!("{}: spectrum of {}", s.model.name, sim.spectrum.signal),
-        freq_hz: sim.spectrum.freq_hz.clone(),
-        amplitude: sim.spectrum.amplitude.clone(),
-        amplitude_label: plot::Axis::new(
-            format!("{} amplitude", sim.spectrum.signal),
-            sim.spectrum.unit.clone(),
-        )
-        .label(),
-        peak_hz: sim
-            .summary
-            .dominant_freq_hz
-            .is_finite()
-            .then_some(sim.summary.dominant_freq_hz),
+    let f_plot = if sm.dominant_freq_hz.is_finite() {
+        (4.0 * sm.dominant_freq_hz).max(500.0).min(f_csv)
+    } else {
+        f_csv
     };
-    plot_both(&mut dir, "spectrum", &spec, plot::spectrum)?;
+    let nplot = sim.spectrum.freq_hz.partition_point(|f| *f <= f_plot);
+    if nplot >= 2 {
+        let spec = plot::Spectrum {
+            title: format!(
+                "{}: spectrum of {} (Hann window, 0 – {:.3} s)",
+                s.model.name, sim.spectrum.signal, sm.t_reached
+            ),
+            freq_hz: sim.spectrum.freq_hz[..nplot].to_vec(),
+            amplitude: sim.spectrum.amplitude[..nplot].to_vec(),
+            amplitude_label: plot::Axis::new(
+                format!("{} amplitude", sim.spectrum.signal),
+                sim.spectrum.unit.clone(),
+            )
+            .label(),
+            peak_hz: sm
+                .dominant_freq_hz
+                .is_finite()
+                .then_some(sm.dominant_freq_hz),
+        };
+        plot_both(&mut dir, "spectrum", &spec, plot::spectrum)?;
+    }
+    let lc = match &sm.limit_cycle {
+        Some(c) => format!(
+            "amplitude {:.4e} {} at {:.3} Hz about {:.6e} (settled at {:.3} s)",
+            c.amplitude, sim.spectrum.unit, c.freq_hz, c.mean, c.t_settled
+        ),
+        None => "none".to_string(),
+    };
     let text = format!(
-        "{}: simulated {} s with dt = {} s\n  growth rate          {:+.4} 1/s\n  dominant frequency   {:.3} Hz\n  rod load amplitude   {:.4e} lb\n  limit cycle          {}",
+        "{}: simulated {} s with {method}, dt = {} s ({} steps, {} rows)\n  \
+         growth rate          {:+.4} 1/s (linearized: {:+.4} 1/s)\n  \
+         dominant frequency   {:.3} Hz (linearized: {:.3} Hz)\n  \
+         {:<20} {:.4e} {}\n  \
+         limit cycle          {lc}\n  \
+         rim separation       {}{}",
         s.model.name,
-        args.t_end,
-        args.dt,
-        sim.summary.growth_rate,
-        sim.summary.dominant_freq_hz,
-        sim.summary.rod_load_amplitude,
-        if sim.summary.limit_cycle { "yes" } else { "no" }
+        sm.t_reached,
+        req.dt,
+        sm.steps,
+        sm.rows,
+        sm.growth_rate,
+        sm.linear_growth_rate,
+        sm.dominant_freq_hz,
+        sm.linear_freq_hz,
+        if sim.spectrum.signal == "F_rod" {
+            "rod load amplitude".to_string()
+        } else {
+            format!("{} amplitude", sim.spectrum.signal)
+        },
+        sm.rod_load_amplitude,
+        sim.spectrum.unit,
+        sm.rim_separation
+            .map_or("none".to_string(), |t| format!("at t = {t:.6} s")),
+        sm.stopped
+            .as_ref()
+            .map_or(String::new(), |m| format!("\n  STOPPED: {m}")),
     );
     if args.json {
         write_out(out, &json_text(&stamp.document(&summary_json)?))?;
     }
+    let stopped = sm.stopped.clone();
+    let path = finish(global, args.json, out, dir, &text)?;
+    match stopped {
+        Some(m) => Err(CliError::analysis(format!(
+            "{m} (partial results written to {}/)",
+            path.display()
+        ))),
+        None => Ok(path),
+    }
+}
+
+fn cmd_ensemble(
+    global: &GlobalArgs,
+    args: &SimulateArgs,
+    req: &crate::simulation::SimRequest,
+    s: &Session,
+    grid: Value,
+    out: &mut dyn Write,
+) -> Result<PathBuf, CliError> {
+    let range = req.ensemble.as_ref().expect("ensemble request");
+    check_axis(s.info, "--ensemble", range)?;
+    let mut dir = OutputDir::create(&out_dir(&args.out, "simulate"))?;
+    let stamp = s.stamp().with_grid(grid);
+    let progress = Progress::new(range.count as u64, "ensemble", global.quiet);
+    let sim = s
+        .analysis
+        .simulate(req, &mut crate::simulation::NullSink, &progress);
+    progress.finish();
+    let sim = sim?;
+    if sim.ensemble.len() != range.count {
+        return Err(CliError::analysis(format!(
+            "ensemble returned {} members, expected {}",
+            sim.ensemble.len(),
+            range.count
+        )));
+    }
+    dir.write_csv("ensemble.csv", &stamp, &sim.ensemble_csv(&range.name))?;
+    let unit = unit_of(s.info, &range.name);
+    let members: Vec<Value> = sim
+        .ensemble
+        .iter()
+        .map(|m| json!({ "value": m.value, "summary": m.summary, "error": m.error }))
+        .collect();
+    let failed = sim.ensemble.iter().filter(|m| m.error.is_some()).count();
+    let with_lc = sim
+        .ensemble
+        .iter()
+        .filter(|m| m.summary.as_ref().is_some_and(|s| s.limit_cycle.is_some()))
+        .count();
+    let body = json!({
+        "param": { "name": range.name, "unit": unit, "values": range.values() },
+        "members": members,
+        "n_failed": failed,
+        "n_limit_cycle": with_lc,
+    });
+    dir.write_json("ensemble.json", &stamp, &body)?;
+    let data = crate::simulation::EnsemblePlot::from_members(
+        &format!("{}: ensemble over {}", s.model.name, range.name),
+        plot::Axis::new(range.name.clone(), unit).label(),
+        &sim.ensemble,
+    );
+    plot_both(
+        &mut dir,
+        "ensemble",
+        &data,
+        crate::simulation::plot_ensemble,
+    )?;
+    if args.json {
+        write_out(out, &json_text(&stamp.document(&body)?))?;
+    }
+    let text = format!(
+        "{}: ensemble of {} runs over {range}: {with_lc} with a limit cycle, {failed} failed or stopped",
+        s.model.name, range.count
+    );
     finish(global, args.json, out, dir, &text)
 }
 
@@ -805,7 +1154,7 @@ mod tests {
     use crate::cli::Cli;
     use crate::params::tests::TestParams;
     use crate::plot::Series;
-    use crate::report::{Eigen, Mode, PointSummary, SimSummary, SpectrumData};
+    use crate::report::{Eigen, Mode, PointSummary};
     use clap::Parser;
     use squeal_runtime::ParamSet;
     use std::f64::consts::PI;
@@ -827,6 +1176,9 @@ mod tests {
             residual: 1e-13,
             eigenvalues: eigs(p.P_net, p.mu_brk),
             outputs: vec![("F_rod".into(), 12.0 * p.P_net)],
+            compressive: true,
+            min_contact_compression: Some(1e-3),
+            primary: true,
         }
     }
 
@@ -891,64 +1243,83 @@ mod tests {
                     Mode {
                         eigen: e[0],
                         shape: vec![(1.0, 0.0), (0.0, 0.5), (0.1, 0.0)],
+                        energy: Vec::new(),
                     },
                     Mode {
                         eigen: e[1],
                         shape: vec![(1.0, 0.0), (0.0, -0.5), (0.1, 0.0)],
+                        energy: Vec::new(),
                     },
                     Mode {
                         eigen: e[2],
                         shape: vec![(0.0, 0.0), (0.0, 0.0), (1.0, 0.0)],
+                        energy: Vec::new(),
                     },
                 ],
+                normalization: String::new(),
             }])
         }
         fn simulate(
             &self,
-            t_end: f64,
-            dt: f64,
+            req: &crate::simulation::SimRequest,
+            sink: &mut dyn crate::simulation::RowSink,
             progress: &Progress,
         ) -> Result<Simulation, CliError> {
-            let n = (t_end / dt).round() as usize + 1;
-            let t: Vec<f64> = (0..n).map(|i| i as f64 * dt).collect();
+            // A 180 Hz oscillation of the rod load that grows (logistic envelope) onto a
+            // 100 lb limit cycle about 3600 lb; every step is one row.
+            let dt = req.dt;
+            let n = (req.t_end / dt).round() as usize + 1;
+            let columns = vec![
+                ("x_s".to_string(), "in".to_string()),
+                ("F_rod".to_string(), "lb".to_string()),
+            ];
+            sink.begin(&columns)?;
+            let (mut t, mut x, mut f) = (Vec::new(), Vec::new(), Vec::new());
+            for i in 0..n {
+                let ti = i as f64 * dt;
+                let a = 1.0 / (1.0 + (-200.0 * (ti - 0.04)).exp());
+                let xi = 1e-3 * a * (2.0 * PI * 180.0 * ti).sin();
+                let fi = 3600.0 + 1e5 * xi;
+                sink.row(ti, &[xi, fi])?;
+                t.push(ti);
+                x.push(xi);
+                f.push(fi);
+            }
+            sink.finish()?;
             progress.inc(n as u64);
-            let x: Vec<f64> = t
-                .iter()
-                .map(|&t| (2.0 * PI * 180.0 * t).sin() * (2.0 * t).exp())
-                .collect();
-            let f: Vec<f64> = x.iter().map(|v| 3600.0 + 100.0 * v).collect();
-            let freq: Vec<f64> = (0..50).map(|i| i as f64 * 10.0).collect();
-            let amp: Vec<f64> = freq
-                .iter()
-                .map(|&f| if f == 180.0 { 100.0 } else { 1.0 })
-                .collect();
+            let (mut summary, mut spectrum) = crate::simulation::analyse_signal(
+                &f,
+                &crate::simulation::SignalSettings {
+                    dt,
+                    level: Some(3600.0),
+                    fit_window: None,
+                },
+                None,
+            );
+            spectrum.signal = "F_rod".into();
+            spectrum.unit = "lb".into();
+            summary.t_reached = t[n - 1];
+            summary.steps = n as u64 - 1;
+            summary.rows = n as u64;
             Ok(Simulation {
+                columns,
                 t,
                 series: vec![
-                    Series {
-                        name: "x_s".into(),
-                        unit: "in".into(),
-                        values: x,
-                    },
                     Series {
                         name: "F_rod".into(),
                         unit: "lb".into(),
                         values: f,
                     },
+                    Series {
+                        name: "x_s".into(),
+                        unit: "in".into(),
+                        values: x,
+                    },
                 ],
-                plotted: vec![0, 1],
-                spectrum: SpectrumData {
-                    signal: "F_rod".into(),
-                    unit: "lb".into(),
-                    freq_hz: freq,
-                    amplitude: amp,
-                },
-                summary: SimSummary {
-                    growth_rate: 2.0,
-                    dominant_freq_hz: 180.0,
-                    rod_load_amplitude: 100.0,
-                    limit_cycle: false,
-                },
+                spectrum,
+                summary,
+                method: req.method.name().into(),
+                ..Simulation::default()
             })
         }
     }
@@ -1271,6 +1642,18 @@ mod tests {
         ] {
             assert!(!j[k].is_null(), "{k}");
         }
+        let lc = &j["limit_cycle"];
+        assert!(
+            (lc["amplitude"].as_f64().unwrap() - 100.0).abs() < 1.0,
+            "{lc}"
+        );
+        assert!(
+            (lc["freq_hz"].as_f64().unwrap() - 180.0).abs() < 0.5,
+            "{lc}"
+        );
+        assert!((lc["mean"].as_f64().unwrap() - 3600.0).abs() < 1.0, "{lc}");
+        assert!((j["dominant_freq_hz"].as_f64().unwrap() - 180.0).abs() < 0.5);
+        assert!(j["rim_separation"].is_null() && j["stopped"].is_null());
         assert_eq!(j["grid"]["dt"], 1e-4);
         let th = std::fs::read_to_string(root.join("sim/time_history.csv")).unwrap();
         assert_eq!(data_lines(&th)[0], "t,x_s,F_rod");

@@ -36,6 +36,41 @@ where
     Ok(out)
 }
 
+/// As [`map_rows`], with per-worker state: each rayon worker creates one `S` with `init` and
+/// passes it to every `f(&mut state, ix, iy)` it evaluates (reused buffers; continuation state
+/// carried along the row — within a row the points run in order of increasing `ix`, so
+/// `f` sees `ix = 0` first and may reset there). Results in row-major order.
+pub fn map_rows_init<S, T, E, I, F>(
+    nx: usize,
+    ny: usize,
+    progress: &Progress,
+    init: I,
+    f: F,
+) -> Result<Vec<T>, E>
+where
+    T: Send,
+    E: Send,
+    I: Fn() -> S + Sync + Send,
+    F: Fn(&mut S, usize, usize) -> Result<T, E> + Sync + Send,
+{
+    let rows: Vec<Result<Vec<T>, E>> = (0..ny)
+        .into_par_iter()
+        .map_init(init, |state, iy| {
+            let mut row: Vec<T> = Vec::with_capacity(nx);
+            for ix in 0..nx {
+                row.push(f(state, ix, iy)?);
+                progress.inc(1);
+            }
+            Ok(row)
+        })
+        .collect();
+    let mut out = Vec::with_capacity(nx * ny);
+    for r in rows {
+        out.extend(r?);
+    }
+    Ok(out)
+}
+
 /// Evaluate `f(i, previous)` for `i = 0..n` in order (a 1-D sweep with continuation).
 pub fn map_sweep<T, E, F>(n: usize, progress: &Progress, f: F) -> Result<Vec<T>, E>
 where
@@ -84,6 +119,29 @@ mod tests {
         assert_eq!(v.len(), 12);
         for (k, &(ix, iy, _)) in v.iter().enumerate() {
             assert_eq!(k, iy * 4 + ix);
+        }
+    }
+
+    #[test]
+    fn per_worker_state_sees_rows_in_order() {
+        let p = Progress::hidden();
+        let v = map_rows_init(
+            5,
+            7,
+            &p,
+            || (usize::MAX, 0usize),
+            |s: &mut (usize, usize), ix, iy| {
+                if ix == 0 {
+                    *s = (iy, 0);
+                }
+                assert_eq!(s.0, iy, "a row runs on one worker, in order");
+                s.1 += 1;
+                Ok::<_, String>((ix, iy, s.1))
+            },
+        )
+        .unwrap();
+        for (k, &(ix, iy, n)) in v.iter().enumerate() {
+            assert_eq!((k, n), (iy * 5 + ix, ix + 1));
         }
     }
 

@@ -14,7 +14,9 @@ pub mod params;
 pub mod plot;
 pub mod progress;
 pub mod report;
+pub mod simulation;
 pub mod spec;
+pub mod stability;
 
 pub use error::{CliError, ErrorKind};
 

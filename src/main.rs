@@ -41,7 +41,12 @@ struct Open<'a> {
 impl ModelVisitor for Open<'_> {
     type Output = Result<Box<dyn Analysis>, CliError>;
     fn visit<M: Model>(self) -> Self::Output {
-        let params = squeal::params::resolve::<M::Params>(self.file, self.sets)?;
+        let origin = squeal::params::embedded_origin(M::NAME);
+        let params = squeal::params::resolve_with_defaults::<M::Params>(
+            M::default_toml().map(|t| (t, origin.as_str())),
+            self.file,
+            self.sets,
+        )?;
         Ok(Box::new(RuntimeAnalysis::<M> {
             params,
             _model: PhantomData,
@@ -92,19 +97,12 @@ impl Catalog for RuntimeCatalog {
 
 /// The analyses of model `M` with a resolved parameter set.
 ///
-/// Integration point: the numerical methods call the runtime (operating points, eigen/modal
-/// analysis, sweeps with `squeal::grid::map_rows`, RK4 + signal post-processing) and convert
-/// its results into the plain `squeal::report` types. Until that wiring is done they report
-/// that the command is not connected, as an analysis error (exit code 1).
+/// Integration point: the stability analyses come from `squeal::stability` (operating points,
+/// modal analysis, maps and sweeps on the runtime, with continuation), the time integration from
+/// `squeal::simulation`; both return the plain `squeal::report` types.
 struct RuntimeAnalysis<M: Model> {
     params: M::Params,
     _model: PhantomData<M>,
-}
-
-fn not_connected(what: &str) -> CliError {
-    CliError::analysis(format!(
-        "{what}: the numerical runtime is not connected to the command line in this build"
-    ))
 }
 
 impl<M: Model> Analysis for RuntimeAnalysis<M> {
@@ -112,29 +110,38 @@ impl<M: Model> Analysis for RuntimeAnalysis<M> {
         squeal::params::values(&self.params)
     }
     fn operating_points(&self) -> Result<Vec<OperatingPoint>, CliError> {
-        Err(not_connected("operating points"))
+        squeal::stability::operating_points::<M>(&self.params)
     }
     fn map(
         &self,
-        _x: &RangeSpec,
-        _y: &RangeSpec,
-        _progress: &Progress,
+        x: &RangeSpec,
+        y: &RangeSpec,
+        progress: &Progress,
     ) -> Result<Vec<GridPoint>, CliError> {
-        Err(not_connected("stability map"))
+        squeal::stability::map::<M>(
+            &self.params,
+            x,
+            y,
+            squeal::stability::Count::Reduced,
+            progress,
+        )
     }
-    fn sweep(&self, _param: &RangeSpec, _progress: &Progress) -> Result<Vec<GridPoint>, CliError> {
-        Err(not_connected("sweep"))
+    fn sweep(&self, param: &RangeSpec, progress: &Progress) -> Result<Vec<GridPoint>, CliError> {
+        squeal::stability::sweep::<M>(&self.params, param, progress)
+    }
+    fn map_method(&self) -> Option<String> {
+        Some(squeal::stability::MAP_METHOD.to_string())
     }
     fn modes(&self) -> Result<Vec<ModesResult>, CliError> {
-        Err(not_connected("modes"))
+        squeal::stability::modes::<M>(&self.params)
     }
     fn simulate(
         &self,
-        _t_end: f64,
-        _dt: f64,
-        _progress: &Progress,
+        req: &squeal::simulation::SimRequest,
+        sink: &mut dyn squeal::simulation::RowSink,
+        progress: &Progress,
     ) -> Result<Simulation, CliError> {
-        Err(not_connected("time integration"))
+        squeal::simulation::run::<M>(&self.params, req, sink, progress)
     }
 }
 

@@ -17,9 +17,14 @@ use crate::spec::Assignment;
 /// `base = "other.toml"` is followed, unknown keys are rejected. Not validated here (that
 /// happens after `--set`, in [`resolve`]). Errors name the file and line (input error, exit 2).
 pub fn load_params_file<P: ParamSet>(path: &Path) -> Result<P, CliError> {
+    load_params_file_over(P::default(), path)
+}
+
+/// As [`load_params_file`] but on top of `base` (e.g. the model's embedded default file).
+pub fn load_params_file_over<P: ParamSet>(base: P, path: &Path) -> Result<P, CliError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| CliError::input(format!("--params `{}`: {e}", path.display())))?;
-    let mut p = P::default();
+    let mut p = base;
     let dir = path.parent().map(|d| {
         if d.as_os_str().is_empty() {
             Path::new(".")
@@ -74,11 +79,40 @@ pub fn check_param_name<P: ParamSet>(flag: &str, name: &str) -> Result<(), CliEr
     }
 }
 
-/// Defaults → optional file → overrides → validation.
+/// `P::default()` → optional file → overrides → validation (for parameter sets without an
+/// embedded default file; models use [`resolve_with_defaults`]).
 pub fn resolve<P: ParamSet>(file: Option<&Path>, sets: &[Assignment]) -> Result<P, CliError> {
+    resolve_with_defaults(None, file, sets)
+}
+
+/// Origin named in messages about a model's embedded default file.
+pub fn embedded_origin(model: &str) -> String {
+    format!("embedded defaults of model `{model}`")
+}
+
+/// The baseline parameter set: the model's embedded default file `(text, origin)` (from
+/// `Model::default_toml()`, loaded by the runtime's TOML loader on top of `P::default()`) when
+/// there is one, else `P::default()`. Not validated here.
+pub fn baseline<P: ParamSet>(default_toml: Option<(&str, &str)>) -> Result<P, CliError> {
+    let mut p = P::default();
+    if let Some((text, origin)) = default_toml {
+        squeal_runtime::params::apply_toml_text(&mut p, text, origin, None)
+            .map_err(|e| CliError::input(crate::error::fold_lines(&e.to_string())))?;
+    }
+    Ok(p)
+}
+
+/// Baseline ([`baseline`]) → optional `--params` file → `--set` overrides in order →
+/// validation.
+pub fn resolve_with_defaults<P: ParamSet>(
+    default_toml: Option<(&str, &str)>,
+    file: Option<&Path>,
+    sets: &[Assignment],
+) -> Result<P, CliError> {
+    let base = baseline::<P>(default_toml)?;
     let mut p = match file {
-        Some(path) => load_params_file::<P>(path)?,
-        None => P::default(),
+        Some(path) => load_params_file_over::<P>(base, path)?,
+        None => base,
     };
     apply_overrides(&mut p, sets)?;
     validate(&p)?;
@@ -340,6 +374,34 @@ pub(crate) mod tests {
         assert!(check_param_name::<TestParams>("--x", "P_net").is_ok());
         let e = check_param_name::<TestParams>("--x", "p_net").unwrap_err();
         assert!(e.message.contains("did you mean `P_net`"), "{e}");
+    }
+
+    #[test]
+    fn embedded_defaults_are_the_baseline() {
+        let text = "[contact]\nK3 = 5e5\nmu_brk = 0.45\n";
+        let origin = embedded_origin("test");
+        let p: TestParams = resolve_with_defaults(Some((text, &origin)), None, &[]).unwrap();
+        assert_eq!((p.P_net, p.mu_brk, p.K3), (300.0, 0.45, 5e5));
+        let p: TestParams =
+            resolve_with_defaults(Some((text, &origin)), None, &[set("mu_brk", 0.6)]).unwrap();
+        assert_eq!((p.mu_brk, p.K3), (0.6, 5e5));
+        let dir = std::env::temp_dir().join(format!("squeal-params-emb-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let f = dir.join("p.toml");
+        std::fs::write(&f, "P_net = 1500.0\n").unwrap();
+        let p: TestParams = resolve_with_defaults(Some((text, &origin)), Some(&f), &[]).unwrap();
+        assert_eq!(
+            (p.P_net, p.mu_brk, p.K3),
+            (1500.0, 0.45, 5e5),
+            "file on top of embedded"
+        );
+        std::fs::remove_dir_all(&dir).unwrap();
+        let e = resolve_with_defaults::<TestParams>(Some(("K9 = 1\n", &origin)), None, &[])
+            .unwrap_err();
+        assert!(
+            e.message.contains("embedded defaults of model `test`"),
+            "{e}"
+        );
     }
 
     #[test]

@@ -77,6 +77,13 @@ pub struct OperatingPoint {
     pub eigenvalues: Vec<Eigen>,
     /// Named derived quantities (F_rod, F_n, …) at the point, may be empty.
     pub outputs: Vec<(String, f64)>,
+    /// Contact compressive over the whole annulus (or the model has no contact).
+    pub compressive: bool,
+    /// Smallest local compression `a − R_o|b|` over the contact patches (in); `None` without
+    /// contacts.
+    pub min_contact_compression: Option<f64>,
+    /// The primary operating point (ERRATA.md: compressive, smallest |b|, smallest slip).
+    pub primary: bool,
 }
 
 /// Summary of one grid point of a map or sweep: all operating points found there.
@@ -91,6 +98,9 @@ pub struct GridPoint {
 pub struct PointSummary {
     pub residual: f64,
     pub eigenvalues: Vec<Eigen>,
+    /// The primary operating point of its grid point: `max_real`, `freq_hz`, `unstable` of a
+    /// grid point are its values (all points' if none is marked).
+    pub primary: bool,
 }
 
 impl From<&OperatingPoint> for PointSummary {
@@ -98,6 +108,7 @@ impl From<&OperatingPoint> for PointSummary {
         PointSummary {
             residual: p.residual,
             eigenvalues: p.eigenvalues.clone(),
+            primary: p.primary,
         }
     }
 }
@@ -106,7 +117,8 @@ impl From<&OperatingPoint> for PointSummary {
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct GridSummary {
     pub n_operating_points: usize,
-    /// Largest real part over all eigenvalues of all operating points (1/s); NaN if none.
+    /// Largest real part over the eigenvalues of the primary operating point (of all points
+    /// when none is marked primary) (1/s); NaN if none.
     #[serde(serialize_with = "ser_f64")]
     pub max_real: f64,
     /// Frequency of the eigenvalue attaining `max_real` (Hz).
@@ -115,7 +127,8 @@ pub struct GridSummary {
     /// Damping ratio of that eigenvalue (−).
     #[serde(serialize_with = "ser_f64")]
     pub damping_ratio: f64,
-    /// Whether any operating point is unstable (relative tolerance, [`is_unstable`]).
+    /// Whether the primary operating point (any point when none is marked) is unstable
+    /// (relative tolerance, [`is_unstable`]).
     pub unstable: bool,
     /// Largest Eq. 35 residual among the operating points.
     #[serde(serialize_with = "ser_f64")]
@@ -127,7 +140,16 @@ impl GridPoint {
         let mut best: Option<Eigen> = None;
         let mut unstable = false;
         let mut max_residual = f64::NAN;
+        let any_primary = self.points.iter().any(|p| p.primary);
         for p in &self.points {
+            max_residual = if max_residual.is_nan() {
+                p.residual
+            } else {
+                max_residual.max(p.residual)
+            };
+            if any_primary && !p.primary {
+                continue;
+            }
             if let Some(i) = least_stable(&p.eigenvalues) {
                 let e = p.eigenvalues[i];
                 if best.is_none_or(|b| e.re > b.re) {
@@ -135,11 +157,6 @@ impl GridPoint {
                 }
             }
             unstable |= is_unstable(&p.eigenvalues);
-            max_residual = if max_residual.is_nan() {
-                p.residual
-            } else {
-                max_residual.max(p.residual)
-            };
         }
         GridSummary {
             n_operating_points: self.points.len(),
@@ -315,6 +332,10 @@ pub struct Mode {
     pub eigen: Eigen,
     /// Complex eigenvector component `(re, im)` for each DOF of [`ModesResult::dofs`].
     pub shape: Vec<(f64, f64)>,
+    /// Share of the mode's kinetic energy `m_i |v_i|² / Σ_j m_j |v_j|²` per DOF (0 for
+    /// first-order states), unit-consistent across translations and rotations; empty when
+    /// unknown. Names the dominant DOFs.
+    pub energy: Vec<f64>,
 }
 
 /// Modes at one operating point.
@@ -324,6 +345,8 @@ pub struct ModesResult {
     pub dofs: Vec<(String, String)>,
     pub point: OperatingPoint,
     pub modes: Vec<Mode>,
+    /// How the shapes are normalized (e.g. per DOF kind), printed with the table.
+    pub normalization: String,
 }
 
 impl ModesResult {
@@ -340,71 +363,207 @@ impl ModesResult {
     }
 }
 
-/// A finished time integration.
-#[derive(Debug, Clone, PartialEq)]
+/// A finished time integration (`squeal simulate`), or an ensemble of them. The time history
+/// itself was streamed to `time_history.csv` while integrating; only the plotted series
+/// (decimated to at most `simulation::MAX_PLOT_POINTS` points) are kept here.
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct Simulation {
-    /// Sample times (s).
+    /// Names and units of the time-history columns after `t`.
+    pub columns: Vec<(String, String)>,
+    /// Times (s) of the plotted points.
     pub t: Vec<f64>,
-    /// Recorded signals (states and derived quantities), each sampled at `t`.
+    /// Plotted series, each sampled at `t`; the analysed signal (rod load) first.
     pub series: Vec<plot::Series>,
-    /// Indices into `series` of the signals to plot (a handful: the time-history figure has one
-    /// panel per signal).
-    pub plotted: Vec<usize>,
-    /// Spectrum of the analysed signal (normally the rod load).
+    /// Spectrum of the analysed signal (normally the rod load F_rod).
     pub spectrum: SpectrumData,
     pub summary: SimSummary,
+    /// Warnings for stderr (e.g. a time step too long for the highest natural frequency).
+    pub warnings: Vec<String>,
+    /// `"rk4"` or `"dopri"`.
+    pub method: String,
+    /// How the initial state was formed (JSON object for the summary).
+    pub start: serde_json::Value,
+    /// Initial state, name → value (DOFs, `<dof>_dot` rates, first-order states).
+    pub initial_state: Vec<(String, f64)>,
+    /// Ensemble members (empty for a single run).
+    pub ensemble: Vec<EnsembleMember>,
 }
 
 /// Amplitude spectrum of one signal.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct SpectrumData {
     /// Name and unit of the analysed signal.
     pub signal: String,
     pub unit: String,
+    /// Frequencies (Hz) of the bins.
     pub freq_hz: Vec<f64>,
+    /// One-sided amplitude per bin (unit of the signal; Hann window, coherent-gain corrected).
     pub amplitude: Vec<f64>,
 }
 
-/// The `squeal simulate --json` summary.
+/// A settled periodic oscillation of the analysed signal.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LimitCycleInfo {
+    /// Amplitude (half peak-to-peak; lb for the rod load).
+    #[serde(serialize_with = "ser_f64")]
+    pub amplitude: f64,
+    /// Fundamental frequency (Hz).
+    #[serde(serialize_with = "ser_f64")]
+    pub freq_hz: f64,
+    /// Centre (mean over the last half of the record; lb for the rod load).
+    #[serde(serialize_with = "ser_f64")]
+    pub mean: f64,
+    /// Time (s) from which every cycle amplitude stays within 1 % of `amplitude`.
+    #[serde(serialize_with = "ser_f64")]
+    pub t_settled: f64,
+}
+
+/// The `squeal simulate --json` summary (also `simulate.json`). Non-finite numbers are `null`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SimSummary {
-    /// Exponential growth rate of the oscillation envelope (1/s); < 0 decays.
+    /// Exponential growth rate σ of the analysed signal's envelope (1/s); < 0 decays.
     #[serde(serialize_with = "ser_f64")]
     pub growth_rate: f64,
-    /// Frequency of the largest spectral peak (Hz).
+    /// R² of the log-linear envelope fit (−).
+    #[serde(serialize_with = "ser_f64")]
+    pub growth_r_squared: f64,
+    /// Window (s) of the envelope fit.
+    pub growth_fit_window: Option<(f64, f64)>,
+    /// Dominant frequency of the analysed signal's spectrum (Hz).
     #[serde(serialize_with = "ser_f64")]
     pub dominant_freq_hz: f64,
-    /// Amplitude of the brake-rod load oscillation over the final part of the run (lb).
+    /// Half the peak-to-peak range of the rod load over the final part of the run (lb); for a
+    /// model without `F_rod`, of the analysed signal (`spectrum_signal`, its unit).
     #[serde(serialize_with = "ser_f64")]
     pub rod_load_amplitude: f64,
-    /// Whether the motion settled on a limit cycle (constant amplitude).
-    pub limit_cycle: bool,
+    /// The settled limit cycle, or `null`.
+    pub limit_cycle: Option<LimitCycleInfo>,
+    /// First time (s) at which the contact stress became tensile somewhere on the annulus
+    /// (`min_contact_compression < 0`), or `null`.
+    pub rim_separation: Option<f64>,
+    /// Why the integration stopped early (non-finite state: time and DOF), or `null`.
+    pub stopped: Option<String>,
+    /// Time reached (s).
+    #[serde(serialize_with = "ser_f64")]
+    pub t_reached: f64,
+    /// Integration steps taken (accepted steps for DOPRI).
+    pub steps: u64,
+    /// Rows written to time_history.csv.
+    pub rows: u64,
+    /// Decimation of the time history (every `every`-th step).
+    pub every: u64,
+    /// Sample interval of the analysed signal (s).
+    #[serde(serialize_with = "ser_f64")]
+    pub signal_dt: f64,
+    /// Samples of the analysed signal used for the spectrum and envelope.
+    pub signal_samples: u64,
+    /// Re λ of the most unstable eigenvalue at the operating point (1/s).
+    #[serde(serialize_with = "ser_f64")]
+    pub linear_growth_rate: f64,
+    /// |Im λ|/2π of that eigenvalue (Hz).
+    #[serde(serialize_with = "ser_f64")]
+    pub linear_freq_hz: f64,
+    /// Highest natural frequency max|λ|/2π of the linearized system (Hz).
+    #[serde(serialize_with = "ser_f64")]
+    pub max_natural_freq_hz: f64,
+    /// Whether the operating point is linearly unstable (`null` without one).
+    pub linearly_unstable: Option<bool>,
+    /// Post-processing steps that could not be done, and why.
+    pub notes: Vec<String>,
+}
+
+impl SimSummary {
+    /// A summary with every number undefined (NaN → null) and nothing detected.
+    pub fn empty() -> SimSummary {
+        SimSummary {
+            growth_rate: f64::NAN,
+            growth_r_squared: f64::NAN,
+            growth_fit_window: None,
+            dominant_freq_hz: f64::NAN,
+            rod_load_amplitude: f64::NAN,
+            limit_cycle: None,
+            rim_separation: None,
+            stopped: None,
+            t_reached: f64::NAN,
+            steps: 0,
+            rows: 0,
+            every: 0,
+            signal_dt: f64::NAN,
+            signal_samples: 0,
+            linear_growth_rate: f64::NAN,
+            linear_freq_hz: f64::NAN,
+            max_natural_freq_hz: f64::NAN,
+            linearly_unstable: None,
+            notes: Vec::new(),
+        }
+    }
+}
+
+impl Default for SimSummary {
+    fn default() -> Self {
+        SimSummary::empty()
+    }
+}
+
+/// One member of a `squeal simulate --ensemble` run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnsembleMember {
+    /// Value of the ensemble parameter.
+    pub value: f64,
+    /// Summary of the run (`None` if it could not start).
+    pub summary: Option<SimSummary>,
+    /// Why the run failed or stopped early.
+    pub error: Option<String>,
 }
 
 impl Simulation {
-    /// time_history.csv: `t` then every series as `name` columns.
-    pub fn csv(&self) -> CsvTable {
-        let mut t = CsvTable::new(
-            std::iter::once("t".to_string()).chain(self.series.iter().map(|s| s.name.clone())),
-        );
-        for (i, ti) in self.t.iter().enumerate() {
-            let mut row: Vec<Cell> = vec![(*ti).into()];
-            row.extend(
-                self.series
-                    .iter()
-                    .map(|s| Cell::from(s.values.get(i).copied())),
-            );
-            t.push(row).expect("row matches header");
+    /// spectrum.csv: `freq_hz, amplitude` for the bins up to `f_max` Hz.
+    pub fn spectrum_csv(&self, f_max: f64) -> CsvTable {
+        let mut t = CsvTable::new(["freq_hz", "amplitude"]);
+        for (f, a) in self.spectrum.freq_hz.iter().zip(&self.spectrum.amplitude) {
+            if *f > f_max {
+                break;
+            }
+            t.push(vec![(*f).into(), (*a).into()])
+                .expect("row matches header");
         }
         t
     }
 
-    /// spectrum.csv: `freq_hz, amplitude`.
-    pub fn spectrum_csv(&self) -> CsvTable {
-        let mut t = CsvTable::new(["freq_hz", "amplitude"]);
-        for (f, a) in self.spectrum.freq_hz.iter().zip(&self.spectrum.amplitude) {
-            t.push(vec![(*f).into(), (*a).into()])
-                .expect("row matches header");
+    /// ensemble.csv: the parameter, then growth rate (1/s), dominant frequency (Hz), rod-load
+    /// amplitude (lb), limit-cycle amplitude / frequency / mean (empty when none), rim
+    /// separation time (s, empty when none), linear Re λ (1/s) and frequency (Hz), error.
+    pub fn ensemble_csv(&self, param: &str) -> CsvTable {
+        let mut t = CsvTable::new([
+            param,
+            "growth_rate",
+            "dominant_freq_hz",
+            "rod_load_amplitude",
+            "limit_cycle_amplitude",
+            "limit_cycle_freq_hz",
+            "limit_cycle_mean",
+            "rim_separation",
+            "linear_growth_rate",
+            "linear_freq_hz",
+            "error",
+        ]);
+        for m in &self.ensemble {
+            let s = m.summary.clone().unwrap_or_default();
+            let lc = s.limit_cycle;
+            t.push(vec![
+                m.value.into(),
+                s.growth_rate.into(),
+                s.dominant_freq_hz.into(),
+                s.rod_load_amplitude.into(),
+                lc.map(|c| c.amplitude).into(),
+                lc.map(|c| c.freq_hz).into(),
+                lc.map(|c| c.mean).into(),
+                s.rim_separation.into(),
+                s.linear_growth_rate.into(),
+                s.linear_freq_hz.into(),
+                m.error.as_deref().map_or(Cell::Empty, Cell::from),
+            ])
+            .expect("row matches header");
         }
         t
     }
@@ -446,7 +605,23 @@ mod tests {
         PointSummary {
             residual,
             eigenvalues: eigs.iter().map(|&(r, i)| Eigen::new(r, i)).collect(),
+            primary: false,
         }
+    }
+
+    #[test]
+    fn grid_summary_uses_the_primary_point() {
+        let mut a = gp(&[(-1.0, 1000.0)], 1e-12);
+        a.primary = true;
+        let g = GridPoint {
+            points: vec![a, gp(&[(5.0, 0.0)], 1e-11)],
+        };
+        let s = g.summary();
+        assert_eq!(
+            (s.n_operating_points, s.max_real, s.unstable),
+            (2, -1.0, false)
+        );
+        assert_eq!(s.max_residual, 1e-11, "residual over all points");
     }
 
     #[test]

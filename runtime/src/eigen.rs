@@ -383,32 +383,44 @@ pub(crate) fn hqr(h: &mut [f64], n: usize, out: &mut Vec<C64>) -> Result<usize, 
                 let r0 = &mut top[k * n + k..k * n + e + 1];
                 if k != e - 1 {
                     let (mid, bot) = rest.split_at_mut(n);
-                    let r1 = &mut mid[k..=e];
-                    let r2 = &mut bot[k..=e];
-                    for ((a0, a1), a2) in r0.iter_mut().zip(r1.iter_mut()).zip(r2.iter_mut()) {
-                        let pp = *a0 + q * *a1 + r * *a2;
-                        *a2 -= pp * z;
-                        *a1 -= pp * y;
-                        *a0 -= pp * x;
+                    // Equal-length slices: the indexed loop has no bounds checks.
+                    let len = r0.len();
+                    let r1 = &mut mid[k..k + len];
+                    let r2 = &mut bot[k..k + len];
+                    for j in 0..len {
+                        let pp = r0[j] + q * r1[j] + r * r2[j];
+                        r2[j] -= pp * z;
+                        r1[j] -= pp * y;
+                        r0[j] -= pp * x;
                     }
                 } else {
-                    let r1 = &mut rest[k..=e];
-                    for (a0, a1) in r0.iter_mut().zip(r1.iter_mut()) {
-                        let pp = *a0 + q * *a1;
-                        *a1 -= pp * y;
-                        *a0 -= pp * x;
+                    let len = r0.len();
+                    let r1 = &mut rest[k..k + len];
+                    for j in 0..len {
+                        let pp = r0[j] + q * r1[j];
+                        r1[j] -= pp * y;
+                        r0[j] -= pp * x;
                     }
                 }
-                // Column modification.
+                // Column modification (rows l..=min(k+3, e), columns k..k+2), one row slice
+                // of 2 or 3 entries at a time.
                 let mmin = if e < k + 3 { e } else { k + 3 };
-                for i in l..=mmin {
-                    p = x * h[idx(i, k)] + y * h[idx(i, k + 1)];
-                    if k != e - 1 {
-                        p += z * h[idx(i, k + 2)];
-                        h[idx(i, k + 2)] -= p * r;
+                let rows = &mut h[l * n..(mmin + 1) * n];
+                if k != e - 1 {
+                    for row in rows.chunks_exact_mut(n) {
+                        let c = &mut row[k..k + 3];
+                        let pp = x * c[0] + y * c[1] + z * c[2];
+                        c[2] -= pp * r;
+                        c[1] -= pp * q;
+                        c[0] -= pp;
                     }
-                    h[idx(i, k + 1)] -= p * q;
-                    h[idx(i, k)] -= p;
+                } else {
+                    for row in rows.chunks_exact_mut(n) {
+                        let c = &mut row[k..k + 2];
+                        let pp = x * c[0] + y * c[1];
+                        c[1] -= pp * q;
+                        c[0] -= pp;
+                    }
                 }
             }
             k += 1;
