@@ -15,6 +15,34 @@ pub mod kw {
     syn::custom_keyword!(rate);
     syn::custom_keyword!(eps);
     syn::custom_keyword!(equiv);
+    syn::custom_keyword!(component);
+}
+
+/// Separator of an instance prefix in internal identifiers: the model text's `fore.x_s` is the
+/// identifier `fore__x_s` inside the compiler and `"fore.x_s"` in every public name (DOF,
+/// output and parameter names, TOML keys, `--set`). Plain names may not contain it.
+pub const QUAL_SEP: &str = "__";
+
+/// A name, optionally qualified by an instance: `x_s` or `fore.x_s` (→ identifier `fore__x_s`,
+/// spanned at the instance name).
+pub fn parse_name(input: ParseStream) -> syn::Result<Ident> {
+    let id: Ident = input.parse()?;
+    if input.peek(Token![.]) && !input.peek(Token![..]) && input.peek2(Ident) {
+        let _: Token![.] = input.parse()?;
+        let member: Ident = input.parse()?;
+        return Ok(Ident::new(&format!("{id}{QUAL_SEP}{member}"), id.span()));
+    }
+    Ok(id)
+}
+
+/// The public spelling of an internal name (`fore__x_s` → `fore.x_s`).
+pub fn public_name(name: &str) -> String {
+    name.replace(QUAL_SEP, ".")
+}
+
+/// `(instance, member)` of a qualified internal name.
+pub fn split_qualified(name: &str) -> Option<(&str, &str)> {
+    name.split_once(QUAL_SEP)
 }
 
 /// A span range (first token .. last token) of a piece of model text.
@@ -220,7 +248,7 @@ fn parse_prefix(input: ParseStream) -> syn::Result<Expr> {
         });
     }
     if input.peek(Ident) {
-        let id: Ident = input.parse()?;
+        let id: Ident = parse_name(input)?;
         if input.peek(syn::token::Paren) {
             let content;
             let paren = syn::parenthesized!(content in input);
@@ -235,7 +263,7 @@ fn parse_prefix(input: ParseStream) -> syn::Result<Expr> {
                         "`der` takes the name of a second-order DOF, e.g. `der(x_s)`",
                     ));
                 }
-                let dof: Ident = content.parse()?;
+                let dof: Ident = parse_name(&content)?;
                 if !content.is_empty() {
                     return Err(content.error("`der` takes exactly one DOF name, e.g. `der(x_s)`"));
                 }
@@ -480,6 +508,14 @@ pub struct BeamDecl {
     pub len: Expr,
 }
 
+/// `/// doc  instance NAME = Component;` — one instance of a component model.
+#[derive(Clone, Debug)]
+pub struct InstanceDecl {
+    pub docs: Vec<String>,
+    pub name: Ident,
+    pub component: Ident,
+}
+
 /// The whole `model` item.
 #[derive(Clone, Debug)]
 pub struct ModelDecl {
@@ -499,6 +535,64 @@ pub struct ModelDecl {
     pub eqs: Vec<EqDecl>,
     pub blocks: Vec<BlockDecl>,
     pub beams: Vec<BeamDecl>,
+    /// `export MACRO;`: the model text is also emitted as the component macro `MACRO!`.
+    pub export: Option<Ident>,
+    /// `instance NAME = Component;` items (composition).
+    pub instances: Vec<InstanceDecl>,
+    /// `shared DOF, ...;`: DOFs of the instances merged into one DOF of this model.
+    pub shared: Vec<Ident>,
+    /// `own PARAM, ...;`: component parameters each instance has its own copy of.
+    pub own: Vec<Ident>,
+    /// Produced by flattening a composite ([`crate::compose`]): qualified names are legal.
+    pub composed: bool,
+}
+
+/// The input of `model!`: components available for instancing, then the model to compile.
+#[derive(Clone, Debug)]
+pub struct Input {
+    /// `component <model item>` entries (inline, or supplied by a component macro).
+    pub components: Vec<ModelDecl>,
+    pub model: ModelDecl,
+    /// The tokens of the model item itself (what `export` re-emits).
+    pub model_tokens: TokenStream,
+}
+
+impl Parse for Input {
+    fn parse(input: ParseStream) -> syn::Result<Self> {
+        let mut components = Vec::new();
+        while input.peek(kw::component) {
+            let _: kw::component = input.parse()?;
+            components.push(parse_model_item(input)?);
+        }
+        let fork = input.fork();
+        let model = parse_model_item(input)?;
+        if !input.is_empty() {
+            return Err(input.error("expected one `model` item only"));
+        }
+        let model_tokens: TokenStream = fork.parse()?;
+        Ok(Input {
+            components,
+            model,
+            model_tokens,
+        })
+    }
+}
+
+fn parse_ident_list(input: ParseStream, what: &str) -> syn::Result<Vec<Ident>> {
+    let mut out = Vec::new();
+    loop {
+        let id: Ident = input
+            .parse()
+            .map_err(|e| syn::Error::new(e.span(), format!("expected {what}")))?;
+        out.push(id);
+        if input.peek(Token![,]) {
+            let _: Token![,] = input.parse()?;
+            continue;
+        }
+        break;
+    }
+    expect_semi(input, "the list")?;
+    Ok(out)
 }
 
 fn expect_semi(input: ParseStream, after: &str) -> syn::Result<()> {
@@ -528,6 +622,17 @@ fn parse_unit(input: ParseStream, name: &Ident, what: &str, example: &str) -> sy
 
 impl Parse for ModelDecl {
     fn parse(input: ParseStream) -> syn::Result<Self> {
+        let m = parse_model_item(input)?;
+        if !input.is_empty() {
+            return Err(input.error("expected one `model` item only"));
+        }
+        Ok(m)
+    }
+}
+
+/// One `[docs] [pub] model Name { ... }` item.
+pub fn parse_model_item(input: ParseStream) -> syn::Result<ModelDecl> {
+    {
         let docs = parse_docs(input)?;
         let vis: syn::Visibility = input.parse()?;
         if !input.peek(kw::model) {
@@ -537,9 +642,6 @@ impl Parse for ModelDecl {
         let ident: Ident = input.parse()?;
         let body;
         syn::braced!(body in input);
-        if !input.is_empty() {
-            return Err(input.error("expected one `model` item only"));
-        }
         let mut m = ModelDecl {
             docs,
             vis,
@@ -556,6 +658,11 @@ impl Parse for ModelDecl {
             eqs: Vec::new(),
             blocks: Vec::new(),
             beams: Vec::new(),
+            export: None,
+            instances: Vec::new(),
+            shared: Vec::new(),
+            own: Vec::new(),
+            composed: false,
         };
         let input = &body;
         while !input.is_empty() {
@@ -709,10 +816,40 @@ impl Parse for ModelDecl {
                 "eq" => m.eqs.push(parse_eq(input)?),
                 "stiffness" | "damping" => m.blocks.push(parse_block(input, kw)?),
                 "beam" => m.beams.push(parse_beam(input, kw)?),
+                "export" => {
+                    let mac: Ident = input.parse().map_err(|e| {
+                        syn::Error::new(e.span(), "expected the component macro name, e.g. `export single_wheel_component;`")
+                    })?;
+                    expect_semi(input, "the macro name")?;
+                    if m.export.is_some() {
+                        return Err(syn::Error::new(kw.span(), "`export` given twice"));
+                    }
+                    m.export = Some(mac);
+                }
+                "instance" => {
+                    let name: Ident = input.parse()?;
+                    if !input.peek(Token![=]) {
+                        return Err(input.error(format!(
+                            "expected `= Component` after the instance name: `instance {name} = Component;`"
+                        )));
+                    }
+                    let _: Token![=] = input.parse()?;
+                    let component: Ident = input.parse().map_err(|e| {
+                        syn::Error::new(e.span(), "expected the component model's name, e.g. `instance fore = SingleWheel;`")
+                    })?;
+                    expect_semi(input, "the instance")?;
+                    m.instances.push(InstanceDecl {
+                        docs,
+                        name,
+                        component,
+                    });
+                }
+                "shared" => m.shared.extend(parse_ident_list(input, "the name of a DOF of the instances")?),
+                "own" => m.own.extend(parse_ident_list(input, "the name of a component parameter")?),
                 other => {
                     return Err(syn::Error::new(
                         kw.span(),
-                        format!("unknown model item `{other}`; expected one of name, defaults, params, check, dofs, states, let, contact, eq, stiffness, damping, beam"),
+                        format!("unknown model item `{other}`; expected one of name, defaults, params, check, dofs, states, let, contact, eq, stiffness, damping, beam, instance, shared, own, export"),
                     ))
                 }
             }
@@ -804,9 +941,9 @@ fn parse_dof_pair(input: ParseStream, key: &Ident) -> syn::Result<(Ident, Ident)
     }
     let content;
     syn::parenthesized!(content in input);
-    let a: Ident = content.parse()?;
+    let a: Ident = parse_name(&content)?;
     let _: Token![,] = content.parse()?;
-    let b: Ident = content.parse()?;
+    let b: Ident = parse_name(&content)?;
     if !content.is_empty() {
         return Err(content.error("expected exactly two DOFs: `(translation_dof, yaw_dof)`"));
     }
@@ -934,14 +1071,14 @@ fn parse_contact(input: ParseStream, docs: Vec<String>) -> syn::Result<ContactDe
 fn parse_to(input: ParseStream) -> syn::Result<Option<Ident>> {
     if input.peek(kw::to) {
         let _: kw::to = input.parse()?;
-        let other: Ident = input.parse()?;
+        let other: Ident = parse_name(input)?;
         return Ok(Some(other));
     }
     Ok(None)
 }
 
 fn parse_eq(input: ParseStream) -> syn::Result<EqDecl> {
-    let name: Ident = input.parse()?;
+    let name: Ident = parse_name(input)?;
     let body;
     syn::braced!(body in input);
     let input = &body;
@@ -1013,7 +1150,7 @@ fn parse_block(input: ParseStream, kw: Ident) -> syn::Result<BlockDecl> {
     }
     let content;
     syn::parenthesized!(content in input);
-    let names = content.parse_terminated(Ident::parse, Token![,])?;
+    let names = content.parse_terminated(parse_name, Token![,])?;
     let dofs: Vec<Ident> = names.into_iter().collect();
     let _: Token![=] = input.parse()?;
     if !input.peek(syn::token::Bracket) {
@@ -1067,9 +1204,9 @@ fn parse_beam_end(input: ParseStream) -> syn::Result<Option<(Ident, Ident)>> {
     }
     let content;
     syn::parenthesized!(content in input);
-    let a: Ident = content.parse()?;
+    let a: Ident = parse_name(&content)?;
     let _: Token![,] = content.parse()?;
-    let b: Ident = content.parse()?;
+    let b: Ident = parse_name(&content)?;
     if !content.is_empty() {
         return Err(content.error("expected exactly two DOFs: `(deflection_dof, slope_dof)`"));
     }

@@ -65,6 +65,11 @@ fn distance(a: &str, b: &str) -> usize {
     prev[b.len()]
 }
 
+/// Whether `a` is within the "did you mean" edit distance of `b`.
+pub fn near(a: &str, b: &str) -> bool {
+    distance(a, b) <= 1.max(b.len() / 3)
+}
+
 fn closest<'b>(name: &str, candidates: impl Iterator<Item = &'b String>) -> Option<&'b String> {
     candidates
         .map(|c| (distance(name, c), c))
@@ -98,6 +103,16 @@ impl<'a> Lower<'a> {
             self.cx.error_spanned_by(
                 id,
                 format!("`{name}` is a built-in function and cannot be used as a name"),
+            );
+            return;
+        }
+        if !self.decl.composed && name.contains(crate::ast::QUAL_SEP) {
+            self.cx.error_spanned_by(
+                id,
+                format!(
+                    "`{}` is reserved for instance prefixes and may not appear in names",
+                    crate::ast::QUAL_SEP
+                ),
             );
             return;
         }
@@ -177,9 +192,10 @@ impl<'a> Lower<'a> {
     }
 
     fn unknown_name(&self, id: &Ident) {
-        let name = id.to_string();
-        let hint = closest(&name, self.syms.keys())
-            .map(|c| format!(" (did you mean `{c}`?)"))
+        let raw = id.to_string();
+        let name = crate::ast::public_name(&raw);
+        let hint = closest(&raw, self.syms.keys())
+            .map(|c| format!(" (did you mean `{}`?)", crate::ast::public_name(c)))
             .unwrap_or_default();
         self.cx.error_spanned_by(
             id,
@@ -863,7 +879,7 @@ impl<'a> Lower<'a> {
                 ];
                 for (k, o) in c.outs.iter().enumerate() {
                     outputs.push(ir::Output {
-                        name: o.to_string(),
+                        name: crate::ast::public_name(&o.to_string()),
                         unit: what[k].0.into(),
                         doc: format!("{} {}", doc0, what[k].1).trim().to_string(),
                         src: Ref::Out(i, k),
@@ -872,7 +888,7 @@ impl<'a> Lower<'a> {
             } else {
                 let l = &lets[i];
                 outputs.push(ir::Output {
-                    name: l.name.to_string(),
+                    name: crate::ast::public_name(&l.name.to_string()),
                     unit: l.unit.clone(),
                     doc: l.docs.join(" "),
                     src: Ref::Let(i),
@@ -885,6 +901,7 @@ impl<'a> Lower<'a> {
             docs: d.docs.clone(),
             name: d.name.as_ref().map(|n| n.value()).unwrap_or_default(),
             defaults: d.defaults.as_ref().map(|n| n.value()),
+            resolved_defaults: None,
             params,
             checks,
             dofs,
@@ -1016,8 +1033,8 @@ pub fn expr_text(e: &Expr, d: &ModelDecl) -> String {
     let _ = d;
     match &e.kind {
         ExprKind::Num(v) => format!("{v}"),
-        ExprKind::Name(i) => i.to_string(),
-        ExprKind::Der(i) => format!("der({i})"),
+        ExprKind::Name(i) => crate::ast::public_name(&i.to_string()),
+        ExprKind::Der(i) => format!("der({})", crate::ast::public_name(&i.to_string())),
         ExprKind::Call(f, a) => format!(
             "{f}({})",
             a.iter()

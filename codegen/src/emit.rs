@@ -5,7 +5,7 @@
 //! lifted with `D::from` where `D op f64` is not available (num-dual 0.15 has `D * f64` but not
 //! `f64 * D`).
 
-use crate::ast::{BinOp, CmpOp, ConstraintKw, DofKindKw, Sp};
+use crate::ast::{public_name, BinOp, CmpOp, ConstraintKw, DofKindKw, Sp};
 use crate::ir::{Func, Model, Quantity, Ref, TExpr, TKind, Ty};
 use crate::symbolic::annulus::{self, Integrals};
 use crate::symbolic::poly::{Atom, Coef, Poly, Rational};
@@ -583,7 +583,12 @@ impl<'a> Emitter<'a> {
         let fields = m.params.iter().map(|p| {
             let n = &p.name;
             let d = format!(" {} [{}]", p.docs.join(" "), p.unit);
-            quote!(#[doc = #d] pub #n: f64,)
+            let public = public_name(&n.to_string());
+            if *n == public {
+                quote!(#[doc = #d] pub #n: f64,)
+            } else {
+                quote!(#[doc = #d] #[serde(rename = #public)] pub #n: f64,)
+            }
         });
         let defaults = m.params.iter().map(|p| {
             let n = &p.name;
@@ -591,7 +596,7 @@ impl<'a> Emitter<'a> {
             quote!(#n: #v,)
         });
         let infos = m.params.iter().map(|p| {
-            let n = p.name.to_string();
+            let n = public_name(&p.name.to_string());
             let u = &p.unit;
             let d = p.docs.join(" ");
             let v = lit(p.default);
@@ -604,17 +609,17 @@ impl<'a> Emitter<'a> {
         });
         let gets = m.params.iter().map(|p| {
             let n = &p.name;
-            let s = n.to_string();
+            let s = public_name(&n.to_string());
             quote!(#s => ::core::option::Option::Some(self.#n),)
         });
         let get_muts = m.params.iter().map(|p| {
             let n = &p.name;
-            let s = n.to_string();
+            let s = public_name(&n.to_string());
             quote!(#s => ::core::option::Option::Some(&mut self.#n),)
         });
         let sign_checks = m.params.iter().map(|p| {
             let n = &p.name;
-            let s = n.to_string();
+            let s = public_name(&n.to_string());
             let u = &p.unit;
             let cons = match p.constraint {
                 ConstraintKw::Finite => quote!(),
@@ -647,7 +652,7 @@ impl<'a> Emitter<'a> {
             let vals = c.params.iter().map(|i| {
                 let p = &m.params[*i];
                 let n = &p.name;
-                let s = format!("{} = {{}} {}", n, p.unit);
+                let s = format!("{} = {{}} {}", public_name(&n.to_string()), p.unit);
                 quote!(::std::format!(#s, p.#n))
             });
             quote!(
@@ -663,7 +668,7 @@ impl<'a> Emitter<'a> {
             .dofs
             .iter()
             .map(|d| {
-                let n = d.name.to_string();
+                let n = public_name(&d.name.to_string());
                 let k = match d.kind {
                     DofKindKw::Translation => quote!(#rt::DofKind::Translation),
                     DofKindKw::Rotation => quote!(#rt::DofKind::Rotation),
@@ -673,7 +678,7 @@ impl<'a> Emitter<'a> {
                 quote!(#rt::DofInfo { name: #n, kind: #k, unit: #u, doc: #doc },)
             })
             .chain(m.states.iter().map(|s| {
-                let n = s.name.to_string();
+                let n = public_name(&s.name.to_string());
                 let u = &s.unit;
                 let doc = s.docs.join(" ");
                 quote!(#rt::DofInfo { name: #n, kind: #rt::DofKind::FirstOrder, unit: #u, doc: #doc },)
@@ -682,14 +687,26 @@ impl<'a> Emitter<'a> {
             let (n, u, d) = (&o.name, &o.unit, &o.doc);
             quote!(#rt::OutputInfo { name: #n, unit: #u, doc: #d },)
         });
-        let default_toml = match &m.defaults {
-            Some(path) => {
+        let default_toml = match (&m.resolved_defaults, &m.defaults) {
+            (Some((text, files)), _) => {
+                let tracked = files.iter().map(|f| {
+                    quote!(
+                        const _: &str = ::core::include_str!(#f);
+                    )
+                });
+                quote!({
+                    // the source files, so that editing them rebuilds the model
+                    #(#tracked)*
+                    ::core::option::Option::Some(#text)
+                })
+            }
+            (None, Some(path)) => {
                 let rel = format!("/{}", path.trim_start_matches('/'));
                 quote!(::core::option::Option::Some(::core::include_str!(
                     ::core::concat!(::core::env!("CARGO_MANIFEST_DIR"), #rel)
                 )))
             }
-            None => quote!(::core::option::Option::None),
+            (None, None) => quote!(::core::option::Option::None),
         };
         let inits = m
             .dofs

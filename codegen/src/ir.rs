@@ -276,6 +276,10 @@ pub struct Model {
     pub docs: Vec<String>,
     pub name: String,
     pub defaults: Option<String>,
+    /// A composite's defaults resolved at build time (`base` chain and instance tables
+    /// followed): the self-contained TOML text `default_toml()` returns, and the absolute paths
+    /// of the files it came from.
+    pub resolved_defaults: Option<(String, Vec<String>)>,
     pub params: Vec<Param>,
     pub checks: Vec<Check>,
     pub dofs: Vec<Dof>,

@@ -8,7 +8,9 @@
 pub mod assemble;
 pub mod ast;
 pub mod check;
+pub mod compose;
 pub mod ctxt;
+pub mod defaults;
 pub mod emit;
 pub mod ir;
 pub mod symbolic;
@@ -31,20 +33,71 @@ pub fn try_expand(input: TokenStream) -> syn::Result<TokenStream> {
 
 /// [`expand`] with an explicit manifest directory (`None`: the defaults file is not checked).
 pub fn expand_in(input: TokenStream, manifest_dir: Option<&Path>) -> syn::Result<TokenStream> {
-    let decl: ast::ModelDecl = syn::parse2(input)?;
+    let input: ast::Input = syn::parse2(input)?;
     let cx = ctxt::Ctxt::new();
-    let model = check::lower(&decl, &cx);
-    if let (Some(dir), Some(lit)) = (manifest_dir, &decl.defaults) {
-        check_defaults(&decl, dir, lit, &cx);
+    if !compose::is_composite(&input) {
+        let decl = &input.model;
+        let model = check::lower(decl, &cx);
+        if let (Some(dir), Some(lit)) = (manifest_dir, &decl.defaults) {
+            check_defaults(decl, dir, lit, &cx);
+        }
+        cx.check()?;
+        let model = model.ok_or_else(|| {
+            syn::Error::new(
+                decl.ident.span(),
+                "internal error: lowering failed without an error",
+            )
+        })?;
+        let mut out = emit::Emitter { m: &model }.items();
+        if let Some(mac) = &decl.export {
+            out.extend(component_macro(mac, &input.model_tokens));
+        }
+        return Ok(out);
     }
+    let Some(mut decl) = compose::flatten(&input, &cx) else {
+        cx.check()?;
+        return Err(syn::Error::new(
+            input.model.ident.span(),
+            "internal error: composition failed without an error",
+        ));
+    };
+    let mut resolved = None;
+    if let (Some(dir), Some(lit)) = (manifest_dir, decl.defaults.clone()) {
+        let instances: Vec<String> = input
+            .model
+            .instances
+            .iter()
+            .map(|i| i.name.to_string())
+            .collect();
+        resolved = defaults::resolve(&mut decl, &instances, dir, &lit, &cx);
+    }
+    let model = check::lower(&decl, &cx);
     cx.check()?;
-    let model = model.ok_or_else(|| {
+    let mut model = model.ok_or_else(|| {
         syn::Error::new(
             decl.ident.span(),
             "internal error: lowering failed without an error",
         )
     })?;
+    model.resolved_defaults = resolved;
     Ok(emit::Emitter { m: &model }.items())
+}
+
+/// `export MACRO;`: a `macro_rules!` component macro carrying the model text, so that another
+/// module of the crate can compose it: `crate::path::MACRO! { pub model Pair { instance a = X; ... } }`
+/// expands to `model! { component <this model's text> pub model Pair { ... } }`.
+fn component_macro(mac: &syn::Ident, model_tokens: &TokenStream) -> TokenStream {
+    quote::quote! {
+        #[doc(hidden)]
+        #[allow(unused_macros)]
+        macro_rules! #mac {
+            ($($composite:tt)*) => {
+                ::squeal_model_dsl::model! { component #model_tokens $($composite)* }
+            };
+        }
+        #[allow(unused_imports)]
+        pub(crate) use #mac;
+    }
 }
 
 /// Line number (1-based) of the first line of `text` that assigns `key`.

@@ -315,3 +315,149 @@ fn cantilever_beam_reproduces_the_axle_block() {
     }));
     assert!(errs.iter().any(|e| e.contains("expected `--`")), "{errs:?}");
 }
+
+/// A two-DOF component and a pair of it (inline, as the component macro would supply it).
+fn pair(defaults: Option<&str>, extra: TokenStream) -> TokenStream {
+    let defaults = defaults.map(|d| {
+        let lit = syn::LitStr::new(d, proc_macro2::Span::call_site());
+        quote!(defaults = #lit;)
+    });
+    quote! {
+        component
+        /// Wheel.
+        pub model Wheel {
+            name = "wheel";
+            params {
+                /// Mass.
+                m: "lb*s^2/in" = 1.0 (positive),
+                /// Rod stiffness.
+                k: "lb/in" = 10.0 (positive),
+                /// Offset.
+                d: "in" = 8.0,
+            }
+            check m < k, "m < k";
+            dofs { y: translation, lug: translation }
+            /// Rod load.
+            let F: "lb" = k * (y - d * lug);
+            eq y { mass m; force -F; }
+            eq lug { mass m; force F; }
+        }
+        /// Pair.
+        pub model Pair {
+            name = "pair";
+            #defaults
+            instance fore = Wheel;
+            instance aft = Wheel;
+            shared lug;
+            own d;
+            #extra
+        }
+    }
+}
+
+#[test]
+fn composition_flattens_with_prefixed_names_and_one_shared_dof() {
+    let input: ast::Input = syn::parse2(pair(
+        None,
+        quote!(eq lug { mass 2.0 * m; force fore.F + aft.F; }),
+    ))
+    .unwrap();
+    let cx = Ctxt::new();
+    let flat = crate::compose::flatten(&input, &cx).expect("flattens");
+    assert!(!cx.has_errors());
+    let names = |v: Vec<&proc_macro2::Ident>| {
+        v.iter()
+            .map(|i| ast::public_name(&i.to_string()))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(
+        names(flat.dofs.iter().map(|d| &d.name).collect()),
+        ["fore.y", "aft.y", "lug"]
+    );
+    assert_eq!(
+        names(flat.params.iter().map(|d| &d.name).collect()),
+        ["m", "k", "fore.d", "aft.d"]
+    );
+    assert_eq!(
+        names(flat.lets.iter().map(|d| &d.name).collect()),
+        ["fore.F", "aft.F"]
+    );
+    // the instances' `eq lug` are replaced by the composite's; the check is kept once (it
+    // names shared parameters only)
+    assert_eq!(flat.eqs.len(), 3);
+    assert_eq!(flat.checks.len(), 1);
+    let m = check::lower(&flat, &cx).expect("lowers");
+    cx.check().unwrap();
+    assert_eq!(m.outputs[1].name, "aft.F");
+    let text = crate::emit::Emitter { m: &m }.items().to_string();
+    assert!(text.contains("\"fore.d\""), "public parameter name");
+    assert!(text.contains("rename = \"aft.d\""), "serde name");
+    syn::parse_file(&text).expect("valid Rust");
+}
+
+#[test]
+fn composite_defaults_follow_base_and_instance_tables() {
+    let dir = std::env::temp_dir().join(format!("squeal-codegen-pair-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("params")).unwrap();
+    let w = |f: &str, t: &str| std::fs::write(dir.join("params").join(f), t).unwrap();
+    w(
+        "wheel.toml",
+        "[geometry]\nd = 6.0\nk = 12.0\n[mass]\nm = 2.0\n",
+    );
+    w(
+        "pair.toml",
+        "base = \"wheel.toml\"\n[aft]\nd = 5.0\n[rod]\nk = 11.0\n",
+    );
+    w("bad.toml", "base = \"wheel.toml\"\n[aft]\nk = 5.0\n");
+    w("loop.toml", "base = \"loop.toml\"\n");
+    let eq = quote!(eq lug { mass m; force fore.F + aft.F; });
+    let out = expand_in(pair(Some("params/pair.toml"), eq.clone()), Some(&dir))
+        .unwrap()
+        .to_string();
+    // defaults: k from pair.toml over its base, d shared from the base, aft.d from [aft]
+    for needle in ["k : 11f64", "m : 2f64", "fore__d : 6f64", "aft__d : 5f64"] {
+        assert!(out.contains(needle), "{needle}");
+    }
+    assert!(out.contains("[aft]\\nd = 5.0"), "resolved text: {out}");
+    assert!(
+        !out.contains("base ="),
+        "the embedded text is self-contained"
+    );
+    assert!(
+        out.matches("include_str").count() == 2,
+        "both files tracked"
+    );
+    let err = expand_in(pair(Some("params/bad.toml"), eq.clone()), Some(&dir))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("line 3, table [aft]") && err.contains("`k` cannot be set for instance `aft`"),
+        "{err}"
+    );
+    let err = expand_in(pair(Some("params/loop.toml"), eq), Some(&dir))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("nested more than"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn wheel_pair_is_two_single_wheels_and_a_lug() {
+    // the real texts: single_wheel.rs exports its model, wheel_pair.rs composes it
+    let mut ts = quote!(component);
+    ts.extend(model_tokens("single_wheel.rs"));
+    let text = std::fs::read_to_string(models_dir().join("src/wheel_pair.rs")).unwrap();
+    let f: syn::File = syn::parse_file(&text).unwrap();
+    let syn::Item::Macro(mac) = &f.items[0] else {
+        panic!("wheel_pair.rs starts with the component macro call")
+    };
+    ts.extend(mac.mac.tokens.clone());
+    let input: ast::Input = syn::parse2(ts.clone()).unwrap();
+    let cx = Ctxt::new();
+    let flat = crate::compose::flatten(&input, &cx).unwrap();
+    let m = check::lower(&flat, &cx).unwrap();
+    cx.check().unwrap();
+    assert_eq!((m.n2(), m.n1()), (15, 2));
+    assert_eq!(m.params.len(), 58);
+    expand_in(ts, Some(&models_dir())).expect("expands with its defaults file");
+}

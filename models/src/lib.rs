@@ -2,9 +2,11 @@
 //! pick one by name.
 pub mod negative_damping;
 pub mod single_wheel;
+pub mod wheel_pair;
 
 pub use negative_damping::NegativeDamping;
 pub use single_wheel::SingleWheel;
+pub use wheel_pair::WheelPair;
 
 /// A computation generic over the model type, run by [`with_model`] for a model chosen at run
 /// time (the CLI's `--model NAME`).
@@ -23,6 +25,10 @@ pub const MODELS: &[(&str, &str)] = &[
         <NegativeDamping as squeal_runtime::Model>::NAME,
         <NegativeDamping as squeal_runtime::Model>::DOC,
     ),
+    (
+        <WheelPair as squeal_runtime::Model>::NAME,
+        <WheelPair as squeal_runtime::Model>::DOC,
+    ),
 ];
 
 /// The model used when none is named.
@@ -35,6 +41,8 @@ pub fn with_model<V: ModelVisitor>(name: &str, v: V) -> Option<V::Output> {
         Some(v.visit::<SingleWheel>())
     } else if name == NegativeDamping::NAME {
         Some(v.visit::<NegativeDamping>())
+    } else if name == WheelPair::NAME {
+        Some(v.visit::<WheelPair>())
     } else {
         None
     }
@@ -57,6 +65,8 @@ mod tests {
     fn registry_finds_every_model_by_name() {
         assert_eq!(with_model("single_wheel", Describe), Some((8, 1, 55)));
         assert_eq!(with_model("negative_damping", Describe), Some((1, 0, 12)));
+        // 2 × 7 wheel DOFs + the shared y_lug; 2 wheel speeds; 55 − 3 shared + 2 × 3 own
+        assert_eq!(with_model("wheel_pair", Describe), Some((15, 2, 58)));
         assert_eq!(with_model("no_such_model", Describe), None);
         assert!(MODELS.iter().any(|(n, _)| *n == DEFAULT_MODEL));
         for (n, _) in MODELS {
@@ -98,6 +108,142 @@ mod tests {
             M::NAME
         );
         assert!(p.validate().is_ok());
+    }
+
+    /// The wheel pair's defaults: the embedded (resolved) text, the source file with its `base`
+    /// chain, and `Default` are the same parameter set; the lug is wheel_pair.toml's, the rest
+    /// single_wheel.toml's.
+    #[test]
+    fn wheel_pair_defaults_resolve_base_and_instance_tables() {
+        use squeal_runtime::params;
+        let d = <WheelPair as Model>::Params::default();
+        let text = WheelPair::default_toml().expect("embedded defaults");
+        assert!(
+            !text.lines().any(|l| l.trim_start().starts_with("base")),
+            "self-contained (no `base` key): {text}"
+        );
+        let from_text: wheel_pair::WheelPairParams =
+            params::load_toml(text, "embedded").expect("embedded text loads");
+        assert_eq!(from_text, d);
+        let dir = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("params");
+        let from_file: wheel_pair::WheelPairParams =
+            params::load_toml_file(dir.join("wheel_pair.toml")).expect("file loads");
+        assert_eq!(from_file, d);
+        let sw = <SingleWheel as Model>::Params::default();
+        assert_eq!((d.m_lug, d.C_lug, d.K_lug), (0.2, 20.0, 8.0e5));
+        assert_eq!(d.get("fore.d_e"), Some(sw.d_e));
+        assert_eq!(d.get("aft.K_rod"), Some(sw.K_rod));
+        assert_eq!(d.get("d_e"), None, "d_e exists per instance only");
+        assert_eq!(d.get("mu_brk"), Some(sw.mu_brk));
+        // instance tables override the shared value, whatever the order in the file
+        let mut p = d.clone();
+        params::apply_toml_text(
+            &mut p,
+            "[aft]\nd_e = 7.0\n[geometry]\nd_e = 9.0\n",
+            "t",
+            None,
+        )
+        .unwrap();
+        assert_eq!(
+            (p.get("fore.d_e"), p.get("aft.d_e")),
+            (Some(9.0), Some(7.0))
+        );
+        params::apply_set(&mut p, "d_e=6.5").unwrap();
+        assert_eq!(
+            (p.get("fore.d_e"), p.get("aft.d_e")),
+            (Some(6.5), Some(6.5))
+        );
+        params::apply_set(&mut p, "aft.d_e=7.25").unwrap();
+        assert_eq!(
+            (p.get("fore.d_e"), p.get("aft.d_e")),
+            (Some(6.5), Some(7.25))
+        );
+        let e = params::apply_toml_text(&mut p, "[aft]\nK_lug = 1.0\n", "t.toml", None)
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("t.toml:2")
+                && e.contains("`K_lug` cannot be set for instance `aft`")
+                && e.contains("R_e, d_e, K_rod"),
+            "{e}"
+        );
+        // the stamped full set reads back
+        let back: wheel_pair::WheelPairParams =
+            params::load_toml(&params::to_toml(&p), "stamp").unwrap();
+        assert_eq!(back, p);
+    }
+
+    /// Composition is exact: every row of the wheel pair's forces is the single-wheel row of
+    /// its instance (with that instance's own parameters and the shared y_lug), and the lug row
+    /// is Eq. 28 with both rod loads.
+    #[test]
+    fn wheel_pair_rows_are_single_wheel_rows() {
+        use squeal_runtime::Regime;
+        let mut p = <WheelPair as Model>::Params::default();
+        *p.get_mut("aft.d_e").unwrap() = 6.0;
+        *p.get_mut("fore.K_rod").unwrap() = 2.5e5;
+        let names: Vec<&str> = WheelPair::dofs().iter().map(|d| d.name).collect();
+        assert_eq!(names[0], "fore.x_s");
+        assert_eq!(names[7], "aft.x_s");
+        assert_eq!(names[14], "y_lug");
+        assert_eq!(&names[15..], &["fore.omega_w", "aft.omega_w"]);
+        let mut s = vec![0.0; WheelPair::N_STATE];
+        for (i, x) in s.iter_mut().enumerate() {
+            *x = 1e-3 * ((i * 7919 % 13) as f64 - 6.0);
+        }
+        s[30] = 41.0;
+        s[31] = 42.5;
+        let (mut f, mut r) = (vec![0.0; 15], vec![0.0; 2]);
+        for regime in [Regime::Linearized, Regime::Nonlinear] {
+            WheelPair::forces(&p, regime, &s, &mut f, &mut r);
+            let mut lug = -p.C_lug * s[15 + 14] - p.K_lug * s[14];
+            for (k, inst) in ["fore", "aft"].into_iter().enumerate() {
+                let mut sp = <SingleWheel as Model>::Params::default();
+                for info in <SingleWheel as Model>::Params::info() {
+                    let v = p
+                        .get(info.name)
+                        .or_else(|| p.get(&format!("{inst}.{}", info.name)))
+                        .unwrap();
+                    *sp.get_mut(info.name).unwrap() = v;
+                }
+                let mut ss = vec![0.0; 17];
+                for j in 0..7 {
+                    ss[j] = s[7 * k + j];
+                    ss[8 + j] = s[15 + 7 * k + j];
+                }
+                ss[7] = s[14];
+                ss[15] = s[29];
+                ss[16] = s[30 + k];
+                let (mut fs, mut rs) = (vec![0.0; 8], vec![0.0; 1]);
+                SingleWheel::forces(&sp, regime, &ss, &mut fs, &mut rs);
+                for j in 0..7 {
+                    assert!(
+                        (f[7 * k + j] - fs[j]).abs() <= 1e-12 * fs[j].abs().max(1.0),
+                        "{inst} row {j}: {} vs {}",
+                        f[7 * k + j],
+                        fs[j]
+                    );
+                }
+                assert!((r[k] - rs[0]).abs() <= 1e-12 * rs[0].abs().max(1.0));
+                let mut out = vec![0.0; SingleWheel::output_info().len()];
+                SingleWheel::outputs(&sp, regime, &ss, &mut out);
+                let i_rod = SingleWheel::output_info()
+                    .iter()
+                    .position(|o| o.name == "F_rod")
+                    .unwrap();
+                lug += out[i_rod];
+            }
+            assert!(
+                (f[14] - lug).abs() <= 1e-9 * lug.abs().max(1.0),
+                "Eq. 28: {} vs {lug}",
+                f[14]
+            );
+        }
+        let outs: Vec<&str> = WheelPair::output_info().iter().map(|o| o.name).collect();
+        assert!(
+            outs.contains(&"fore.F_rod") && outs.contains(&"aft.F_n"),
+            "{outs:?}"
+        );
     }
 
     #[test]

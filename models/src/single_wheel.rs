@@ -8,6 +8,8 @@ squeal_model_dsl::model! {
     pub model SingleWheel {
         name = "single_wheel";
         defaults = "params/single_wheel.toml";
+        // the text is also the wheel-and-brake component of `wheel_pair`
+        export single_wheel_component;
 
         params {
             // [geometry]

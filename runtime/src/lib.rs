@@ -14,6 +14,7 @@
 pub mod balance;
 pub mod eigen;
 pub mod equilibrium;
+pub mod family;
 pub mod integrate;
 pub mod jacobian;
 pub mod linearize;

@@ -7,6 +7,14 @@
 //! relative to the directory of the file that names it) and then applies this file's keys on top;
 //! base files may themselves have a base, up to [`MAX_BASE_DEPTH`] levels.
 //!
+//! Composite models (two instances of one sub-model, e.g. `wheel_pair`) name per-instance
+//! parameters `INSTANCE.NAME` (`fore.d_e`, `aft.d_e`). A table named after an instance (`[aft]`)
+//! holds that instance's parameters by their plain names (`[aft] d_e = 7.5` sets `aft.d_e`; the
+//! TOML dotted key `aft.d_e = 7.5` is the same thing). A plain name that is not a parameter but
+//! has per-instance copies (`d_e`) is the shared default and sets every copy. Within one file
+//! the plain keys are applied first and the instance tables after them, so `[aft]` overrides a
+//! shared value whatever the order in the file; a file's keys come after its `base`'s.
+//!
 //! Every error names the parameter, the file and the line ([`ParamError`]).
 
 use crate::model::{ParamInfo, ParamSet};
@@ -36,6 +44,16 @@ pub enum ParamError {
         line: usize,
         /// `"; did you mean `x`?"` or empty.
         suggestion: String,
+    },
+    /// A key in an instance table (`[aft]`) that is not a per-instance parameter.
+    /// `reason` says why and lists the instance's own parameters.
+    #[error("{origin}:{line}: `{key}` cannot be set for instance `{instance}`: {reason}")]
+    NotPerInstance {
+        key: String,
+        instance: String,
+        origin: String,
+        line: usize,
+        reason: String,
     },
     /// A key given twice in one file (tables are flattened, so keys must be unique across them).
     #[error("{origin}:{line}: parameter `{key}` is given twice (first at line {first_line}); keys must be unique across tables")]
@@ -146,6 +164,38 @@ pub fn closest_name(name: &str, info: &[ParamInfo]) -> Option<&'static str> {
         .map(|(_, n)| n)
 }
 
+/// Instance prefixes of a composite parameter set (`["fore", "aft"]` for names `fore.d_e`,
+/// `aft.d_e`), in first-appearance order; empty for a plain model.
+pub fn instance_prefixes<P: ParamSet>() -> Vec<&'static str> {
+    let mut out: Vec<&'static str> = Vec::new();
+    for i in P::info() {
+        if let Some((pre, _)) = i.name.split_once('.') {
+            if !out.contains(&pre) {
+                out.push(pre);
+            }
+        }
+    }
+    out
+}
+
+/// Set parameter `name` to `value`: the parameter itself, or — for a name with per-instance
+/// copies in a composite (`d_e` with `fore.d_e`, `aft.d_e`) — every copy. Returns the number of
+/// values set (0: no such parameter).
+pub fn set_value<P: ParamSet>(p: &mut P, name: &str, value: f64) -> usize {
+    if let Some(slot) = p.get_mut(name) {
+        *slot = value;
+        return 1;
+    }
+    let mut n = 0;
+    for pre in instance_prefixes::<P>() {
+        if let Some(slot) = p.get_mut(&format!("{pre}.{name}")) {
+            *slot = value;
+            n += 1;
+        }
+    }
+    n
+}
+
 fn suggestion<P: ParamSet>(name: &str) -> String {
     match closest_name(name, P::info()) {
         Some(n) => format!("; did you mean `{n}`?"),
@@ -248,7 +298,9 @@ fn apply_toml<P: ParamSet>(
         apply_file(p, &base_path, depth + 1)?;
     }
 
-    // (key, value, line) flattened one level, with duplicate detection.
+    let instances = instance_prefixes::<P>();
+    // (key, value, line) flattened one level, with duplicate detection; keys of an instance
+    // table are qualified (`[aft] d_e` -> `aft.d_e`).
     let mut seen: HashMap<String, usize> = HashMap::new();
     let mut entries: Vec<(String, toml_edit::Item, usize)> = Vec::new();
     let mut push = |k: &str, item: &toml_edit::Item, line: usize| -> Result<(), ParamError> {
@@ -288,13 +340,22 @@ fn apply_toml<P: ParamSet>(
                         reason: format!("`base` must be at the top level, not in [{k}]"),
                     });
                 }
-                push(k2, item2, line2)?;
+                if instances.contains(&k) {
+                    push(&format!("{k}.{k2}"), item2, line2)?;
+                } else {
+                    push(k2, item2, line2)?;
+                }
             }
         } else {
             push(k, item, line)?;
         }
     }
 
+    // plain keys (shared values) first, then instance-qualified keys
+    entries.sort_by_key(|(k, _, _)| {
+        k.split_once('.')
+            .is_some_and(|(pre, _)| instances.contains(&pre))
+    });
     for (k, item, line) in entries {
         let value = match (item.as_integer(), item.as_float()) {
             (Some(i), _) => i as f64,
@@ -308,14 +369,6 @@ fn apply_toml<P: ParamSet>(
                 })
             }
         };
-        let Some(slot) = p.get_mut(&k) else {
-            return Err(ParamError::UnknownKey {
-                suggestion: suggestion::<P>(&k),
-                key: k,
-                origin: origin.to_string(),
-                line,
-            });
-        };
         if !value.is_finite() {
             return Err(ParamError::NonFinite {
                 key: k,
@@ -324,12 +377,42 @@ fn apply_toml<P: ParamSet>(
                 value,
             });
         }
-        *slot = value;
+        if set_value(p, &k, value) > 0 {
+            continue;
+        }
+        if let Some((pre, member)) = k.split_once('.') {
+            if instances.contains(&pre) {
+                let allowed: Vec<&str> = P::info()
+                    .iter()
+                    .filter_map(|i| i.name.strip_prefix(pre)?.strip_prefix('.'))
+                    .collect();
+                let reason = if p.get(member).is_some() {
+                    format!("`{member}` is shared by all instances (set it outside the instance tables)")
+                } else {
+                    format!("the model has no parameter `{member}`")
+                };
+                return Err(ParamError::NotPerInstance {
+                    key: member.to_string(),
+                    instance: pre.to_string(),
+                    origin: origin.to_string(),
+                    line,
+                    reason: format!("{reason}; per-instance parameters: {}", allowed.join(", ")),
+                });
+            }
+        }
+        return Err(ParamError::UnknownKey {
+            suggestion: suggestion::<P>(&k),
+            key: k,
+            origin: origin.to_string(),
+            line,
+        });
     }
     Ok(())
 }
 
-/// Apply one `name=value` override (command-line `--set`). Does not validate: call
+/// Apply one `name=value` override (command-line `--set`); a shared name of per-instance
+/// parameters (`d_e` in a composite) sets every instance's copy ([`set_value`]), `aft.d_e=7.5`
+/// one. Does not validate: call
 /// [`validated`] after applying all overrides.
 pub fn apply_set<P: ParamSet>(p: &mut P, arg: &str) -> Result<(), ParamError> {
     let Some((name, value)) = arg.split_once('=') else {
@@ -354,13 +437,13 @@ pub fn apply_set<P: ParamSet>(p: &mut P, arg: &str) -> Result<(), ParamError> {
             name: name.to_string(),
         });
     }
-    let suggestion = suggestion::<P>(name);
-    let slot = p.get_mut(name).ok_or_else(|| ParamError::SetUnknown {
-        arg: arg.to_string(),
-        name: name.to_string(),
-        suggestion,
-    })?;
-    *slot = parsed;
+    if set_value(p, name, parsed) == 0 {
+        return Err(ParamError::SetUnknown {
+            arg: arg.to_string(),
+            name: name.to_string(),
+            suggestion: suggestion::<P>(name),
+        });
+    }
     Ok(())
 }
 

@@ -245,3 +245,129 @@ fn the_shipped_parameter_files_load_and_wheel_pair_follows_its_base() {
     let nd: AnyParams = load_toml_file(dir.join("negative_damping.toml")).unwrap();
     assert_eq!(nd.get("N"), Some(4.0), "integer value");
 }
+
+/// A composite parameter set as the DSL generates for `instance a = …; instance b = …; own d;`:
+/// one shared `k`, per-instance `a.d` and `b.d`.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+struct PairParams {
+    k: f64,
+    a_d: f64,
+    b_d: f64,
+}
+
+impl Default for PairParams {
+    fn default() -> Self {
+        PairParams {
+            k: 1.0,
+            a_d: 8.0,
+            b_d: 8.0,
+        }
+    }
+}
+
+const PAIR_INFO: &[squeal_runtime::ParamInfo] = &[
+    squeal_runtime::ParamInfo {
+        name: "k",
+        unit: "lb/in",
+        doc: "shared stiffness",
+        default: 1.0,
+        constraint: squeal_runtime::Constraint::Positive,
+    },
+    squeal_runtime::ParamInfo {
+        name: "a.d",
+        unit: "in",
+        doc: "a: offset",
+        default: 8.0,
+        constraint: squeal_runtime::Constraint::Finite,
+    },
+    squeal_runtime::ParamInfo {
+        name: "b.d",
+        unit: "in",
+        doc: "b: offset",
+        default: 8.0,
+        constraint: squeal_runtime::Constraint::Finite,
+    },
+];
+
+impl squeal_runtime::ParamSet for PairParams {
+    fn info() -> &'static [squeal_runtime::ParamInfo] {
+        PAIR_INFO
+    }
+    fn get(&self, name: &str) -> Option<f64> {
+        match name {
+            "k" => Some(self.k),
+            "a.d" => Some(self.a_d),
+            "b.d" => Some(self.b_d),
+            _ => None,
+        }
+    }
+    fn get_mut(&mut self, name: &str) -> Option<&mut f64> {
+        match name {
+            "k" => Some(&mut self.k),
+            "a.d" => Some(&mut self.a_d),
+            "b.d" => Some(&mut self.b_d),
+            _ => None,
+        }
+    }
+    fn validate(&self) -> Result<(), Vec<String>> {
+        Ok(())
+    }
+}
+
+#[test]
+fn instance_tables_and_shared_defaults_of_per_instance_parameters() {
+    use squeal_runtime::params::{apply_toml_text, instance_prefixes, set_value};
+    assert_eq!(instance_prefixes::<PairParams>(), ["a", "b"]);
+    // the instance table wins over the shared value, whatever their order in the file
+    let p: PairParams =
+        load_toml("[b]\nd = 7.0\n[geometry]\nd = 9.0\nk = 2.0\n", "p.toml").unwrap();
+    assert_eq!((p.k, p.a_d, p.b_d), (2.0, 9.0, 7.0));
+    // dotted keys are the same as a table
+    let p: PairParams = load_toml("a.d = 6.5\n", "p.toml").unwrap();
+    assert_eq!((p.a_d, p.b_d), (6.5, 8.0));
+    // a base's instance values are overridden by a shared value of the file naming it
+    let dir = tmpdir("pair");
+    std::fs::write(dir.join("base.toml"), "[a]\nd = 1.0\n").unwrap();
+    std::fs::write(dir.join("top.toml"), "base = \"base.toml\"\nd = 3.0\n").unwrap();
+    let p: PairParams = load_toml_file(dir.join("top.toml")).unwrap();
+    assert_eq!((p.a_d, p.b_d), (3.0, 3.0));
+    // errors: a shared parameter in an instance table, an unknown one, a duplicate
+    let e = load_toml::<PairParams>("[a]\nk = 2.0\n", "p.toml").unwrap_err();
+    assert!(
+        matches!(&e, ParamError::NotPerInstance { key, instance, line: 2, reason, .. }
+            if key == "k" && instance == "a" && reason.ends_with("per-instance parameters: d")),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("shared by all instances"), "{e}");
+    let e = load_toml::<PairParams>("[b]\nzz = 2.0\n", "p.toml").unwrap_err();
+    assert!(e.to_string().contains("no parameter `zz`"), "{e}");
+    // TOML itself forbids `a.d` twice (dotted key and table)
+    let e = load_toml::<PairParams>("a.d = 1.0\n[a]\nd = 2.0\n", "p.toml").unwrap_err();
+    assert!(matches!(e, ParamError::Syntax { .. }), "{e:?}");
+    let e = load_toml::<PairParams>("[x]\nd = 1.0\n[y]\nd = 2.0\n", "p.toml").unwrap_err();
+    assert!(matches!(e, ParamError::DuplicateKey { .. }), "{e:?}");
+    let e = load_toml::<PairParams>("[c]\nd = 2.0\n[x]\nq = 1\n", "p.toml").unwrap_err();
+    assert!(
+        matches!(&e, ParamError::UnknownKey { key, line: 4, .. } if key == "q"),
+        "plain table `[c]` is flattened (d = shared), q unknown: {e:?}"
+    );
+    // --set: shared name sets both copies, a qualified one a single copy
+    let mut p = PairParams::default();
+    apply_set(&mut p, "d=5").unwrap();
+    assert_eq!((p.a_d, p.b_d), (5.0, 5.0));
+    apply_set(&mut p, "b.d=4").unwrap();
+    assert_eq!((p.a_d, p.b_d), (5.0, 4.0));
+    assert!(matches!(
+        apply_set(&mut p, "c.d=4"),
+        Err(ParamError::SetUnknown { .. })
+    ));
+    assert_eq!(set_value(&mut p, "k", 3.0), 1);
+    assert_eq!(set_value(&mut p, "d", 2.0), 2);
+    assert_eq!(set_value(&mut p, "nope", 2.0), 0);
+    // the stamp (flat, `a.d = …` dotted keys) reads back
+    let q: PairParams = load_toml(&to_toml(&p), "stamp.toml").unwrap();
+    assert_eq!(p, q);
+    let mut r = PairParams::default();
+    apply_toml_text(&mut r, "[a]\nd = 0.5\n", "t", None).unwrap();
+    assert_eq!(r.a_d, 0.5);
+}

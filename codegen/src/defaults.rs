@@ -1,0 +1,332 @@
+//! Build-time resolution of a composite model's defaults file.
+//!
+//! The file may name a `base = "other.toml"` (relative to its own directory, followed first,
+//! up to [`MAX_DEPTH`] levels); its tables are flattened one level, except a table named after an
+//! instance (`[fore]`), whose keys are that instance's own parameters (`own d_e;` → `fore.d_e`).
+//! A plain key naming a per-instance parameter (`d_e = 8.0` in `[geometry]`) is the shared default
+//! and sets every instance's copy; within one file the plain keys are applied before the
+//! instance tables, and a file's keys after its base's. The resolved values become the
+//! composite's `Default` parameter values, and a self-contained TOML text of them (no `base`)
+//! is what the generated `default_toml()` returns.
+
+use crate::ast::{public_name, ConstraintKw, ModelDecl, QUAL_SEP};
+use crate::ctxt::Ctxt;
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+/// Maximum nesting of `base` files.
+pub const MAX_DEPTH: usize = 8;
+
+/// Line (1-based) of the first line assigning `key` at or after line `from`.
+fn key_line_from(text: &str, key: &str, from: usize) -> usize {
+    text.lines()
+        .enumerate()
+        .skip(from.saturating_sub(1))
+        .find(|(_, l)| {
+            l.trim_start()
+                .strip_prefix(key)
+                .is_some_and(|r| r.trim_start().starts_with('='))
+        })
+        .map(|(i, _)| i + 1)
+        .unwrap_or(0)
+}
+
+/// Line of the `[table]` header.
+fn table_line(text: &str, table: &str) -> usize {
+    let h = format!("[{table}]");
+    text.lines()
+        .position(|l| l.trim_start().starts_with(&h))
+        .map(|i| i + 1)
+        .unwrap_or(1)
+}
+
+struct Resolver<'a> {
+    decl: &'a ModelDecl,
+    instances: &'a [String],
+    cx: &'a Ctxt,
+    lit: &'a syn::LitStr,
+    files: Vec<PathBuf>,
+    /// (internal parameter name, value) in application order.
+    values: Vec<(String, f64)>,
+}
+
+impl Resolver<'_> {
+    fn has_param(&self, name: &str) -> bool {
+        self.decl.params.iter().any(|p| p.name == name)
+    }
+
+    fn err(&self, msg: String) {
+        self.cx.error_spanned_by(self.lit, msg);
+    }
+
+    fn file(&mut self, path: &Path, depth: usize) {
+        let shown = path.display().to_string();
+        if depth > MAX_DEPTH {
+            self.err(format!(
+                "defaults file `{shown}`: `base` files nested more than {MAX_DEPTH} levels deep (cycle?)"
+            ));
+            return;
+        }
+        let text = match std::fs::read_to_string(path) {
+            Ok(t) => t,
+            Err(e) => {
+                self.err(format!("cannot read the defaults file `{shown}`: {e} (paths are relative to the crate root, `base` paths to the file naming them)"));
+                return;
+            }
+        };
+        self.files.push(path.to_path_buf());
+        let table: toml::Table = match text.parse() {
+            Ok(t) => t,
+            Err(e) => {
+                self.err(format!("defaults file `{shown}` is not valid TOML: {e}"));
+                return;
+            }
+        };
+        if let Some(b) = table.get("base") {
+            match b.as_str() {
+                Some(f) => {
+                    let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
+                    self.file(&dir.join(f), depth + 1);
+                }
+                None => self.err(format!(
+                    "`{shown}` line {}: `base` must be a file name string",
+                    key_line_from(&text, "base", 1)
+                )),
+            }
+        }
+        // plain keys first, then instance tables
+        let mut plain: Vec<(String, &toml::Value, usize, Option<&str>)> = Vec::new();
+        let mut inst: Vec<(String, &toml::Value, usize, &str)> = Vec::new();
+        for (k, v) in &table {
+            if k == "base" {
+                continue;
+            }
+            match v {
+                toml::Value::Table(t) => {
+                    let start = table_line(&text, k);
+                    for (k2, v2) in t {
+                        let line = key_line_from(&text, k2, start);
+                        if self.instances.iter().any(|i| i == k) {
+                            inst.push((k2.clone(), v2, line, k.as_str()));
+                        } else {
+                            plain.push((k2.clone(), v2, line, Some(k.as_str())));
+                        }
+                    }
+                }
+                other => plain.push((k.clone(), other, key_line_from(&text, k, 1), None)),
+            }
+        }
+        let mut seen: Vec<String> = Vec::new();
+        for (key, value, line, table) in plain {
+            let place = match table {
+                Some(t) => format!("`{shown}` line {line}, table [{t}]"),
+                None => format!("`{shown}` line {line}"),
+            };
+            let Some(x) = self.number(&key, value, &place) else {
+                continue;
+            };
+            let targets: Vec<String> = if self.has_param(&key) {
+                vec![key.clone()]
+            } else {
+                self.instances
+                    .iter()
+                    .map(|i| format!("{i}{QUAL_SEP}{key}"))
+                    .filter(|n| self.has_param(n))
+                    .collect()
+            };
+            if targets.is_empty() {
+                self.err(format!(
+                    "unknown parameter `{key}` in the defaults file {place}; model `{}` has no parameter `{key}`",
+                    self.decl.ident
+                ));
+                continue;
+            }
+            if seen.contains(&key) {
+                self.err(format!(
+                    "key `{key}` appears twice in {place}; keys must be unique across tables"
+                ));
+                continue;
+            }
+            seen.push(key.clone());
+            for t in targets {
+                self.values.push((t, x));
+            }
+        }
+        for (key, value, line, i) in inst {
+            let place = format!("`{shown}` line {line}, table [{i}]");
+            let Some(x) = self.number(&key, value, &place) else {
+                continue;
+            };
+            let name = format!("{i}{QUAL_SEP}{key}");
+            if !self.has_param(&name) {
+                let own: Vec<String> = self
+                    .decl
+                    .params
+                    .iter()
+                    .filter_map(|p| {
+                        let n = p.name.to_string();
+                        n.strip_prefix(&format!("{i}{QUAL_SEP}"))
+                            .map(str::to_string)
+                    })
+                    .collect();
+                let why = if self.has_param(&key) {
+                    format!("`{key}` is shared by all instances (set it outside the instance tables, or declare `own {key};` in the model text)")
+                } else {
+                    format!("the model has no parameter `{key}`")
+                };
+                self.err(format!(
+                    "{place}: `{key}` cannot be set for instance `{i}`: {why}; per-instance parameters: {}",
+                    if own.is_empty() { "(none)".to_string() } else { own.join(", ") }
+                ));
+                continue;
+            }
+            if seen.contains(&name) {
+                self.err(format!("key `{key}` appears twice in {place}"));
+                continue;
+            }
+            seen.push(name.clone());
+            self.values.push((name, x));
+        }
+    }
+
+    fn number(&self, key: &str, v: &toml::Value, place: &str) -> Option<f64> {
+        match v {
+            toml::Value::Float(f) if f.is_finite() => Some(*f),
+            toml::Value::Integer(i) => Some(*i as f64),
+            toml::Value::Float(_) => {
+                self.err(format!("parameter `{key}` in {place} must be finite"));
+                None
+            }
+            _ => {
+                self.err(format!("parameter `{key}` in {place} must be a number"));
+                None
+            }
+        }
+    }
+}
+
+fn toml_float(x: f64) -> String {
+    let s = format!("{x:?}");
+    if s.contains(['.', 'e', 'E']) {
+        s
+    } else {
+        format!("{s}.0")
+    }
+}
+
+/// Resolve the defaults file `lit` (relative to `dir`) of the flattened composite `decl`,
+/// write the values into its parameter defaults, and return the self-contained TOML text and
+/// the files read. Errors (file, line, key) go to `cx`.
+pub fn resolve(
+    decl: &mut ModelDecl,
+    instances: &[String],
+    dir: &Path,
+    lit: &syn::LitStr,
+    cx: &Ctxt,
+) -> Option<(String, Vec<String>)> {
+    let rel = lit.value();
+    if Path::new(&rel).is_absolute() {
+        cx.error_spanned_by(
+            lit,
+            "the defaults path must be relative to the crate root (CARGO_MANIFEST_DIR), e.g. \"params/model.toml\"",
+        );
+        return None;
+    }
+    let mut r = Resolver {
+        decl,
+        instances,
+        cx,
+        lit,
+        files: Vec::new(),
+        values: Vec::new(),
+    };
+    r.file(&dir.join(&rel), 0);
+    let (values, files) = (r.values, r.files);
+    if cx.has_errors() {
+        return None;
+    }
+    for (name, x) in &values {
+        let p = decl
+            .params
+            .iter_mut()
+            .find(|p| p.name == name.as_str())
+            .expect("resolved to a parameter");
+        let ok = match p.constraint {
+            ConstraintKw::Positive => *x > 0.0,
+            ConstraintKw::NonNeg => *x >= 0.0,
+            ConstraintKw::Finite => true,
+        };
+        if !ok {
+            cx.error_spanned_by(
+                lit,
+                format!(
+                    "defaults file `{rel}` (or its base): `{}` = {x} violates the parameter's constraint ({})",
+                    public_name(name),
+                    match p.constraint {
+                        ConstraintKw::Positive => "positive",
+                        ConstraintKw::NonNeg => "nonneg",
+                        ConstraintKw::Finite => "finite",
+                    }
+                ),
+            );
+        }
+        p.default = *x;
+    }
+    let shown: Vec<String> = files
+        .iter()
+        .map(|f| f.strip_prefix(dir).unwrap_or(f).display().to_string())
+        .collect();
+    let mut text = String::new();
+    let source = match shown.split_first() {
+        Some((top, [])) => top.clone(),
+        Some((top, bases)) => format!("{top} (base: {})", bases.join(" <- ")),
+        None => rel.clone(),
+    };
+    let _ = writeln!(
+        text,
+        "# Default parameters of model `{}`, resolved at build time from\n# {source}:\n# shared parameters, then one table per instance with its own parameters. Units: lb, in, s, rad.",
+        decl.name.as_ref().map(|n| n.value()).unwrap_or_default(),
+    );
+    let line = |text: &mut String, key: &str, p: &crate::ast::ParamDecl| {
+        let _ = writeln!(
+            text,
+            "{key} = {}  # {}, {}",
+            toml_float(p.default),
+            p.unit.value(),
+            p.docs.join(" ").replace('\n', " ")
+        );
+    };
+    for p in decl
+        .params
+        .iter()
+        .filter(|p| !p.name.to_string().contains(QUAL_SEP))
+    {
+        line(&mut text, &p.name.to_string(), p);
+    }
+    for i in instances {
+        let pre = format!("{i}{QUAL_SEP}");
+        let own: Vec<_> = decl
+            .params
+            .iter()
+            .filter(|p| p.name.to_string().starts_with(&pre))
+            .collect();
+        if own.is_empty() {
+            continue;
+        }
+        let _ = writeln!(text, "\n[{i}]");
+        for p in own {
+            let n = p.name.to_string();
+            line(&mut text, &n[pre.len()..], p);
+        }
+    }
+    let files = files
+        .iter()
+        .map(|f| {
+            std::fs::canonicalize(f)
+                .unwrap_or_else(|_| f.clone())
+                .display()
+                .to_string()
+        })
+        .collect();
+    Some((text, files))
+}
