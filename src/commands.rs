@@ -682,8 +682,17 @@ pub fn cmd_modes(
             } else {
                 dominant_dofs(&set.dofs, &amp)
             };
+            let family_text = m.family.as_ref().map_or(String::new(), |f| {
+                format!(
+                    "  [{}: θ_s phase {:+.0}°{}]",
+                    f.label,
+                    f.theta_phase_deg,
+                    f.lug_load
+                        .map_or(String::new(), |l| format!(", lug load {l:.4e} lb/unit"))
+                )
+            });
             text.push_str(&format!(
-                "  mode {}: {:9.3} Hz  re {:+.4e} 1/s  ζ {:+.5}  {}  dominant DOFs {}{}\n",
+                "  mode {}: {:9.3} Hz  re {:+.4e} 1/s  ζ {:+.5}  {}  dominant DOFs {}{}{}\n",
                 j + 1,
                 m.eigen.freq_hz,
                 m.eigen.re,
@@ -703,7 +712,8 @@ pub fn cmd_modes(
                     " (by kinetic energy)"
                 } else {
                     ""
-                }
+                },
+                family_text
             ));
             let shape = plot::ModeShape {
                 title: format!(
@@ -732,6 +742,12 @@ pub fn cmd_modes(
             jm.push(json!({
                 "eigenvalue": m.eigen,
                 "dominant_dofs": dominant,
+                "family": m.family.as_ref().map(|f| json!({
+                    "family": f.label,
+                    "theta_phase_deg": f.theta_phase_deg,
+                    "lug_load": f.lug_load,
+                    "lug_ratio": f.lug_ratio,
+                })),
                 "shape": set.dofs.iter().zip(amp.iter().zip(&phase)).enumerate().map(|(i, ((n, u), (a, p)))| json!({
                     "dof": n, "unit": u, "amplitude": a, "phase_deg": p,
                     "kinetic_energy_share": m.energy.get(i).map_or(Value::Null, |e| finite_or_null(*e)),
@@ -1244,16 +1260,19 @@ mod tests {
                         eigen: e[0],
                         shape: vec![(1.0, 0.0), (0.0, 0.5), (0.1, 0.0)],
                         energy: Vec::new(),
+                        family: None,
                     },
                     Mode {
                         eigen: e[1],
                         shape: vec![(1.0, 0.0), (0.0, -0.5), (0.1, 0.0)],
                         energy: Vec::new(),
+                        family: None,
                     },
                     Mode {
                         eigen: e[2],
                         shape: vec![(0.0, 0.0), (0.0, 0.0), (1.0, 0.0)],
                         energy: Vec::new(),
+                        family: None,
                     },
                 ],
                 normalization: String::new(),

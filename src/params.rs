@@ -49,9 +49,11 @@ pub fn parse_params_toml<P: ParamSet>(text: &str, origin: &str) -> Result<P, Str
 /// closest parameter names.
 pub fn apply_overrides<P: ParamSet>(params: &mut P, sets: &[Assignment]) -> Result<(), CliError> {
     for a in sets {
-        match params.get_mut(&a.name) {
-            Some(slot) => *slot = a.value,
-            None => {
+        // `set_value` also sets every instance's copy of a per-instance parameter of a
+        // composed model (`d_e` sets `fore.d_e` and `aft.d_e`).
+        match squeal_runtime::params::set_value(params, &a.name, a.value) {
+            n if n > 0 => {}
+            _ => {
                 let names: Vec<&str> = P::info().iter().map(|i| i.name).collect();
                 return Err(CliError::input(format!(
                     "--set `{}={}`: the model has no parameter `{}`{}",
@@ -68,7 +70,10 @@ pub fn apply_overrides<P: ParamSet>(params: &mut P, sets: &[Assignment]) -> Resu
 
 /// Check that `name` is a parameter of `P` (for `--x`, `--y`, `--param`); `flag` for messages.
 pub fn check_param_name<P: ParamSet>(flag: &str, name: &str) -> Result<(), CliError> {
-    if P::info().iter().any(|i| i.name == name) {
+    let known = P::info()
+        .iter()
+        .any(|i| i.name == name || i.name.split_once('.').is_some_and(|(_, rest)| rest == name));
+    if known {
         Ok(())
     } else {
         let names: Vec<&str> = P::info().iter().map(|i| i.name).collect();

@@ -19,6 +19,7 @@ use std::sync::OnceLock;
 
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use crate::contour::contour_segments;
 
@@ -290,6 +291,10 @@ pub struct StabilityMap {
     /// Frequency of the least stable mode at each grid point (Hz); drawn only where
     /// `max_real > 0`.
     pub freq_hz: Vec<f64>,
+    /// Mode family of the most unstable mode at each grid point for a fore/aft pair model
+    /// (`in-phase`, `out-of-phase`, `localized`); empty for single-instance models. Marked on
+    /// the frequency panel: `O` out-of-phase, `I` in-phase, `L` localized.
+    pub family: Vec<Option<&'static str>>,
 }
 
 /// Width and height of the stability-map figure (px).
@@ -333,6 +338,17 @@ struct Heat<'a> {
     bar: (f64, f64),
     bar_color: Box<dyn Fn(f64) -> RGBColor + 'a>,
     note: Option<String>,
+    /// Letters drawn at cell centres (mode family), `None` = none.
+    marks: Option<Vec<Option<&'static str>>>,
+}
+
+/// One-letter mark of a mode family on the map.
+fn family_mark(f: &str) -> &'static str {
+    match f {
+        "out-of-phase" => "O",
+        "in-phase" => "I",
+        _ => "L",
+    }
 }
 
 fn draw_map<DB: DrawingBackend>(root: &DrawingArea<DB, Shift>, d: &StabilityMap) -> DrawResult
@@ -370,6 +386,7 @@ where
         bar: (lo, hi),
         bar_color: Box::new(move |v| diverging_color(nm.t(v))),
         note: None,
+        marks: None,
     };
     draw_heat_panel(&left, d, &real, &boundary)?;
 
@@ -394,9 +411,19 @@ where
         color: Box::new(move |f| Some(scale(f))),
         bar: (flo, fhi),
         bar_color: Box::new(scale),
-        note: frange
-            .is_none()
-            .then(|| "no unstable grid point".to_string()),
+        note: if frange.is_none() {
+            Some("no unstable grid point".to_string())
+        } else if d.family.iter().any(Option::is_some) {
+            Some("mode family: O out-of-phase, I in-phase, L localized".to_string())
+        } else {
+            None
+        },
+        marks: (d.family.len() == n_cells(d)).then(|| {
+            d.family
+                .iter()
+                .map(|f| f.map(family_mark))
+                .collect::<Vec<_>>()
+        }),
     };
     let masked: Vec<f64> = d
         .max_real
@@ -416,6 +443,10 @@ where
     };
     draw_heat_panel(&right, d, &freq, &boundary)?;
     Ok(())
+}
+
+fn n_cells(d: &StabilityMap) -> usize {
+    d.xs.len() * d.ys.len()
 }
 
 fn draw_heat_panel<DB: DrawingBackend>(
@@ -467,6 +498,21 @@ where
         ));
     }
     chart.draw_series(cells)?;
+    if let Some(marks) = &h.marks {
+        let mut texts = Vec::new();
+        for (k, m) in marks.iter().enumerate() {
+            if let Some(m) = m {
+                let (ix, iy) = (k % nx, k / nx);
+                texts.push(Text::new(
+                    m.to_string(),
+                    (d.xs[ix], d.ys[iy]),
+                    TextStyle::from((FAMILY, 12).into_font())
+                        .pos(Pos::new(HPos::Center, VPos::Center)),
+                ));
+            }
+        }
+        chart.draw_series(texts)?;
+    }
     chart.draw_series(
         boundary
             .iter()
@@ -1147,6 +1193,7 @@ mod tests {
             ys,
             max_real,
             freq_hz: freq,
+            family: Vec::new(),
         }
     }
 

@@ -101,6 +101,9 @@ pub struct PointSummary {
     /// The primary operating point of its grid point: `max_real`, `freq_hz`, `unstable` of a
     /// grid point are its values (all points' if none is marked).
     pub primary: bool,
+    /// Family of the most unstable mode of a two-instance model (`in-phase`, `out-of-phase`,
+    /// `localized`) at an unstable point; `None` otherwise.
+    pub family: Option<&'static str>,
 }
 
 impl From<&OperatingPoint> for PointSummary {
@@ -109,6 +112,7 @@ impl From<&OperatingPoint> for PointSummary {
             residual: p.residual,
             eigenvalues: p.eigenvalues.clone(),
             primary: p.primary,
+            family: None,
         }
     }
 }
@@ -133,6 +137,9 @@ pub struct GridSummary {
     /// Largest Eq. 35 residual among the operating points.
     #[serde(serialize_with = "ser_f64")]
     pub max_residual: f64,
+    /// Family of the most unstable mode for a fore/aft pair model (`in-phase`,
+    /// `out-of-phase`, `localized`); empty when stable or for single-instance models.
+    pub family: Option<&'static str>,
 }
 
 impl GridPoint {
@@ -140,6 +147,7 @@ impl GridPoint {
         let mut best: Option<Eigen> = None;
         let mut unstable = false;
         let mut max_residual = f64::NAN;
+        let mut family = None;
         let any_primary = self.points.iter().any(|p| p.primary);
         for p in &self.points {
             max_residual = if max_residual.is_nan() {
@@ -154,6 +162,7 @@ impl GridPoint {
                 let e = p.eigenvalues[i];
                 if best.is_none_or(|b| e.re > b.re) {
                     best = Some(e);
+                    family = p.family;
                 }
             }
             unstable |= is_unstable(&p.eigenvalues);
@@ -165,17 +174,19 @@ impl GridPoint {
             damping_ratio: best.map_or(f64::NAN, |e| e.damping_ratio),
             unstable,
             max_residual,
+            family: if unstable { family } else { None },
         }
     }
 }
 
-const SUMMARY_COLUMNS: [&str; 6] = [
+const SUMMARY_COLUMNS: [&str; 7] = [
     "n_operating_points",
     "max_real",
     "freq_hz",
     "damping_ratio",
     "unstable",
     "max_residual",
+    "family",
 ];
 
 fn summary_cells(s: &GridSummary) -> Vec<Cell> {
@@ -186,6 +197,7 @@ fn summary_cells(s: &GridSummary) -> Vec<Cell> {
         s.damping_ratio.into(),
         s.unstable.into(),
         s.max_residual.into(),
+        s.family.unwrap_or("").into(),
     ]
 }
 
@@ -236,6 +248,11 @@ impl MapResult {
             ys: self.y.values(),
             max_real: s.iter().map(|s| s.max_real).collect(),
             freq_hz: s.iter().map(|s| s.freq_hz).collect(),
+            family: if s.iter().any(|s| s.family.is_some()) {
+                s.iter().map(|s| s.family).collect()
+            } else {
+                Vec::new()
+            },
         }
     }
 
@@ -336,6 +353,23 @@ pub struct Mode {
     /// first-order states), unit-consistent across translations and rotations; empty when
     /// unknown. Names the dominant DOFs.
     pub energy: Vec<f64>,
+    /// Mode family of a model with two instances (fore/aft wheel pair), else `None`.
+    pub family: Option<ModeFamily>,
+}
+
+/// In-phase / out-of-phase classification of a mode of a two-instance model (issue 5),
+/// from `squeal_runtime::family`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModeFamily {
+    /// `in-phase`, `out-of-phase` or `PREFIX-only`.
+    pub label: String,
+    /// Phase of the second brake's θ_s relative to the first's (deg).
+    pub theta_phase_deg: f64,
+    /// Centre-lug load amplitude |F̂_rod,fore + F̂_rod,aft| per unit mode amplitude (lb), with
+    /// the mode scaled so its largest displacement component is 1.
+    pub lug_load: Option<f64>,
+    /// `lug_load / (|F̂_rod,fore| + |F̂_rod,aft|)`: 1 when the rod loads add, 0 when they cancel.
+    pub lug_ratio: Option<f64>,
 }
 
 /// Modes at one operating point.
@@ -606,6 +640,7 @@ mod tests {
             residual,
             eigenvalues: eigs.iter().map(|&(r, i)| Eigen::new(r, i)).collect(),
             primary: false,
+            family: None,
         }
     }
 

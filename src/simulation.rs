@@ -1145,7 +1145,7 @@ pub fn ensemble<M: Model>(
     range: &RangeSpec,
     progress: &Progress,
 ) -> Result<Vec<EnsembleMember>, CliError> {
-    if p.clone().get_mut(&range.name).is_none() {
+    if squeal_runtime::params::set_value(&mut p.clone(), &range.name, 0.0) == 0 {
         let names: Vec<&str> = M::Params::info().iter().map(|i| i.name).collect();
         return Err(CliError::input(format!(
             "--ensemble `{range}`: the model has no parameter `{}`{}",
@@ -1161,9 +1161,7 @@ pub fn ensemble<M: Model>(
         .into_par_iter()
         .map(|v| {
             let mut q = p.clone();
-            if let Some(x) = q.get_mut(&range.name) {
-                *x = v;
-            }
+            squeal_runtime::params::set_value(&mut q, &range.name, v);
             let r = crate::params::validate(&q)
                 .and_then(|_| simulate_one::<M>(&q, &one, &mut NullSink, &hidden, false));
             progress.inc(1);

@@ -69,7 +69,10 @@ use squeal_runtime::{DofKind, Model, ParamSet, Regime};
 
 use crate::error::CliError;
 use crate::progress::Progress;
-use crate::report::{Eigen, GridPoint, Mode, ModesResult, OperatingPoint, PointSummary};
+use crate::report::{
+    is_unstable, least_stable, Eigen, GridPoint, Mode, ModeFamily, ModesResult, OperatingPoint,
+    PointSummary,
+};
 use crate::spec::RangeSpec;
 
 /// Multi-start range of each first-order state, as fractions of its nominal value.
@@ -318,6 +321,26 @@ impl<M: Model> Engine<M> {
         Ok(pairs_once(vals))
     }
 
+    /// Family (`in-phase` / `out-of-phase` / `localized`) of the eigenvalue `e` at `state` for a
+    /// two-instance model (issue 5; `squeal_runtime::family`), `None` for other models or when
+    /// its mode shape cannot be computed. Rebuilds the state matrix and one eigenvector.
+    pub fn family_of(&mut self, state: &[f64], e: &Eigen) -> Option<&'static str> {
+        let names: Vec<&str> = M::dofs().iter().map(|d| d.name).collect();
+        let pre = squeal_runtime::family::instance_pair(&names)?;
+        let n = M::N_STATE;
+        self.solver
+            .ws
+            .jacobian(Regime::Linearized, state, &mut self.a)
+            .ok()?;
+        let (v, _) = eigenvector(&self.a, n, C64::new(e.re, e.im), VECTOR_TOL).ok()?;
+        let info = squeal_runtime::family::classify(v.as_slice(), &names, pre, None).ok()?;
+        Some(match info.family {
+            squeal_runtime::family::Family::InPhase => "in-phase",
+            squeal_runtime::family::Family::OutOfPhase => "out-of-phase",
+            squeal_runtime::family::Family::Localized(_) => "localized",
+        })
+    }
+
     /// The largest real part and the frequency of that eigenvalue at `state` without building
     /// the eigenvalue list (the map's hot path).
     pub fn max_real(&mut self, state: &[f64]) -> Result<(f64, f64), CliError> {
@@ -389,10 +412,28 @@ impl<M: Model> Engine<M> {
                     .map(|v| if total > 0.0 { v / total } else { 0.0 })
                     .collect()
             };
+            let names: Vec<&str> = M::dofs().iter().map(|d| d.name).collect();
+            let family = squeal_runtime::family::instance_pair(&names).and_then(|pre| {
+                let info = squeal_runtime::family::classify_mode::<M>(
+                    self.solver.ws.params(),
+                    &p.state,
+                    v.as_slice(),
+                    pre,
+                    "F_rod",
+                )
+                .ok()?;
+                Some(ModeFamily {
+                    label: info.family.label(pre),
+                    theta_phase_deg: info.theta_phase_deg,
+                    lug_load: info.loads.as_ref().map(|l| l.lug),
+                    lug_ratio: info.loads.as_ref().map(|l| l.lug_ratio),
+                })
+            });
             modes.push(Mode {
                 eigen: *e,
                 shape: normalize_per_kind::<M>(&comps),
                 energy,
+                family,
             });
         }
         Ok(ModesResult {
@@ -732,12 +773,9 @@ pub fn modes<M: Model>(p: &M::Params) -> Result<Vec<ModesResult>, CliError> {
 }
 
 fn set_param<P: ParamSet>(p: &mut P, name: &str, v: f64) -> Result<(), CliError> {
-    match p.get_mut(name) {
-        Some(s) => {
-            *s = v;
-            Ok(())
-        }
-        None => Err(CliError::input(format!(
+    match squeal_runtime::params::set_value(p, name, v) {
+        n if n > 0 => Ok(()),
+        _ => Err(CliError::input(format!(
             "the model has no parameter `{name}`"
         ))),
     }
@@ -838,16 +876,26 @@ pub fn grid_point<M: Model>(
         (Count::Reduced, None) => engine.others_near(&primary),
     };
     let mut points = Vec::with_capacity(1 + others.len());
+    let eigenvalues = engine.eigenvalues(&primary.state)?;
+    // The family of the most unstable mode (two-instance models only; one eigenvector at
+    // unstable points).
+    let family = if is_unstable(&eigenvalues) {
+        least_stable(&eigenvalues).and_then(|i| engine.family_of(&primary.state, &eigenvalues[i]))
+    } else {
+        None
+    };
     points.push(PointSummary {
         residual: primary.residual_rel,
-        eigenvalues: engine.eigenvalues(&primary.state)?,
+        eigenvalues,
         primary: true,
+        family,
     });
     for q in &others {
         points.push(PointSummary {
             residual: q.residual_rel,
             eigenvalues: engine.eigenvalues(&q.state)?,
             primary: false,
+            family: None,
         });
     }
     std::mem::swap(&mut w.last, &mut w.before);
