@@ -1,7 +1,8 @@
 //! A 100 × 100 single_wheel stability map (P_net 100…3000 psi × mu_brk 0.1…0.7) as
 //! `squeal map` computes it: primary operating point by continuation along each row, Jacobian
 //! and all eigenvalues, on a rayon pool of 1 and of 2 threads; and the CLI's default mode, which
-//! also counts further operating points by the rate scan (`Engine::others_near`).
+//! also counts further operating points by the rate scan (`Engine::others_near`). The same
+//! 100 × 100 map of the 32-state wheel_pair model on 2 threads (issue 5 target: ≤ 1 s).
 //!
 //! Run: `CARGO_TARGET_DIR=… cargo bench --bench map -- --warm-up-time 1 --measurement-time 3`
 
@@ -9,7 +10,7 @@ use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use squeal::progress::Progress;
 use squeal::spec::parse_range;
 use squeal::stability::{map, Count};
-use squeal_models::SingleWheel;
+use squeal_models::{SingleWheel, WheelPair};
 use squeal_runtime::Model;
 
 fn bench(c: &mut Criterion) {
@@ -43,6 +44,25 @@ fn bench(c: &mut Criterion) {
             });
         }
     }
+    let origin = squeal::params::embedded_origin(WheelPair::NAME);
+    let wp: <WheelPair as Model>::Params = squeal::params::resolve_with_defaults(
+        WheelPair::default_toml().map(|t| (t, origin.as_str())),
+        None,
+        &[],
+    )
+    .unwrap();
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    g.bench_function("wheel_pair_cli_default_2_threads", |b| {
+        b.iter(|| {
+            pool.install(|| {
+                let v = map::<WheelPair>(&wp, &x, &y, Count::Reduced, &Progress::hidden()).unwrap();
+                black_box(v.len())
+            })
+        })
+    });
     g.finish();
 }
 
