@@ -1433,11 +1433,11 @@ mod tests {
         let rows = data_lines(&csv);
         assert_eq!(
             rows[0],
-            "P_net,mu_brk,n_operating_points,max_real,freq_hz,damping_ratio,unstable,max_residual"
+            "P_net,mu_brk,n_operating_points,max_real,freq_hz,damping_ratio,unstable,max_residual,family"
         );
         assert_eq!(rows.len(), 1 + 108);
         assert_eq!(
-            rows[1], "100,0.1,0,,,,0,",
+            rows[1], "100,0.1,0,,,,0,,",
             "grid point without operating point: empty fields"
         );
         // Row for (ix=1, iy=0): P_net = 100 + 2900/11, mu_brk = 0.1 → stable, max_real < 0.

@@ -703,7 +703,8 @@ mod tests {
                 "freq_hz",
                 "damping_ratio",
                 "unstable",
-                "max_residual"
+                "max_residual",
+                "family"
             ]
         );
         assert_eq!(t.rows.len(), 6);
