@@ -309,16 +309,21 @@ impl<M: Model> Engine<M> {
     /// All eigenvalues of the state matrix (Eq. 39) at `state`, one per conjugate pair
     /// (im ≥ 0), least stable first. No allocation besides the result.
     pub fn eigenvalues(&mut self, state: &[f64]) -> Result<Vec<Eigen>, CliError> {
+        Ok(pairs_once(self.spectrum(state)?))
+    }
+
+    /// Build the state matrix (Eq. 39) at `state` into `self.a` and return all its
+    /// eigenvalues (balanced Francis QR), the shared step of [`Self::eigenvalues`] and
+    /// [`Self::max_real`].
+    fn spectrum(&mut self, state: &[f64]) -> Result<&[C64], CliError> {
         let n = M::N_STATE;
         self.solver
             .ws
             .jacobian(Regime::Linearized, state, &mut self.a)
             .map_err(eval_err)?;
-        let vals = self
-            .eig
+        self.eig
             .eigenvalues(&self.a, n)
-            .map_err(|e| CliError::analysis(format!("{}: eigenvalues: {e}", M::NAME)))?;
-        Ok(pairs_once(vals))
+            .map_err(|e| CliError::analysis(format!("{}: eigenvalues: {e}", M::NAME)))
     }
 
     /// Family (`in-phase` / `out-of-phase` / `localized`) of the eigenvalue `e` at `state` for a
@@ -344,16 +349,8 @@ impl<M: Model> Engine<M> {
     /// The largest real part and the frequency of that eigenvalue at `state` without building
     /// the eigenvalue list (the map's hot path).
     pub fn max_real(&mut self, state: &[f64]) -> Result<(f64, f64), CliError> {
-        let n = M::N_STATE;
-        self.solver
-            .ws
-            .jacobian(Regime::Linearized, state, &mut self.a)
-            .map_err(eval_err)?;
-        let vals = self
-            .eig
-            .eigenvalues(&self.a, n)
-            .map_err(|e| CliError::analysis(format!("{}: eigenvalues: {e}", M::NAME)))?;
-        let best = vals
+        let best = self
+            .spectrum(state)?
             .iter()
             .max_by(|a, b| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im)))
             .copied()
