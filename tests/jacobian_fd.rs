@@ -187,3 +187,77 @@ fn dual_jacobian_equals_finite_differences_for_every_model() {
         assert!(worst <= 1e-6);
     }
 }
+
+/// `Model::forces_prepared` (the Workspace's hot path, parameter-only constants computed once by
+/// `Model::prepare`) gives the same bits as `Model::forces`, in f64 and in dual numbers.
+struct PreparedCheck {
+    seed: u64,
+    states: usize,
+}
+
+impl ModelVisitor for PreparedCheck {
+    /// number of prepared constants of the model
+    type Output = usize;
+    fn visit<M: Model>(self) -> usize {
+        let mut rng = Rng(self.seed);
+        let mut n_prepared = 0;
+        for _ in 0..self.states {
+            let p: M::Params = random_params(&mut rng);
+            let c = M::prepare(&p);
+            n_prepared = c.len();
+            let s = random_state::<M>(&p, &mut rng);
+            let j = (rng.next() * M::N_STATE as f64) as usize;
+            let sd: Vec<Dual64> = s
+                .iter()
+                .enumerate()
+                .map(|(k, &v)| Dual64::new(v, if k == j { 1.0 } else { 0.0 }))
+                .collect();
+            for regime in [Regime::Linearized, Regime::Nonlinear] {
+                let (mut f, mut r) = (vec![0.0; M::N2], vec![0.0; M::N1]);
+                let (mut fp, mut rp) = (vec![1.0; M::N2], vec![1.0; M::N1]);
+                M::forces(&p, regime, &s, &mut f, &mut r);
+                M::forces_prepared(&p, &c, regime, &s, &mut fp, &mut rp);
+                let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                assert_eq!(bits(&f), bits(&fp), "{} {regime:?} forces", M::NAME);
+                assert_eq!(bits(&r), bits(&rp), "{} {regime:?} rates", M::NAME);
+                let z = Dual64::from(0.0);
+                let (mut fd, mut rd) = (vec![z; M::N2], vec![z; M::N1]);
+                let (mut fdp, mut rdp) = (vec![z; M::N2], vec![z; M::N1]);
+                M::forces(&p, regime, &sd, &mut fd, &mut rd);
+                M::forces_prepared(&p, &c, regime, &sd, &mut fdp, &mut rdp);
+                let dbits = |v: &[Dual64]| {
+                    v.iter()
+                        .map(|x| (x.re.to_bits(), x.eps.to_bits()))
+                        .collect::<Vec<_>>()
+                };
+                assert_eq!(
+                    dbits(&fd),
+                    dbits(&fdp),
+                    "{} {regime:?} dual forces",
+                    M::NAME
+                );
+                assert_eq!(dbits(&rd), dbits(&rdp), "{} {regime:?} dual rates", M::NAME);
+            }
+        }
+        n_prepared
+    }
+}
+
+#[test]
+fn prepared_forces_equal_forces_bit_for_bit_for_every_model() {
+    for (k, (name, _)) in MODELS.iter().enumerate() {
+        let n = with_model(
+            name,
+            PreparedCheck {
+                seed: 2000 + k as u64,
+                states: 60,
+            },
+        )
+        .expect("registered model");
+        eprintln!("{name}: {n} prepared constants");
+        // the contact models hoist their annulus coefficients (Eqs. 11-13) and K/C entries
+        if name.contains("wheel") {
+            assert!(n >= 20, "{name}: only {n} prepared constants");
+        }
+    }
+}

@@ -11,6 +11,7 @@ use crate::symbolic::annulus::{self, Integrals};
 use crate::symbolic::poly::{Atom, Coef, Poly, Rational};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
+use std::cell::RefCell;
 
 /// Table of the parameter-only sub-expressions ("atoms") of a stress polynomial's coefficients.
 #[derive(Default, Debug)]
@@ -153,22 +154,27 @@ fn signed_sum(terms: Vec<(bool, TokenStream)>, zero: TokenStream) -> TokenStream
     quote!((#out))
 }
 
-/// `tanh(u)` of a `D` value that stays finite for any `u`: num-dual evaluates tanh through
-/// cosh, whose overflow (|u| ≳ 710, e.g. a sliding speed far above its regularization width)
-/// would make the derivative NaN. For |u| > 20, tanh(u) = ±1 to f64 precision and its
-/// derivative 4e^{−2|u|} < 2e−17 is dropped.
+/// `tanh(u)` of a `D` value through `squeal_runtime::elementary::tanh_d`: no libm call where
+/// |u| > 20 (tanh = ±1 to f64 precision), one `tanh` and closed-form derivatives otherwise, and
+/// finite derivatives for any `u` — num-dual evaluates tanh through cosh, whose overflow
+/// (|u| ≳ 710, e.g. a sliding speed far above its regularization width) would make the
+/// derivative NaN.
 fn safe_tanh(u: TokenStream) -> TokenStream {
-    let dual = dual_path();
-    quote!({
-        let __u: D = #u;
-        if __u > 20.0 {
-            D::from(1.0f64)
-        } else if __u < -20.0 {
-            D::from(-1.0f64)
-        } else {
-            #dual::tanh(&__u)
-        }
-    })
+    quote!(::squeal_runtime::elementary::tanh_d::<D>(#u))
+}
+
+/// Whether a state-dependent expression evaluates a transcendental function (worth a branch
+/// that skips it when a parameter-only factor is zero).
+fn has_call(e: &TExpr) -> bool {
+    if e.ty == Ty::Const {
+        return false;
+    }
+    match &e.kind {
+        TKind::Num(_) | TKind::Ref(_) => false,
+        TKind::Call(f, a) => !matches!(f, Func::Abs) || has_call(a),
+        TKind::Neg(a) | TKind::Pow(a, _) => has_call(a),
+        TKind::Bin(_, a, b) => has_call(a) || has_call(b),
+    }
 }
 
 /// `a * b * …` of a non-empty list.
@@ -188,11 +194,54 @@ fn dual_path() -> TokenStream {
 }
 
 /// The expression emitter of one model.
+///
+/// In *prepared* mode ([`Emitter::prepared`]) every parameter-only compound sub-expression of
+/// the force code (the contact coefficients `c·K_j·A_k` of Eqs. 11–13, the entries of K and C,
+/// parameter-only `let`s, …) becomes a read `__pc[i]` of the constants that the generated
+/// `Model::prepare` computes once per parameter set; the slots are recorded as they are met.
 pub struct Emitter<'a> {
     pub m: &'a Model,
+    slots: Option<RefCell<Vec<(String, TokenStream)>>>,
 }
 
 impl<'a> Emitter<'a> {
+    /// The plain emitter: parameter-only expressions are computed where they are used.
+    pub fn new(m: &'a Model) -> Self {
+        Emitter { m, slots: None }
+    }
+
+    /// The emitter of `forces_prepared`: parameter-only compound expressions become slots.
+    pub fn prepared(m: &'a Model) -> Self {
+        Emitter {
+            m,
+            slots: Some(RefCell::new(Vec::new())),
+        }
+    }
+
+    /// In prepared mode, the read of the slot holding the f64 value `plain` (structurally equal
+    /// values share a slot); otherwise `plain` itself.
+    fn slot(&self, key: String, plain: TokenStream) -> TokenStream {
+        let Some(slots) = &self.slots else {
+            return plain;
+        };
+        let mut slots = slots.borrow_mut();
+        let i = match slots.iter().position(|(k, _)| *k == key) {
+            Some(i) => i,
+            None => {
+                slots.push((key, plain));
+                slots.len() - 1
+            }
+        };
+        quote!(__pc[#i])
+    }
+
+    /// The recorded slots (prepared mode), in slot order.
+    fn take_slots(self) -> Vec<TokenStream> {
+        self.slots
+            .map(|s| s.into_inner().into_iter().map(|(_, t)| t).collect())
+            .unwrap_or_default()
+    }
+
     fn ref_tokens(&self, r: Ref) -> TokenStream {
         let m = self.m;
         match r {
@@ -228,6 +277,12 @@ impl<'a> Emitter<'a> {
 
     /// The expression in its own type (`f64` if parameter-only, `D` otherwise).
     pub fn expr(&self, e: &TExpr) -> TokenStream {
+        if self.slots.is_some()
+            && e.ty == Ty::Const
+            && !matches!(e.kind, TKind::Num(_) | TKind::Ref(_))
+        {
+            return self.slot(key(e), Emitter::new(self.m).expr(e));
+        }
         let dual = dual_path();
         match &e.kind {
             TKind::Num(v) => lit(*v),
@@ -253,6 +308,11 @@ impl<'a> Emitter<'a> {
                         quote!({ let __t: D = #ea; if __t < 0.0 { -__t } else { __t } })
                     }
                     (Ty::Dyn, Func::Tanh) => safe_tanh(ea),
+                    // closed-form derivatives (runtime::elementary) instead of num-dual's chain rule
+                    (Ty::Dyn, Func::Atan | Func::Sin | Func::Cos | Func::Exp) => {
+                        let fname = format_ident!("{}_d", f.method());
+                        quote!(::squeal_runtime::elementary::#fname::<D>(#ea))
+                    }
                     (Ty::Dyn, _) => quote!(#dual::#mname(&#ea)),
                 }
             }
@@ -264,16 +324,54 @@ impl<'a> Emitter<'a> {
                     BinOp::Mul => quote!(*),
                     BinOp::Div => quote!(/),
                 };
+                // A parameter-only factor that is zero (e.g. the tire curvature factor E = 0 of
+                // Eq. 19) skips the transcendental functions of the other factor.
+                if *op == BinOp::Mul {
+                    let (c, d) = match (a.ty, b.ty) {
+                        (Ty::Const, Ty::Dyn) => (Some(&ea), &eb),
+                        (Ty::Dyn, Ty::Const) => (Some(&eb), &ea),
+                        _ => (None, &ea),
+                    };
+                    if let Some(c) = c {
+                        if has_call(if a.ty == Ty::Dyn { a } else { b }) {
+                            return quote!({
+                                let __cf: f64 = #c;
+                                if __cf == 0.0 { D::from(0.0f64) } else { #d * __cf }
+                            });
+                        }
+                    }
+                }
                 match (a.ty, b.ty) {
                     // f64 op D does not compile: commute + and *, lift otherwise
                     (Ty::Const, Ty::Dyn) if matches!(op, BinOp::Add | BinOp::Mul) => {
                         quote!((#eb #o #ea))
                     }
                     (Ty::Const, Ty::Dyn) => quote!((D::from(#ea) #o #eb)),
+                    // state / parameter: multiply by the reciprocal (a prepared constant in
+                    // `forces_prepared`), ≤ 1 ulp from the quotient and no division on the
+                    // critical path
+                    (Ty::Dyn, Ty::Const) if *op == BinOp::Div => {
+                        let inv = self.recip(b);
+                        quote!((#ea * #inv))
+                    }
                     _ => quote!((#ea #o #eb)),
                 }
             }
         }
+    }
+
+    /// `1 / e` of a parameter-only expression (a prepared constant in prepared mode).
+    fn recip(&self, e: &TExpr) -> TokenStream {
+        let inv = TExpr {
+            kind: TKind::Bin(
+                BinOp::Div,
+                Box::new(TExpr::num(1.0, e.sp)),
+                Box::new(e.clone()),
+            ),
+            ty: Ty::Const,
+            sp: e.sp,
+        };
+        self.expr(&inv)
     }
 
     /// The expression as a `D` value.
@@ -335,13 +433,19 @@ impl<'a> Emitter<'a> {
         out
     }
 
-    /// The closed-form contact integrals of contact `ci` (Eqs. 7–13, any degree).
-    fn contact(&self, ci: usize) -> TokenStream {
+    /// Stress polynomial (with its atom table) and closed-form integrals of contact `ci`.
+    fn contact_integrals(&self, ci: usize) -> (AtomTable, Integrals) {
         let c = &self.m.contacts[ci];
-        let dual = dual_path();
         let mut atoms = AtomTable::default();
         let poly = stress_poly(&c.stress, &mut atoms).expect("checked in lowering");
-        let integ: Integrals = annulus::integrate(&poly);
+        let integ = annulus::integrate(&poly);
+        (atoms, integ)
+    }
+
+    /// The parameter-only constants of contact `ci`: the radii, the annulus constants
+    /// `A_k = π (R_o^k − R_i^k)` and the stress coefficients' atoms.
+    fn contact_consts(&self, ci: usize, atoms: &AtomTable, integ: &Integrals) -> TokenStream {
+        let c = &self.m.contacts[ci];
         let id = ci;
         let ri = format_ident!("__ri_{}", id);
         let ro = format_ident!("__ro_{}", id);
@@ -360,6 +464,16 @@ impl<'a> Emitter<'a> {
             let t = self.expr(e);
             out.extend(quote!(let #n: f64 = #t;));
         }
+        out
+    }
+
+    /// The closed-form contact integrals of contact `ci` (Eqs. 7–13, any degree).
+    fn contact(&self, ci: usize) -> TokenStream {
+        let c = &self.m.contacts[ci];
+        let dual = dual_path();
+        let (atoms, integ) = self.contact_integrals(ci);
+        let id = ci;
+        let mut out = self.contact_consts(ci, &atoms, &integ);
         // relative displacement and velocity of Eqs. 5–6
         let nm = |i: usize| &self.m.dofs[i].name;
         let (sx, sy) = c.stator;
@@ -421,7 +535,8 @@ impl<'a> Emitter<'a> {
                     (neg, product(fs))
                 })
                 .collect();
-            signed_sum(terms, quote!(0.0f64))
+            let plain = signed_sum(terms, quote!(0.0f64));
+            self.slot(format!("contact {id}: {plain}"), plain)
         };
         let poly_d = |p: &Poly<4>| -> TokenStream {
             let terms: Vec<(bool, TokenStream)> = p
@@ -467,8 +582,8 @@ impl<'a> Emitter<'a> {
             None => quote!(D::from(1.0f64)),
             Some((s, eps)) => {
                 let s = self.dyn_expr(s);
-                let eps = self.expr(eps);
-                let sgn_tanh = safe_tanh(quote!((#s / #eps)));
+                let inv_eps = self.recip(eps);
+                let sgn_tanh = safe_tanh(quote!((#s * #inv_eps)));
                 quote!(match regime {
                     ::squeal_runtime::Regime::Nonlinear => #sgn_tanh,
                     ::squeal_runtime::Regime::Linearized => D::from(1.0f64),
@@ -519,7 +634,8 @@ impl<'a> Emitter<'a> {
         for (name, mat) in [("K", &m.stiffness), ("C", &m.damping)] {
             for ((i, j), t) in &mat.entries {
                 let n = format_ident!("__{}_{}_{}", name, i, j);
-                let e = self.matrix_entry(t);
+                let plain = Emitter::new(self.m).matrix_entry(t);
+                let e = self.slot(format!("{name} {plain}"), plain);
                 body.extend(quote!(let #n: f64 = #e;));
             }
         }
@@ -539,9 +655,9 @@ impl<'a> Emitter<'a> {
                 let n = format_ident!("__coulomb_{}_{}", i, k);
                 let f = self.dyn_expr(&cl.force);
                 let r = self.dyn_expr(&cl.rate);
-                let eps = self.expr(&cl.eps);
+                let inv_eps = self.recip(&cl.eps);
                 let eq = self.expr(&cl.equiv);
-                let th = safe_tanh(quote!((#r / #eps)));
+                let th = safe_tanh(quote!((#r * #inv_eps)));
                 body.extend(quote!(
                     // Coulomb term (paper Sec. IV.B): tanh-regularized sgn, or its equivalent damper
                     let #n: D = match regime {
@@ -731,6 +847,15 @@ impl<'a> Emitter<'a> {
         let kfn = self.matrix_fn(&m.stiffness);
         let cfn = self.matrix_fn(&m.damping);
         let forces = self.forces_body();
+        // forces_prepared: the same code with parameter-only expressions read from `prepare`
+        let pe = Emitter::prepared(m);
+        let forces_pc = pe.forces_body();
+        let slot_values = pe.take_slots();
+        let n_slots = slot_values.len();
+        let contact_consts = (0..m.contacts.len()).map(|ci| {
+            let (atoms, integ) = self.contact_integrals(ci);
+            self.contact_consts(ci, &atoms, &integ)
+        });
         let dpre = self.dyn_prelude();
         let outs = m.outputs.iter().enumerate().map(|(k, o)| {
             let t = self.ref_tokens(o.src);
@@ -855,6 +980,31 @@ impl<'a> Emitter<'a> {
                     assert_eq!(force.len(), #n2, "force buffer must have n2 entries");
                     assert_eq!(rate.len(), #n1, "rate buffer must have n1 entries");
                     #forces
+                }
+                fn prepare(p: &Self::Params) -> ::std::vec::Vec<f64> {
+                    #cpre
+                    #(#contact_consts)*
+                    ::std::vec![#(#slot_values),*]
+                }
+                fn forces_prepared<D: #dual<Primitive = f64> + Copy>(
+                    p: &Self::Params,
+                    prepared: &[f64],
+                    regime: #rt::Regime,
+                    state: &[D],
+                    force: &mut [D],
+                    rate: &mut [D],
+                ) {
+                    let __pc: &[f64; #n_slots] = match <&[f64; #n_slots]>::try_from(prepared) {
+                        ::core::result::Result::Ok(c) => c,
+                        ::core::result::Result::Err(_) => ::core::panic!(
+                            "forces_prepared: {} prepared constants given, {} expected (use Model::prepare of the same parameters)",
+                            prepared.len(), #n_slots
+                        ),
+                    };
+                    assert_eq!(state.len(), #ns, "state must have N_STATE entries");
+                    assert_eq!(force.len(), #n2, "force buffer must have n2 entries");
+                    assert_eq!(rate.len(), #n1, "rate buffer must have n1 entries");
+                    #forces_pc
                 }
                 fn outputs<D: #dual<Primitive = f64> + Copy>(
                     p: &Self::Params,

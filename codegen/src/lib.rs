@@ -48,7 +48,7 @@ pub fn expand_in(input: TokenStream, manifest_dir: Option<&Path>) -> syn::Result
                 "internal error: lowering failed without an error",
             )
         })?;
-        let mut out = emit::Emitter { m: &model }.items();
+        let mut out = emit::Emitter::new(&model).items();
         if let Some(mac) = &decl.export {
             out.extend(component_macro(mac, &input.model_tokens));
         }
@@ -80,7 +80,7 @@ pub fn expand_in(input: TokenStream, manifest_dir: Option<&Path>) -> syn::Result
         )
     })?;
     model.resolved_defaults = resolved;
-    Ok(emit::Emitter { m: &model }.items())
+    Ok(emit::Emitter::new(&model).items())
 }
 
 /// `export MACRO;`: a `macro_rules!` component macro carrying the model text, so that another

@@ -51,18 +51,25 @@ fn paper_models_expand() {
         assert!(text.contains("impl :: squeal_runtime :: Model for"));
         if n1 == 1 {
             // each annulus constant A_k is emitted once per function that evaluates the contact
-            let forces = text
-                .split("fn forces")
-                .nth(1)
-                .unwrap()
-                .split("fn outputs")
-                .next()
-                .unwrap();
-            for k in 2..=6 {
-                let needle = format!("let __A{k}_0 : f64");
-                assert_eq!(forces.matches(&needle).count(), 1, "A{k} in forces");
+            for (from, to) in [
+                ("fn forces <", "fn prepare"),
+                ("fn prepare", "fn forces_prepared"),
+                ("fn forces_prepared", "fn outputs"),
+            ] {
+                let body = section(&text, from, to);
+                for k in 2..=6 {
+                    let needle = format!("let __A{k}_0 : f64");
+                    assert_eq!(body.matches(&needle).count(), 1, "A{k} in {from}");
+                }
+                assert!(!body.contains("__A7_0"), "a cubic needs A2..A6 only");
             }
-            assert!(!forces.contains("__A7_0"), "a cubic needs A2..A6 only");
+            // the prepared force code reads the contact coefficients instead of computing them
+            let prepared = section(&text, "fn forces_prepared", "fn outputs");
+            assert!(
+                prepared.contains("__pc ["),
+                "forces_prepared reads prepared constants"
+            );
+            assert!(!section(&text, "fn forces <", "fn prepare").contains("__pc"));
         }
         syn::parse_file(&text).expect("generated code is valid Rust syntax");
     }
@@ -222,22 +229,33 @@ fn generated_forces_have_no_allocation_and_only_nonzero_entries() {
     )
     .unwrap()
     .to_string();
-    let forces = out
-        .split("fn forces")
-        .nth(1)
-        .unwrap()
-        .split("fn outputs")
-        .next()
-        .unwrap();
-    assert!(
-        !forces.contains("vec !") && !forces.contains("Vec"),
-        "no allocation in forces"
-    );
-    assert!(!forces.contains("for "), "no loops in forces");
-    // K has the one ground spring only: force[1] has no stiffness term
-    assert!(forces.contains("__K_0_0"));
-    assert!(!forces.contains("__K_1_1"));
-    assert!(!forces.contains("__C_"));
+    for (from, to) in [
+        ("fn forces <", "fn prepare"),
+        ("fn forces_prepared", "fn outputs"),
+    ] {
+        let forces = section(&out, from, to);
+        assert!(
+            !forces.contains("vec !") && !forces.contains("Vec"),
+            "no allocation in {from}"
+        );
+        assert!(!forces.contains("for "), "no loops in {from}");
+        // K has the one ground spring only: force[1] has no stiffness term
+        assert!(forces.contains("__K_0_0"));
+        assert!(!forces.contains("__K_1_1"));
+        assert!(!forces.contains("__C_"));
+    }
+}
+
+/// The generated text from the first `from` to the next `to`.
+fn section<'t>(text: &'t str, from: &str, to: &str) -> &'t str {
+    let start = text
+        .find(from)
+        .unwrap_or_else(|| panic!("`{from}` not generated"));
+    let rest = &text[start..];
+    let end = rest[from.len()..]
+        .find(to)
+        .map_or(rest.len(), |e| e + from.len());
+    &rest[..end]
 }
 
 #[test]
@@ -389,7 +407,7 @@ fn composition_flattens_with_prefixed_names_and_one_shared_dof() {
     let m = check::lower(&flat, &cx).expect("lowers");
     cx.check().unwrap();
     assert_eq!(m.outputs[1].name, "aft.F");
-    let text = crate::emit::Emitter { m: &m }.items().to_string();
+    let text = crate::emit::Emitter::new(&m).items().to_string();
     assert!(text.contains("\"fore.d\""), "public parameter name");
     assert!(text.contains("rename = \"aft.d\""), "serde name");
     syn::parse_file(&text).expect("valid Rust");

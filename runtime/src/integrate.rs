@@ -150,24 +150,42 @@ impl Rk4Buffers {
             k4,
             tmp,
         } = self;
+        debug_assert_eq!(s.len(), M::N_STATE);
+        // A compile-time length (the model's N_STATE) lets the compiler unroll and vectorize.
+        let n = M::N_STATE;
+        let s = &mut s[..n];
+        let (k1, k2, k3, k4, tmp) = (
+            &mut k1[..n],
+            &mut k2[..n],
+            &mut k3[..n],
+            &mut k4[..n],
+            &mut tmp[..n],
+        );
         let h2 = 0.5 * h;
         ws.rhs(regime, s, k1);
-        for ((t, &x), &k) in tmp.iter_mut().zip(s.iter()).zip(k1.iter()) {
-            *t = x + h2 * k;
-        }
+        stage(tmp, s, h2, k1);
         ws.rhs(regime, tmp, k2);
-        for ((t, &x), &k) in tmp.iter_mut().zip(s.iter()).zip(k2.iter()) {
-            *t = x + h2 * k;
-        }
+        stage(tmp, s, h2, k2);
         ws.rhs(regime, tmp, k3);
-        for ((t, &x), &k) in tmp.iter_mut().zip(s.iter()).zip(k3.iter()) {
-            *t = x + h * k;
-        }
+        stage(tmp, s, h, k3);
         ws.rhs(regime, tmp, k4);
-        let h6 = h / 6.0;
-        for i in 0..s.len() {
-            s[i] += h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
-        }
+        combine(s, h / 6.0, k1, k2, k3, k4);
+    }
+}
+
+/// RK4 stage state `out = s + a·k` (inlined and unrolled over the model's N_STATE).
+#[inline]
+fn stage(out: &mut [f64], s: &[f64], a: f64, k: &[f64]) {
+    for ((o, &x), &k) in out.iter_mut().zip(s).zip(k) {
+        *o = x + a * k;
+    }
+}
+
+/// RK4 update `s += h/6 · (k1 + 2 k2 + 2 k3 + k4)` (`h6` = h/6).
+#[inline]
+fn combine(s: &mut [f64], h6: f64, k1: &[f64], k2: &[f64], k3: &[f64], k4: &[f64]) {
+    for ((((x, a), b), c), d) in s.iter_mut().zip(k1).zip(k2).zip(k3).zip(k4) {
+        *x += h6 * (a + 2.0 * (b + c) + d);
     }
 }
 

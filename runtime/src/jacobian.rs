@@ -34,6 +34,8 @@ pub enum EvalError {
 /// `Send + Sync`, so sweeps make one per worker.
 pub struct Workspace<M: Model> {
     params: M::Params,
+    /// `M::prepare(&params)`, refreshed with the parameters.
+    prepared: Vec<f64>,
     inv_mass: Vec<f64>,
     force: Vec<f64>,
     rate: Vec<f64>,
@@ -48,6 +50,7 @@ impl<M: Model> Clone for Workspace<M> {
     fn clone(&self) -> Self {
         Workspace {
             params: self.params.clone(),
+            prepared: self.prepared.clone(),
             inv_mass: self.inv_mass.clone(),
             force: self.force.clone(),
             rate: self.rate.clone(),
@@ -74,6 +77,7 @@ impl<M: Model> Workspace<M> {
     pub fn new(params: M::Params) -> Result<Self, EvalError> {
         let (n2, n1, n) = (M::N2, M::N1, M::N_STATE);
         let mut ws = Workspace {
+            prepared: M::prepare(&params),
             params,
             inv_mass: vec![0.0; n2],
             force: vec![0.0; n2],
@@ -111,6 +115,7 @@ impl<M: Model> Workspace<M> {
     /// Replace the parameter set (recomputes the masses).
     pub fn set_params(&mut self, params: M::Params) -> Result<(), EvalError> {
         self.params = params;
+        self.prepared = M::prepare(&self.params);
         self.refresh_mass()
     }
 
@@ -126,22 +131,28 @@ impl<M: Model> Workspace<M> {
         let n2 = M::N2;
         debug_assert_eq!(state.len(), M::N_STATE);
         debug_assert_eq!(dstate.len(), M::N_STATE);
-        M::forces(&self.params, regime, state, &mut self.force, &mut self.rate);
-        dstate[..n2].copy_from_slice(&state[n2..2 * n2]);
-        for ((d, f), im) in dstate[n2..2 * n2]
-            .iter_mut()
-            .zip(&self.force)
-            .zip(&self.inv_mass)
-        {
-            *d = f * im;
+        // F and G straight into their places in `dstate`, then q̈ = M⁻¹ F in place
+        let (state, dstate) = (&state[..M::N_STATE], &mut dstate[..M::N_STATE]);
+        let (dq, rest) = dstate.split_at_mut(n2);
+        let (dv, dz) = rest.split_at_mut(n2);
+        M::forces_prepared(&self.params, &self.prepared, regime, state, dv, dz);
+        dq.copy_from_slice(&state[n2..2 * n2]);
+        for (d, im) in dv.iter_mut().zip(&self.inv_mass[..n2]) {
+            *d *= im;
         }
-        dstate[2 * n2..].copy_from_slice(&self.rate);
     }
 
     /// Generalized forces F (length n2) and rates ż (length n1) at `state`, as the model
     /// computes them (lb or lb·in; unit of z per second).
     pub fn forces(&mut self, regime: Regime, state: &[f64]) -> (&[f64], &[f64]) {
-        M::forces(&self.params, regime, state, &mut self.force, &mut self.rate);
+        M::forces_prepared(
+            &self.params,
+            &self.prepared,
+            regime,
+            state,
+            &mut self.force,
+            &mut self.rate,
+        );
         (&self.force, &self.rate)
     }
 
@@ -150,8 +161,9 @@ impl<M: Model> Workspace<M> {
     #[inline]
     fn directional(&mut self, regime: Regime, j: usize) {
         self.dstate[j].eps = 1.0;
-        M::forces(
+        M::forces_prepared(
             &self.params,
+            &self.prepared,
             regime,
             &self.dstate,
             &mut self.dforce,
@@ -204,8 +216,9 @@ impl<M: Model> Workspace<M> {
         check_len("operating-point unknowns", x.len(), n2 + n1)?;
         check_len("residual buffer", r.len(), n2 + n1)?;
         expand_unknowns::<M>(x, &mut self.state_buf);
-        M::forces(
+        M::forces_prepared(
             &self.params,
+            &self.prepared,
             regime,
             &self.state_buf,
             &mut self.force,

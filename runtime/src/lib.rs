@@ -13,6 +13,7 @@
 
 pub mod balance;
 pub mod eigen;
+pub mod elementary;
 pub mod equilibrium;
 pub mod family;
 pub mod integrate;

@@ -165,6 +165,30 @@ pub trait Model: Send + Sync + 'static {
         rate: &mut [D],
     );
 
+    /// The parameter-only constants of the force code (contact coefficients of Eqs. 11–13,
+    /// entries of K and C, parameter-only `let`s), computed once per parameter set for
+    /// [`Model::forces_prepared`]. Empty by default (a model without such constants).
+    fn prepare(p: &Self::Params) -> Vec<f64> {
+        let _ = p;
+        Vec::new()
+    }
+
+    /// [`Model::forces`] with the parameter-only constants read from `prepared`, which must be
+    /// `Self::prepare(p)` of the same `p` (the generated code panics on a wrong length; values
+    /// from another parameter set give that set's constants). Results equal `forces` bit for
+    /// bit. [`crate::jacobian::Workspace`] keeps `prepared` in step with its parameters.
+    fn forces_prepared<D: DualNum<Primitive = f64> + Copy>(
+        p: &Self::Params,
+        prepared: &[f64],
+        regime: Regime,
+        state: &[D],
+        force: &mut [D],
+        rate: &mut [D],
+    ) {
+        let _ = prepared;
+        Self::forces(p, regime, state, force, rate)
+    }
+
     /// Named derived quantities at a state (length `output_info().len()`).
     fn outputs<D: DualNum<Primitive = f64> + Copy>(
         p: &Self::Params,

@@ -1,0 +1,239 @@
+//! Elementary functions of dual numbers for the generated force code.
+//!
+//! The nonlinear right-hand side of the squeal models evaluates a handful of transcendental
+//! functions per call: `tanh` for each regularized Coulomb term and contact sliding direction
+//! (ERRATA.md, `sgn(v) ≈ tanh(v/ε)`), and `sin`/`atan` in the tire–runway magic formula (paper
+//! Eq. 19). The values come from the standard library (the system libm, which selects FMA code
+//! at run time where the CPU has it — measured faster in the force code than inline polynomial
+//! versions compiled for baseline x86-64). The derivatives come from closed forms:
+//!
+//! For a dual number `u = x + ε` of num-dual with `f_k = f^{(k)}(x)`,
+//! `f(x + ε) = f_0 + f_1 ε + f_2 ε²/2 + f_3 ε³/6`, which is exact for any dual type of derivative
+//! order `NDERIV ≤ 3` (`ε^k = 0` for `k > NDERIV`). For `f64` (`NDERIV = 0`) only `f_0` is
+//! computed; a type of higher order falls back to num-dual's own method. This replaces
+//! num-dual's `tanh` of a dual number — a `sinh`, a `cosh` and a division, and NaN derivatives
+//! once `cosh` overflows (|x| ≳ 710) — by one `tanh` and three multiplications.
+
+use num_dual::DualNum;
+
+/// `f(u)` for a dual number `u = x + ε` from the value and derivatives of `f` at `x`
+/// (Taylor expansion in the infinitesimal part; see the [module documentation](self)).
+/// `derivs(x, f0)` returns `(f1, f2, f3)`; only the orders the type carries are used.
+#[inline(always)]
+fn lift<D, F>(u: D, f0: f64, derivs: F) -> D
+where
+    D: DualNum<Primitive = f64> + Copy,
+    F: FnOnce() -> (f64, f64, f64),
+{
+    if D::NDERIV == 0 {
+        return D::from(f0);
+    }
+    let x = u.re();
+    let e = u - D::from(x);
+    let (f1, f2, f3) = derivs();
+    let mut r = D::from(f0) + e * f1;
+    if D::NDERIV >= 2 {
+        let e2 = e * e;
+        r += e2 * (0.5 * f2);
+        if D::NDERIV >= 3 {
+            r += e2 * e * (f3 / 6.0);
+        }
+    }
+    r
+}
+
+/// `tanh u` of a dual number (saturated to ±1 for |u| > 20): tanh' = 1 − t², tanh'' = −2t(1 − t²), tanh''' = (6t² − 2)(1 − t²).
+#[inline]
+pub fn tanh_d<D: DualNum<Primitive = f64> + Copy>(u: D) -> D {
+    if D::NDERIV > 3 {
+        return u.tanh();
+    }
+    let x = u.re();
+    // |x| > 20: tanh = ±1 to f64 precision, derivative 4e^{−2|x|} < 2e−17 (dropped); no libm call
+    if x > 20.0 {
+        return D::from(1.0);
+    }
+    if x < -20.0 {
+        return D::from(-1.0);
+    }
+    let t = x.tanh();
+    lift(u, t, || {
+        let s = 1.0 - t * t;
+        (s, -2.0 * t * s, (6.0 * t * t - 2.0) * s)
+    })
+}
+
+/// `atan u` of a dual number: atan' = 1/(1 + x²), atan'' = −2x/(1 + x²)²,
+/// atan''' = (6x² − 2)/(1 + x²)³.
+#[inline]
+pub fn atan_d<D: DualNum<Primitive = f64> + Copy>(u: D) -> D {
+    if D::NDERIV > 3 {
+        return u.atan();
+    }
+    let x = u.re();
+    lift(u, x.atan(), || {
+        let w = 1.0 / (1.0 + x * x);
+        (w, -2.0 * x * w * w, (6.0 * x * x - 2.0) * w * w * w)
+    })
+}
+
+/// `sin u` of a dual number: sin' = cos, sin'' = −sin, sin''' = −cos.
+#[inline]
+pub fn sin_d<D: DualNum<Primitive = f64> + Copy>(u: D) -> D {
+    if D::NDERIV > 3 {
+        return u.sin();
+    }
+    if D::NDERIV == 0 {
+        return D::from(u.re().sin());
+    }
+    let (s, c) = u.re().sin_cos();
+    lift(u, s, || (c, -s, -c))
+}
+
+/// `cos u` of a dual number: cos' = −sin, cos'' = −cos, cos''' = sin.
+#[inline]
+pub fn cos_d<D: DualNum<Primitive = f64> + Copy>(u: D) -> D {
+    if D::NDERIV > 3 {
+        return u.cos();
+    }
+    if D::NDERIV == 0 {
+        return D::from(u.re().cos());
+    }
+    let (s, c) = u.re().sin_cos();
+    lift(u, c, || (-s, -c, s))
+}
+
+/// `exp u` of a dual number: every derivative is `e^x`.
+#[inline]
+pub fn exp_d<D: DualNum<Primitive = f64> + Copy>(u: D) -> D {
+    if D::NDERIV > 3 {
+        return u.exp();
+    }
+    let e = u.re().exp();
+    lift(u, e, || (e, e, e))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use num_dual::{Dual2_64, Dual64, HyperDual64};
+
+    /// Deterministic uniform samples in [lo, hi) (splitmix64).
+    fn samples(lo: f64, hi: f64, n: usize, seed: u64) -> Vec<f64> {
+        let mut s = seed;
+        (0..n)
+            .map(|_| {
+                s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
+                let mut z = s;
+                z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+                z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+                z ^= z >> 31;
+                lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
+            })
+            .collect()
+    }
+
+    #[test]
+    fn values_are_the_standard_library_s() {
+        for &x in &samples(-30.0, 30.0, 2000, 3) {
+            assert_eq!(atan_d(x), x.atan());
+            assert_eq!(sin_d(x), x.sin());
+            assert_eq!(cos_d(x), x.cos());
+            assert_eq!(exp_d(x), x.exp());
+            if x.abs() <= 20.0 {
+                assert_eq!(tanh_d(x), x.tanh());
+            } else {
+                assert_eq!(tanh_d(x), x.signum());
+                assert!((x.tanh() - x.signum()).abs() < 1e-16);
+            }
+        }
+        assert!(tanh_d(f64::NAN).is_nan() && atan_d(f64::NAN).is_nan());
+    }
+
+    #[test]
+    fn saturated_tanh_has_a_finite_zero_derivative() {
+        for x in [25.0, 800.0, -800.0, 1e300] {
+            let t = tanh_d(Dual64::new(x, 1.0));
+            assert_eq!((t.re, t.eps), (x.signum(), 0.0));
+        }
+    }
+
+    #[test]
+    fn dual_lifts_match_num_dual_to_second_order() {
+        for &x in &samples(-3.0, 3.0, 200, 5) {
+            let d = Dual64::new(x, 1.0);
+            let h = HyperDual64::new(x, 1.0, 1.0, 0.0);
+            let d2 = Dual2_64::new(x, 1.0, 0.0);
+            type Case = (
+                &'static str,
+                Dual64,
+                Dual64,
+                HyperDual64,
+                HyperDual64,
+                Dual2_64,
+                Dual2_64,
+            );
+            let cases: [Case; 5] = [
+                (
+                    "tanh",
+                    tanh_d(d),
+                    d.tanh(),
+                    tanh_d(h),
+                    h.tanh(),
+                    tanh_d(d2),
+                    d2.tanh(),
+                ),
+                (
+                    "atan",
+                    atan_d(d),
+                    d.atan(),
+                    atan_d(h),
+                    h.atan(),
+                    atan_d(d2),
+                    d2.atan(),
+                ),
+                (
+                    "sin",
+                    sin_d(d),
+                    d.sin(),
+                    sin_d(h),
+                    h.sin(),
+                    sin_d(d2),
+                    d2.sin(),
+                ),
+                (
+                    "cos",
+                    cos_d(d),
+                    d.cos(),
+                    cos_d(h),
+                    h.cos(),
+                    cos_d(d2),
+                    d2.cos(),
+                ),
+                (
+                    "exp",
+                    exp_d(d),
+                    d.exp(),
+                    exp_d(h),
+                    h.exp(),
+                    exp_d(d2),
+                    d2.exp(),
+                ),
+            ];
+            for (name, a, b, ha, hb, sa, sb) in cases {
+                let close = |p: f64, q: f64| (p - q).abs() <= 1e-14 * (1.0 + q.abs());
+                assert!(close(a.re, b.re) && close(a.eps, b.eps), "{name}' at {x}");
+                assert!(
+                    close(ha.eps1, hb.eps1)
+                        && close(ha.eps2, hb.eps2)
+                        && close(ha.eps1eps2, hb.eps1eps2),
+                    "{name}'' (hyper-dual) at {x}"
+                );
+                assert!(
+                    close(sa.v1, sb.v1) && close(sa.v2, sb.v2),
+                    "{name}'' (dual2) at {x}"
+                );
+            }
+        }
+    }
+}
