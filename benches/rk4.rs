@@ -3,11 +3,14 @@
 //! step (4 right-hand sides), one right-hand side, the generated `forces` alone, the generated
 //! `outputs` (what `simulate` evaluates per recorded sample), and `min_contact_compression`
 //! (evaluated every step for the rim-separation flag), and the bare libm calls of one `forces`.
-//! Steps per second = 1 / time(rk4_step).
+//! Steps per second = 1 / time(rk4_step) at that one state, whose Coulomb rates are all small
+//! (two unsaturated tanh per right-hand side: the worst case). `rk4_limit_cycle_1000_steps`
+//! integrates along the limit cycle itself at the paper's dt = 1e-6 s (criterion prints steps/s
+//! as its throughput): the rate a time-history run actually sees.
 //!
 //! Run: `CARGO_TARGET_DIR=… cargo bench --bench rk4 -- --warm-up-time 1 --measurement-time 3`
 
-use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
 use squeal_models::SingleWheel;
 use squeal_runtime::integrate::Rk4Buffers;
 use squeal_runtime::jacobian::Workspace;
@@ -31,6 +34,25 @@ fn bench(c: &mut Criterion) {
             black_box(st[0])
         })
     });
+    // Onto the limit cycle: 0.3 s from the 1e-2 mode start (the rod load has saturated by then).
+    let mut lc = s0.clone();
+    for _ in 0..300_000 {
+        buf.step(&mut ws, Regime::Nonlinear, &mut lc, 1e-6);
+    }
+    assert!(
+        lc.iter().all(|x| x.is_finite()),
+        "limit-cycle start blew up"
+    );
+    g.throughput(Throughput::Elements(1000));
+    g.bench_function("rk4_limit_cycle_1000_steps", |b| {
+        b.iter(|| {
+            for _ in 0..1000 {
+                buf.step(&mut ws, Regime::Nonlinear, &mut lc, black_box(1e-6));
+            }
+            black_box(lc[0])
+        })
+    });
+    g.throughput(Throughput::Elements(1));
     let mut ds = vec![0.0; n];
     g.bench_function("rhs", |b| {
         b.iter(|| {
