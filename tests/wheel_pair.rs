@@ -7,6 +7,9 @@
 //! * in an out-of-phase mode the lug is quiescent, so that family is the single-wheel model with
 //!   a rigid lug (K_lug = 1e12): its eigenvalues match; with the lug made rigid in the pair as
 //!   well, the pair's spectrum is the single wheel's, each eigenvalue twice;
+//! * in an in-phase mode both rods load the lug equally, so that family is the single-wheel
+//!   model with half the lug (m_lug/2, C_lug/2, K_lug/2) — including the lug-carrying in-phase
+//!   mode (~390-430 Hz) that the compliant lug makes unstable at high pressure;
 //! * the default wheel-pair map (8 × 7 over P_net 100…3000 psi × μ_brk 0.1…0.7): measured family
 //!   statistics (printed), with the properties that hold asserted.
 
@@ -369,4 +372,62 @@ fn default_map_families() {
     );
     assert!(unstable_pts > 0 && out_most > 0 && in_most > 0, "{table}");
     assert!(both > 0, "{table}");
+}
+
+/// Eigenvalues of the single-wheel model of instance `fore` of `p` with half the lug
+/// (m_lug/2, C_lug/2, K_lug/2): the lug equation of one wheel when both rods load it equally.
+fn half_lug_single(p: &PairParams) -> Vec<C64> {
+    let mut s = single_of(p, "fore");
+    s.m_lug *= 0.5;
+    s.C_lug *= 0.5;
+    s.K_lug *= 0.5;
+    let o = op::<SingleWheel>(&s);
+    let mut ws = Workspace::<SingleWheel>::new(s.clone()).unwrap();
+    let a = state_matrix(&mut ws, &o.state).unwrap();
+    eigenvalues(&a, SingleWheel::N_STATE).unwrap()
+}
+
+#[test]
+fn in_phase_family_is_the_single_wheel_with_half_the_lug() {
+    // In an in-phase mode of identical brakes both rods load the lug equally (Eq. 28 with
+    // F_rod,fore = F_rod,aft): each wheel sees m_lug/2, C_lug/2, K_lug/2. This explains the
+    // measured high-pressure behaviour of the default map: the in-phase mode that carries the
+    // lug (~390-430 Hz with the compliant lug of wheel_pair.toml) is unstable at
+    // P_net = 1500-2200 psi in the half-lug single wheel just as in the pair.
+    for (p_net, lug_mode_unstable) in [(300.0, false), (2171.0, true)] {
+        let mut p = PairParams::default();
+        p.P_net = p_net;
+        p.mu_brk = 0.4;
+        let single = half_lug_single(&p);
+        let o = op::<WheelPair>(&p);
+        let all = families(&p, &o, Shapes::All);
+        let mut n = 0;
+        for (m, f) in &all {
+            let Some(f) = f else { continue };
+            if f.family != Family::InPhase || degenerate(m, &all) {
+                continue;
+            }
+            let z = C64::new(m.re, m.im);
+            let d = nearest(z, &single);
+            assert!(
+                d <= 1e-5 * z.norm(),
+                "P_net {p_net}: in-phase {z} is {d:e} from the half-lug single wheel"
+            );
+            n += 1;
+        }
+        assert!(n >= 5, "P_net {p_net}: {n} in-phase modes");
+        let top = all
+            .iter()
+            .filter(|(m, _)| m.im > 0.0)
+            .max_by(|a, b| a.0.re.total_cmp(&b.0.re))
+            .unwrap();
+        let top_is_lug_mode = top.0.unstable
+            && top.0.freq_hz > 350.0
+            && top.1.as_ref().is_some_and(|f| f.family == Family::InPhase);
+        assert_eq!(
+            top_is_lug_mode, lug_mode_unstable,
+            "P_net {p_net}: most unstable mode {:.1} Hz, Re {:.3}",
+            top.0.freq_hz, top.0.re
+        );
+    }
 }
