@@ -173,19 +173,48 @@ impl Rk4Buffers {
     }
 }
 
-/// RK4 stage state `out = s + a·k` (inlined and unrolled over the model's N_STATE).
+/// RK4 stage state `out = s + a·k` (inlined and unrolled over the model's N_STATE). Pairs are
+/// loaded before either is stored, so the compiler may use two-lane SIMD without knowing that
+/// the slices do not alias.
 #[inline]
 fn stage(out: &mut [f64], s: &[f64], a: f64, k: &[f64]) {
-    for ((o, &x), &k) in out.iter_mut().zip(s).zip(k) {
+    let mut o = out.chunks_exact_mut(2);
+    let mut x = s.chunks_exact(2);
+    let mut kk = k.chunks_exact(2);
+    for ((o, x), k) in (&mut o).zip(&mut x).zip(&mut kk) {
+        let (x0, x1, k0, k1) = (x[0], x[1], k[0], k[1]);
+        o[0] = x0 + a * k0;
+        o[1] = x1 + a * k1;
+    }
+    for ((o, &x), &k) in o
+        .into_remainder()
+        .iter_mut()
+        .zip(x.remainder())
+        .zip(kk.remainder())
+    {
         *o = x + a * k;
     }
 }
 
-/// RK4 update `s += h/6 · (k1 + 2 k2 + 2 k3 + k4)` (`h6` = h/6).
+/// RK4 update `s += h/6 · (k1 + 2 k2 + 2 k3 + k4)` (`h6` = h/6), in pairs as [`stage`].
 #[inline]
 fn combine(s: &mut [f64], h6: f64, k1: &[f64], k2: &[f64], k3: &[f64], k4: &[f64]) {
-    for ((((x, a), b), c), d) in s.iter_mut().zip(k1).zip(k2).zip(k3).zip(k4) {
-        *x += h6 * (a + 2.0 * (b + c) + d);
+    let n = s.len() / 2 * 2;
+    let (k1, k2, k3, k4) = (
+        &k1[..s.len()],
+        &k2[..s.len()],
+        &k3[..s.len()],
+        &k4[..s.len()],
+    );
+    for i in (0..n).step_by(2) {
+        let (a0, a1, b0, b1) = (k1[i], k1[i + 1], k2[i], k2[i + 1]);
+        let (c0, c1, d0, d1) = (k3[i], k3[i + 1], k4[i], k4[i + 1]);
+        let (x0, x1) = (s[i], s[i + 1]);
+        s[i] = x0 + h6 * (a0 + 2.0 * (b0 + c0) + d0);
+        s[i + 1] = x1 + h6 * (a1 + 2.0 * (b1 + c1) + d1);
+    }
+    for i in n..s.len() {
+        s[i] += h6 * (k1[i] + 2.0 * (k2[i] + k3[i]) + k4[i]);
     }
 }
 
