@@ -395,9 +395,11 @@ fn in_phase_family_is_the_single_wheel_with_half_the_lug() {
     // lug (~390-430 Hz with the compliant lug of wheel_pair.toml) is unstable at
     // P_net = 1500-2200 psi in the half-lug single wheel just as in the pair.
     for (p_net, lug_mode_unstable) in [(300.0, false), (2171.0, true)] {
-        let mut p = PairParams::default();
-        p.P_net = p_net;
-        p.mu_brk = 0.4;
+        let p = PairParams {
+            P_net: p_net,
+            mu_brk: 0.4,
+            ..Default::default()
+        };
         let single = half_lug_single(&p);
         let o = op::<WheelPair>(&p);
         let all = families(&p, &o, Shapes::All);
