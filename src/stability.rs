@@ -317,9 +317,9 @@ impl<M: Model> Engine<M> {
     /// [`Self::max_real`].
     fn spectrum(&mut self, state: &[f64]) -> Result<&[C64], CliError> {
         let n = M::N_STATE;
+        // Reuses Newton's last Jacobian when `state` is the point it just converged to.
         self.solver
-            .ws
-            .jacobian(Regime::Linearized, state, &mut self.a)
+            .state_matrix(Regime::Linearized, state, &mut self.a)
             .map_err(eval_err)?;
         self.eig
             .eigenvalues(&self.a, n)

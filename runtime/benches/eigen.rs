@@ -1,6 +1,7 @@
 //! Eigenvalues of a fixed 17 × 17 state matrix (8 second-order DOFs with stiffness 1e2…1e8 and
 //! masses 0.2…300 in the mixed units of the single-wheel model, plus one first-order state):
-//! the runtime's balanced Francis QR vs nalgebra `try_schur` (unbalanced, as nalgebra offers it).
+//! the runtime's balanced Francis QR vs nalgebra `try_schur` (unbalanced, as nalgebra offers it);
+//! and the runtime solver on the real single_wheel state matrix ([`SINGLE_WHEEL`]).
 //!
 //! Run: `CARGO_TARGET_DIR=… cargo bench -p squeal-runtime --bench eigen`
 
@@ -48,6 +49,29 @@ fn test_matrix() -> Vec<f64> {
     a
 }
 
+/// The single_wheel state matrix (Eq. 39, row-major 17 × 17) at its default parameters’
+/// primary operating point (P_net = 300 psi, mu_brk = 0.4), as `benches/point.rs` builds it.
+#[rustfmt::skip]
+const SINGLE_WHEEL: [f64; 289] = [
+    0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 1e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0,
+    0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 1e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0,
+    0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 1e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0,
+    0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 1e0, 0e0, 0e0, 0e0, 0e0, 0e0,
+    0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 1e0, 0e0, 0e0, 0e0, 0e0,
+    0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 1e0, 0e0, 0e0, 0e0,
+    0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 1e0, 0e0, 0e0,
+    0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 1e0, 0e0,
+    -2.170233464832693e6, -1.5259709181401646e6, 0e0, 2.170233464832693e6, 1.5259709181401646e6, 0e0, 0e0, 0e0, -4e1, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0,
+    -3.5905198073886226e4, -3.2860246215689136e6, 2.258823529411765e6, 3.5905198073886226e4, 1.5448481509806789e6, 1.8823529411764705e5, 0e0, -1.8823529411764705e5, 0e0, -3.764705882352941e1, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0,
+    8.602531999830091e4, 1.301756943240058e6, -1.8580645161290322e6, -8.602531999830091e4, -6.30472658207032e4, -1.5483870967741936e5, 0e0, 1.5483870967741936e5, 0e0, 0e0, -5.483870967741935e1, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0,
+    1.446822309888462e6, 1.0173139454267764e6, 0e0, -3.47801556432218e7, -1.0173139454267764e6, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, -2.3333333333333334e2, 0e0, 0e0, 0e0, 0e0, 0e0,
+    3.051941836280329e4, 1.313120928333577e6, 0e0, -3.051941836280329e4, -1.513120928333577e6, 0e0, 1e5, 0e0, 0e0, 0e0, 0e0, 0e0, -3.8e1, 0e0, 5e0, 0e0, 0e0,
+    0e0, 8e5, -1.2e6, 0e0, 0e0, -2.1575e6, 1.852e7, 1e5, 0e0, 0e0, 0e0, 0e0, 0e0, -3.3540064982285793e2, 0e0, 0e0, -6.400929657488485e3,
+    0e0, 0e0, 0e0, 0e0, 5.88235294117647e3, 2.1788235294117648e5, -2.62e6, 0e0, 0e0, 0e0, 0e0, 0e0, 2.9411764705882354e-1, 0e0, -6.5e1, 0e0, 0e0,
+    0e0, -3.5555555555555555e6, 5.333333333333334e6, 0e0, 0e0, 4.4444444444444444e5, 0e0, -1.1555555555555556e7, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, -1.3333333333333334e2, 0e0,
+    -4.444641533245547e3, -3.2574420674029984e3, 0e0, 4.444641533245547e3, 3.2574420674029984e3, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, 0e0, -4.2611432972838216e1, 0e0, 0e0, -9.81475880814901e2,
+];
+
 fn bench(c: &mut Criterion) {
     let n = 17;
     let a = test_matrix();
@@ -74,6 +98,22 @@ fn bench(c: &mut Criterion) {
                 .try_schur(f64::EPSILON, 10_000)
                 .expect("converges");
             black_box(s.complex_eigenvalues()[0])
+        })
+    });
+    g.bench_function("single_wheel_balanced_francis_qr", |b| {
+        b.iter(|| {
+            let v = ws
+                .eigenvalues(black_box(&SINGLE_WHEEL), n)
+                .expect("converges");
+            black_box(v[0])
+        })
+    });
+    g.bench_function("single_wheel_unbalanced_francis_qr", |b| {
+        b.iter(|| {
+            let v = ws
+                .eigenvalues_unbalanced(black_box(&SINGLE_WHEEL), n)
+                .expect("converges");
+            black_box(v[0])
         })
     });
     g.finish();

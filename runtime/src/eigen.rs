@@ -1,20 +1,25 @@
 //! All eigenvalues of a real nonsymmetric matrix, and eigenvectors of selected eigenvalues.
 //!
-//! Algorithm (Golub & Van Loan, *Matrix Computations*, 4th ed., Algs. 7.4.2 and 7.5.1–7.5.2;
-//! EISPACK `hqr`):
+//! Algorithm (EISPACK `balanc` + `elmhes` + `hqr`, the eigenvalues-only path of EISPACK's `rg`;
+//! Golub & Van Loan, *Matrix Computations*, 4th ed., §7.4 and Algs. 7.5.1–7.5.2):
 //!
 //! 1. Parlett–Reinsch balancing `B = D⁻¹ A D` ([`crate::balance`]);
-//! 2. Householder reduction to upper Hessenberg form `H = Qᵀ B Q`, `Q = P_1 ⋯ P_{n-2}`,
-//!    `P_k = I − 2 v vᵀ / vᵀv`;
+//! 2. reduction to upper Hessenberg form `H = L B L⁻¹` by stabilized elementary similarity
+//!    transformations (Gaussian elimination with partial pivoting, multipliers `|y| ≤ 1`;
+//!    EISPACK `elmhes`, Martin & Wilkinson 1968): half the flops of the Householder reduction
+//!    (G&VL Alg. 7.4.2), which the tests keep as a reference;
 //! 3. Francis implicit double-shift QR steps on the active unreduced block `H[l..=e, l..=e]`:
 //!    the shifts are the eigenvalues of the trailing 2 × 2 block, a bulge is chased by 3 × 3
 //!    Householder reflectors; a subdiagonal entry is set to zero (deflation) when
 //!    `|h_{k,k-1}| ≤ u (|h_{k-1,k-1}| + |h_{kk}|)` with `u` the unit roundoff. After 10, 20, …
 //!    iterations without deflation an exceptional (ad hoc) shift breaks cycles; after
 //!    [`MAX_ITER_PER_EIGENVALUE`] the solver returns [`EigenError::NoConvergence`] — it never hangs.
+//!    Only eigenvalues are wanted, so every reflection is restricted to the active block
+//!    (EISPACK `hqr`).
 //!
-//! The work is O(10 n³) flops and uses only the buffers of [`EigenWorkspace`] (no allocation
-//! per call once the workspace has the right size).
+//! The work is O(n³) flops (≈ 5n³/3 for the reduction, ≈ 10n³ for the QR iterations) and uses
+//! only the buffers of [`EigenWorkspace`] (no allocation per call once the workspace has the
+//! right size). The inner loops run over contiguous row slices of the row-major matrix.
 //!
 //! Eigenvectors ([`eigenvector`]) come from inverse iteration with complex arithmetic on the
 //! original (unbalanced) matrix, `(A − σ I) v_{k+1} = v_k`, σ = λ perturbed by ~1e-10·‖A‖, with
@@ -129,7 +134,7 @@ impl EigenWorkspace {
         } else {
             self.d.fill(1.0);
         }
-        hessenberg(&mut self.h, n, &mut self.v);
+        elmhes(&mut self.h, n, &mut self.v);
         self.iterations = hqr(&mut self.h, n, &mut self.values)?;
         if let Some(bad) = self
             .values
@@ -156,7 +161,8 @@ pub fn eigenvalues(a: &[f64], n: usize) -> Result<Vec<C64>, EigenError> {
 /// Householder reduction of the row-major `n × n` matrix `a` to upper Hessenberg form in place
 /// (`H = Qᵀ A Q`, Golub & Van Loan Alg. 7.4.2); entries below the subdiagonal are set to 0.
 /// `buf` is scratch of length ≥ 2n.
-pub(crate) fn hessenberg(a: &mut [f64], n: usize, buf: &mut [f64]) {
+#[cfg(test)]
+fn hessenberg(a: &mut [f64], n: usize, buf: &mut [f64]) {
     if n < 3 {
         return;
     }
@@ -223,6 +229,120 @@ pub(crate) fn hessenberg(a: &mut [f64], n: usize, buf: &mut [f64]) {
     }
 }
 
+/// Reduction of the row-major `n × n` matrix `a` to upper Hessenberg form in place by stabilized
+/// elementary similarity transformations (Gaussian elimination with partial pivoting, EISPACK
+/// `elmhes`; Martin & Wilkinson, "Similarity reduction of a general matrix to Hessenberg form",
+/// Numer. Math. 12 (1968), Handbook for Automatic Computation II/13):
+/// for `m = 1 … n−2`, swap row and column `m` with the row `≥ m` of largest `|a_{i,m−1}|`
+/// (a permutation similarity), then with the multipliers `y_i = a_{i,m−1} / a_{m,m−1}`
+/// (`|y_i| ≤ 1`) form `A ← L A L⁻¹`, `L = I − y e_mᵀ`: row `i > m` loses `y_i` × row `m`, and
+/// column `m` gains `Σ_i y_i` × column `i`. Entries below the subdiagonal are set to 0.
+/// Half the flops of the Householder reduction (5n³/3 vs 10n³/3, Golub & Van Loan Alg. 7.4.2),
+/// the reduction EISPACK's eigenvalue driver `rg` uses before `hqr`; the similarity is the
+/// same up to rounding whichever way it is grouped (left and right multiplications commute),
+/// so all row operations run first (contiguous axpys), then each row of the column update is
+/// one contiguous dot product. `y` is scratch of length ≥ n.
+pub(crate) fn elmhes(a: &mut [f64], n: usize, y: &mut [f64]) {
+    if n < 3 {
+        return;
+    }
+    assert!(a.len() == n * n && y.len() >= n, "elmhes: buffer length");
+    for m in 1..n - 1 {
+        // Pivot: the largest |a[i][m-1]| for i ≥ m.
+        let mut piv = m;
+        let mut x = a[m * n + m - 1];
+        for i in m + 1..n {
+            let v = a[i * n + m - 1];
+            if v.abs() > x.abs() {
+                x = v;
+                piv = i;
+            }
+        }
+        if x == 0.0 {
+            continue;
+        }
+        if piv != m {
+            // Rows piv and m (columns m−1.., the rest of both rows is zero), then columns.
+            let (top, bot) = a.split_at_mut(piv * n);
+            top[m * n + m - 1..(m + 1) * n].swap_with_slice(&mut bot[m - 1..n]);
+            for row in a.chunks_exact_mut(n) {
+                row.swap(piv, m);
+            }
+        }
+        // Multipliers; column m−1 below the subdiagonal becomes zero.
+        let mut any = false;
+        for i in m + 1..n {
+            let t = a[i * n + m - 1] / x;
+            y[i] = t;
+            a[i * n + m - 1] = 0.0;
+            any |= t != 0.0;
+        }
+        if !any {
+            continue;
+        }
+        // Left half: row i −= y_i · row m (columns m..).
+        let (top, rest) = a.split_at_mut((m + 1) * n);
+        let pivot_row = &top[m * n + m..(m + 1) * n];
+        for (row, &yi) in rest.chunks_exact_mut(n).zip(&y[m + 1..n]) {
+            if yi != 0.0 {
+                for (aij, pj) in row[m..].iter_mut().zip(pivot_row) {
+                    *aij -= yi * pj;
+                }
+            }
+        }
+        // Right half: column m += Σ_{i>m} y_i · column i, one dot product per row.
+        let ys = &y[m + 1..n];
+        for row in a.chunks_exact_mut(n) {
+            let (head, tail) = row.split_at_mut(m + 1);
+            head[m] += dot(tail, ys);
+        }
+    }
+}
+
+/// `Σ a_i b_i` with four partial sums (so the compiler can use packed SSE2 arithmetic).
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    let mut acc = [0.0f64; 4];
+    let ca = a.chunks_exact(4);
+    let cb = b.chunks_exact(4);
+    let (ra, rb) = (ca.remainder(), cb.remainder());
+    for (x, y) in ca.zip(cb) {
+        for k in 0..4 {
+            acc[k] += x[k] * y[k];
+        }
+    }
+    let mut s = (acc[0] + acc[2]) + (acc[1] + acc[3]);
+    for (x, y) in ra.iter().zip(rb) {
+        s += x * y;
+    }
+    s
+}
+
+/// `|p| + |q| + |r|` range in which the bulge vector is used unscaled (`2^∓500`: its squared
+/// norm neither overflows nor loses its largest component to underflow).
+const SAFE_LO: f64 = 3.054936363499605e-151;
+const SAFE_HI: f64 = 3.273390607896142e150;
+
+/// Right (column) application of a 3 × 3 reflector `(x, y, z, q, r)` in EISPACK form to the
+/// row segment `c = (c0, c1, c2)`: `p = x c0 + y c1 + z c2`, `c −= p (1, q, r)`; returns the
+/// new `c0`.
+#[inline(always)]
+fn reflect3(c: &mut [f64], (x, y, z, q, r): (f64, f64, f64, f64, f64)) -> f64 {
+    let pp = x * c[0] + y * c[1] + z * c[2];
+    c[2] -= pp * r;
+    c[1] -= pp * q;
+    c[0] -= pp;
+    c[0]
+}
+
+/// [`reflect3`] on columns `k..k+2` of every row of `rows` (whole rows of length `n`).
+#[inline(always)]
+fn col_reflect3(rows: &mut [f64], n: usize, k: usize, refl: (f64, f64, f64, f64, f64)) {
+    for row in rows.chunks_exact_mut(n) {
+        reflect3(&mut row[k..k + 3], refl);
+    }
+}
+
 #[inline]
 fn sign(a: f64, b: f64) -> f64 {
     if b >= 0.0 {
@@ -235,6 +355,14 @@ fn sign(a: f64, b: f64) -> f64 {
 /// Eigenvalues of the row-major upper Hessenberg matrix `h` (destroyed) by the Francis
 /// implicit double-shift QR iteration (Golub & Van Loan Alg. 7.5.1–7.5.2, EISPACK `hqr`).
 /// Returns the number of double-shift iterations.
+///
+/// Each bulge-chase step `k` applies one reflector `P_k = I − w uᵀ` (`u = (1, q, r)`,
+/// `w = (x, y, z)`) from the left to rows `k..k+2` (columns `k..=e`) and from the right to
+/// columns `k..k+2` (rows `l..=min(k+3, e)`), as EISPACK does. Differences that only change
+/// rounding: the bulge column `(p, q, r)` is not divided by `|p| + |q| + |r|` unless that sum
+/// lies outside `[2^−500, 2^500]` (the scaling only guards `p² + q² + r²` against overflow and
+/// underflow), the five reflector coefficients come from the two reciprocals `1/s`, `1/(p+s)`
+/// instead of five divisions, and the new bulge column is passed to the next step in registers.
 pub(crate) fn hqr(h: &mut [f64], n: usize, out: &mut Vec<C64>) -> Result<usize, EigenError> {
     let eps = f64::EPSILON;
     let idx = |i: usize, j: usize| i * n + j;
@@ -345,85 +473,98 @@ pub(crate) fn hqr(h: &mut [f64], n: usize, out: &mut Vec<C64>) -> Result<usize, 
                 h[idx(i, i - 3)] = 0.0;
             }
         }
-        // Double QR step on rows l..=e and columns m..=e (bulge chase).
-        let mut k = m;
-        while k < e {
+        // Double QR step on rows l..=e and columns m..=e (bulge chase). `carry` holds the
+        // bulge column h[k..k+3, k−1] as the previous step left it (in registers).
+        let mut carry: Option<(f64, f64, f64)> = None;
+        for k in m..e {
+            let last = k == e - 1;
+            // Unscaled Householder vector unless |p| + |q| + |r| is outside the range where
+            // p² + q² + r² is safe from overflow and harmful underflow (EISPACK always divides
+            // by it; skipping the three divisions shortens the step's dependency chain).
+            let mut scale = 1.0;
             if k != m {
-                p = h[idx(k, k - 1)];
-                q = h[idx(k + 1, k - 1)];
-                r = if k != e - 1 {
-                    h[idx(k + 2, k - 1)]
-                } else {
-                    0.0
+                (p, q, r) = match carry.take() {
+                    Some(v) => v,
+                    None => (
+                        h[idx(k, k - 1)],
+                        h[idx(k + 1, k - 1)],
+                        if last { 0.0 } else { h[idx(k + 2, k - 1)] },
+                    ),
                 };
-                x = p.abs() + q.abs() + r.abs();
-                if x != 0.0 {
-                    p /= x;
-                    q /= x;
-                    r /= x;
+                let a = p.abs() + q.abs() + r.abs();
+                if a == 0.0 {
+                    continue;
+                }
+                if !(SAFE_LO..=SAFE_HI).contains(&a) {
+                    p /= a;
+                    q /= a;
+                    r /= a;
+                    scale = a;
                 }
             }
             let s = sign((p * p + q * q + r * r).sqrt(), p);
-            if s != 0.0 {
-                if k == m {
-                    if l != m {
-                        h[idx(k, k - 1)] = -h[idx(k, k - 1)];
-                    }
-                } else {
-                    h[idx(k, k - 1)] = -s * x;
-                }
-                p += s;
-                x = p / s;
-                y = q / s;
-                z = r / s;
-                q /= p;
-                r /= p;
-                // Row modification (rows k, k+1[, k+2], columns k..=e), on row slices.
-                let (top, rest) = h.split_at_mut((k + 1) * n);
-                let r0 = &mut top[k * n + k..k * n + e + 1];
-                if k != e - 1 {
-                    let (mid, bot) = rest.split_at_mut(n);
-                    // Equal-length slices: the indexed loop has no bounds checks.
-                    let len = r0.len();
-                    let r1 = &mut mid[k..k + len];
-                    let r2 = &mut bot[k..k + len];
-                    for j in 0..len {
-                        let pp = r0[j] + q * r1[j] + r * r2[j];
-                        r2[j] -= pp * z;
-                        r1[j] -= pp * y;
-                        r0[j] -= pp * x;
-                    }
-                } else {
-                    let len = r0.len();
-                    let r1 = &mut rest[k..k + len];
-                    for j in 0..len {
-                        let pp = r0[j] + q * r1[j];
-                        r1[j] -= pp * y;
-                        r0[j] -= pp * x;
-                    }
-                }
-                // Column modification (rows l..=min(k+3, e), columns k..k+2), one row slice
-                // of 2 or 3 entries at a time.
-                let mmin = if e < k + 3 { e } else { k + 3 };
-                let rows = &mut h[l * n..(mmin + 1) * n];
-                if k != e - 1 {
-                    for row in rows.chunks_exact_mut(n) {
-                        let c = &mut row[k..k + 3];
-                        let pp = x * c[0] + y * c[1] + z * c[2];
-                        c[2] -= pp * r;
-                        c[1] -= pp * q;
-                        c[0] -= pp;
-                    }
-                } else {
-                    for row in rows.chunks_exact_mut(n) {
-                        let c = &mut row[k..k + 2];
-                        let pp = x * c[0] + y * c[1];
-                        c[1] -= pp * q;
-                        c[0] -= pp;
-                    }
-                }
+            if s == 0.0 {
+                carry = None;
+                continue;
             }
-            k += 1;
+            if k == m {
+                if l != m {
+                    h[idx(k, k - 1)] = -h[idx(k, k - 1)];
+                }
+            } else {
+                h[idx(k, k - 1)] = -s * scale;
+            }
+            p += s;
+            let (inv_s, inv_p) = (1.0 / s, 1.0 / p);
+            x = p * inv_s;
+            y = q * inv_s;
+            z = r * inv_s;
+            q *= inv_p;
+            r *= inv_p;
+            let (top, rest) = h.split_at_mut((k + 1) * n);
+            let r0 = &mut top[k * n + k..k * n + e + 1];
+            let len = r0.len();
+            if last {
+                // 2 × 2 reflector: rows e−1, e (columns e−1..=e), then columns e−1, e of rows
+                // l..=e.
+                let r1 = &mut rest[k..k + len];
+                for j in 0..len {
+                    let pp = r0[j] + q * r1[j];
+                    r1[j] -= pp * y;
+                    r0[j] -= pp * x;
+                }
+                for row in h[l * n..(e + 1) * n].chunks_exact_mut(n) {
+                    let c = &mut row[k..k + 2];
+                    let pp = x * c[0] + y * c[1];
+                    c[1] -= pp * q;
+                    c[0] -= pp;
+                }
+                continue;
+            }
+            // Row modification (rows k..k+2, columns k..=e), then column modification (columns
+            // k..k+2) of rows k+1..=min(k+3, e) and of rows l..=k.
+            let (mid, bot) = rest.split_at_mut(n);
+            let r1 = &mut mid[k..k + len];
+            let r2 = &mut bot[k..k + len];
+            for j in 0..len {
+                let pp = r0[j] + q * r1[j] + r * r2[j];
+                r2[j] -= pp * z;
+                r1[j] -= pp * y;
+                r0[j] -= pp * x;
+            }
+            let refl = (x, y, z, q, r);
+            // Rows k+1, k+2 (k+2 ≤ e) and k+3 if it is in the block; their new column-k
+            // entries are the next step's bulge column.
+            let crit = &mut h[(k + 1) * n..];
+            let n1 = reflect3(&mut crit[k..k + 3], refl);
+            let n2 = reflect3(&mut crit[n + k..n + k + 3], refl);
+            let n3 = if k + 3 <= e {
+                reflect3(&mut crit[2 * n + k..2 * n + k + 3], refl)
+            } else {
+                0.0
+            };
+            carry = Some((n1, n2, if k + 1 == e - 1 { 0.0 } else { n3 }));
+            col_reflect3(&mut h[l * n..(k + 1) * n], n, k, refl);
         }
     }
     Ok(total)
@@ -532,5 +673,66 @@ pub fn eigenvector(
             residual: f64::INFINITY,
             tol,
         }),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn splitmix(state: &mut u64) -> f64 {
+        *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = *state;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Spectrum of `a` after the given reduction, sorted for comparison.
+    fn spectrum(a: &[f64], n: usize, householder: bool) -> Vec<C64> {
+        let mut h = a.to_vec();
+        let mut d = vec![0.0; n];
+        balance(&mut h, n, &mut d);
+        let mut buf = vec![0.0; 2 * n];
+        if householder {
+            hessenberg(&mut h, n, &mut buf);
+        } else {
+            elmhes(&mut h, n, &mut buf);
+        }
+        for i in 2..n {
+            for j in 0..i - 1 {
+                assert_eq!(h[i * n + j], 0.0, "Hessenberg form at ({i}, {j})");
+            }
+        }
+        let mut out = Vec::new();
+        hqr(&mut h, n, &mut out).expect("converges");
+        out.sort_by(|a, b| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im)));
+        out
+    }
+
+    #[test]
+    fn elimination_and_householder_reductions_give_the_same_spectrum() {
+        // Mixed-scale matrices with zeros (the state matrices are sparse) and dense ones.
+        let mut s = 7u64;
+        for case in 0..60 {
+            let n = 3 + case % 20;
+            let a: Vec<f64> = (0..n * n)
+                .map(|_| {
+                    if case % 2 == 0 && splitmix(&mut s) < 0.5 {
+                        0.0
+                    } else {
+                        (splitmix(&mut s) - 0.5) * 10f64.powf(6.0 * splitmix(&mut s) - 2.0)
+                    }
+                })
+                .collect();
+            let (e, h) = (spectrum(&a, n, false), spectrum(&a, n, true));
+            let scale = e.iter().map(|z| z.norm()).fold(1e-300, f64::max);
+            for (x, y) in e.iter().zip(&h) {
+                assert!(
+                    (x - y).norm() <= 1e-10 * scale,
+                    "case {case}, n = {n}: {x} vs {y}"
+                );
+            }
+        }
     }
 }

@@ -147,6 +147,9 @@ pub struct EquilibriumSolver<M: Model> {
     scale: Vec<f64>,
     piv: Vec<usize>,
     state: Vec<f64>,
+    /// `jac` holds ∂r/∂x at `x` in regime `jac_regime` (false once LU overwrote it).
+    jac_valid: bool,
+    jac_regime: Regime,
 }
 
 impl<M: Model> Clone for EquilibriumSolver<M> {
@@ -163,6 +166,8 @@ impl<M: Model> Clone for EquilibriumSolver<M> {
             scale: self.scale.clone(),
             piv: self.piv.clone(),
             state: self.state.clone(),
+            jac_valid: self.jac_valid,
+            jac_regime: self.jac_regime,
         }
     }
 }
@@ -201,6 +206,8 @@ impl<M: Model> EquilibriumSolver<M> {
             scale: vec![0.0; m],
             piv: vec![0; m],
             state: vec![0.0; M::N_STATE],
+            jac_valid: false,
+            jac_regime: Regime::Linearized,
         }
     }
 
@@ -211,6 +218,7 @@ impl<M: Model> EquilibriumSolver<M> {
 
     /// Replace the parameter set (keeps buffers; for sweeps with continuation).
     pub fn set_params(&mut self, p: M::Params) -> Result<(), EvalError> {
+        self.jac_valid = false;
         self.ws.set_params(p)?;
         M::stiffness_matrix(self.ws.params(), &mut self.k);
         Ok(())
@@ -254,10 +262,42 @@ impl<M: Model> EquilibriumSolver<M> {
         self.solve_from(&g, opts)
     }
 
+    /// The state matrix `A = ∂f/∂s` (Eq. 39 for `Regime::Linearized`; row-major N_STATE²) at
+    /// `state` into `out`. When `state` is the point of the last Newton evaluation (its q and z
+    /// equal the unknowns bit for bit, `q̇ = 0`, same regime) and that Jacobian is intact — as
+    /// right after [`Self::solve_from`] converged — its q and z columns are reused
+    /// ([`Workspace::jacobian_from_residual`]); otherwise the full [`Workspace::jacobian`] runs.
+    /// Either way the result is the same matrix. [`Self::set_params`] invalidates the stored
+    /// Jacobian; changing the parameters through the public `ws` field directly does not, so
+    /// call this only through the solver's own methods after such a change.
+    pub fn state_matrix(
+        &mut self,
+        regime: Regime,
+        state: &[f64],
+        out: &mut [f64],
+    ) -> Result<(), EvalError> {
+        let n2 = M::N2;
+        let reuse = self.jac_valid
+            && self.jac_regime == regime
+            && state.len() == M::N_STATE
+            && state[..n2] == self.x[..n2]
+            && state[2 * n2..] == self.x[n2..]
+            && state[n2..2 * n2].iter().all(|v| *v == 0.0);
+        if reuse {
+            self.ws
+                .jacobian_from_residual(regime, state, &self.jac, out)
+        } else {
+            self.ws.jacobian(regime, state, out)
+        }
+    }
+
     /// Residual `r` and scales `s` at `x` into self.r / self.scale, Jacobian into self.jac.
     fn eval(&mut self, regime: Regime) -> Result<f64, EquilibriumError> {
+        self.jac_valid = false;
         self.ws
             .residual_jacobian(regime, &self.x, &mut self.r, &mut self.jac)?;
+        self.jac_valid = true;
+        self.jac_regime = regime;
         residual_scales::<M>(&self.k, &self.x, &self.r, &self.jac, &mut self.scale);
         Ok(rel_residual(&self.r, &self.scale))
     }
@@ -293,6 +333,7 @@ impl<M: Model> EquilibriumSolver<M> {
                 ),
             });
         }
+        self.jac_valid = false;
         self.x[..n2].copy_from_slice(&guess[..n2]);
         self.x[n2..].copy_from_slice(&guess[2 * n2..]);
         // Component scales of the deflation norm.
@@ -339,6 +380,7 @@ impl<M: Model> EquilibriumSolver<M> {
             for i in 0..m {
                 self.step[i] = -self.r[i];
             }
+            self.jac_valid = false;
             if !lu_factor(&mut self.jac, m, &mut self.piv) {
                 return Ok(Run {
                     converged: false,

@@ -273,6 +273,49 @@ impl<M: Model> Workspace<M> {
         }
         Ok(())
     }
+
+    // --- Added for the map hot path (issue 3): reuse of the operating-point Jacobian. ---
+
+    /// The state Jacobian [`Self::jacobian`] at an operating-point state (`q̇ = 0`, i.e.
+    /// `state = [q, 0, z]`) from `rjac = ∂r/∂x`, the [`Self::residual_jacobian`] at its unknowns
+    /// `x = [q, z]` in the same `regime` (e.g. Newton's last Jacobian). The q and z columns of
+    /// `A` are `rjac`'s columns (force rows times `1/m_i`), so only the n2 q̇ columns take
+    /// directional passes (n2 of N_STATE). The values are the ones [`Self::jacobian`] computes
+    /// (same passes, same products). The caller guarantees that `rjac` belongs to `state`.
+    pub fn jacobian_from_residual(
+        &mut self,
+        regime: Regime,
+        state: &[f64],
+        rjac: &[f64],
+        jac: &mut [f64],
+    ) -> Result<(), EvalError> {
+        let (n2, n1, n) = (M::N2, M::N1, M::N_STATE);
+        let m = n2 + n1;
+        check_len("state", state.len(), n)?;
+        check_len("residual Jacobian", rjac.len(), m * m)?;
+        check_len("jacobian buffer", jac.len(), n * n)?;
+        for (c, j) in (0..n2).chain(2 * n2..n).enumerate() {
+            for i in 0..n2 {
+                jac[i * n + j] = 0.0;
+                jac[(n2 + i) * n + j] = rjac[i * m + c] * self.inv_mass[i];
+            }
+            for k in 0..n1 {
+                jac[(2 * n2 + k) * n + j] = rjac[(n2 + k) * m + c];
+            }
+        }
+        self.load_dual_state(state);
+        for j in n2..2 * n2 {
+            self.directional(regime, j);
+            for i in 0..n2 {
+                jac[i * n + j] = if j == n2 + i { 1.0 } else { 0.0 };
+                jac[(n2 + i) * n + j] = self.dforce[i].eps * self.inv_mass[i];
+            }
+            for (k, r) in self.drate.iter().enumerate() {
+                jac[(2 * n2 + k) * n + j] = r.eps;
+            }
+        }
+        Ok(())
+    }
 }
 
 fn check_len(what: &'static str, got: usize, expected: usize) -> Result<(), EvalError> {

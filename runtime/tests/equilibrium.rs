@@ -8,7 +8,7 @@ use squeal_runtime::equilibrium::{
     NewtonOptions, SearchOptions,
 };
 use squeal_runtime::jacobian::Workspace;
-use squeal_runtime::Regime;
+use squeal_runtime::{Model, Regime};
 
 fn close(a: &[f64], b: &[f64], tol: f64) -> bool {
     a.iter()
@@ -218,4 +218,34 @@ fn bad_guesses_and_options_are_errors() {
         s.find_all(&[], &SearchOptions::default()),
         Err(EquilibriumError::Options(_))
     ));
+}
+
+#[test]
+fn state_matrix_reuses_newtons_jacobian_and_equals_the_full_one() {
+    let n = TwoRoot::N_STATE;
+    let mut p = TwoRootParams::default();
+    let mut s = EquilibriumSolver::<TwoRoot>::from_params(p.clone()).unwrap();
+    let op = s.solve_nominal(&NewtonOptions::default()).unwrap();
+    let full = |p: &TwoRootParams, state: &[f64]| {
+        let mut ws = Workspace::<TwoRoot>::new(p.clone()).unwrap();
+        let mut a = vec![0.0; n * n];
+        ws.jacobian(Regime::Linearized, state, &mut a).unwrap();
+        a
+    };
+    // Right after convergence: Newton's Jacobian is reused, the matrix is the same bit for bit.
+    let mut a = vec![f64::NAN; n * n];
+    s.state_matrix(Regime::Linearized, &op.state, &mut a)
+        .unwrap();
+    assert_eq!(a, full(&p, &op.state));
+    // Another state, and the same state after a parameter change: recomputed, not stale.
+    let mut other = op.state.clone();
+    other[0] += 0.01;
+    s.state_matrix(Regime::Linearized, &other, &mut a).unwrap();
+    assert_eq!(a, full(&p, &other));
+    p.k0 *= 2.0;
+    s.set_params(p.clone()).unwrap();
+    s.state_matrix(Regime::Linearized, &op.state, &mut a)
+        .unwrap();
+    assert_eq!(a, full(&p, &op.state));
+    assert_ne!(a, full(&TwoRootParams::default(), &op.state));
 }
