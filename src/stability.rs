@@ -88,7 +88,7 @@ pub const CONTINUATION_JUMP: f64 = 0.1;
 /// points ([`Engine::others_near`]).
 pub const SCAN_SAMPLES: usize = 41;
 /// How a map point is computed, recorded in the map's stamp.
-pub const MAP_METHOD: &str = "primary operating point (compressive, smallest tilt, smallest first-order deviation) by Newton continuation along x with a secant predictor, full multi-start + deflation search at row starts and where continuation fails; max_real/freq_hz of the primary point; n_operating_points = primary + roots seeded by a scan of the first-order rates at the primary's q";
+pub const MAP_METHOD: &str = "primary operating point (compressive, smallest tilt, smallest first-order deviation) by Newton continuation with a secant predictor, along y for the first column and from it along x for every row, full multi-start + deflation search at the first point and where continuation fails; max_real/freq_hz of the primary point; n_operating_points = primary + roots seeded by a scan of the first-order rates at the primary's q";
 
 /// How mode shapes are normalized (printed with every mode table).
 pub const NORMALIZATION: &str = "amplitudes normalized per DOF kind (translations by the largest translation, rotations by the largest rotation, first-order states by the largest of them); phases relative to the largest translation";
@@ -802,6 +802,20 @@ impl<M: Model> Default for Worker<M> {
     }
 }
 
+impl<M: Model> Worker<M> {
+    /// Start a row from `state` (the primary operating point of its first point), or from
+    /// nothing (the next point runs the full search).
+    pub fn seed(&mut self, state: Option<&[f64]>) {
+        match state {
+            Some(s) => {
+                self.last.copy_from_slice(s);
+                self.known = 1;
+            }
+            None => self.known = 0,
+        }
+    }
+}
+
 /// How much a map point computes.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Count {
@@ -901,8 +915,11 @@ pub fn grid_point<M: Model>(
     Ok(GridPoint { points })
 }
 
-/// Stability map over `x × y` (row-major `k = iy·nx + ix`), rows in parallel, continuation
-/// along each row.
+/// Stability map over `x × y` (row-major `k = iy·nx + ix`). The first column is computed first,
+/// by continuation along `y` (the full search only at its first point and where continuation
+/// fails); then the rows run in parallel, each by continuation along `x` from its first-column
+/// point. Deterministic: every point's result depends only on its row's and column's
+/// predecessors, never on the thread schedule.
 pub fn map<M: Model>(
     base: &M::Params,
     x: &RangeSpec,
@@ -911,27 +928,40 @@ pub fn map<M: Model>(
     progress: &Progress,
 ) -> Result<Vec<GridPoint>, CliError> {
     let (xs, ys) = (x.values(), y.values());
-    let mut probe = base.clone();
-    set_param(&mut probe, &x.name, xs[0])?;
-    set_param(&mut probe, &y.name, ys[0])?;
+    let point = |w: &mut Worker<M>, ix: usize, iy: usize, continuing: bool| {
+        let mut p = base.clone();
+        set_param(&mut p, &x.name, xs[ix])?;
+        set_param(&mut p, &y.name, ys[iy])?;
+        grid_point(w, p, continuing, count).map_err(|e| {
+            CliError::new(
+                e.kind,
+                format!(
+                    "grid point {}={}, {}={}: {}",
+                    x.name, xs[ix], y.name, ys[iy], e.message
+                ),
+            )
+        })
+    };
+    // first column, in order, continuing along y; keep each primary state as its row's seed
+    let mut w = Worker::<M>::default();
+    let mut first: Vec<(GridPoint, Option<Vec<f64>>)> = Vec::with_capacity(ys.len());
+    for iy in 0..ys.len() {
+        let g = point(&mut w, 0, iy, iy > 0)?;
+        let seed = (w.known > 0 && !g.points.is_empty()).then(|| w.last.clone());
+        first.push((g, seed));
+    }
     crate::grid::map_rows_init(
         xs.len(),
         ys.len(),
         progress,
         Worker::<M>::default,
         |w, ix, iy| {
-            let mut p = base.clone();
-            set_param(&mut p, &x.name, xs[ix])?;
-            set_param(&mut p, &y.name, ys[iy])?;
-            grid_point(w, p, ix > 0, count).map_err(|e| {
-                CliError::new(
-                    e.kind,
-                    format!(
-                        "grid point {}={}, {}={}: {}",
-                        x.name, xs[ix], y.name, ys[iy], e.message
-                    ),
-                )
-            })
+            if ix == 0 {
+                let (g, seed) = &first[iy];
+                w.seed(seed.as_deref());
+                return Ok(g.clone());
+            }
+            point(w, ix, iy, true)
         },
     )
 }
