@@ -23,18 +23,21 @@ pub fn lu_factor(a: &mut [f64], n: usize, piv: &mut [usize]) -> bool {
         if !(best.is_finite() && best > amax * f64::EPSILON * 1e-3 && best > 0.0) {
             return false;
         }
+        // rows 0..=k above, rows k+1.. below: the pivot row and the updated rows as separate
+        // slices, so the row updates are contiguous loops without bounds checks
+        let (top, below) = a[..n * n].split_at_mut((k + 1) * n);
+        let row_k = &mut top[k * n..];
         if p != k {
-            for j in 0..n {
-                a.swap(k * n + j, p * n + j);
-            }
+            row_k.swap_with_slice(&mut below[(p - k - 1) * n..(p - k) * n]);
         }
-        let inv = 1.0 / a[k * n + k];
-        for i in k + 1..n {
-            let f = a[i * n + k] * inv;
-            a[i * n + k] = f;
+        let inv = 1.0 / row_k[k];
+        let pivot_tail = &row_k[k + 1..];
+        for row in below.chunks_exact_mut(n) {
+            let f = row[k] * inv;
+            row[k] = f;
             if f != 0.0 {
-                for j in k + 1..n {
-                    a[i * n + j] -= f * a[k * n + j];
+                for (x, &u) in row[k + 1..].iter_mut().zip(pivot_tail) {
+                    *x -= f * u;
                 }
             }
         }
