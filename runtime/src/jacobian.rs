@@ -191,21 +191,27 @@ impl<M: Model> Workspace<M> {
         state: &[f64],
         jac: &mut [f64],
     ) -> Result<(), EvalError> {
-        let (n2, n) = (M::N2, M::N_STATE);
+        let n = M::N_STATE;
         check_len("state", state.len(), n)?;
         check_len("jacobian buffer", jac.len(), n * n)?;
         self.load_dual_state(state);
         for j in 0..n {
             self.directional(regime, j);
-            for i in 0..n2 {
-                jac[i * n + j] = if j == n2 + i { 1.0 } else { 0.0 };
-                jac[(n2 + i) * n + j] = self.dforce[i].eps * self.inv_mass[i];
-            }
-            for (k, r) in self.drate.iter().enumerate() {
-                jac[(2 * n2 + k) * n + j] = r.eps;
-            }
+            self.store_column(j, jac);
         }
         Ok(())
+    }
+
+    /// Column `j` of the state Jacobian from the last directional pass (`dforce`, `drate`).
+    fn store_column(&self, j: usize, jac: &mut [f64]) {
+        let (n2, n) = (M::N2, M::N_STATE);
+        for i in 0..n2 {
+            jac[i * n + j] = if j == n2 + i { 1.0 } else { 0.0 };
+            jac[(n2 + i) * n + j] = self.dforce[i].eps * self.inv_mass[i];
+        }
+        for (k, r) in self.drate.iter().enumerate() {
+            jac[(2 * n2 + k) * n + j] = r.eps;
+        }
     }
 
     /// Operating-point residual (paper Eq. 35) at the unknowns `x = [q, z]` (length n2 + n1):
@@ -306,13 +312,7 @@ impl<M: Model> Workspace<M> {
         self.load_dual_state(state);
         for j in n2..2 * n2 {
             self.directional(regime, j);
-            for i in 0..n2 {
-                jac[i * n + j] = if j == n2 + i { 1.0 } else { 0.0 };
-                jac[(n2 + i) * n + j] = self.dforce[i].eps * self.inv_mass[i];
-            }
-            for (k, r) in self.drate.iter().enumerate() {
-                jac[(2 * n2 + k) * n + j] = r.eps;
-            }
+            self.store_column(j, jac);
         }
         Ok(())
     }
