@@ -239,6 +239,27 @@ fn nearest(z: C64, set: &[C64]) -> f64 {
         .fold(f64::INFINITY, f64::min)
 }
 
+/// Every non-degenerate mode of `family` among `all` is an eigenvalue of `reference` to 1e-5
+/// relative (`what` names the reference in the message); returns how many were compared.
+fn assert_family_in(
+    all: &[(Mode, Option<FamilyInfo>)],
+    family: Family,
+    reference: &[C64],
+    what: &str,
+) -> usize {
+    let mut n = 0;
+    for (m, f) in all {
+        if !f.as_ref().is_some_and(|f| f.family == family) || degenerate(m, all) {
+            continue;
+        }
+        let z = C64::new(m.re, m.im);
+        let d = nearest(z, reference);
+        assert!(d <= 1e-5 * z.norm(), "{family:?} {z} is {d:e} from {what}");
+        n += 1;
+    }
+    n
+}
+
 #[test]
 fn out_of_phase_family_is_the_single_wheel_with_a_rigid_lug() {
     // (a) compliant lug (the defaults): every out-of-phase mode is a rigid-lug single-wheel mode
@@ -246,20 +267,12 @@ fn out_of_phase_family_is_the_single_wheel_with_a_rigid_lug() {
     let single = rigid_single(&p);
     let o = op::<WheelPair>(&p);
     let all = families(&p, &o, Shapes::All);
-    let mut n = 0;
-    for (m, f) in &all {
-        let Some(f) = f else { continue };
-        if f.family != Family::OutOfPhase || degenerate(m, &all) {
-            continue;
-        }
-        let z = C64::new(m.re, m.im);
-        let d = nearest(z, &single);
-        assert!(
-            d <= 1e-5 * z.norm(),
-            "out-of-phase {z} is {d:e} from the single wheel"
-        );
-        n += 1;
-    }
+    let n = assert_family_in(
+        &all,
+        Family::OutOfPhase,
+        &single,
+        "the rigid-lug single wheel",
+    );
     assert!(n >= 5, "{n} out-of-phase modes");
     // ... and the in-phase modes are not (the compliant lug moves them)
     let moved = all
@@ -403,20 +416,8 @@ fn in_phase_family_is_the_single_wheel_with_half_the_lug() {
         let single = half_lug_single(&p);
         let o = op::<WheelPair>(&p);
         let all = families(&p, &o, Shapes::All);
-        let mut n = 0;
-        for (m, f) in &all {
-            let Some(f) = f else { continue };
-            if f.family != Family::InPhase || degenerate(m, &all) {
-                continue;
-            }
-            let z = C64::new(m.re, m.im);
-            let d = nearest(z, &single);
-            assert!(
-                d <= 1e-5 * z.norm(),
-                "P_net {p_net}: in-phase {z} is {d:e} from the half-lug single wheel"
-            );
-            n += 1;
-        }
+        let what = format!("the half-lug single wheel at P_net {p_net}");
+        let n = assert_family_in(&all, Family::InPhase, &single, &what);
         assert!(n >= 5, "P_net {p_net}: {n} in-phase modes");
         let top = all
             .iter()
