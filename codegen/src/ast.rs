@@ -543,8 +543,58 @@ pub struct ModelDecl {
     pub shared: Vec<Ident>,
     /// `own PARAM, ...;`: component parameters each instance has its own copy of.
     pub own: Vec<Ident>,
+    /// `analysis { ... }`: what the analyses use of this model by default.
+    pub analysis: Option<AnalysisDecl>,
     /// Produced by flattening a composite ([`crate::compose`]): qualified names are legal.
     pub composed: bool,
+}
+
+/// A default grid axis `(NAME, START, STOP, COUNT)` of an `analysis` block.
+#[derive(Clone, Debug)]
+pub struct AxisDecl {
+    pub name: Ident,
+    pub start: f64,
+    pub stop: f64,
+    pub count: u64,
+    /// The whole `( ... )` group.
+    pub span: Sp,
+}
+
+/// `pair = (a, b), phase = DOF, load = OUTPUT;` of an `analysis` block.
+#[derive(Clone, Debug)]
+pub struct PairDecl {
+    pub kw: Ident,
+    pub instances: [Ident; 2],
+    pub phase: Ident,
+    pub load: Option<Ident>,
+}
+
+/// `hint LHS > RHS, "message";` of an `analysis` block.
+#[derive(Clone, Debug)]
+pub struct HintDecl {
+    pub kw: Ident,
+    pub lhs: Expr,
+    pub op: CmpOp,
+    pub rhs: Expr,
+    pub msg: LitStr,
+}
+
+/// `analysis { map = ..; sweep = ..; signal = ..; columns = ..; pair = ..; hint ..; }`: what
+/// the analyses use of this model by default (nothing outside the model text names a
+/// quantity of the model).
+#[derive(Clone, Debug)]
+pub struct AnalysisDecl {
+    pub kw: Ident,
+    /// Default stability-map axes (x, y).
+    pub map: Option<[AxisDecl; 2]>,
+    /// Default one-parameter sweep.
+    pub sweep: Option<AxisDecl>,
+    /// The signal a time history analyses (spectrum, growth rate, limit cycle).
+    pub signal: Option<Ident>,
+    /// Default time-history output columns (after the states).
+    pub columns: Vec<Ident>,
+    pub pair: Option<PairDecl>,
+    pub hints: Vec<HintDecl>,
 }
 
 /// The input of `model!`: components available for instancing, then the model to compile.
@@ -662,6 +712,7 @@ pub fn parse_model_item(input: ParseStream) -> syn::Result<ModelDecl> {
             instances: Vec::new(),
             shared: Vec::new(),
             own: Vec::new(),
+            analysis: None,
             composed: false,
         };
         let input = &body;
@@ -686,7 +737,7 @@ pub fn parse_model_item(input: ParseStream) -> syn::Result<ModelDecl> {
             let kw: Ident = input.parse().map_err(|e| {
                 syn::Error::new(
                     e.span(),
-                    "expected a model item: name, defaults, params, check, dofs, states, let, contact, eq, stiffness or damping",
+                    "expected a model item: name, defaults, params, check, dofs, states, let, contact, eq, stiffness, damping, beam, instance, shared, own, export or analysis",
                 )
             })?;
             match kw.to_string().as_str() {
@@ -719,21 +770,7 @@ pub fn parse_model_item(input: ParseStream) -> syn::Result<ModelDecl> {
                 }
                 "check" => {
                     let lhs = parse_expr_what(input, "a condition, e.g. `check R_i < R_o, \"...\";`")?;
-                    let op = if input.peek(Token![<=]) {
-                        let _: Token![<=] = input.parse()?;
-                        CmpOp::Le
-                    } else if input.peek(Token![>=]) {
-                        let _: Token![>=] = input.parse()?;
-                        CmpOp::Ge
-                    } else if input.peek(Token![<]) {
-                        let _: Token![<] = input.parse()?;
-                        CmpOp::Lt
-                    } else if input.peek(Token![>]) {
-                        let _: Token![>] = input.parse()?;
-                        CmpOp::Gt
-                    } else {
-                        return Err(input.error("expected a comparison `<`, `<=`, `>` or `>=`"));
-                    };
+                    let op = parse_cmp(input)?;
                     let rhs = parse_expr_what(input, "the right-hand side of the comparison")?;
                     if !input.peek(Token![,]) {
                         return Err(input.error(
@@ -844,12 +881,18 @@ pub fn parse_model_item(input: ParseStream) -> syn::Result<ModelDecl> {
                         component,
                     });
                 }
+                "analysis" => {
+                    if m.analysis.is_some() {
+                        return Err(syn::Error::new(kw.span(), "`analysis` given twice"));
+                    }
+                    m.analysis = Some(parse_analysis(input, kw)?);
+                }
                 "shared" => m.shared.extend(parse_ident_list(input, "the name of a DOF of the instances")?),
                 "own" => m.own.extend(parse_ident_list(input, "the name of a component parameter")?),
                 other => {
                     return Err(syn::Error::new(
                         kw.span(),
-                        format!("unknown model item `{other}`; expected one of name, defaults, params, check, dofs, states, let, contact, eq, stiffness, damping, beam, instance, shared, own, export"),
+                        format!("unknown model item `{other}`; expected one of name, defaults, params, check, dofs, states, let, contact, eq, stiffness, damping, beam, instance, shared, own, export, analysis"),
                     ))
                 }
             }
@@ -1267,4 +1310,238 @@ fn parse_beam(input: ParseStream, kw: Ident) -> syn::Result<BeamDecl> {
         ei,
         len,
     })
+}
+
+/// A comparison operator `<`, `<=`, `>` or `>=`.
+fn parse_cmp(input: ParseStream) -> syn::Result<CmpOp> {
+    if input.peek(Token![<=]) {
+        let _: Token![<=] = input.parse()?;
+        Ok(CmpOp::Le)
+    } else if input.peek(Token![>=]) {
+        let _: Token![>=] = input.parse()?;
+        Ok(CmpOp::Ge)
+    } else if input.peek(Token![<]) {
+        let _: Token![<] = input.parse()?;
+        Ok(CmpOp::Lt)
+    } else if input.peek(Token![>]) {
+        let _: Token![>] = input.parse()?;
+        Ok(CmpOp::Gt)
+    } else {
+        Err(input.error("expected a comparison `<`, `<=`, `>` or `>=`"))
+    }
+}
+
+const ANALYSIS_KEYS: &str = "map, sweep, signal, columns, pair, hint";
+
+/// `(NAME, START, STOP, COUNT)`.
+fn parse_axis(input: ParseStream, key: &Ident) -> syn::Result<AxisDecl> {
+    const MSG: &str =
+        "expected an axis `(PARAMETER, START, STOP, COUNT)`, e.g. `(P_net, 100, 3000, 59)`";
+    if !input.peek(syn::token::Paren) {
+        return Err(input.error(format!("`{key}`: {MSG}")));
+    }
+    let content;
+    let paren = syn::parenthesized!(content in input);
+    let name = parse_name(&content).map_err(|e| syn::Error::new(e.span(), MSG))?;
+    let mut nums = Vec::new();
+    for what in ["START", "STOP"] {
+        if !content.peek(Token![,]) {
+            return Err(content.error(format!("expected `, {what}` in the axis: {MSG}")));
+        }
+        let _: Token![,] = content.parse()?;
+        let (v, _) = parse_signed_number(&content)
+            .map_err(|e| syn::Error::new(e.span(), format!("expected the number {what}: {MSG}")))?;
+        nums.push(v);
+    }
+    if !content.peek(Token![,]) {
+        return Err(content.error(format!("expected `, COUNT` in the axis: {MSG}")));
+    }
+    let _: Token![,] = content.parse()?;
+    let lit: syn::LitInt = content.parse().map_err(|e| {
+        syn::Error::new(
+            e.span(),
+            format!("expected the number of values COUNT as an integer literal: {MSG}"),
+        )
+    })?;
+    let count: u64 = lit.base10_parse()?;
+    if count == 0 {
+        return Err(syn::Error::new(
+            lit.span(),
+            "an axis needs COUNT >= 1 values",
+        ));
+    }
+    if !content.is_empty() {
+        return Err(content.error(MSG));
+    }
+    Ok(AxisDecl {
+        name,
+        start: nums[0],
+        stop: nums[1],
+        count,
+        span: Sp {
+            lo: paren.span.open(),
+            hi: paren.span.close(),
+        },
+    })
+}
+
+fn parse_analysis(input: ParseStream, kw: Ident) -> syn::Result<AnalysisDecl> {
+    let body;
+    syn::braced!(body in input);
+    let mut a = AnalysisDecl {
+        kw,
+        map: None,
+        sweep: None,
+        signal: None,
+        columns: Vec::new(),
+        pair: None,
+        hints: Vec::new(),
+    };
+    let input = &body;
+    while !input.is_empty() {
+        let key: Ident = input.parse().map_err(|e| {
+            syn::Error::new(
+                e.span(),
+                format!("expected an analysis item: {ANALYSIS_KEYS}"),
+            )
+        })?;
+        let dup = || syn::Error::new(key.span(), format!("`{key}` given twice in `analysis`"));
+        if key == "hint" {
+            let lhs =
+                parse_expr_what(input, "a condition, e.g. `hint T > F_drag * R_r, \"...\";`")?;
+            let op = parse_cmp(input)?;
+            let rhs = parse_expr_what(input, "the right-hand side of the comparison")?;
+            if !input.peek(Token![,]) {
+                return Err(input.error("expected `, \"message\"` after the condition of `hint`"));
+            }
+            let _: Token![,] = input.parse()?;
+            let msg: LitStr = input.parse()?;
+            expect_semi(input, "the hint message")?;
+            a.hints.push(HintDecl {
+                kw: key,
+                lhs,
+                op,
+                rhs,
+                msg,
+            });
+            continue;
+        }
+        if !input.peek(Token![=]) {
+            return Err(input.error(format!("expected `=` after `{key}`")));
+        }
+        let _: Token![=] = input.parse()?;
+        match key.to_string().as_str() {
+            "map" => {
+                let x = parse_axis(input, &key)?;
+                if !input.peek(Token![,]) {
+                    return Err(input.error(
+                        "expected `, (NAME, START, STOP, COUNT)`: a map has an x and a y axis",
+                    ));
+                }
+                let _: Token![,] = input.parse()?;
+                let y = parse_axis(input, &key)?;
+                if a.map.is_some() {
+                    return Err(dup());
+                }
+                a.map = Some([x, y]);
+            }
+            "sweep" => {
+                let x = parse_axis(input, &key)?;
+                if a.sweep.is_some() {
+                    return Err(dup());
+                }
+                a.sweep = Some(x);
+            }
+            "signal" => {
+                let id = parse_name(input).map_err(|e| {
+                    syn::Error::new(
+                        e.span(),
+                        "expected the name of an output or DOF, e.g. `signal = F_rod;`",
+                    )
+                })?;
+                if a.signal.is_some() {
+                    return Err(dup());
+                }
+                a.signal = Some(id);
+            }
+            "columns" => {
+                if !a.columns.is_empty() {
+                    return Err(dup());
+                }
+                loop {
+                    a.columns.push(parse_name(input).map_err(|e| {
+                        syn::Error::new(e.span(), "expected the name of an output or DOF")
+                    })?);
+                    if input.peek(Token![,]) {
+                        let _: Token![,] = input.parse()?;
+                        continue;
+                    }
+                    break;
+                }
+            }
+            "pair" => {
+                const MSG: &str =
+                    "expected `pair = (INSTANCE_A, INSTANCE_B), phase = DOF, load = OUTPUT;`";
+                if !input.peek(syn::token::Paren) {
+                    return Err(input.error(MSG));
+                }
+                let content;
+                syn::parenthesized!(content in input);
+                let i0: Ident = content
+                    .parse()
+                    .map_err(|e| syn::Error::new(e.span(), MSG))?;
+                let _: Token![,] = content
+                    .parse()
+                    .map_err(|e| syn::Error::new(e.span(), MSG))?;
+                let i1: Ident = content
+                    .parse()
+                    .map_err(|e| syn::Error::new(e.span(), MSG))?;
+                if !content.is_empty() {
+                    return Err(content.error(MSG));
+                }
+                let (mut phase, mut load) = (None, None);
+                while input.peek(Token![,]) {
+                    let _: Token![,] = input.parse()?;
+                    let k: Ident = input.parse()?;
+                    let _: Token![=] = input.parse()?;
+                    let v: Ident = input.parse()?;
+                    let slot =
+                        match k.to_string().as_str() {
+                            "phase" => &mut phase,
+                            "load" => &mut load,
+                            other => return Err(syn::Error::new(
+                                k.span(),
+                                format!(
+                                    "unknown `pair` option `{other}`; expected `phase` or `load`"
+                                ),
+                            )),
+                        };
+                    if slot.is_some() {
+                        return Err(syn::Error::new(k.span(), format!("`{k}` given twice")));
+                    }
+                    *slot = Some(v);
+                }
+                let Some(phase) = phase else {
+                    return Err(syn::Error::new(key.span(), "`pair` needs `phase = DOF` (the DOF of each instance whose relative phase classifies a mode)"));
+                };
+                if a.pair.is_some() {
+                    return Err(dup());
+                }
+                a.pair = Some(PairDecl {
+                    kw: key.clone(),
+                    instances: [i0, i1],
+                    phase,
+                    load,
+                });
+            }
+            other => {
+                return Err(syn::Error::new(
+                    key.span(),
+                    format!("unknown analysis item `{other}`; expected one of {ANALYSIS_KEYS}"),
+                ))
+            }
+        }
+        expect_semi(input, &format!("`{key} = ...`"))?;
+    }
+    Ok(a)
 }

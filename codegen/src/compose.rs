@@ -279,6 +279,17 @@ fn referenced_names(m: &ModelDecl) -> Vec<&Ident> {
         ex(&b.ei, &mut out);
         ex(&b.len, &mut out);
     }
+    if let Some(a) = &m.analysis {
+        for ax in a.map.iter().flatten().chain(a.sweep.iter()) {
+            out.push(&ax.name);
+        }
+        out.extend(a.signal.iter());
+        out.extend(a.columns.iter());
+        for h in &a.hints {
+            ex(&h.lhs, &mut out);
+            ex(&h.rhs, &mut out);
+        }
+    }
     out
 }
 
@@ -528,6 +539,8 @@ pub fn flatten(input: &Input, cx: &Ctxt) -> Option<ModelDecl> {
         instances: Vec::new(),
         shared: Vec::new(),
         own: Vec::new(),
+        // the composite's own; a component's `analysis` block is dropped with its `name`
+        analysis: m.analysis.clone(),
         composed: true,
     };
     let is_own = |n: &Ident| m.own.iter().any(|o| o == n);

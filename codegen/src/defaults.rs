@@ -94,11 +94,33 @@ impl Resolver<'_> {
                 )),
             }
         }
+        // `model = "NAME"` names the model a file is for: checked in the top file; a `base`
+        // file may be a component's (a composite layers its components' defaults)
+        if let Some(v) = table.get(crate::MODEL_KEY) {
+            let want = self
+                .decl
+                .name
+                .as_ref()
+                .map(|n| n.value())
+                .unwrap_or_default();
+            match v.as_str() {
+                Some(n) if depth > 0 || n == want => {}
+                Some(n) => self.err(format!(
+                    "`{shown}` line {}: the file is for model `{n}`, not `{want}`",
+                    key_line_from(&text, crate::MODEL_KEY, 1)
+                )),
+                None => self.err(format!(
+                    "`{shown}` line {}: `{}` must be a model name string",
+                    key_line_from(&text, crate::MODEL_KEY, 1),
+                    crate::MODEL_KEY
+                )),
+            }
+        }
         // plain keys first, then instance tables
         let mut plain: Vec<(String, &toml::Value, usize, Option<&str>)> = Vec::new();
         let mut inst: Vec<(String, &toml::Value, usize, &str)> = Vec::new();
         for (k, v) in &table {
-            if k == "base" {
+            if k == "base" || k == crate::MODEL_KEY {
                 continue;
             }
             match v {

@@ -682,6 +682,52 @@ impl<'a> Emitter<'a> {
     }
 
     /// All generated items.
+    /// The `&'static AnalysisInfo` of the model's `analysis { ... }` block.
+    fn analysis_info(&self) -> TokenStream {
+        let a = &self.m.analysis;
+        let rt = quote!(::squeal_runtime);
+        let opt = |t: Option<TokenStream>| match t {
+            Some(t) => quote!(::core::option::Option::Some(#t)),
+            None => quote!(::core::option::Option::None),
+        };
+        let axis = |x: &crate::ir::Axis| {
+            let (n, a, b, c) = (&x.name, lit(x.start), lit(x.stop), x.count as usize);
+            quote!(#rt::AxisDefault { name: #n, start: #a, stop: #b, count: #c })
+        };
+        let map = opt(a.map.as_ref().map(|[x, y]| {
+            let (x, y) = (axis(x), axis(y));
+            quote!([#x, #y])
+        }));
+        let sweep = opt(a.sweep.as_ref().map(axis));
+        let signal = opt(a.signal.as_ref().map(|s| quote!(#s)));
+        let columns = &a.columns;
+        let pair = opt(a.pair.as_ref().map(|p| {
+            let [i0, i1] = &p.instances;
+            let ph = &p.phase;
+            let load = match &p.load {
+                Some(l) => quote!(::core::option::Option::Some(#l)),
+                None => quote!(::core::option::Option::None),
+            };
+            quote!(#rt::PairRoles { instances: [#i0, #i1], phase: #ph, load: #load })
+        }));
+        let hints = a.hints.iter().map(|h| {
+            let (l, r, msg) = (&h.lhs_text, &h.rhs_text, &h.msg);
+            let op = h.op.as_str();
+            quote!(#rt::Hint { lhs: #l, op: #op, rhs: #r, message: #msg },)
+        });
+        quote!({
+            const INFO: #rt::AnalysisInfo = #rt::AnalysisInfo {
+                map: #map,
+                sweep: #sweep,
+                signal: #signal,
+                columns: &[#(#columns),*],
+                pair: #pair,
+                hints: &[#(#hints)*],
+            };
+            &INFO
+        })
+    }
+
     pub fn items(&self) -> TokenStream {
         let m = self.m;
         let ident = &m.ident;
@@ -889,6 +935,22 @@ impl<'a> Emitter<'a> {
                 ::core::option::Option::Some(min)
             )
         };
+        let analysis = self.analysis_info();
+        let n_hint_sides = 2 * m.analysis.hints.len();
+        let hint_sides = m.analysis.hints.iter().enumerate().map(|(k, h)| {
+            let side = |e: &TExpr| {
+                let t = self.expr(e);
+                match e.ty {
+                    Ty::Const => quote!(D::from(#t)),
+                    Ty::Dyn => quote!(#t),
+                }
+            };
+            let (l, r) = (side(&h.lhs), side(&h.rhs));
+            let (il, ir) = (2 * k, 2 * k + 1);
+            quote!(out[#il] = #l; out[#ir] = #r;)
+        });
+        let instance_names = &m.instances;
+        let model_name = &m.name;
         let dual = dual_path();
         let lints = quote!(#[allow(non_snake_case, unused_variables, unused_parens, clippy::all, clippy::pedantic)]);
 
@@ -913,6 +975,10 @@ impl<'a> Emitter<'a> {
 
             #lints
             impl #rt::ParamSet for #params_ident {
+                const MODEL: &'static str = #model_name;
+                fn instances() -> &'static [&'static str] {
+                    &[#(#instance_names),*]
+                }
                 fn info() -> &'static [#rt::ParamInfo] {
                     const INFO: &[#rt::ParamInfo] = &[#(#infos)*];
                     INFO
@@ -1019,6 +1085,24 @@ impl<'a> Emitter<'a> {
                 }
                 fn min_contact_compression(p: &Self::Params, state: &[f64]) -> ::core::option::Option<f64> {
                     #mcc
+                }
+                fn analysis() -> &'static #rt::AnalysisInfo {
+                    #analysis
+                }
+                fn hint_sides(p: &Self::Params, regime: #rt::Regime, state: &[f64], out: &mut [f64]) {
+                    #lints
+                    fn __sides<D: #dual<Primitive = f64> + Copy>(
+                        p: &#params_ident,
+                        regime: #rt::Regime,
+                        state: &[D],
+                        out: &mut [D],
+                    ) {
+                        #dpre
+                        #(#hint_sides)*
+                    }
+                    assert_eq!(state.len(), #ns, "state must have N_STATE entries");
+                    assert_eq!(out.len(), #n_hint_sides, "hint buffer must have two entries per hint");
+                    __sides::<f64>(p, regime, state, out)
                 }
             }
         }

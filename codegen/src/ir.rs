@@ -298,6 +298,51 @@ pub struct Model {
     /// Rate expression of each first-order state.
     pub rates: Vec<TExpr>,
     pub outputs: Vec<Output>,
+    /// The `analysis { ... }` block (defaults for the analyses).
+    pub analysis: Analysis,
+    /// Instance names of a composite, in declaration order (empty for a plain model).
+    pub instances: Vec<String>,
+}
+
+/// A default grid axis (public parameter name).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Axis {
+    pub name: String,
+    pub start: f64,
+    pub stop: f64,
+    pub count: u64,
+}
+
+/// Two-instance mode families: the instances, the DOF (of each) whose relative phase classifies
+/// a mode, and the output (of each) whose sum is the load on what they share.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Pair {
+    pub instances: [String; 2],
+    pub phase: String,
+    pub load: Option<String>,
+}
+
+/// A diagnostic the analyses print when no operating point exists and the condition holds.
+#[derive(Clone, Debug)]
+pub struct Hint {
+    pub lhs: TExpr,
+    pub op: CmpOp,
+    pub rhs: TExpr,
+    pub msg: String,
+    /// Source text of each side, e.g. `T` and `F_drag * R_r`.
+    pub lhs_text: String,
+    pub rhs_text: String,
+}
+
+/// What the analyses use of a model by default (all names public: `fore.F_rod`).
+#[derive(Clone, Debug, Default)]
+pub struct Analysis {
+    pub map: Option<[Axis; 2]>,
+    pub sweep: Option<Axis>,
+    pub signal: Option<String>,
+    pub columns: Vec<String>,
+    pub pair: Option<Pair>,
+    pub hints: Vec<Hint>,
 }
 
 impl Model {

@@ -80,6 +80,12 @@ pub fn expand_in(input: TokenStream, manifest_dir: Option<&Path>) -> syn::Result
         )
     })?;
     model.resolved_defaults = resolved;
+    model.instances = input
+        .model
+        .instances
+        .iter()
+        .map(|i| i.name.to_string())
+        .collect();
     Ok(emit::Emitter::new(&model).items())
 }
 
@@ -99,6 +105,9 @@ fn component_macro(mac: &syn::Ident, model_tokens: &TokenStream) -> TokenStream 
         pub(crate) use #mac;
     }
 }
+
+/// The top-level key of a parameter file naming the model it is for (`model = "single_wheel"`).
+pub const MODEL_KEY: &str = "model";
 
 /// Line number (1-based) of the first line of `text` that assigns `key`.
 fn key_line(text: &str, key: &str) -> Option<usize> {
@@ -180,6 +189,22 @@ pub fn check_defaults(decl: &ast::ModelDecl, dir: &Path, lit: &syn::LitStr, cx: 
         }
     };
     for (k, v) in &table {
+        if k == MODEL_KEY {
+            let want = decl.name.as_ref().map(|n| n.value()).unwrap_or_default();
+            let line = key_line(&text, k).unwrap_or(0);
+            match v.as_str() {
+                Some(n) if n == want => {}
+                Some(n) => cx.error_spanned_by(
+                    lit,
+                    format!("defaults file `{rel}` line {line} is for model `{n}`, not `{want}`"),
+                ),
+                None => cx.error_spanned_by(
+                    lit,
+                    format!("`{MODEL_KEY}` in `{rel}` line {line} must be a model name string"),
+                ),
+            }
+            continue;
+        }
         match v {
             toml::Value::Table(t) => {
                 for (k2, v2) in t {

@@ -479,3 +479,141 @@ fn wheel_pair_is_two_single_wheels_and_a_lug() {
     assert_eq!(m.params.len(), 58);
     expand_in(ts, Some(&models_dir())).expect("expands with its defaults file");
 }
+
+#[test]
+fn analysis_block_lowers_axes_signal_columns_and_hints() {
+    let m = lower(base(quote! {
+        let F: "lb" = k * q;
+        eq q { mass m; spring k; }
+        eq r { mass m; }
+        analysis {
+            map = (k, 1, 10, 10), (d, -1.5, 0.5, 3);
+            sweep = (m, 0.5, 2, 4);
+            signal = F;
+            columns = F, r;
+            hint F > k * d, "the force exceeds its limit";
+        }
+    }))
+    .expect("valid");
+    let a = &m.analysis;
+    let [x, y] = a.map.as_ref().expect("map");
+    assert_eq!(
+        (x.name.as_str(), x.start, x.stop, x.count),
+        ("k", 1.0, 10.0, 10)
+    );
+    assert_eq!(
+        (y.name.as_str(), y.start, y.stop, y.count),
+        ("d", -1.5, 0.5, 3)
+    );
+    assert_eq!(a.sweep.as_ref().map(|s| s.name.as_str()), Some("m"));
+    assert_eq!(a.signal.as_deref(), Some("F"));
+    assert_eq!(a.columns, ["F", "r"]);
+    assert_eq!(a.hints.len(), 1);
+    assert_eq!(
+        (a.hints[0].lhs_text.as_str(), a.hints[0].rhs_text.as_str()),
+        ("F", "k * d")
+    );
+    // a model without the block declares nothing
+    let plain = lower(base(quote! { eq q { mass m; } eq r { mass m; } })).unwrap();
+    assert!(plain.analysis.map.is_none() && plain.analysis.columns.is_empty());
+}
+
+#[test]
+fn analysis_block_errors_name_the_token() {
+    let errs = errors(base(quote! {
+        eq q { mass m; }
+        eq r { mass m; }
+        analysis {
+            map = (q, 1, 10, 10), (k, -1, 2, 3);
+            sweep = (kk, 0, 1, 2);
+            signal = m;
+            columns = r, r, nothing;
+        }
+    }));
+    let has = |s: &str| errs.iter().any(|e| e.contains(s));
+    assert!(
+        has("`q` is a second-order DOF; a grid axis runs over a parameter"),
+        "{errs:?}"
+    );
+    assert!(
+        has("the axis of `k` runs from -1 to 2, outside the parameter's own constraint"),
+        "{errs:?}"
+    );
+    assert!(has("unknown name `kk` (did you mean `k`?)"), "{errs:?}");
+    assert!(has("the signal `m` is a parameter"), "{errs:?}");
+    assert!(has("column `r` is listed twice"), "{errs:?}");
+    assert!(has("unknown name `nothing`"), "{errs:?}");
+    for (text, msg) in [
+        (
+            quote!(analysis { map = (k, 1, 2, 0), (d, 0, 1, 2); }),
+            "an axis needs COUNT >= 1 values",
+        ),
+        (
+            quote!(analysis { map = (k, 1, 2, 3); }),
+            "a map has an x and a y axis",
+        ),
+        (
+            quote!(analysis { sweep = (k, 1, 2); }),
+            "expected `, COUNT` in the axis",
+        ),
+        (
+            quote!(analysis { signal = k; signal = m; }),
+            "`signal` given twice in `analysis`",
+        ),
+        (
+            quote!(analysis { colour = k; }),
+            "unknown analysis item `colour`",
+        ),
+        (
+            quote!(analysis { pair = (a, b); }),
+            "`pair` needs `phase = DOF`",
+        ),
+    ] {
+        let errs = errors(base(quote! { eq q { mass m; } eq r { mass m; } #text }));
+        assert!(errs.iter().any(|e| e.contains(msg)), "{msg}: {errs:?}");
+    }
+}
+
+#[test]
+fn composite_analysis_names_instances_and_checks_pair_roles() {
+    let eq = quote!(eq lug { mass 2.0 * m; force fore.F + aft.F; });
+    let ok = pair(
+        None,
+        quote!(#eq analysis { signal = fore.F; columns = aft.F, lug; pair = (fore, aft), phase = y, load = F; }),
+    );
+    let out = expand_in(ok, None).expect("valid composite");
+    let text = out.to_string();
+    assert!(
+        text.contains("signal : :: core :: option :: Option :: Some (\"fore.F\")"),
+        "{text}"
+    );
+    assert!(
+        text.contains("instances : [\"fore\" , \"aft\"]"),
+        "pair roles"
+    );
+    assert!(
+        text.contains("& [\"fore\" , \"aft\"]"),
+        "ParamSet::instances"
+    );
+    for (extra, msg) in [
+        (
+            quote!(analysis { pair = (fore, aft), phase = lug; }),
+            "`pair`: `fore.lug` is not a DOF of this model",
+        ),
+        (
+            quote!(analysis { pair = (fore, aft), phase = y, load = G; }),
+            "`pair`: `fore.G` is not an output of this model",
+        ),
+        (
+            quote!(analysis { pair = (fore, fore), phase = y; }),
+            "`pair` needs two different instances",
+        ),
+        (
+            quote!(analysis { signal = rear.F; }),
+            "unknown instance `rear`",
+        ),
+    ] {
+        let errs = errors(pair(None, quote!(#eq #extra)));
+        assert!(errs.iter().any(|e| e.contains(msg)), "{msg}: {errs:?}");
+    }
+}

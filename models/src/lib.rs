@@ -246,6 +246,70 @@ mod tests {
         );
     }
 
+    /// Each model declares what the analyses use of it (`analysis { ... }` in its text).
+    #[test]
+    fn models_declare_their_analysis_defaults() {
+        use squeal_runtime::{AxisDefault, Regime};
+        let a = SingleWheel::analysis();
+        let ax = |name, start, stop, count| AxisDefault {
+            name,
+            start,
+            stop,
+            count,
+        };
+        assert_eq!(
+            a.map,
+            Some([ax("P_net", 100.0, 3000.0, 59), ax("mu_brk", 0.1, 0.7, 49)])
+        );
+        assert_eq!(a.sweep, Some(ax("P_net", 100.0, 3000.0, 59)));
+        assert_eq!(a.signal, Some("F_rod"));
+        assert_eq!(a.columns, ["F_rod", "F_n", "T", "M_b", "F_drag", "S"]);
+        assert!(a.pair.is_none());
+        assert_eq!(
+            (a.hints[0].lhs, a.hints[0].op, a.hints[0].rhs),
+            ("T", ">", "F_drag * R_r")
+        );
+        assert_eq!(<SingleWheel as Model>::Params::MODEL, "single_wheel");
+        assert!(<SingleWheel as Model>::Params::instances().is_empty());
+
+        // hint_sides evaluates both sides at a state, as the outputs do
+        let p = <SingleWheel as Model>::Params::default();
+        let mut s = vec![0.0; SingleWheel::N_STATE];
+        SingleWheel::initial_state(&p, &mut s);
+        s[0] = 0.03;
+        s[16] = 40.0;
+        let mut out = vec![0.0; SingleWheel::output_info().len()];
+        SingleWheel::outputs(&p, Regime::Linearized, &s, &mut out);
+        let o = |n: &str| {
+            out[SingleWheel::output_info()
+                .iter()
+                .position(|x| x.name == n)
+                .unwrap()]
+        };
+        let mut sides = [0.0; 2];
+        SingleWheel::hint_sides(&p, Regime::Linearized, &s, &mut sides);
+        assert_eq!(sides, [o("T"), o("F_drag") * p.R_r]);
+        assert_eq!(a.hints[0].holds(sides[0], sides[1]), sides[0] > sides[1]);
+
+        let w = WheelPair::analysis();
+        assert_eq!(w.signal, Some("fore.F_rod"));
+        let pr = w.pair.expect("wheel_pair declares its pair");
+        assert_eq!(
+            (pr.instances, pr.phase, pr.load),
+            (["fore", "aft"], "theta_s", Some("F_rod"))
+        );
+        assert_eq!(w.hints.len(), 2);
+        assert_eq!(<WheelPair as Model>::Params::instances(), ["fore", "aft"]);
+        assert_eq!(<WheelPair as Model>::Params::MODEL, "wheel_pair");
+
+        let n = NegativeDamping::analysis();
+        assert_eq!(
+            n.map.map(|[x, y]| (x.name, y.name)),
+            Some(("P_net", "mu_nd"))
+        );
+        assert_eq!(n.signal, Some("theta"));
+    }
+
     #[test]
     fn embedded_defaults_agree_with_the_model_text() {
         toml_matches_defaults::<SingleWheel>(true);

@@ -38,6 +38,15 @@ squeal_model_dsl::model! {
 
         check R_i < R_o, "the friction annulus needs R_i < R_o";
 
+        // What the analyses use of this model by default: pressure against the negative
+        // friction slope mu_nd (Eq. 2); Re(lambda) > 0 above the line
+        // 2 N mu_nd A_p P_net r_eff = C_theta (Eq. 1).
+        analysis {
+            map = (P_net, 100, 3000, 59), (mu_nd, 0.0, 0.0015, 31);
+            sweep = (P_net, 100, 3000, 59);
+            signal = theta;
+        }
+
         dofs {
             /// Torsional rotation of the non-rotating brake parts about the axle.
             theta: rotation,

@@ -137,6 +137,17 @@ squeal_model_dsl::model! {
 
         check R_i < R_o, "the friction annulus needs R_i < R_o";
 
+        // What the analyses use of this model by default.
+        analysis {
+            map = (P_net, 100, 3000, 59), (mu_brk, 0.1, 0.7, 49);  // Fig. 4: P_net x mu_brk
+            sweep = (P_net, 100, 3000, 59);
+            signal = F_rod;                                         // the rod load of Fig. 2
+            columns = F_rod, F_n, T, M_b, F_drag, S;
+            // Eq. 27 at rest: no operating point when the brake torque exceeds what the tire
+            // can react (T = F_drag R_r has no root on the rising branch of mu_grd)
+            hint T > F_drag * R_r, "the brake torque exceeds the largest drag torque the tire can react: the wheel skids";
+        }
+
         dofs {
             /// Stator lateral displacement (outboard +).
             x_s: translation,

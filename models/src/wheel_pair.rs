@@ -24,6 +24,18 @@ crate::single_wheel::single_wheel_component! {
         // ([fore] / [aft] tables, `--set aft.d_e=7.5`); every other parameter is shared.
         own R_e, d_e, K_rod;
 
+        // What the analyses use of this model by default: the single wheel's map and sweep,
+        // the fore brake's rod load as the time-history signal, and the two brakes' mode
+        // families (in-phase / out-of-phase θ_s; their rod loads add on the centre lug, Eq. 28).
+        analysis {
+            map = (P_net, 100, 3000, 59), (mu_brk, 0.1, 0.7, 49);
+            sweep = (P_net, 100, 3000, 59);
+            signal = fore.F_rod;
+            pair = (fore, aft), phase = theta_s, load = F_rod;
+            hint fore.T > fore.F_drag * R_r, "the fore brake's torque exceeds the largest drag torque its tire can react: the fore wheel skids";
+            hint aft.T > aft.F_drag * R_r, "the aft brake's torque exceeds the largest drag torque its tire can react: the aft wheel skids";
+        }
+
         // Eq. 28 for the pair: m_lug y_lug'' + C_lug y_lug' + K_lug y_lug - (F_rod,fore + F_rod,aft) = 0
         eq y_lug {
             mass m_lug;

@@ -88,6 +88,85 @@ pub enum Constraint {
     NonNegative,
 }
 
+/// A default grid axis a model declares for its analyses: `count` values from `start` to `stop`
+/// (inclusive, linearly spaced) of the parameter `name`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AxisDefault {
+    pub name: &'static str,
+    pub start: f64,
+    pub stop: f64,
+    pub count: usize,
+}
+
+/// Two-instance mode families a composite declares (`pair = (fore, aft), phase = theta_s,
+/// load = F_rod;`): the relative phase of `PREFIX.phase` of the two instances classifies a mode
+/// as in-phase or out-of-phase, and the sum of `PREFIX.load` of both is the load on what they
+/// share.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PairRoles {
+    pub instances: [&'static str; 2],
+    pub phase: &'static str,
+    pub load: Option<&'static str>,
+}
+
+/// A diagnostic a model declares (`hint LHS > RHS, "message";`) for when no operating point
+/// exists: the analyses evaluate both sides ([`Model::hint_sides`]) over the states they scanned
+/// and print `message` with the values when the condition held throughout.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Hint {
+    /// Source text of the left-hand side, e.g. `"T"`.
+    pub lhs: &'static str,
+    /// `"<"`, `"<="`, `">"` or `">="`.
+    pub op: &'static str,
+    /// Source text of the right-hand side, e.g. `"F_drag * R_r"`.
+    pub rhs: &'static str,
+    pub message: &'static str,
+}
+
+impl Hint {
+    /// Whether `lhs op rhs` holds.
+    pub fn holds(&self, lhs: f64, rhs: f64) -> bool {
+        match self.op {
+            "<" => lhs < rhs,
+            "<=" => lhs <= rhs,
+            ">" => lhs > rhs,
+            ">=" => lhs >= rhs,
+            _ => false,
+        }
+    }
+}
+
+/// What the analyses use of a model by default: its `analysis { ... }` block. Every field is
+/// optional; the analyses fall back to model-agnostic choices where a model declares nothing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AnalysisInfo {
+    /// Default stability-map axes `[x, y]`.
+    pub map: Option<[AxisDefault; 2]>,
+    /// Default one-parameter sweep.
+    pub sweep: Option<AxisDefault>,
+    /// The quantity a time history analyses (spectrum, growth rate, limit cycle): an output,
+    /// DOF or state name.
+    pub signal: Option<&'static str>,
+    /// Default time-history output columns after the states (output, DOF or state names).
+    pub columns: &'static [&'static str],
+    /// Two-instance mode families.
+    pub pair: Option<PairRoles>,
+    /// No-operating-point diagnostics, in declaration order.
+    pub hints: &'static [Hint],
+}
+
+impl AnalysisInfo {
+    /// A model that declares nothing.
+    pub const NONE: AnalysisInfo = AnalysisInfo {
+        map: None,
+        sweep: None,
+        signal: None,
+        columns: &[],
+        pair: None,
+        hints: &[],
+    };
+}
+
 /// A parameter set generated from the model text: a plain serde struct with one `f64` field per
 /// parameter, `Default` = the model text's defaults.
 pub trait ParamSet:
@@ -100,6 +179,14 @@ pub trait ParamSet:
     + serde::de::DeserializeOwned
     + 'static
 {
+    /// Name of the model these parameters belong to (`Model::NAME`; empty for hand-written
+    /// parameter sets). A parameter file may name it (`model = "..."`).
+    const MODEL: &'static str = "";
+    /// Instance names of a composite model (`["fore", "aft"]`), whose tables a parameter file
+    /// may contain; empty for a plain model.
+    fn instances() -> &'static [&'static str] {
+        &[]
+    }
     /// All parameters in declaration order.
     fn info() -> &'static [ParamInfo];
     /// Value of the parameter called `name`, or `None` if the model has no such parameter.
@@ -196,6 +283,17 @@ pub trait Model: Send + Sync + 'static {
         state: &[D],
         out: &mut [D],
     );
+
+    /// What the analyses use of this model by default (its `analysis { ... }` block).
+    fn analysis() -> &'static AnalysisInfo {
+        &AnalysisInfo::NONE
+    }
+
+    /// Both sides of every [`AnalysisInfo::hints`] condition at a state: `out[2k]` = left,
+    /// `out[2k + 1]` = right side of hint `k` (length `2 · hints.len()`).
+    fn hint_sides(p: &Self::Params, regime: Regime, state: &[f64], out: &mut [f64]) {
+        let _ = (p, regime, state, out);
+    }
 
     /// Minimum over the model's contact patches of the contact stress's local compression
     /// `a − R_o·|b|` at the most-separated point of the annulus (in); negative means the rim would
