@@ -15,26 +15,211 @@
 //! the plain keys are applied first and the instance tables after them, so `[aft]` overrides a
 //! shared value whatever the order in the file; a file's keys come after its `base`'s.
 //!
+//! Values are plain `name = value` lines and `[table]` headers: an inline table (`k = {v = 1}`)
+//! is rejected, and so is a table named after a parameter (`[P_net]`). A float literal that does
+//! not survive conversion to `f64` — it overflows to infinity, or its non-zero digits underflow to
+//! zero or to a subnormal number (`1e-400`) — is rejected rather than silently changed.
+//!
+//! Every file (the one named and each `base`) is read through [`read_text_file`]: at most
+//! [`MAX_FILE_BYTES`], and only regular files (a FIFO, a device such as `/dev/zero` or a
+//! directory is refused before it is opened for reading, so nothing blocks or reads without end).
+//! Parsing is O(n log n) in the file length (line numbers come from one index of line starts).
+//!
 //! Every error names the parameter, the file and the line ([`ParamError`]).
 
 use crate::model::{ParamInfo, ParamSet};
 use std::collections::HashMap;
 use std::fmt::Write as _;
+use std::io::Read as _;
 use std::path::{Path, PathBuf};
 
 /// Maximum nesting of `base = "…"` files (a deeper chain is reported as a probable cycle).
 pub const MAX_BASE_DEPTH: usize = 8;
 
+/// Largest file [`read_text_file`] reads: 16 MiB (a parameter file is a few kB; a state file a
+/// few hundred bytes per DOF).
+pub const MAX_FILE_BYTES: u64 = 16 << 20;
+
+/// A file that [`read_text_file`] refused or could not read. `Display` is one line naming the
+/// file, what it was read as, and the reason.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum FileError {
+    /// The operating system could not stat, open or read the file.
+    #[error("{path}: cannot read {what}: {message}")]
+    Io {
+        path: String,
+        what: String,
+        message: String,
+    },
+    /// A directory, FIFO, socket or device (refused before opening: reading it could block or
+    /// never end).
+    #[error("{path}: cannot read {what}: it is a {kind}, not a regular file")]
+    NotRegular {
+        path: String,
+        what: String,
+        kind: &'static str,
+    },
+    /// Larger than the limit ([`MAX_FILE_BYTES`]). `size` is the size found (at least
+    /// `limit + 1` if the file grew while it was read).
+    #[error("{path}: cannot read {what}: it has {size} bytes, more than the limit of {limit} bytes ({} MiB)", limit >> 20)]
+    TooLarge {
+        path: String,
+        what: String,
+        size: u64,
+        limit: u64,
+    },
+    /// Not valid UTF-8.
+    #[error("{path}: cannot read {what}: not UTF-8 text (invalid byte at offset {offset})")]
+    NotUtf8 {
+        path: String,
+        what: String,
+        offset: usize,
+    },
+}
+
+impl FileError {
+    /// The file's path as shown in the message.
+    pub fn path(&self) -> &str {
+        match self {
+            FileError::Io { path, .. }
+            | FileError::NotRegular { path, .. }
+            | FileError::TooLarge { path, .. }
+            | FileError::NotUtf8 { path, .. } => path,
+        }
+    }
+
+    /// The message without its leading `PATH: ` (for a caller that names the file itself, e.g.
+    /// ``--params `p.toml`: cannot read parameter file: …``).
+    pub fn reason(&self) -> String {
+        let full = self.to_string();
+        full.strip_prefix(self.path())
+            .and_then(|r| r.strip_prefix(": "))
+            .map_or(full.clone(), str::to_string)
+    }
+}
+
+/// The kind of a non-regular file, for messages.
+fn file_kind(t: std::fs::FileType) -> &'static str {
+    #[cfg(unix)]
+    {
+        use std::os::unix::fs::FileTypeExt as _;
+        if t.is_fifo() {
+            return "FIFO (named pipe)";
+        }
+        if t.is_char_device() {
+            return "character device";
+        }
+        if t.is_block_device() {
+            return "block device";
+        }
+        if t.is_socket() {
+            return "socket";
+        }
+    }
+    if t.is_dir() {
+        "directory"
+    } else {
+        "special file"
+    }
+}
+
+/// Read the UTF-8 text file `path` (`what` names it in messages: "parameter file", "state
+/// file"), refusing anything but a regular file and anything larger than [`MAX_FILE_BYTES`].
+/// The file type and size are checked from the path's metadata before the file is opened, so a
+/// FIFO never blocks and `/dev/zero` is never read; the read itself is capped as well, in case
+/// the file grows or is swapped in between.
+pub fn read_text_file(path: &Path, what: &str) -> Result<String, FileError> {
+    read_text_file_limited(path, what, MAX_FILE_BYTES)
+}
+
+fn read_text_file_limited(path: &Path, what: &str, limit: u64) -> Result<String, FileError> {
+    let shown = || path.display().to_string();
+    let io = |e: std::io::Error| FileError::Io {
+        path: shown(),
+        what: what.to_string(),
+        message: e.to_string(),
+    };
+    let check = |meta: &std::fs::Metadata| {
+        if !meta.is_file() {
+            return Err(FileError::NotRegular {
+                path: shown(),
+                what: what.to_string(),
+                kind: file_kind(meta.file_type()),
+            });
+        }
+        if meta.len() > limit {
+            return Err(FileError::TooLarge {
+                path: shown(),
+                what: what.to_string(),
+                size: meta.len(),
+                limit,
+            });
+        }
+        Ok(())
+    };
+    check(&std::fs::metadata(path).map_err(io)?)?;
+    let file = std::fs::File::open(path).map_err(io)?;
+    check(&file.metadata().map_err(io)?)?;
+    let mut bytes = Vec::new();
+    file.take(limit + 1).read_to_end(&mut bytes).map_err(io)?;
+    if bytes.len() as u64 > limit {
+        return Err(FileError::TooLarge {
+            path: shown(),
+            what: what.to_string(),
+            size: bytes.len() as u64,
+            limit,
+        });
+    }
+    String::from_utf8(bytes).map_err(|e| FileError::NotUtf8 {
+        path: shown(),
+        what: what.to_string(),
+        offset: e.utf8_error().valid_up_to(),
+    })
+}
+
+/// Why a number literal does not survive conversion to `f64` ([`check_float_literal`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+pub enum LiteralRange {
+    /// The literal's magnitude exceeds `f64::MAX` (it parsed as ±infinity).
+    #[error("overflows a 64-bit float (largest magnitude 1.8e308)")]
+    Overflow,
+    /// Non-zero digits that parsed as zero or as a subnormal number (below 2.2e-308, where
+    /// precision is lost).
+    #[error("underflows a 64-bit float (smallest normal magnitude 2.2e-308)")]
+    Underflow,
+}
+
+/// Check that the decimal literal `literal` was not changed beyond rounding when it parsed to
+/// `value`: an infinite `value` from a literal that is not `inf` is an overflow, a zero or
+/// subnormal `value` from a literal with a non-zero digit before its exponent an underflow.
+/// NaN and `inf` literals pass (callers reject non-finite values separately).
+pub fn check_float_literal(literal: &str, value: f64) -> Result<(), LiteralRange> {
+    let lower = literal.trim().to_ascii_lowercase();
+    if value.is_infinite() && !lower.contains("inf") {
+        return Err(LiteralRange::Overflow);
+    }
+    if value == 0.0 || value.is_subnormal() {
+        let mantissa = lower.split('e').next().unwrap_or("");
+        if mantissa.bytes().any(|b| (b'1'..=b'9').contains(&b)) {
+            return Err(LiteralRange::Underflow);
+        }
+    }
+    Ok(())
+}
+
 /// An invalid parameter file, `--set` argument or parameter set. `Display` is one line naming the
 /// parameter, the file (`origin`) and the line where it applies.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum ParamError {
-    /// The text is not valid TOML.
-    #[error("{origin}:{line}: TOML syntax error: {message}")]
+    /// The text is not valid TOML (including a float literal too large for `f64`, which the
+    /// TOML parser rejects as "invalid floating-point number"). `source_line` is the offending
+    /// line (at most [`SNIPPET_CHARS`] characters), so the message names the key.
+    #[error("{origin}:{line}: TOML syntax error: {message}{}", in_line(.source_line))]
     Syntax {
         origin: String,
         line: usize,
         message: String,
+        source_line: String,
     },
     /// A key that is not a parameter of the model.
     #[error("{origin}:{line}: unknown parameter `{key}` for model parameters{suggestion}")]
@@ -96,9 +281,42 @@ pub enum ParamError {
     /// The chain of `base` files is longer than [`MAX_BASE_DEPTH`] (probably a cycle).
     #[error("{origin}: `base` files nested more than {max} levels deep (cycle?)")]
     BaseTooDeep { origin: String, max: usize },
-    /// A file that could not be read.
-    #[error("{path}: cannot read parameter file: {message}")]
-    Io { path: String, message: String },
+    /// The parameter file itself could not be read ([`read_text_file`]).
+    #[error(transparent)]
+    File(#[from] FileError),
+    /// The file named by a `base` key (at `origin:line`) could not be read.
+    #[error("{origin}:{line}: cannot load `base` file: {source}")]
+    BaseFile {
+        origin: String,
+        line: usize,
+        source: FileError,
+    },
+    /// An inline table (`k = {v = 1}`): parameter files hold `name = value` lines and `[table]`
+    /// headers only.
+    #[error("{origin}:{line}: `{key}` is an inline table; parameter files take `name = value` lines, grouped under `[table]` headers if you like")]
+    InlineTable {
+        key: String,
+        origin: String,
+        line: usize,
+    },
+    /// A table (`[P_net]`, `P_net = {…}`, `P_net.v = …`) named after a parameter.
+    #[error("{origin}:{line}: `{key}` is a parameter, not a table: write `{key} = {example}`")]
+    ParameterAsTable {
+        key: String,
+        origin: String,
+        line: usize,
+        /// The table's only number, if it has exactly one, else `VALUE`.
+        example: String,
+    },
+    /// A float literal that overflows or underflows `f64` ([`check_float_literal`]).
+    #[error("{origin}:{line}: parameter `{key}` = {literal} {problem}")]
+    OutOfRange {
+        key: String,
+        origin: String,
+        line: usize,
+        literal: String,
+        problem: LiteralRange,
+    },
     /// A `name=value` argument without `=`.
     #[error("--set `{arg}`: expected NAME=VALUE")]
     SetSyntax { arg: String },
@@ -119,6 +337,14 @@ pub enum ParamError {
     /// `name=value` whose value is NaN or infinite.
     #[error("--set `{arg}`: parameter `{name}` must be finite")]
     SetNonFinite { arg: String, name: String },
+    /// `name=value` whose value overflows or underflows `f64` ([`check_float_literal`]).
+    #[error("--set `{arg}`: value `{value}` of parameter `{name}` {problem}")]
+    SetOutOfRange {
+        arg: String,
+        name: String,
+        value: String,
+        problem: LiteralRange,
+    },
     /// The loaded set violates the model's constraints ([`ParamSet::validate`]).
     #[error("{origin}: invalid parameters: {}", .violations.join("; "))]
     Invalid {
@@ -127,14 +353,54 @@ pub enum ParamError {
     },
 }
 
-/// 1-based line of byte offset `pos` in `text`.
-fn line_of(text: &str, pos: usize) -> usize {
-    let pos = pos.min(text.len());
-    text.as_bytes()[..pos]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count()
-        + 1
+/// Longest source line quoted by [`ParamError::Syntax`] (characters).
+pub const SNIPPET_CHARS: usize = 80;
+
+fn in_line(source_line: &str) -> String {
+    if source_line.is_empty() {
+        String::new()
+    } else {
+        format!(" (in `{source_line}`)")
+    }
+}
+
+/// Byte offsets of the line starts of a text, for 1-based line numbers of byte offsets in
+/// O(log n) each (a scan per key made loading quadratic in the file length).
+struct LineIndex {
+    starts: Vec<usize>,
+}
+
+impl LineIndex {
+    fn new(text: &str) -> Self {
+        let mut starts = vec![0];
+        starts.extend(
+            text.bytes()
+                .enumerate()
+                .filter(|&(_, b)| b == b'\n')
+                .map(|(i, _)| i + 1),
+        );
+        LineIndex { starts }
+    }
+
+    /// 1-based line of byte offset `pos` (the number of line starts at or before it).
+    fn line(&self, pos: usize) -> usize {
+        self.starts.partition_point(|&s| s <= pos)
+    }
+
+    /// The text of 1-based line `line`, trimmed and cut to [`SNIPPET_CHARS`] characters.
+    fn snippet(&self, text: &str, line: usize) -> String {
+        let start = self
+            .starts
+            .get(line.wrapping_sub(1))
+            .copied()
+            .unwrap_or(text.len());
+        let end = self.starts.get(line).map_or(text.len(), |&s| s - 1);
+        let l = text.get(start..end.max(start)).unwrap_or("").trim();
+        match l.char_indices().nth(SNIPPET_CHARS) {
+            Some((cut, _)) => format!("{}…", &l[..cut]),
+            None => l.to_string(),
+        }
+    }
 }
 
 /// Levenshtein edit distance (ASCII-insensitive to case).
@@ -221,6 +487,12 @@ pub fn load_toml_file<P: ParamSet>(path: impl AsRef<Path>) -> Result<P, ParamErr
     validated(p, &path.display().to_string())
 }
 
+/// Apply the keys of the parameter file `path` (read by [`read_text_file`], its `base` chain
+/// followed) on top of an existing set without validating.
+pub fn apply_toml_file<P: ParamSet>(p: &mut P, path: impl AsRef<Path>) -> Result<(), ParamError> {
+    apply_file(p, path.as_ref(), 0)
+}
+
 /// Apply the keys of `text` on top of an existing set without validating (for layering several
 /// files, or a model's embedded defaults plus a user file). `dir` resolves a `base` key; with
 /// `None` a `base` key is an error.
@@ -252,12 +524,25 @@ fn apply_file<P: ParamSet>(p: &mut P, path: &Path, depth: usize) -> Result<(), P
             max: MAX_BASE_DEPTH,
         });
     }
-    let text = std::fs::read_to_string(path).map_err(|e| ParamError::Io {
-        path: origin.clone(),
-        message: e.to_string(),
-    })?;
+    let text = read_text_file(path, "parameter file")?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     apply_toml(p, &text, &origin, Some(&dir), depth)
+}
+
+/// Is `name` a parameter of `P`, or the shared name of per-instance parameters (`d_e` for
+/// `fore.d_e`)?
+fn is_parameter<P: ParamSet>(name: &str) -> bool {
+    P::info().iter().any(|i| {
+        i.name == name
+            || i.name
+                .split_once('.')
+                .is_some_and(|(_, member)| member == name)
+    })
+}
+
+/// The source text of a value (its span in `text`), trimmed.
+fn literal<'t>(text: &'t str, item: &toml_edit::Item) -> Option<&'t str> {
+    item.span().and_then(|s| text.get(s)).map(str::trim)
 }
 
 fn apply_toml<P: ParamSet>(
@@ -267,16 +552,21 @@ fn apply_toml<P: ParamSet>(
     dir: Option<&Path>,
     depth: usize,
 ) -> Result<(), ParamError> {
-    let doc = toml_edit::ImDocument::parse(text).map_err(|e| ParamError::Syntax {
-        origin: origin.to_string(),
-        line: e.span().map(|s| line_of(text, s.start)).unwrap_or(1),
-        message: e.message().trim().to_string(),
+    let lines = LineIndex::new(text);
+    let doc = toml_edit::ImDocument::parse(text).map_err(|e| {
+        let line = e.span().map(|s| lines.line(s.start)).unwrap_or(1);
+        ParamError::Syntax {
+            origin: origin.to_string(),
+            line,
+            message: e.message().trim().to_string(),
+            source_line: lines.snippet(text, line),
+        }
     })?;
     let root = doc.as_table();
     let key_line = |key: &toml_edit::Key, item: &toml_edit::Item| {
         key.span()
             .or_else(|| item.span())
-            .map(|s| line_of(text, s.start))
+            .map(|s| lines.line(s.start))
             .unwrap_or(0)
     };
 
@@ -295,25 +585,68 @@ fn apply_toml<P: ParamSet>(
             bad("no directory to resolve it against (load the text with load_toml_file)")
         })?;
         let base_path: PathBuf = dir.join(file);
-        apply_file(p, &base_path, depth + 1)?;
+        apply_file(p, &base_path, depth + 1).map_err(|e| match e {
+            // The base file itself is unreadable: name the key that referenced it.
+            ParamError::File(source) => ParamError::BaseFile {
+                origin: origin.to_string(),
+                line,
+                source,
+            },
+            other => other,
+        })?;
     }
+
+    // A table (header, dotted key or inline) named after a parameter: `[P_net]`, `P_net.v = 1`,
+    // `P_net = {v = 1}`.
+    let parameter_as_table = |name: &str, table: &dyn toml_edit::TableLike, line: usize| {
+        let mut values = table
+            .iter()
+            .filter(|(_, v)| v.is_integer() || v.is_float())
+            .map(|(_, v)| literal(text, v).unwrap_or("VALUE"));
+        let example = match (values.next(), values.next(), table.len()) {
+            (Some(v), None, 1) => v.to_string(),
+            _ => "VALUE".to_string(),
+        };
+        ParamError::ParameterAsTable {
+            key: name.to_string(),
+            origin: origin.to_string(),
+            line,
+            example,
+        }
+    };
+    let check_table = |name: &str, item: &toml_edit::Item, line: usize| {
+        let Some(table) = item.as_table_like() else {
+            return Ok(());
+        };
+        if is_parameter::<P>(name) {
+            return Err(parameter_as_table(name, table, line));
+        }
+        if item.is_inline_table() {
+            return Err(ParamError::InlineTable {
+                key: name.to_string(),
+                origin: origin.to_string(),
+                line,
+            });
+        }
+        Ok(())
+    };
 
     let instances = instance_prefixes::<P>();
     // (key, value, line) flattened one level, with duplicate detection; keys of an instance
     // table are qualified (`[aft] d_e` -> `aft.d_e`).
     let mut seen: HashMap<String, usize> = HashMap::new();
-    let mut entries: Vec<(String, toml_edit::Item, usize)> = Vec::new();
-    let mut push = |k: &str, item: &toml_edit::Item, line: usize| -> Result<(), ParamError> {
-        if let Some(&first_line) = seen.get(k) {
+    let mut entries: Vec<(String, &toml_edit::Item, usize)> = Vec::new();
+    let mut push = |k: String, item, line: usize| -> Result<(), ParamError> {
+        if let Some(&first_line) = seen.get(&k) {
             return Err(ParamError::DuplicateKey {
-                key: k.to_string(),
+                key: k,
                 origin: origin.to_string(),
                 line,
                 first_line,
             });
         }
-        seen.insert(k.to_string(), line);
-        entries.push((k.to_string(), item.clone(), line));
+        seen.insert(k.clone(), line);
+        entries.push((k, item, line));
         Ok(())
     };
     for (k, item) in root.iter() {
@@ -322,32 +655,36 @@ fn apply_toml<P: ParamSet>(
         if k == "base" {
             continue;
         }
-        if let Some(table) = item.as_table_like() {
-            for (k2, item2) in table.iter() {
-                let (key2, _) = table.get_key_value(k2).expect("key from iteration");
-                let line2 = key_line(key2, item2);
-                if item2.is_table_like() {
-                    return Err(ParamError::NestedTable {
-                        key: format!("{k}.{k2}"),
-                        origin: origin.to_string(),
-                        line: line2,
-                    });
-                }
-                if k2 == "base" {
-                    return Err(ParamError::BadBase {
-                        origin: origin.to_string(),
-                        line: line2,
-                        reason: format!("`base` must be at the top level, not in [{k}]"),
-                    });
-                }
-                if instances.contains(&k) {
-                    push(&format!("{k}.{k2}"), item2, line2)?;
-                } else {
-                    push(k2, item2, line2)?;
-                }
+        check_table(k, item, line)?;
+        let Some(table) = item.as_table_like() else {
+            push(k.to_string(), item, line)?;
+            continue;
+        };
+        for (k2, item2) in table.iter() {
+            let (key2, _) = table.get_key_value(k2).expect("key from iteration");
+            let line2 = key_line(key2, item2);
+            let qualified = format!("{k}.{k2}");
+            if item2.is_table_like() {
+                check_table(k2, item2, line2)?;
+                check_table(&qualified, item2, line2)?;
+                return Err(ParamError::NestedTable {
+                    key: qualified,
+                    origin: origin.to_string(),
+                    line: line2,
+                });
             }
-        } else {
-            push(k, item, line)?;
+            if k2 == "base" {
+                return Err(ParamError::BadBase {
+                    origin: origin.to_string(),
+                    line: line2,
+                    reason: format!("`base` must be at the top level, not in [{k}]"),
+                });
+            }
+            if instances.contains(&k) {
+                push(qualified, item2, line2)?;
+            } else {
+                push(k2.to_string(), item2, line2)?;
+            }
         }
     }
 
@@ -369,6 +706,17 @@ fn apply_toml<P: ParamSet>(
                 })
             }
         };
+        if let Some(lit) = literal(text, item) {
+            if let Err(problem) = check_float_literal(lit, value) {
+                return Err(ParamError::OutOfRange {
+                    key: k,
+                    origin: origin.to_string(),
+                    line,
+                    literal: lit.to_string(),
+                    problem,
+                });
+            }
+        }
         if !value.is_finite() {
             return Err(ParamError::NonFinite {
                 key: k,
@@ -431,6 +779,12 @@ pub fn apply_set<P: ParamSet>(p: &mut P, arg: &str) -> Result<(), ParamError> {
         name: name.to_string(),
         value: value.to_string(),
     })?;
+    check_float_literal(value, parsed).map_err(|problem| ParamError::SetOutOfRange {
+        arg: arg.to_string(),
+        name: name.to_string(),
+        value: value.to_string(),
+        problem,
+    })?;
     if !parsed.is_finite() {
         return Err(ParamError::SetNonFinite {
             arg: arg.to_string(),
@@ -491,8 +845,12 @@ mod tests {
         assert_eq!(edit_distance("K_rod", "K_rod"), 0);
         assert_eq!(edit_distance("K_rd", "K_rod"), 1);
         assert_eq!(edit_distance("kitten", "sitting"), 3);
-        assert_eq!(line_of("a\nb\nc", 2), 2);
-        assert_eq!(line_of("a\nb\nc", 0), 1);
+        let lines = LineIndex::new("a\nb\nc\n");
+        assert_eq!(lines.line(0), 1);
+        assert_eq!(lines.line(1), 1, "the newline ends line 1");
+        assert_eq!(lines.line(2), 2);
+        assert_eq!(lines.line(6), 4, "end of text after the last newline");
+        assert_eq!(lines.line(99), 4);
         assert_eq!(toml_float(1.0), "1.0");
         assert_eq!(toml_float(1e-5), "1e-5");
         assert_eq!(toml_float(-3.5), "-3.5");

@@ -4,7 +4,8 @@ mod common;
 
 use common::{ChainParams, TwoRootParams};
 use squeal_runtime::params::{
-    apply_set, load_toml, load_toml_file, to_toml, validated, ParamError, MAX_BASE_DEPTH,
+    apply_set, check_float_literal, load_toml, load_toml_file, read_text_file, to_toml, validated,
+    FileError, LiteralRange, ParamError, MAX_BASE_DEPTH, MAX_FILE_BYTES,
 };
 use squeal_runtime::ParamSet as _;
 use std::path::PathBuf;
@@ -30,8 +31,8 @@ fn tables_are_flattened_and_integers_accepted() {
         ChainParams::default().f0,
         "untouched key keeps its default"
     );
-    // Inline tables are tables too.
-    let p: ChainParams = load_toml("s = { k = 7.0 }\n", "x.toml").unwrap();
+    // Dotted keys are tables too.
+    let p: ChainParams = load_toml("s.k = 7.0\n", "x.toml").unwrap();
     assert_eq!(p.k, 7.0);
 }
 
@@ -140,7 +141,12 @@ fn base_files_load_first_and_are_overridden() {
     );
     // Missing file.
     let e = load_toml_file::<ChainParams>(dir.join("nope.toml")).unwrap_err();
-    assert!(matches!(e, ParamError::Io { .. }), "{e:?}");
+    assert!(matches!(e, ParamError::File(FileError::Io { .. })), "{e:?}");
+    assert!(
+        e.to_string()
+            .contains("nope.toml: cannot read parameter file:"),
+        "{e}"
+    );
     // base must be a string and top level.
     std::fs::write(dir.join("b1.toml"), "base = 3\n").unwrap();
     assert!(matches!(
@@ -370,4 +376,305 @@ fn instance_tables_and_shared_defaults_of_per_instance_parameters() {
     let mut r = PairParams::default();
     apply_toml_text(&mut r, "[a]\nd = 0.5\n", "t", None).unwrap();
     assert_eq!(r.a_d, 0.5);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Regressions of issue 9 (each failed on the loader before the fix).
+// ---------------------------------------------------------------------------------------------
+
+/// `P_net = {v = 1}` set `v` and left `P_net` at its default: inline tables are rejected, and a
+/// table named after a parameter says how to write the value.
+#[test]
+fn inline_tables_and_tables_named_after_a_parameter_are_rejected() {
+    let e = load_toml::<ChainParams>("m = 1.0\nk = { v = 1 }\n", "i.toml").unwrap_err();
+    assert!(
+        matches!(&e, ParamError::ParameterAsTable { key, line: 2, example, .. }
+            if key == "k" && example == "1"),
+        "{e:?}"
+    );
+    assert_eq!(
+        e.to_string(),
+        "i.toml:2: `k` is a parameter, not a table: write `k = 1`"
+    );
+    for text in ["[k]\nv = 2.5\n", "k.v = 2.5\n", "[s]\nk = { v = 2.5 }\n"] {
+        let e = load_toml::<ChainParams>(text, "i.toml").unwrap_err();
+        assert!(
+            matches!(&e, ParamError::ParameterAsTable { key, example, .. }
+                if key == "k" && example == "2.5"),
+            "{text:?}: {e:?}"
+        );
+    }
+    let e = load_toml::<ChainParams>("[k]\nv = 1\nw = 2\n", "i.toml").unwrap_err();
+    assert!(e.to_string().ends_with("write `k = VALUE`"), "{e}");
+    // An inline table under any other name is not a parameter group either.
+    for text in ["s = { k = 7.0 }\n", "[s]\nt = { k = 7.0 }\n"] {
+        let e = load_toml::<ChainParams>(text, "i.toml").unwrap_err();
+        assert!(
+            matches!(e, ParamError::InlineTable { .. }),
+            "{text:?}: {e:?}"
+        );
+        assert!(e.to_string().contains("is an inline table"), "{e}");
+    }
+    // For a composite, the shared name of per-instance parameters is a parameter too; an
+    // instance table is not.
+    let e = load_toml::<PairParams>("[d]\nx = 1.0\n", "p.toml").unwrap_err();
+    assert!(matches!(e, ParamError::ParameterAsTable { .. }), "{e:?}");
+    let e = load_toml::<PairParams>("a = { d = 1.0 }\n", "p.toml").unwrap_err();
+    assert!(matches!(e, ParamError::InlineTable { .. }), "{e:?}");
+    assert_eq!(
+        load_toml::<PairParams>("[a]\nd = 1.0\n", "p.toml")
+            .unwrap()
+            .a_d,
+        1.0
+    );
+}
+
+/// `P_net = 1e-400` became 0 without a word: literals that overflow or underflow are rejected
+/// (file, line, key, literal).
+#[test]
+fn literals_that_overflow_or_underflow_are_rejected() {
+    for (lit, problem) in [
+        ("1e-400", LiteralRange::Underflow),
+        ("-2.5e-330", LiteralRange::Underflow),
+        ("1e-310", LiteralRange::Underflow),
+    ] {
+        let text = format!("m = 2.0\n[springs]\nk = {lit}\n");
+        let e = load_toml::<ChainParams>(&text, "r.toml").unwrap_err();
+        assert!(
+            matches!(&e, ParamError::OutOfRange { key, line: 3, literal, problem: p, .. }
+                if key == "k" && literal == lit && *p == problem),
+            "{lit}: {e:?}"
+        );
+        let msg = e.to_string();
+        assert!(
+            msg.starts_with(&format!("r.toml:3: parameter `k` = {lit} ")),
+            "{msg}"
+        );
+        let mut p = ChainParams::default();
+        let e = apply_set(&mut p, &format!("k={lit}")).unwrap_err();
+        assert!(
+            matches!(&e, ParamError::SetOutOfRange { problem: p, .. } if *p == problem),
+            "{lit}: {e:?}"
+        );
+        assert_eq!(
+            p.k,
+            ChainParams::default().k,
+            "a rejected --set leaves the value"
+        );
+    }
+    // The TOML parser refuses some float literals beyond f64 itself (a syntax error whose
+    // message quotes the line, so it names the key) and parses others to ±inf (caught here).
+    for lit in ["1e400", "-1_0e308"] {
+        let text = format!("m = 2.0\n[springs]\nk = {lit}  # big\n");
+        let e = load_toml::<ChainParams>(&text, "r.toml").unwrap_err();
+        match &e {
+            ParamError::Syntax { line: 3, .. } => assert!(
+                e.to_string().ends_with(&format!("(in `k = {lit}  # big`)")),
+                "{e}"
+            ),
+            ParamError::OutOfRange {
+                key,
+                line: 3,
+                problem: LiteralRange::Overflow,
+                ..
+            } => assert_eq!(key, "k"),
+            other => panic!("{lit}: {other:?}"),
+        }
+        let mut p = ChainParams::default();
+        let e = apply_set(&mut p, &format!("k={lit}")).unwrap_err();
+        assert!(
+            matches!(
+                &e,
+                ParamError::SetOutOfRange {
+                    problem: LiteralRange::Overflow,
+                    ..
+                }
+            ) || matches!(&e, ParamError::SetNotANumber { .. }),
+            "{lit}: {e:?}"
+        );
+    }
+    let mut p = ChainParams::default();
+    let e = apply_set(&mut p, "k=1e400").unwrap_err();
+    assert!(
+        matches!(
+            &e,
+            ParamError::SetOutOfRange {
+                problem: LiteralRange::Overflow,
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    assert!(e.to_string().contains("overflows a 64-bit float"), "{e}");
+    // Exact zeros, tiny normal numbers and `inf`/`nan` literals are not range problems (the
+    // latter are rejected as non-finite).
+    for ok in ["0.0", "-0.0", "0e-400", "0.000e5", "2.3e-308", "1.7e308"] {
+        let p: ChainParams = load_toml(&format!("f0 = {ok}\n"), "r.toml").unwrap();
+        assert_eq!(p.f0, ok.parse::<f64>().unwrap(), "{ok}");
+    }
+    let e = load_toml::<ChainParams>("k = inf\n", "r.toml").unwrap_err();
+    assert!(matches!(e, ParamError::NonFinite { .. }), "{e:?}");
+    assert_eq!(check_float_literal("inf", f64::INFINITY), Ok(()));
+    assert_eq!(check_float_literal("1e-5", 1e-5), Ok(()));
+}
+
+/// A missing `base` file did not name the file and line that referenced it.
+#[test]
+fn an_unreadable_base_names_the_referencing_file_and_line() {
+    let dir = tmpdir("basefile");
+    std::fs::write(
+        dir.join("top.toml"),
+        "# top\nbase = \"gone.toml\"\nm = 1.0\n",
+    )
+    .unwrap();
+    let e = load_toml_file::<ChainParams>(dir.join("top.toml")).unwrap_err();
+    match &e {
+        ParamError::BaseFile {
+            origin,
+            line,
+            source: FileError::Io { path, .. },
+        } => {
+            assert!(origin.ends_with("top.toml"), "{origin}");
+            assert_eq!(*line, 2);
+            assert!(path.ends_with("gone.toml"), "{path}");
+        }
+        other => panic!("{other:?}"),
+    }
+    let msg = e.to_string();
+    assert!(
+        msg.contains("top.toml:2: cannot load `base` file: "),
+        "{msg}"
+    );
+    assert!(
+        msg.contains("gone.toml: cannot read parameter file"),
+        "{msg}"
+    );
+    assert!(!msg.contains('\n'));
+    // `base = "/dev/zero"` is refused before it is read.
+    #[cfg(unix)]
+    {
+        std::fs::write(dir.join("zero.toml"), "base = \"/dev/zero\"\n").unwrap();
+        let e = load_toml_file::<ChainParams>(dir.join("zero.toml")).unwrap_err();
+        assert!(
+            matches!(
+                &e,
+                ParamError::BaseFile {
+                    line: 1,
+                    source: FileError::NotRegular { .. },
+                    ..
+                }
+            ),
+            "{e:?}"
+        );
+        assert!(e.to_string().contains("character device"), "{e}");
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// `--params /dev/zero`, `/dev/urandom` and a directory read until memory ran out (or failed
+/// late); a FIFO blocked forever. Non-regular files are refused from their metadata, before
+/// they are opened.
+#[cfg(unix)]
+#[test]
+fn non_regular_files_are_refused_before_reading() {
+    use std::path::Path;
+    let dir = tmpdir("special");
+    let fifo = dir.join("fifo.toml");
+    let status = std::process::Command::new("mkfifo")
+        .arg(&fifo)
+        .status()
+        .expect("mkfifo runs");
+    assert!(status.success());
+    for (path, kind) in [
+        (Path::new("/dev/zero"), "character device"),
+        (Path::new("/dev/urandom"), "character device"),
+        (fifo.as_path(), "FIFO (named pipe)"),
+        (dir.as_path(), "directory"),
+    ] {
+        // With a FIFO and no writer, opening it for reading would block this test forever.
+        let e = read_text_file(path, "state file").unwrap_err();
+        assert!(
+            matches!(&e, FileError::NotRegular { kind: k, what, .. } if *k == kind && what == "state file"),
+            "{}: {e:?}",
+            path.display()
+        );
+        assert_eq!(
+            e.to_string(),
+            format!(
+                "{}: cannot read state file: it is a {kind}, not a regular file",
+                path.display()
+            )
+        );
+        let e = load_toml_file::<ChainParams>(path).unwrap_err();
+        assert!(
+            matches!(e, ParamError::File(FileError::NotRegular { .. })),
+            "{e:?}"
+        );
+    }
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Every file read is size-limited ([`MAX_FILE_BYTES`]); the size check uses the metadata, so the
+/// (sparse) oversized file is never read.
+#[test]
+fn files_over_the_size_limit_are_refused() {
+    let dir = tmpdir("large");
+    let big = dir.join("big.toml");
+    let f = std::fs::File::create(&big).unwrap();
+    f.set_len(MAX_FILE_BYTES + 1).unwrap();
+    drop(f);
+    let e = read_text_file(&big, "parameter file").unwrap_err();
+    assert!(
+        matches!(e, FileError::TooLarge { size, limit, .. } if size == MAX_FILE_BYTES + 1 && limit == MAX_FILE_BYTES),
+        "{e:?}"
+    );
+    assert!(
+        e.to_string()
+            .ends_with("more than the limit of 16777216 bytes (16 MiB)"),
+        "{e}"
+    );
+    std::fs::write(dir.join("top.toml"), "base = \"big.toml\"\n").unwrap();
+    let e = load_toml_file::<ChainParams>(dir.join("top.toml")).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            ParamError::BaseFile {
+                source: FileError::TooLarge { .. },
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    // Not UTF-8.
+    std::fs::write(dir.join("bin.toml"), b"m = 1\n\xff\xfe").unwrap();
+    let e = read_text_file(&dir.join("bin.toml"), "parameter file").unwrap_err();
+    assert!(matches!(e, FileError::NotUtf8 { offset: 6, .. }), "{e:?}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A 3 MB file of 200 k lines took more than a minute: the line of every key was found by
+/// scanning the text from its start (quadratic). With the line index it parses in about a second
+/// in the test profile (toml_edit's own parse is most of it); with the old scan this test ran
+/// for minutes (~3·10¹¹ byte comparisons). The duplicate on the last line is found after the
+/// line of every other key has been looked up, and its line number is still right.
+#[test]
+fn a_file_of_200k_lines_parses() {
+    let mut text = String::with_capacity(4 << 20);
+    for i in 0..100_000 {
+        text.push_str(&format!("[table_{i}]\nkey_{i} = {i}.5\n"));
+    }
+    text.push_str("key_0 = 1\n");
+    assert!(text.len() > 3_000_000);
+    let e = load_toml::<AnyParams>(&text, "long.toml").unwrap_err();
+    assert!(
+        matches!(
+            e,
+            ParamError::DuplicateKey {
+                line: 200_001,
+                first_line: 2,
+                ..
+            }
+        ),
+        "{e:?}"
+    );
 }
