@@ -868,8 +868,8 @@ pub fn simulate_request(args: &SimulateArgs) -> Result<crate::simulation::SimReq
         }
     } else if let Some(path) = &args.from_state {
         let origin = format!("--from-state `{}`", path.display());
-        let text =
-            std::fs::read_to_string(path).map_err(|e| CliError::input(format!("{origin}: {e}")))?;
+        let text = squeal_runtime::params::read_text_file(path, "state file")
+            .map_err(|e| CliError::input(format!("{origin}: {}", e.reason())))?;
         let v: Value = serde_json::from_str(&text).map_err(|e| {
             CliError::input(format!(
                 "{origin}: invalid JSON at line {}, column {}: {e}",

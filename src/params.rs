@@ -22,8 +22,8 @@ pub fn load_params_file<P: ParamSet>(path: &Path) -> Result<P, CliError> {
 
 /// As [`load_params_file`] but on top of `base` (e.g. the model's embedded default file).
 pub fn load_params_file_over<P: ParamSet>(base: P, path: &Path) -> Result<P, CliError> {
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| CliError::input(format!("--params `{}`: {e}", path.display())))?;
+    let text = squeal_runtime::params::read_text_file(path, "parameter file")
+        .map_err(|e| CliError::input(format!("--params `{}`: {}", path.display(), e.reason())))?;
     let mut p = base;
     let dir = path.parent().map(|d| {
         if d.as_os_str().is_empty() {
