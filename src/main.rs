@@ -150,6 +150,8 @@ fn main() {
     std::panic::set_hook(Box::new(|info| {
         eprintln!("error: internal error (please report): {info}");
     }));
+    // SIGINT/SIGTERM/SIGHUP remove the partial output of the run before exiting.
+    squeal::output::install_signal_cleanup();
     let code = squeal::main_with(std::env::args_os(), &RuntimeCatalog, &mut std::io::stdout());
     std::process::exit(code);
 }

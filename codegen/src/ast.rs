@@ -1505,17 +1505,18 @@ fn parse_analysis(input: ParseStream, kw: Ident) -> syn::Result<AnalysisDecl> {
                     let k: Ident = input.parse()?;
                     let _: Token![=] = input.parse()?;
                     let v: Ident = input.parse()?;
-                    let slot =
-                        match k.to_string().as_str() {
-                            "phase" => &mut phase,
-                            "load" => &mut load,
-                            other => return Err(syn::Error::new(
+                    let slot = match k.to_string().as_str() {
+                        "phase" => &mut phase,
+                        "load" => &mut load,
+                        other => {
+                            return Err(syn::Error::new(
                                 k.span(),
                                 format!(
                                     "unknown `pair` option `{other}`; expected `phase` or `load`"
                                 ),
-                            )),
-                        };
+                            ))
+                        }
+                    };
                     if slot.is_some() {
                         return Err(syn::Error::new(k.span(), format!("`{k}` given twice")));
                     }

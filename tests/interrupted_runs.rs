@@ -1,0 +1,103 @@
+//! An interrupted run leaves nothing behind (issue 9): SIGINT, SIGTERM and SIGHUP remove the
+//! hidden temporary output directory and the parents created for it, and the process exits with
+//! a failure code.
+
+use std::path::Path;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
+
+fn scratch(name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("squeal-interrupt-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Hidden temporaries under `dir`, recursively.
+fn temporaries(dir: &Path) -> Vec<String> {
+    let mut out = Vec::new();
+    if let Ok(rd) = std::fs::read_dir(dir) {
+        for e in rd.flatten() {
+            let n = e.file_name().to_string_lossy().into_owned();
+            if n.contains(".tmp-") {
+                out.push(n);
+            } else if e.path().is_dir() {
+                out.extend(temporaries(&e.path()));
+            }
+        }
+    }
+    out
+}
+
+fn interrupt_a_long_map(signal: &str) {
+    let root = scratch(signal);
+    let out = root.join("made/by/squeal/m");
+    let child = Command::new(env!("CARGO_BIN_EXE_squeal"))
+        .args([
+            "map",
+            "-q",
+            "--jobs",
+            "1",
+            "--x",
+            "P_net=100:3000:200",
+            "--y",
+            "mu_brk=0.1:0.7:200",
+            "--out",
+        ])
+        .arg(&out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::piped())
+        .spawn()
+        .expect("squeal runs");
+    // wait until the temporary directory exists (the map is well under way)
+    let parent = out.parent().unwrap();
+    let t0 = Instant::now();
+    while temporaries(parent).is_empty() {
+        assert!(
+            t0.elapsed() < Duration::from_secs(60),
+            "no temporary directory appeared"
+        );
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let st = Command::new("kill")
+        .args([format!("-{signal}"), child.id().to_string()])
+        .status()
+        .expect("kill runs");
+    assert!(st.success());
+    let res = child.wait_with_output().expect("squeal exits");
+    assert!(
+        !res.status.success(),
+        "{signal}: exit status {:?}",
+        res.status
+    );
+    let err = String::from_utf8_lossy(&res.stderr);
+    assert!(
+        err.contains("interrupted; partial results removed"),
+        "{signal}: {err}"
+    );
+    assert!(
+        temporaries(&root).is_empty(),
+        "{signal}: {:?}",
+        temporaries(&root)
+    );
+    assert!(
+        !root.join("made").exists(),
+        "{signal}: the parents squeal created are removed"
+    );
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
+#[test]
+fn sigint_removes_the_partial_output() {
+    interrupt_a_long_map("INT");
+}
+
+#[test]
+fn sigterm_removes_the_partial_output() {
+    interrupt_a_long_map("TERM");
+}
+
+#[test]
+fn sighup_removes_the_partial_output() {
+    interrupt_a_long_map("HUP");
+}
