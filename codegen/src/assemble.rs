@@ -1,44 +1,22 @@
-//! Assembly of the constant matrices K and C (paper Eq. 29) from the declared linear elements.
-//!
-//! A matrix is kept sparse: each structurally non-zero entry is a signed sum of parameter-only
-//! expressions, so the emitted code touches only those entries.
+//! Assembly of the constant matrices K and C (paper Eq. 29) from the declared linear elements:
+//! springs and dampers to ground or between two DOFs, and Euler–Bernoulli beam elements, each
+//! added to the sparse [`Matrix`] of the IR.
 
 use crate::ast::BinOp;
-use crate::ir::{TExpr, TKind, Ty};
-use std::collections::BTreeMap;
+use crate::ir::{Matrix, TExpr, TKind, Ty};
 
-/// Sparse symbolic matrix: `(row, col) -> Σ ±expr`.
-#[derive(Clone, Debug, Default)]
-pub struct Matrix {
-    pub entries: BTreeMap<(usize, usize), Vec<(bool, TExpr)>>,
+/// An element from DOF `i` to ground: `M_ii += e`.
+pub fn ground(m: &mut Matrix, i: usize, e: TExpr) {
+    m.add(i, i, false, e);
 }
 
-impl Matrix {
-    /// Add `+e` (or `−e` if `negate`) to entry `(i, j)`.
-    pub fn add(&mut self, i: usize, j: usize, negate: bool, e: TExpr) {
-        self.entries.entry((i, j)).or_default().push((negate, e));
-    }
-
-    /// An element from DOF `i` to ground: `M_ii += e`.
-    pub fn add_ground(&mut self, i: usize, e: TExpr) {
-        self.add(i, i, false, e);
-    }
-
-    /// An element between DOFs `i` and `j` (force ∝ q_i − q_j on i and q_j − q_i on j):
-    /// `M_ii += e, M_jj += e, M_ij −= e, M_ji −= e`.
-    pub fn add_between(&mut self, i: usize, j: usize, e: TExpr) {
-        self.add(i, i, false, e.clone());
-        self.add(j, j, false, e.clone());
-        self.add(i, j, true, e.clone());
-        self.add(j, i, true, e);
-    }
-
-    /// Non-zero entries of row `i`, in column order.
-    pub fn row(&self, i: usize) -> impl Iterator<Item = (usize, &Vec<(bool, TExpr)>)> {
-        self.entries
-            .range((i, 0)..(i + 1, 0))
-            .map(|((_, j), v)| (*j, v))
-    }
+/// An element between DOFs `i` and `j` (force ∝ q_i − q_j on i and q_j − q_i on j):
+/// `M_ii += e, M_jj += e, M_ij −= e, M_ji −= e`.
+pub fn between(m: &mut Matrix, i: usize, j: usize, e: TExpr) {
+    m.add(i, i, false, e.clone());
+    m.add(j, j, false, e.clone());
+    m.add(i, j, true, e.clone());
+    m.add(j, i, true, e);
 }
 
 fn bin(op: BinOp, a: TExpr, b: TExpr) -> TExpr {
@@ -77,7 +55,7 @@ fn beam_coef(c: f64, p: i32, ei: &TExpr, len: &TExpr) -> TExpr {
 ///           ⎢−12   −6L    12   −6L  ⎥
 ///           ⎣ 6L   2L²   −6L   4L²  ⎦
 /// ```
-pub fn add_beam(k: &mut Matrix, idx: &[Option<usize>], ei: &TExpr, len: &TExpr) {
+pub fn beam(k: &mut Matrix, idx: &[Option<usize>], ei: &TExpr, len: &TExpr) {
     // entries as (coefficient, power of L in the denominator)
     const E: [[(f64, i32); 4]; 4] = [
         [(12.0, 3), (6.0, 2), (-12.0, 3), (6.0, 2)],

@@ -126,6 +126,39 @@ impl Expr {
     }
 }
 
+impl Expr {
+    /// Plain-text rendering for messages and generated descriptions (`F_drag * R_r`,
+    /// public names: `fore.F_rod`).
+    pub fn text(&self) -> String {
+        fn paren(e: &Expr) -> String {
+            match e.kind {
+                ExprKind::Bin(..) | ExprKind::Neg(_) => format!("({})", e.text()),
+                _ => e.text(),
+            }
+        }
+        match &self.kind {
+            ExprKind::Num(v) => format!("{v}"),
+            ExprKind::Name(i) => public_name(&i.to_string()),
+            ExprKind::Der(i) => format!("der({})", public_name(&i.to_string())),
+            ExprKind::Call(f, a) => format!(
+                "{f}({})",
+                a.iter().map(Expr::text).collect::<Vec<_>>().join(", ")
+            ),
+            ExprKind::Neg(a) => format!("-{}", paren(a)),
+            ExprKind::Bin(op, a, b) => {
+                let o = match op {
+                    BinOp::Add => "+",
+                    BinOp::Sub => "-",
+                    BinOp::Mul => "*",
+                    BinOp::Div => "/",
+                };
+                format!("{} {o} {}", paren(a), paren(b))
+            }
+            ExprKind::Pow(a, n) => format!("{}^{n}", paren(a)),
+        }
+    }
+}
+
 impl Parse for Expr {
     fn parse(input: ParseStream) -> syn::Result<Self> {
         parse_bp(input, 0)
@@ -516,6 +549,13 @@ pub struct InstanceDecl {
     pub component: Ident,
 }
 
+/// A named quantity in declaration order: `let` number `i` or contact number `i`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Qty {
+    Let(usize),
+    Contact(usize),
+}
+
 /// The whole `model` item.
 #[derive(Clone, Debug)]
 pub struct ModelDecl {
@@ -530,8 +570,8 @@ pub struct ModelDecl {
     pub states: Vec<StateDecl>,
     pub lets: Vec<LetDecl>,
     pub contacts: Vec<ContactDecl>,
-    /// Declaration order of lets and contacts: `(true, i)` = contact i, `(false, i)` = let i.
-    pub quantity_order: Vec<(bool, usize)>,
+    /// Declaration order of lets and contacts.
+    pub quantity_order: Vec<Qty>,
     pub eqs: Vec<EqDecl>,
     pub blocks: Vec<BlockDecl>,
     pub beams: Vec<BeamDecl>,
@@ -725,7 +765,7 @@ pub fn parse_model_item(input: ParseStream) -> syn::Result<ModelDecl> {
                 let _: Token![=] = input.parse()?;
                 let expr = parse_expr_what(input, &format!("an expression for `{name}`"))?;
                 expect_semi(input, "the `let` expression")?;
-                m.quantity_order.push((false, m.lets.len()));
+                m.quantity_order.push(Qty::Let(m.lets.len()));
                 m.lets.push(LetDecl {
                     docs,
                     name,
@@ -847,7 +887,7 @@ pub fn parse_model_item(input: ParseStream) -> syn::Result<ModelDecl> {
                 }
                 "contact" => {
                     let c = parse_contact(input, docs)?;
-                    m.quantity_order.push((true, m.contacts.len()));
+                    m.quantity_order.push(Qty::Contact(m.contacts.len()));
                     m.contacts.push(c);
                 }
                 "eq" => m.eqs.push(parse_eq(input)?),

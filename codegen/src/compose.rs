@@ -16,7 +16,7 @@
 
 use crate::ast::{
     public_name, split_qualified, BeamDecl, BlockDecl, CheckDecl, ContactDecl, DofDecl, EqDecl,
-    EqLine, Expr, ExprKind, Input, InstanceDecl, LetDecl, ModelDecl, ParamDecl, StateDecl,
+    EqLine, Expr, ExprKind, Input, InstanceDecl, LetDecl, ModelDecl, ParamDecl, Qty, StateDecl,
     QUAL_SEP,
 };
 use crate::ctxt::Ctxt;
@@ -66,13 +66,6 @@ impl Renamer {
 
     fn g(&self, e: &Expr) -> Expr {
         self.expr(e, false)
-    }
-
-    fn param(&self, p: &ParamDecl) -> ParamDecl {
-        ParamDecl {
-            name: self.id(&p.name),
-            ..p.clone()
-        }
     }
 
     fn dof(&self, d: &DofDecl) -> DofDecl {
@@ -447,7 +440,8 @@ pub fn flatten(input: &Input, cx: &Ctxt) -> Option<ModelDecl> {
             let hint = names
                 .iter()
                 .find(|n| {
-                    n.eq_ignore_ascii_case(&o.to_string()) || crate::check::near(n, &o.to_string())
+                    n.eq_ignore_ascii_case(&o.to_string())
+                        || crate::suggest::near(n, &o.to_string())
                 })
                 .map(|n| format!(" (did you mean `{n}`?)"))
                 .unwrap_or_default();
@@ -579,49 +573,14 @@ pub fn flatten(input: &Input, cx: &Ctxt) -> Option<ModelDecl> {
         .collect();
     let me = Renamer::identity();
 
-    // parameters: shared ones once (first component declaring them), then each instance's own
-    // copies, then the composite's own parameters
-    for (inst, c) in &insts {
-        for p in &c.params {
-            if is_own(&p.name) {
-                continue;
-            }
-            match out.params.iter().find(|x| x.name == p.name) {
-                Some(prev) if prev.unit.value() != p.unit.value() => cx.error_spanned_by(
-                    &inst.component,
-                    format!(
-                        "shared parameter `{}` has unit \"{}\" in one component and \"{}\" in `{}`",
-                        p.name,
-                        prev.unit.value(),
-                        p.unit.value(),
-                        c.ident
-                    ),
-                ),
-                Some(_) => {}
-                None => out.params.push(me.param(p)),
-            }
-        }
-    }
-    for ((inst, c), rn) in insts.iter().zip(&renamers) {
-        for p in c.params.iter().filter(|p| is_own(&p.name)) {
-            let mut q = rn.param(p);
-            q.docs = with_prefix_doc(&p.docs, &inst.name);
-            out.params.push(q);
-        }
-    }
-    out.params.extend(m.params.iter().map(|p| me.param(p)));
+    out.params = flat_params(&insts, m, Some(cx));
 
     // checks: each instance's, identical ones once
     let mut check_texts: Vec<String> = Vec::new();
     for ((_, c), rn) in insts.iter().zip(&renamers) {
         for k in &c.checks {
             let k = rn.check(k);
-            let t = format!(
-                "{} {} {}",
-                crate::check::expr_text(&k.lhs, &out),
-                k.op.as_str(),
-                crate::check::expr_text(&k.rhs, &out)
-            );
+            let t = format!("{} {} {}", k.lhs.text(), k.op.as_str(), k.rhs.text());
             if !check_texts.contains(&t) {
                 check_texts.push(t);
                 out.checks.push(k);
@@ -675,21 +634,24 @@ pub fn flatten(input: &Input, cx: &Ctxt) -> Option<ModelDecl> {
     // lets and contacts, in declaration order per instance, then the composite's
     let push_quantities =
         |out: &mut ModelDecl, c: &ModelDecl, rn: &Renamer, inst: Option<&Ident>| {
-            for &(is_c, i) in &c.quantity_order {
-                if is_c {
-                    let mut k = rn.contact(&c.contacts[i]);
-                    if let Some(inst) = inst {
-                        k.docs = with_prefix_doc(&c.contacts[i].docs, inst);
+            for q in &c.quantity_order {
+                match *q {
+                    Qty::Contact(i) => {
+                        let mut k = rn.contact(&c.contacts[i]);
+                        if let Some(inst) = inst {
+                            k.docs = with_prefix_doc(&c.contacts[i].docs, inst);
+                        }
+                        out.quantity_order.push(Qty::Contact(out.contacts.len()));
+                        out.contacts.push(k);
                     }
-                    out.quantity_order.push((true, out.contacts.len()));
-                    out.contacts.push(k);
-                } else {
-                    let mut l = rn.let_(&c.lets[i]);
-                    if let Some(inst) = inst {
-                        l.docs = with_prefix_doc(&c.lets[i].docs, inst);
+                    Qty::Let(i) => {
+                        let mut l = rn.let_(&c.lets[i]);
+                        if let Some(inst) = inst {
+                            l.docs = with_prefix_doc(&c.lets[i].docs, inst);
+                        }
+                        out.quantity_order.push(Qty::Let(out.lets.len()));
+                        out.lets.push(l);
                     }
-                    out.quantity_order.push((false, out.lets.len()));
-                    out.lets.push(l);
                 }
             }
         };
@@ -717,4 +679,85 @@ pub fn flatten(input: &Input, cx: &Ctxt) -> Option<ModelDecl> {
         return None;
     }
     Some(out)
+}
+
+/// The parameters of the flattened model, in order: shared component parameters once (from the
+/// first component declaring them), then each instance's own copies (`own P;` → `fore.P`), then
+/// the composite's own. A shared parameter whose unit differs between components is an error
+/// (recorded in `cx` when one is given).
+fn flat_params(
+    insts: &[(&InstanceDecl, &ModelDecl)],
+    m: &ModelDecl,
+    cx: Option<&Ctxt>,
+) -> Vec<ParamDecl> {
+    let is_own = |n: &Ident| m.own.iter().any(|o| o == n);
+    let re = |name: String, span: Span| Ident::new(&name, span.resolved_at(Span::call_site()));
+    let mut out: Vec<ParamDecl> = Vec::new();
+    for (inst, c) in insts {
+        for p in &c.params {
+            if is_own(&p.name) {
+                continue;
+            }
+            match out.iter().find(|x| x.name == p.name) {
+                Some(prev) if prev.unit.value() != p.unit.value() => {
+                    if let Some(cx) = cx {
+                        cx.error_spanned_by(
+                            &inst.component,
+                            format!(
+                                "shared parameter `{}` has unit \"{}\" in one component and \"{}\" in `{}`",
+                                p.name,
+                                prev.unit.value(),
+                                p.unit.value(),
+                                c.ident
+                            ),
+                        )
+                    }
+                }
+                Some(_) => {}
+                None => out.push(ParamDecl {
+                    name: re(p.name.to_string(), p.name.span()),
+                    ..p.clone()
+                }),
+            }
+        }
+    }
+    for (inst, c) in insts {
+        for p in c.params.iter().filter(|p| is_own(&p.name)) {
+            out.push(ParamDecl {
+                docs: with_prefix_doc(&p.docs, &inst.name),
+                name: re(format!("{}{QUAL_SEP}{}", inst.name, p.name), p.name.span()),
+                ..p.clone()
+            });
+        }
+    }
+    out.extend(m.params.iter().map(|p| ParamDecl {
+        name: re(p.name.to_string(), p.name.span()),
+        ..p.clone()
+    }));
+    out
+}
+
+/// The parameter names (internal identifiers) the model of `input` has, as far as they can be
+/// told without checking it: a plain model's own, or a composite's flattened parameters over
+/// the components that exist (for the stub items of a text with errors).
+pub fn param_names(input: &Input) -> Vec<Ident> {
+    let m = &input.model;
+    if !is_composite(input) {
+        return m.params.iter().map(|p| p.name.clone()).collect();
+    }
+    let insts: Vec<(&InstanceDecl, &ModelDecl)> = m
+        .instances
+        .iter()
+        .filter_map(|i| {
+            input
+                .components
+                .iter()
+                .find(|c| c.ident == i.component)
+                .map(|c| (i, c))
+        })
+        .collect();
+    flat_params(&insts, m, None)
+        .into_iter()
+        .map(|p| p.name)
+        .collect()
 }

@@ -1,22 +1,36 @@
 //! Error collection: every semantic check pushes its error here so that all problems of a model
-//! text are reported at once (the pattern of serde_derive_internals' `Ctxt`).
+//! text are reported at once (the pattern of serde_derive_internals' `Ctxt`). A `Ctxt` must be
+//! consumed by [`Ctxt::check`]: dropping one whose errors were never taken is a bug in the
+//! compiler (errors would be lost) and panics.
 
 use std::cell::RefCell;
 
-/// Collector of compile errors.
-#[derive(Default)]
+/// Collector of compile errors; consume it with [`Ctxt::check`].
 pub struct Ctxt {
-    errors: RefCell<Vec<syn::Error>>,
+    /// `None` once the errors have been taken by [`Ctxt::check`].
+    errors: RefCell<Option<Vec<syn::Error>>>,
+}
+
+impl Default for Ctxt {
+    fn default() -> Self {
+        Self::new()
+    }
 }
 
 impl Ctxt {
     pub fn new() -> Self {
-        Self::default()
+        Ctxt {
+            errors: RefCell::new(Some(Vec::new())),
+        }
     }
 
     /// Record an error.
     pub fn push(&self, e: syn::Error) {
-        self.errors.borrow_mut().push(e);
+        self.errors
+            .borrow_mut()
+            .as_mut()
+            .expect("Ctxt used after check()")
+            .push(e);
     }
 
     /// Record an error at the given tokens.
@@ -26,12 +40,13 @@ impl Ctxt {
 
     /// Whether any error was recorded so far.
     pub fn has_errors(&self) -> bool {
-        !self.errors.borrow().is_empty()
+        self.errors.borrow().as_ref().is_some_and(|e| !e.is_empty())
     }
 
-    /// All errors combined into one, or `Ok(())`.
+    /// All errors combined into one, or `Ok(())`; consumes the collector.
     pub fn check(self) -> syn::Result<()> {
-        let mut errs = self.errors.into_inner().into_iter();
+        let errors = self.errors.borrow_mut().take().expect("Ctxt checked twice");
+        let mut errs = errors.into_iter();
         match errs.next() {
             None => Ok(()),
             Some(mut first) => {
@@ -41,5 +56,43 @@ impl Ctxt {
                 Err(first)
             }
         }
+    }
+}
+
+impl Drop for Ctxt {
+    fn drop(&mut self) {
+        if !std::thread::panicking() && self.errors.borrow().is_some() {
+            panic!("a Ctxt was dropped without check(): its errors would be lost");
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Ctxt;
+
+    #[test]
+    fn check_returns_every_error_in_order() {
+        let cx = Ctxt::new();
+        assert!(!cx.has_errors());
+        cx.push(syn::Error::new(proc_macro2::Span::call_site(), "first"));
+        cx.push(syn::Error::new(proc_macro2::Span::call_site(), "second"));
+        assert!(cx.has_errors());
+        let msgs: Vec<String> = cx
+            .check()
+            .unwrap_err()
+            .into_iter()
+            .map(|e| e.to_string())
+            .collect();
+        assert_eq!(msgs, ["first", "second"]);
+        assert!(Ctxt::new().check().is_ok());
+    }
+
+    #[test]
+    #[should_panic(expected = "dropped without check()")]
+    fn dropping_an_unchecked_ctxt_panics() {
+        let cx = Ctxt::new();
+        cx.push(syn::Error::new(proc_macro2::Span::call_site(), "lost"));
+        drop(cx);
     }
 }

@@ -1,4 +1,5 @@
-//! Build-time resolution of a composite model's defaults file.
+//! Build-time checking of a model's defaults file ([`check_file`]) and resolution of a
+//! composite model's defaults file ([`resolve`]).
 //!
 //! The file may name a `base = "other.toml"` (relative to its own directory, followed first,
 //! up to [`MAX_DEPTH`] levels); its tables are flattened one level, except a table named after an
@@ -351,4 +352,103 @@ pub fn resolve(
         })
         .collect();
     Some((text, files))
+}
+
+/// Check the defaults TOML file: it must exist and parse, and every key (tables flattened one
+/// level, keys unique) must be a declared parameter with a numeric value.
+pub fn check_file(decl: &ModelDecl, dir: &Path, lit: &syn::LitStr, cx: &Ctxt) {
+    let rel = lit.value();
+    if Path::new(&rel).is_absolute() {
+        cx.error_spanned_by(
+            lit,
+            "the defaults path must be relative to the crate root (CARGO_MANIFEST_DIR), e.g. \"params/model.toml\"",
+        );
+        return;
+    }
+    let path = dir.join(&rel);
+    let text = match std::fs::read_to_string(&path) {
+        Ok(t) => t,
+        Err(e) => {
+            cx.error_spanned_by(
+                lit,
+                format!("cannot read the defaults file `{}`: {e} (the path is relative to the crate root)", path.display()),
+            );
+            return;
+        }
+    };
+    let table: toml::Table = match text.parse() {
+        Ok(t) => t,
+        Err(e) => {
+            cx.error_spanned_by(lit, format!("defaults file `{rel}` is not valid TOML: {e}"));
+            return;
+        }
+    };
+    let mut seen: Vec<String> = Vec::new();
+    let mut check_key = |key: &str, value: &toml::Value, table: Option<&str>| {
+        let line = match key_line_from(&text, key, 1) {
+            0 => "?".to_string(),
+            l => format!("line {l}"),
+        };
+        let place = match table {
+            Some(t) => format!("`{rel}` {line}, table [{t}]"),
+            None => format!("`{rel}` {line}"),
+        };
+        if seen.iter().any(|s| s == key) {
+            cx.error_spanned_by(
+                lit,
+                format!("key `{key}` appears twice in {place}; keys must be unique across tables"),
+            );
+            return;
+        }
+        seen.push(key.to_string());
+        if !decl.params.iter().any(|p| p.name == key) {
+            let known: Vec<String> = decl.params.iter().map(|p| p.name.to_string()).collect();
+            let hint = known
+                .iter()
+                .filter(|k| k.eq_ignore_ascii_case(key))
+                .map(|k| format!(" (did you mean `{k}`?)"))
+                .next()
+                .unwrap_or_default();
+            cx.error_spanned_by(
+                lit,
+                format!("unknown parameter `{key}` in the defaults file {place}{hint}; model `{}` declares: {}", decl.ident, known.join(", ")),
+            );
+            return;
+        }
+        if !matches!(value, toml::Value::Float(_) | toml::Value::Integer(_)) {
+            cx.error_spanned_by(
+                lit,
+                format!("parameter `{key}` in {place} must be a number"),
+            );
+        }
+    };
+    for (k, v) in &table {
+        if k == crate::MODEL_KEY {
+            let want = decl.name.as_ref().map(|n| n.value()).unwrap_or_default();
+            let line = key_line_from(&text, k, 1);
+            match v.as_str() {
+                Some(n) if n == want => {}
+                Some(n) => cx.error_spanned_by(
+                    lit,
+                    format!("defaults file `{rel}` line {line} is for model `{n}`, not `{want}`"),
+                ),
+                None => cx.error_spanned_by(
+                    lit,
+                    format!(
+                        "`{}` in `{rel}` line {line} must be a model name string",
+                        crate::MODEL_KEY
+                    ),
+                ),
+            }
+            continue;
+        }
+        match v {
+            toml::Value::Table(t) => {
+                for (k2, v2) in t {
+                    check_key(k2, v2, Some(k));
+                }
+            }
+            other => check_key(k, other, None),
+        }
+    }
 }

@@ -3,9 +3,9 @@
 //! Every expression node carries a [`Ty`]: parameter-only expressions are plain `f64` in the
 //! generated code, state-dependent ones are of the generic dual-number type `D`.
 
-use crate::assemble::Matrix;
 use crate::ast::{BinOp, CmpOp, ConstraintKw, DofKindKw, Sp};
 use proc_macro2::Ident;
+use std::collections::BTreeMap;
 
 /// Type of an expression in the generated code.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -145,6 +145,19 @@ impl TExpr {
         }
     }
 
+    /// Structural key of the expression (spans ignored): equal keys mean equal expressions, so
+    /// that repeated parameter-only sub-expressions share one atom or prepared constant.
+    pub fn key(&self) -> String {
+        match &self.kind {
+            TKind::Num(v) => format!("{v:e}"),
+            TKind::Ref(r) => format!("{r:?}"),
+            TKind::Call(f, a) => format!("{f:?}({})", a.key()),
+            TKind::Neg(a) => format!("-({})", a.key()),
+            TKind::Bin(op, a, b) => format!("({} {op:?} {})", a.key(), b.key()),
+            TKind::Pow(a, n) => format!("({})^{n}", a.key()),
+        }
+    }
+
     /// A numeric literal node.
     pub fn num(v: f64, sp: Sp) -> TExpr {
         TExpr {
@@ -161,6 +174,28 @@ impl TExpr {
             ty,
             sp,
         }
+    }
+}
+
+/// Sparse symbolic matrix (K or C of paper Eq. 29): `(row, col) -> Σ ±expr`, each structurally
+/// non-zero entry a signed sum of parameter-only expressions, so the emitted code touches only
+/// those entries. Filled by [`crate::assemble`].
+#[derive(Clone, Debug, Default)]
+pub struct Matrix {
+    pub entries: BTreeMap<(usize, usize), Vec<(bool, TExpr)>>,
+}
+
+impl Matrix {
+    /// Add `+e` (or `−e` if `negate`) to entry `(i, j)`.
+    pub fn add(&mut self, i: usize, j: usize, negate: bool, e: TExpr) {
+        self.entries.entry((i, j)).or_default().push((negate, e));
+    }
+
+    /// Non-zero entries of row `i`, in column order.
+    pub fn row(&self, i: usize) -> impl Iterator<Item = (usize, &Vec<(bool, TExpr)>)> {
+        self.entries
+            .range((i, 0)..(i + 1, 0))
+            .map(|((_, j), v)| (*j, v))
     }
 }
 

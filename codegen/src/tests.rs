@@ -477,7 +477,14 @@ fn wheel_pair_is_two_single_wheels_and_a_lug() {
     cx.check().unwrap();
     assert_eq!((m.n2(), m.n1()), (15, 2));
     assert_eq!(m.params.len(), 58);
-    expand_in(ts, Some(&models_dir())).expect("expands with its defaults file");
+    let out = expand_in(ts, Some(&models_dir())).expect("expands with its defaults file");
+    if let Some(dir) = std::env::var_os("SQUEAL_DUMP_EXPANSION") {
+        std::fs::write(
+            Path::new(&dir).join("wheel_pair.rs.expanded"),
+            out.to_string(),
+        )
+        .unwrap();
+    }
 }
 
 #[test]
@@ -616,4 +623,49 @@ fn composite_analysis_names_instances_and_checks_pair_roles() {
         let errs = errors(pair(None, quote!(#eq #extra)));
         assert!(errs.iter().any(|e| e.contains(msg)), "{msg}: {errs:?}");
     }
+}
+
+#[test]
+fn a_failing_model_expands_to_its_errors_and_stub_items() {
+    // a semantic error: the stub has the declared parameter fields
+    let out = crate::expand(base(quote! {
+        eq q { mass m; force nothing; }
+        eq r { mass m; }
+    }))
+    .to_string();
+    assert!(out.contains("compile_error"), "{out}");
+    assert!(out.contains("unknown name `nothing`"), "{out}");
+    for needle in [
+        "struct T ;",
+        "struct TParams { pub k : f64 , pub m : f64 , pub d : f64 , }",
+        "impl :: squeal_runtime :: ParamSet for TParams",
+        "impl :: squeal_runtime :: Model for T",
+    ] {
+        assert!(out.contains(needle), "{needle}: {out}");
+    }
+    syn::parse_file(&out).expect("errors and stubs are valid Rust syntax");
+    // a syntax error: the model's name is still found, the stub has no fields
+    let out = crate::expand(quote! {
+        pub model Bad { name = "bad"; params { k = 1.0 } }
+    })
+    .to_string();
+    assert!(out.contains("has no unit"), "{out}");
+    assert!(out.contains("pub struct BadParams { }"), "{out}");
+    syn::parse_file(&out).expect("valid Rust syntax");
+    // an exported component's macro expands to the composite's stubs, without its errors
+    let out = crate::expand(quote! {
+        pub model Bad { name = "bad"; export bad_component; dofs { q: translation } }
+    })
+    .to_string();
+    assert!(out.contains("macro_rules ! bad_component"), "{out}");
+    assert!(out.contains("__failed_component"), "{out}");
+    let out = crate::expand(quote! {
+        __failed_component pub model Pair { name = "pair"; instance a = Bad; }
+    })
+    .to_string();
+    assert!(!out.contains("compile_error"), "{out}");
+    assert!(
+        out.contains("impl :: squeal_runtime :: Model for Pair"),
+        "{out}"
+    );
 }

@@ -1,0 +1,118 @@
+//! The symbol table: every declared name (parameter, DOF, state, `let`, contact output) with
+//! duplicate and reserved-name errors, and name resolution with "did you mean" hints.
+
+use super::{Lower, Sym};
+use crate::ir::FUNCS;
+use proc_macro2::Ident;
+
+fn join_names<'b>(names: impl Iterator<Item = &'b Ident>) -> String {
+    names.map(|i| i.to_string()).collect::<Vec<_>>().join(", ")
+}
+
+impl Lower<'_> {
+    pub(super) fn declare(&mut self, id: &Ident, sym: Sym) {
+        let name = id.to_string();
+        if name == "der" || FUNCS.iter().any(|(f, _)| *f == name) {
+            self.cx.error_spanned_by(
+                id,
+                format!("`{name}` is a built-in function and cannot be used as a name"),
+            );
+            return;
+        }
+        if !self.decl.composed && name.contains(crate::ast::QUAL_SEP) {
+            self.cx.error_spanned_by(
+                id,
+                format!(
+                    "`{}` is reserved for instance prefixes and may not appear in names",
+                    crate::ast::QUAL_SEP
+                ),
+            );
+            return;
+        }
+        if let Some(prev) = self.syms.get(&name) {
+            self.cx.error_spanned_by(
+                id,
+                format!(
+                    "duplicate name `{name}`: already declared as {}; every parameter, DOF, state, let and contact output needs its own name",
+                    prev.describe()
+                ),
+            );
+            self.dups.push(name);
+            return;
+        }
+        self.syms.insert(name, sym);
+    }
+
+    pub(super) fn declare_names(&mut self) {
+        let d = self.decl;
+        for (i, p) in d.params.iter().enumerate() {
+            self.declare(&p.name, Sym::Param(i));
+        }
+        for (i, p) in d.dofs.iter().enumerate() {
+            self.declare(&p.name, Sym::Dof(i));
+        }
+        for (i, p) in d.states.iter().enumerate() {
+            self.declare(&p.name, Sym::State(i));
+        }
+        for (i, p) in d.lets.iter().enumerate() {
+            self.declare(&p.name, Sym::Let(i));
+        }
+        for (ci, c) in d.contacts.iter().enumerate() {
+            for (k, o) in [&c.normal, &c.moment, &c.torque].into_iter().enumerate() {
+                if let Some(o) = o {
+                    self.declare(o, Sym::Out(ci, k));
+                }
+            }
+        }
+    }
+
+    pub(super) fn dof_list(&self) -> String {
+        join_names(self.decl.dofs.iter().map(|d| &d.name))
+    }
+
+    pub(super) fn all_dof_state_list(&self) -> String {
+        join_names(
+            self.decl
+                .dofs
+                .iter()
+                .map(|d| &d.name)
+                .chain(self.decl.states.iter().map(|s| &s.name)),
+        )
+    }
+
+    /// Resolve a name to a second-order DOF index, with an error naming what was expected.
+    pub(super) fn second_order_dof(&self, id: &Ident, what: &str) -> Option<usize> {
+        match self.syms.get(&id.to_string()) {
+            Some(Sym::Dof(i)) => Some(*i),
+            Some(Sym::State(_)) => {
+                self.cx.error_spanned_by(
+                    id,
+                    format!("`{id}` is a first-order state, but {what} needs a second-order DOF; expected one of {}", self.dof_list()),
+                );
+                None
+            }
+            _ => {
+                self.cx.error_spanned_by(
+                    id,
+                    format!(
+                        "unknown DOF `{id}` for {what}; expected one of {}",
+                        self.dof_list()
+                    ),
+                );
+                None
+            }
+        }
+    }
+
+    pub(super) fn unknown_name(&self, id: &Ident) {
+        let raw = id.to_string();
+        let name = crate::ast::public_name(&raw);
+        let hint = crate::suggest::closest(&raw, self.syms.keys())
+            .map(|c| format!(" (did you mean `{}`?)", crate::ast::public_name(c)))
+            .unwrap_or_default();
+        self.cx.error_spanned_by(
+            id,
+            format!("unknown name `{name}`{hint}; expected a parameter, DOF, state, `let` or contact output of this model"),
+        );
+    }
+}

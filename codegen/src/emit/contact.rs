@@ -1,0 +1,239 @@
+//! Contact patches (paper Eqs. 3–14): the stress polynomial integrated over the annulus in
+//! closed form, its parameter-only constants (radii, A_k = π(R_o^k − R_i^k), stress atoms), the
+//! relative displacement and velocity of Eqs. 5–6, the outputs F_n, M_b, T, and
+//! `min_contact_compression`. Everything a contact mode emits lives here.
+
+use super::expr::{dual_path, lit, safe_tanh, signed_sum, Emitter};
+use crate::symbolic::annulus::{self, Integrals};
+use crate::symbolic::poly::{Atom, Coef, Poly, Rational};
+use crate::symbolic::stress::{stress_poly, AtomTable};
+use proc_macro2::{Literal, TokenStream};
+use quote::{format_ident, quote};
+
+fn rational(r: Rational) -> TokenStream {
+    let n = lit(r.num() as f64);
+    if r.den() == 1 {
+        n
+    } else {
+        let d = lit(r.den() as f64);
+        quote!((#n / #d))
+    }
+}
+
+/// `a * b * …` of a non-empty list.
+fn product(fs: Vec<TokenStream>) -> TokenStream {
+    let mut it = fs.into_iter();
+    let mut out = it.next().unwrap_or_else(|| quote!(1.0f64));
+    for f in it {
+        out = quote!(#out * #f);
+    }
+    out
+}
+
+impl Emitter<'_> {
+    /// Stress polynomial (with its atom table) and closed-form integrals of contact `ci`.
+    pub(crate) fn contact_integrals(&self, ci: usize) -> (AtomTable, Integrals) {
+        let c = &self.m.contacts[ci];
+        let mut atoms = AtomTable::default();
+        let poly = stress_poly(&c.stress, &mut atoms).expect("checked in lowering");
+        let integ = annulus::integrate(&poly);
+        (atoms, integ)
+    }
+
+    /// The parameter-only constants of contact `ci`: the radii, the annulus constants
+    /// `A_k = π (R_o^k − R_i^k)` and the stress coefficients' atoms.
+    pub(crate) fn contact_consts(
+        &self,
+        ci: usize,
+        atoms: &AtomTable,
+        integ: &Integrals,
+    ) -> TokenStream {
+        let c = &self.m.contacts[ci];
+        let id = ci;
+        let ri = format_ident!("__ri_{}", id);
+        let ro = format_ident!("__ro_{}", id);
+        let (eri, ero) = (self.expr(&c.r_in), self.expr(&c.r_out));
+        let mut out = quote!(let #ri: f64 = #eri; let #ro: f64 = #ero;);
+        // annulus constants A_k = π (R_o^k − R_i^k), each once
+        for k in integ.areas() {
+            let a = format_ident!("__A{}_{}", k, id);
+            let kk = Literal::i32_suffixed(k as i32);
+            out.extend(quote!(
+                let #a: f64 = ::core::f64::consts::PI * (f64::powi(#ro, #kk) - f64::powi(#ri, #kk));
+            ));
+        }
+        for (j, e) in atoms.exprs.iter().enumerate() {
+            let n = format_ident!("__k{}_{}", j, id);
+            let t = self.expr(e);
+            out.extend(quote!(let #n: f64 = #t;));
+        }
+        out
+    }
+
+    /// The closed-form contact integrals of contact `ci` (Eqs. 7–13, any degree).
+    pub(crate) fn contact(&self, ci: usize) -> TokenStream {
+        let c = &self.m.contacts[ci];
+        let dual = dual_path();
+        let (atoms, integ) = self.contact_integrals(ci);
+        let id = ci;
+        let mut out = self.contact_consts(ci, &atoms, &integ);
+        // relative displacement and velocity of Eqs. 5–6
+        let nm = |i: usize| &self.m.dofs[i].name;
+        let (sx, sy) = c.stator;
+        let (rx, ry) = c.rotor;
+        let qa = (
+            format_ident!("__q_{}", nm(sx)),
+            format_ident!("__q_{}", nm(rx)),
+        );
+        let qb = (
+            format_ident!("__q_{}", nm(sy)),
+            format_ident!("__q_{}", nm(ry)),
+        );
+        let va = (
+            format_ident!("__v_{}", nm(sx)),
+            format_ident!("__v_{}", nm(rx)),
+        );
+        let vb = (
+            format_ident!("__v_{}", nm(sy)),
+            format_ident!("__v_{}", nm(ry)),
+        );
+        let vars = [
+            format_ident!("__a_{}", id),
+            format_ident!("__b_{}", id),
+            format_ident!("__ad_{}", id),
+            format_ident!("__bd_{}", id),
+        ];
+        let [a, b, ad, bd] = &vars;
+        let (qa0, qa1, qb0, qb1) = (&qa.0, &qa.1, &qb.0, &qb.1);
+        let (va0, va1, vb0, vb1) = (&va.0, &va.1, &vb.0, &vb.1);
+        out.extend(quote!(
+            let #a: D = #qa0 - #qa1;
+            let #b: D = #qb0 - #qb1;
+            let #ad: D = #va0 - #va1;
+            let #bd: D = #vb0 - #vb1;
+        ));
+        let coef = |cf: &Coef| -> TokenStream {
+            let terms: Vec<(bool, TokenStream)> = cf
+                .terms
+                .iter()
+                .map(|(atoms_k, r)| {
+                    let neg = r.num() < 0;
+                    let mag = if neg { -*r } else { *r };
+                    let mut fs: Vec<TokenStream> = Vec::new();
+                    if mag != Rational::one() || atoms_k.is_empty() {
+                        fs.push(rational(mag));
+                    }
+                    for at in atoms_k {
+                        fs.push(match at {
+                            Atom::Expr(j) => {
+                                let n = format_ident!("__k{}_{}", j, id);
+                                quote!(#n)
+                            }
+                            Atom::Area(k) => {
+                                let n = format_ident!("__A{}_{}", k, id);
+                                quote!(#n)
+                            }
+                        });
+                    }
+                    (neg, product(fs))
+                })
+                .collect();
+            let plain = signed_sum(terms, quote!(0.0f64));
+            self.slot(format!("contact {id}: {plain}"), plain)
+        };
+        let poly_d = |p: &Poly<4>| -> TokenStream {
+            let terms: Vec<(bool, TokenStream)> = p
+                .terms
+                .iter()
+                .map(|(e, cf)| {
+                    let c = coef(cf);
+                    let mut fs: Vec<TokenStream> = Vec::new();
+                    for (v, k) in vars.iter().zip(e.iter()) {
+                        match *k {
+                            0 => {}
+                            1 => fs.push(quote!(#v)),
+                            k => {
+                                let k = Literal::i32_suffixed(k as i32);
+                                fs.push(quote!(#dual::powi(&#v, #k)))
+                            }
+                        }
+                    }
+                    if fs.is_empty() {
+                        (false, quote!(D::from(#c)))
+                    } else {
+                        {
+                            let prod = product(fs);
+                            (false, quote!((#prod * #c)))
+                        }
+                    }
+                })
+                .collect();
+            signed_sum(terms, quote!(D::from(0.0f64)))
+        };
+        let [on, om, ot] = [
+            format_ident!("__l_{}", c.outs[0]),
+            format_ident!("__l_{}", c.outs[1]),
+            format_ident!("__l_{}", c.outs[2]),
+        ];
+        let (pn, pm, pt) = (
+            poly_d(&integ.normal),
+            poly_d(&integ.moment),
+            poly_d(&integ.torque),
+        );
+        let sgn = format_ident!("__sgn_{}", id);
+        let sgn_e = match &c.sliding {
+            None => quote!(D::from(1.0f64)),
+            Some((s, eps)) => {
+                let s = self.dyn_expr(s);
+                let inv_eps = self.recip(eps);
+                let sgn_tanh = safe_tanh(quote!((#s * #inv_eps)));
+                quote!(match regime {
+                    ::squeal_runtime::Regime::Nonlinear => #sgn_tanh,
+                    ::squeal_runtime::Regime::Linearized => D::from(1.0f64),
+                })
+            }
+        };
+        let mu = self.dyn_expr(&c.friction);
+        out.extend(quote!(
+            // Eq. 7 (-> Eq. 11 for the cubic)
+            let #on: D = #pn;
+            // Eq. 10 with the sign of Eq. 12 (ERRATA.md)
+            let #om: D = #pm;
+            // Eq. 9 (-> Eq. 13, corrected 1/5 A5 term)
+            let #sgn: D = #sgn_e;
+            let #ot: D = #sgn * #mu * #pt;
+        ));
+        out
+    }
+
+    /// `fn min_contact_compression`: the minimum over the patches of `a − R_o |b|`.
+    pub(crate) fn min_contact_compression_fn(&self) -> TokenStream {
+        let m = self.m;
+        let mcc = if m.contacts.is_empty() {
+            quote!(::core::option::Option::None)
+        } else {
+            let cpre = self.const_prelude();
+            let parts = m.contacts.iter().map(|c| {
+                let ro = self.expr(&c.r_out);
+                let (sx, sy) = c.stator;
+                let (rx, ry) = c.rotor;
+                quote!({
+                    let a: f64 = state[#sx] - state[#rx];
+                    let b: f64 = state[#sy] - state[#ry];
+                    a - (#ro) * b.abs()
+                })
+            });
+            quote!(
+                #cpre
+                let mut min = f64::INFINITY;
+                #( min = min.min(#parts); )*
+                ::core::option::Option::Some(min)
+            )
+        };
+        quote!(
+            fn min_contact_compression(p: &Self::Params, state: &[f64]) -> ::core::option::Option<f64> {
+                #mcc
+            }
+        )
+    }
+}

@@ -1,0 +1,308 @@
+//! Expressions: each typed expression node becomes `f64` code when it depends on parameters
+//! only and code of the generic dual type `D` when it depends on the state; `f64` operands of a
+//! `D` operation are lifted with `D::from` where `D op f64` is not available (num-dual 0.15 has
+//! `D * f64` but not `f64 * D`). Also the preludes that bind the state and evaluate the `let`s
+//! and contacts in dependency order, shared by every generated function that needs them.
+
+use crate::ast::BinOp;
+use crate::ir::{Func, Model, Quantity, Ref, TExpr, TKind, Ty};
+use proc_macro2::{Literal, TokenStream};
+use quote::{format_ident, quote};
+use std::cell::RefCell;
+
+pub(crate) fn lit(v: f64) -> TokenStream {
+    if v < 0.0 || (v == 0.0 && v.is_sign_negative()) {
+        let l = Literal::f64_suffixed(-v);
+        quote!((-#l))
+    } else {
+        let l = Literal::f64_suffixed(v);
+        quote!(#l)
+    }
+}
+
+/// Signed sum `±a ± b …` of f64 or D token streams (`zero` when empty).
+pub(crate) fn signed_sum(terms: Vec<(bool, TokenStream)>, zero: TokenStream) -> TokenStream {
+    let mut it = terms.into_iter();
+    let Some((neg, first)) = it.next() else {
+        return zero;
+    };
+    let mut out = if neg { quote!(-(#first)) } else { first };
+    for (neg, t) in it {
+        out = if neg {
+            quote!(#out - #t)
+        } else {
+            quote!(#out + #t)
+        };
+    }
+    quote!((#out))
+}
+
+/// `tanh(u)` of a `D` value through `squeal_runtime::elementary::tanh_d`: no libm call where
+/// |u| > 20 (tanh = ±1 to f64 precision), one `tanh` and closed-form derivatives otherwise, and
+/// finite derivatives for any `u` — num-dual evaluates tanh through cosh, whose overflow
+/// (|u| ≳ 710, e.g. a sliding speed far above its regularization width) would make the
+/// derivative NaN.
+pub(crate) fn safe_tanh(u: TokenStream) -> TokenStream {
+    quote!(::squeal_runtime::elementary::tanh_d::<D>(#u))
+}
+
+/// Whether a state-dependent expression evaluates a transcendental function (worth a branch
+/// that skips it when a parameter-only factor is zero).
+fn has_call(e: &TExpr) -> bool {
+    if e.ty == Ty::Const {
+        return false;
+    }
+    match &e.kind {
+        TKind::Num(_) | TKind::Ref(_) => false,
+        TKind::Call(f, a) => !matches!(f, Func::Abs) || has_call(a),
+        TKind::Neg(a) | TKind::Pow(a, _) => has_call(a),
+        TKind::Bin(_, a, b) => has_call(a) || has_call(b),
+    }
+}
+
+const DUAL: &str = "::squeal_runtime::num_dual::DualNum";
+
+pub(crate) fn dual_path() -> TokenStream {
+    DUAL.parse().expect("valid path")
+}
+
+/// The expression emitter of one model.
+///
+/// In *prepared* mode ([`Emitter::prepared`]) every parameter-only compound sub-expression of
+/// the force code (the contact coefficients `c·K_j·A_k` of Eqs. 11–13, the entries of K and C,
+/// parameter-only `let`s, …) becomes a read `__pc[i]` of the constants that the generated
+/// `Model::prepare` computes once per parameter set; the slots are recorded as they are met.
+pub struct Emitter<'a> {
+    pub m: &'a Model,
+    slots: Option<RefCell<Vec<(String, TokenStream)>>>,
+}
+
+impl<'a> Emitter<'a> {
+    /// The plain emitter: parameter-only expressions are computed where they are used.
+    pub fn new(m: &'a Model) -> Self {
+        Emitter { m, slots: None }
+    }
+
+    /// The emitter of `forces_prepared`: parameter-only compound expressions become slots.
+    pub fn prepared(m: &'a Model) -> Self {
+        Emitter {
+            m,
+            slots: Some(RefCell::new(Vec::new())),
+        }
+    }
+
+    /// In prepared mode, the read of the slot holding the f64 value `plain` (structurally equal
+    /// values share a slot); otherwise `plain` itself.
+    pub(crate) fn slot(&self, key: String, plain: TokenStream) -> TokenStream {
+        let Some(slots) = &self.slots else {
+            return plain;
+        };
+        let mut slots = slots.borrow_mut();
+        let i = match slots.iter().position(|(k, _)| *k == key) {
+            Some(i) => i,
+            None => {
+                slots.push((key, plain));
+                slots.len() - 1
+            }
+        };
+        quote!(__pc[#i])
+    }
+
+    /// The recorded slots (prepared mode), in slot order.
+    pub(crate) fn take_slots(self) -> Vec<TokenStream> {
+        self.slots
+            .map(|s| s.into_inner().into_iter().map(|(_, t)| t).collect())
+            .unwrap_or_default()
+    }
+
+    pub(crate) fn ref_tokens(&self, r: Ref) -> TokenStream {
+        let m = self.m;
+        match r {
+            Ref::Param(i) => {
+                let n = &m.params[i].name;
+                quote!(p.#n)
+            }
+            Ref::Q(i) => {
+                let n = format_ident!("__q_{}", m.dofs[i].name);
+                quote!(#n)
+            }
+            Ref::V(i) => {
+                let n = format_ident!("__v_{}", m.dofs[i].name);
+                quote!(#n)
+            }
+            Ref::Z(i) => {
+                let n = format_ident!("__z_{}", m.states[i].name);
+                quote!(#n)
+            }
+            Ref::Let(i) => {
+                let n = format_ident!("__l_{}", m.lets[i].name);
+                quote!(#n)
+            }
+            Ref::Out(c, k) => {
+                let n = format_ident!("__l_{}", m.contacts[c].outs[k]);
+                quote!(#n)
+            }
+            Ref::X | Ref::Xdot => {
+                quote!(::core::compile_error!("internal: x/xdot outside a stress"))
+            }
+        }
+    }
+
+    /// The expression in its own type (`f64` if parameter-only, `D` otherwise).
+    pub fn expr(&self, e: &TExpr) -> TokenStream {
+        if self.slots.is_some()
+            && e.ty == Ty::Const
+            && !matches!(e.kind, TKind::Num(_) | TKind::Ref(_))
+        {
+            return self.slot(e.key(), Emitter::new(self.m).expr(e));
+        }
+        let dual = dual_path();
+        match &e.kind {
+            TKind::Num(v) => lit(*v),
+            TKind::Ref(r) => self.ref_tokens(*r),
+            TKind::Neg(a) => {
+                let a = self.expr(a);
+                quote!((-#a))
+            }
+            TKind::Pow(a, n) => {
+                let ea = self.expr(a);
+                let n = Literal::i32_suffixed(*n);
+                match a.ty {
+                    Ty::Const => quote!(f64::powi(#ea, #n)),
+                    Ty::Dyn => quote!(#dual::powi(&#ea, #n)),
+                }
+            }
+            TKind::Call(f, a) => {
+                let ea = self.expr(a);
+                let mname = format_ident!("{}", f.method());
+                match (a.ty, f) {
+                    (Ty::Const, _) => quote!(f64::#mname(#ea)),
+                    (Ty::Dyn, Func::Abs) => {
+                        quote!({ let __t: D = #ea; if __t < 0.0 { -__t } else { __t } })
+                    }
+                    (Ty::Dyn, Func::Tanh) => safe_tanh(ea),
+                    // closed-form derivatives (runtime::elementary) instead of num-dual's chain rule
+                    (Ty::Dyn, Func::Atan | Func::Sin | Func::Cos | Func::Exp) => {
+                        let fname = format_ident!("{}_d", f.method());
+                        quote!(::squeal_runtime::elementary::#fname::<D>(#ea))
+                    }
+                    (Ty::Dyn, _) => quote!(#dual::#mname(&#ea)),
+                }
+            }
+            TKind::Bin(op, a, b) => {
+                let (ea, eb) = (self.expr(a), self.expr(b));
+                let o = match op {
+                    BinOp::Add => quote!(+),
+                    BinOp::Sub => quote!(-),
+                    BinOp::Mul => quote!(*),
+                    BinOp::Div => quote!(/),
+                };
+                // A parameter-only factor that is zero (e.g. the tire curvature factor E = 0 of
+                // Eq. 19) skips the transcendental functions of the other factor.
+                if *op == BinOp::Mul {
+                    let (c, d) = match (a.ty, b.ty) {
+                        (Ty::Const, Ty::Dyn) => (Some(&ea), &eb),
+                        (Ty::Dyn, Ty::Const) => (Some(&eb), &ea),
+                        _ => (None, &ea),
+                    };
+                    if let Some(c) = c {
+                        if has_call(if a.ty == Ty::Dyn { a } else { b }) {
+                            return quote!({
+                                let __cf: f64 = #c;
+                                if __cf == 0.0 { D::from(0.0f64) } else { #d * __cf }
+                            });
+                        }
+                    }
+                }
+                match (a.ty, b.ty) {
+                    // f64 op D does not compile: commute + and *, lift otherwise
+                    (Ty::Const, Ty::Dyn) if matches!(op, BinOp::Add | BinOp::Mul) => {
+                        quote!((#eb #o #ea))
+                    }
+                    (Ty::Const, Ty::Dyn) => quote!((D::from(#ea) #o #eb)),
+                    // state / parameter: multiply by the reciprocal (a prepared constant in
+                    // `forces_prepared`), ≤ 1 ulp from the quotient and no division on the
+                    // critical path
+                    (Ty::Dyn, Ty::Const) if *op == BinOp::Div => {
+                        let inv = self.recip(b);
+                        quote!((#ea * #inv))
+                    }
+                    _ => quote!((#ea #o #eb)),
+                }
+            }
+        }
+    }
+
+    /// `1 / e` of a parameter-only expression (a prepared constant in prepared mode).
+    pub(crate) fn recip(&self, e: &TExpr) -> TokenStream {
+        let inv = TExpr {
+            kind: TKind::Bin(
+                BinOp::Div,
+                Box::new(TExpr::num(1.0, e.sp)),
+                Box::new(e.clone()),
+            ),
+            ty: Ty::Const,
+            sp: e.sp,
+        };
+        self.expr(&inv)
+    }
+
+    /// The expression as a `D` value.
+    pub fn dyn_expr(&self, e: &TExpr) -> TokenStream {
+        let t = self.expr(e);
+        match e.ty {
+            Ty::Const => quote!(D::from(#t)),
+            Ty::Dyn => t,
+        }
+    }
+
+    /// `let`s that depend on parameters only, as f64 locals (dependency order).
+    pub fn const_prelude(&self) -> TokenStream {
+        let m = self.m;
+        let mut out = TokenStream::new();
+        for q in &m.order {
+            if let Quantity::Let(i) = q {
+                let l = &m.lets[*i];
+                if l.expr.ty == Ty::Const {
+                    let n = format_ident!("__l_{}", l.name);
+                    let e = self.expr(&l.expr);
+                    out.extend(quote!(let #n: f64 = #e;));
+                }
+            }
+        }
+        out
+    }
+
+    /// State bindings and every let / contact in dependency order (inside a generic fn over D).
+    pub fn dyn_prelude(&self) -> TokenStream {
+        let m = self.m;
+        let n2 = m.n2();
+        let mut out = TokenStream::new();
+        for (i, d) in m.dofs.iter().enumerate() {
+            let q = format_ident!("__q_{}", d.name);
+            let v = format_ident!("__v_{}", d.name);
+            let iv = n2 + i;
+            out.extend(quote!(let #q: D = state[#i]; let #v: D = state[#iv];));
+        }
+        for (k, s) in m.states.iter().enumerate() {
+            let z = format_ident!("__z_{}", s.name);
+            let iz = 2 * n2 + k;
+            out.extend(quote!(let #z: D = state[#iz];));
+        }
+        for q in &m.order {
+            match q {
+                Quantity::Let(i) => {
+                    let l = &m.lets[*i];
+                    let n = format_ident!("__l_{}", l.name);
+                    let e = self.expr(&l.expr);
+                    out.extend(match l.expr.ty {
+                        Ty::Const => quote!(let #n: f64 = #e;),
+                        Ty::Dyn => quote!(let #n: D = #e;),
+                    });
+                }
+                Quantity::Contact(c) => out.extend(self.contact(*c)),
+            }
+        }
+        out
+    }
+}
