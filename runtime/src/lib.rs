@@ -12,6 +12,7 @@
 //! All workspaces and results are `Send + Sync`, so sweeps parallelize over grid points.
 
 pub mod balance;
+pub mod cut_annulus;
 pub mod eigen;
 pub mod elementary;
 pub mod equilibrium;
