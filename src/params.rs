@@ -32,8 +32,16 @@ pub fn load_params_file_over<P: ParamSet>(base: P, path: &Path) -> Result<P, Cli
             d
         }
     });
-    squeal_runtime::params::apply_toml_text(&mut p, &text, &path.display().to_string(), dir)
-        .map_err(|e| CliError::input(format!("--params: {e}")))?;
+    let catalog = squeal_models::instance_catalog();
+    let catalog = squeal_runtime::params::Catalog { models: &catalog };
+    squeal_runtime::params::apply_toml_text_in(
+        &mut p,
+        &text,
+        &path.display().to_string(),
+        dir,
+        &catalog,
+    )
+    .map_err(|e| CliError::input(format!("--params: {e}")))?;
     Ok(p)
 }
 

@@ -48,6 +48,24 @@ pub fn with_model<V: ModelVisitor>(name: &str, v: V) -> Option<V::Output> {
     }
 }
 
+/// Every model's instance names, `(model, instances)` (empty for a plain model): the
+/// parameter-file loader's [`squeal_runtime::params::Catalog`], so that a table named after an
+/// instance of another model (`[fore]` in a file loaded for `single_wheel`) is recognized.
+pub fn instance_catalog() -> Vec<(&'static str, &'static [&'static str])> {
+    struct Instances;
+    impl ModelVisitor for Instances {
+        type Output = (&'static str, &'static [&'static str]);
+        fn visit<M: squeal_runtime::Model>(self) -> Self::Output {
+            use squeal_runtime::ParamSet as _;
+            (M::NAME, M::Params::instances())
+        }
+    }
+    MODELS
+        .iter()
+        .filter_map(|(name, _)| with_model(name, Instances))
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -68,6 +86,10 @@ mod tests {
         // 2 × 7 wheel DOFs + the shared y_lug; 2 wheel speeds; 55 − 3 shared + 2 × 3 own
         assert_eq!(with_model("wheel_pair", Describe), Some((15, 2, 58)));
         assert_eq!(with_model("no_such_model", Describe), None);
+        let catalog = instance_catalog();
+        assert_eq!(catalog.len(), MODELS.len());
+        assert!(catalog.contains(&("wheel_pair", &["fore", "aft"][..])));
+        assert!(catalog.contains(&("single_wheel", &[][..])));
         assert!(MODELS.iter().any(|(n, _)| *n == DEFAULT_MODEL));
         for (n, _) in MODELS {
             assert!(with_model(n, Describe).is_some(), "{n}");
@@ -81,6 +103,10 @@ mod tests {
         let p = M::Params::default();
         let mut n = 0;
         for (k, v) in &table {
+            if k == squeal_runtime::params::MODEL_KEY {
+                assert_eq!(v.as_str(), Some(M::NAME), "the file names its model");
+                continue;
+            }
             let entries: Vec<(&String, &toml::Value)> = match v {
                 toml::Value::Table(t) => t.iter().collect(),
                 other => vec![(k, other)],

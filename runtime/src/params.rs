@@ -20,6 +20,13 @@
 //! not survive conversion to `f64` — it overflows to infinity, or its non-zero digits underflow to
 //! zero or to a subnormal number (`1e-400`) — is rejected rather than silently changed.
 //!
+//! A top-level `model = "NAME"` says which model a file is for: the first `model` key along the
+//! `base` chain (the file itself, else its base, …) must name the model being loaded
+//! ([`ParamSet::MODEL`]; hand-written sets with an empty name accept any). Below a file that
+//! names its model, a base may be another model's file (`wheel_pair.toml` builds on
+//! `single_wheel.toml`). Given a [`Catalog`] of the other models, a table named after an
+//! instance that this model does not have (`[fore]` for `single_wheel`) is rejected too.
+//!
 //! Every file (the one named and each `base`) is read through [`read_text_file`]: at most
 //! [`MAX_FILE_BYTES`], and only regular files (a FIFO, a device such as `/dev/zero` or a
 //! directory is refused before it is opened for reading, so nothing blocks or reads without end).
@@ -32,6 +39,9 @@ use std::collections::HashMap;
 use std::fmt::Write as _;
 use std::io::Read as _;
 use std::path::{Path, PathBuf};
+
+/// The top-level key naming the model a parameter file is for (`model = "single_wheel"`).
+pub const MODEL_KEY: &str = "model";
 
 /// Maximum nesting of `base = "…"` files (a deeper chain is reported as a probable cycle).
 pub const MAX_BASE_DEPTH: usize = 8;
@@ -278,6 +288,36 @@ pub enum ParamError {
         line: usize,
         reason: String,
     },
+    /// `model` is not a string or not at the top level.
+    #[error("{origin}:{line}: invalid `model`: {reason}")]
+    BadModel {
+        origin: String,
+        line: usize,
+        reason: String,
+    },
+    /// The first `model = "…"` along the `base` chain names another model.
+    #[error("{origin}:{line}: this file is for model `{found}`, not `{expected}`{}", if *.via_base {
+        format!(" (reached through `base` from files that name no model; if they are meant for `{expected}`, add `model = \"{expected}\"` to the file you named)")
+    } else {
+        String::new()
+    })]
+    WrongModel {
+        origin: String,
+        line: usize,
+        found: String,
+        expected: String,
+        /// Found in a `base` file, not in the file the caller named.
+        via_base: bool,
+    },
+    /// A table named after an instance of another model (`[fore]` for a model without `fore`).
+    #[error("{origin}:{line}: `[{table}]` is an instance table of model `{model}`, and {} has no instance `{table}`: is this file for {model}?", if .this_model.is_empty() { "this model".to_string() } else { format!("`{}`", .this_model) })]
+    ForeignInstance {
+        table: String,
+        model: String,
+        this_model: String,
+        origin: String,
+        line: usize,
+    },
     /// The chain of `base` files is longer than [`MAX_BASE_DEPTH`] (probably a cycle).
     #[error("{origin}: `base` files nested more than {max} levels deep (cycle?)")]
     BaseTooDeep { origin: String, max: usize },
@@ -430,9 +470,13 @@ pub fn closest_name(name: &str, info: &[ParamInfo]) -> Option<&'static str> {
         .map(|(_, n)| n)
 }
 
-/// Instance prefixes of a composite parameter set (`["fore", "aft"]` for names `fore.d_e`,
-/// `aft.d_e`), in first-appearance order; empty for a plain model.
+/// Instance prefixes of a composite parameter set: [`ParamSet::instances`], or for a
+/// hand-written set that declares none, the prefixes of its names (`["fore", "aft"]` for names
+/// `fore.d_e`, `aft.d_e`) in first-appearance order; empty for a plain model.
 pub fn instance_prefixes<P: ParamSet>() -> Vec<&'static str> {
+    if !P::instances().is_empty() {
+        return P::instances().to_vec();
+    }
     let mut out: Vec<&'static str> = Vec::new();
     for i in P::info() {
         if let Some((pre, _)) = i.name.split_once('.') {
@@ -469,12 +513,27 @@ fn suggestion<P: ParamSet>(name: &str) -> String {
     }
 }
 
+/// What a parameter-file loader knows beyond the parameter set it loads: the instance names of
+/// every model (`(model, instances)`, e.g. `("wheel_pair", &["fore", "aft"])`), so that a table
+/// named after an instance of another model (`[fore]` in a file loaded for `single_wheel`) is
+/// rejected with "is this file for wheel_pair?" instead of being flattened into shared values.
+/// [`Catalog::EMPTY`] knows no other model (such tables are then plain tables).
+#[derive(Debug, Clone, Copy, Default)]
+pub struct Catalog<'a> {
+    pub models: &'a [(&'a str, &'a [&'a str])],
+}
+
+impl Catalog<'_> {
+    /// A catalog of no models.
+    pub const EMPTY: Catalog<'static> = Catalog { models: &[] };
+}
+
 /// Parse `text` (from `origin`, used in messages) and apply its keys on top of `P::default()`,
 /// then validate. A `base` key is an error here (no directory is known): use
 /// [`load_toml_file`].
 pub fn load_toml<P: ParamSet>(text: &str, origin: &str) -> Result<P, ParamError> {
     let mut p = P::default();
-    apply_toml(&mut p, text, origin, None, 0)?;
+    apply_toml(&mut p, text, origin, None, &Chain::top(&Catalog::EMPTY))?;
     validated(p, origin)
 }
 
@@ -483,14 +542,19 @@ pub fn load_toml<P: ParamSet>(text: &str, origin: &str) -> Result<P, ParamError>
 pub fn load_toml_file<P: ParamSet>(path: impl AsRef<Path>) -> Result<P, ParamError> {
     let path = path.as_ref();
     let mut p = P::default();
-    apply_file(&mut p, path, 0)?;
+    apply_file(&mut p, path, &Chain::top(&Catalog::EMPTY))?;
     validated(p, &path.display().to_string())
 }
 
 /// Apply the keys of the parameter file `path` (read by [`read_text_file`], its `base` chain
-/// followed) on top of an existing set without validating.
-pub fn apply_toml_file<P: ParamSet>(p: &mut P, path: impl AsRef<Path>) -> Result<(), ParamError> {
-    apply_file(p, path.as_ref(), 0)
+/// followed) on top of an existing set without validating; `catalog` names the other models'
+/// instance tables ([`Catalog`]).
+pub fn apply_toml_file<P: ParamSet>(
+    p: &mut P,
+    path: impl AsRef<Path>,
+    catalog: &Catalog,
+) -> Result<(), ParamError> {
+    apply_file(p, path.as_ref(), &Chain::top(catalog))
 }
 
 /// Apply the keys of `text` on top of an existing set without validating (for layering several
@@ -502,7 +566,18 @@ pub fn apply_toml_text<P: ParamSet>(
     origin: &str,
     dir: Option<&Path>,
 ) -> Result<(), ParamError> {
-    apply_toml(p, text, origin, dir, 0)
+    apply_toml_text_in(p, text, origin, dir, &Catalog::EMPTY)
+}
+
+/// [`apply_toml_text`] knowing the other models' instance tables ([`Catalog`]).
+pub fn apply_toml_text_in<P: ParamSet>(
+    p: &mut P,
+    text: &str,
+    origin: &str,
+    dir: Option<&Path>,
+    catalog: &Catalog,
+) -> Result<(), ParamError> {
+    apply_toml(p, text, origin, dir, &Chain::top(catalog))
 }
 
 /// Run [`ParamSet::validate`] and turn violations into [`ParamError::Invalid`].
@@ -516,9 +591,29 @@ pub fn validated<P: ParamSet>(p: P, origin: &str) -> Result<P, ParamError> {
     }
 }
 
-fn apply_file<P: ParamSet>(p: &mut P, path: &Path, depth: usize) -> Result<(), ParamError> {
+/// Where a file sits in its `base` chain.
+struct Chain<'c, 'a> {
+    /// 0 for the file named by the caller, n for its n-th `base`.
+    depth: usize,
+    /// A file above this one in the chain names its model (then a `model` key here is not
+    /// checked: a composite's file may build on a component's file).
+    model_named: bool,
+    catalog: &'c Catalog<'a>,
+}
+
+impl<'c, 'a> Chain<'c, 'a> {
+    fn top(catalog: &'c Catalog<'a>) -> Self {
+        Chain {
+            depth: 0,
+            model_named: false,
+            catalog,
+        }
+    }
+}
+
+fn apply_file<P: ParamSet>(p: &mut P, path: &Path, chain: &Chain) -> Result<(), ParamError> {
     let origin = path.display().to_string();
-    if depth > MAX_BASE_DEPTH {
+    if chain.depth > MAX_BASE_DEPTH {
         return Err(ParamError::BaseTooDeep {
             origin,
             max: MAX_BASE_DEPTH,
@@ -526,7 +621,7 @@ fn apply_file<P: ParamSet>(p: &mut P, path: &Path, depth: usize) -> Result<(), P
     }
     let text = read_text_file(path, "parameter file")?;
     let dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
-    apply_toml(p, &text, &origin, Some(&dir), depth)
+    apply_toml(p, &text, &origin, Some(&dir), chain)
 }
 
 /// Is `name` a parameter of `P`, or the shared name of per-instance parameters (`d_e` for
@@ -550,7 +645,7 @@ fn apply_toml<P: ParamSet>(
     text: &str,
     origin: &str,
     dir: Option<&Path>,
-    depth: usize,
+    chain: &Chain,
 ) -> Result<(), ParamError> {
     let lines = LineIndex::new(text);
     let doc = toml_edit::ImDocument::parse(text).map_err(|e| {
@@ -570,6 +665,27 @@ fn apply_toml<P: ParamSet>(
             .unwrap_or(0)
     };
 
+    // The model the file is for: the first `model` key along the chain must name `P::MODEL`.
+    let mut model_named = chain.model_named;
+    if let Some((key, item)) = root.get_key_value(MODEL_KEY) {
+        let line = key_line(key, item);
+        let found = item.as_str().ok_or_else(|| ParamError::BadModel {
+            origin: origin.to_string(),
+            line,
+            reason: format!("expected a model name string, found {}", item.type_name()),
+        })?;
+        if !model_named && !P::MODEL.is_empty() && found != P::MODEL {
+            return Err(ParamError::WrongModel {
+                origin: origin.to_string(),
+                line,
+                found: found.to_string(),
+                expected: P::MODEL.to_string(),
+                via_base: chain.depth > 0,
+            });
+        }
+        model_named = true;
+    }
+
     // base first, so that this file's keys override it.
     if let Some((key, item)) = root.get_key_value("base") {
         let line = key_line(key, item);
@@ -585,7 +701,12 @@ fn apply_toml<P: ParamSet>(
             bad("no directory to resolve it against (load the text with load_toml_file)")
         })?;
         let base_path: PathBuf = dir.join(file);
-        apply_file(p, &base_path, depth + 1).map_err(|e| match e {
+        let base_chain = Chain {
+            depth: chain.depth + 1,
+            model_named,
+            catalog: chain.catalog,
+        };
+        apply_file(p, &base_path, &base_chain).map_err(|e| match e {
             // The base file itself is unreadable: name the key that referenced it.
             ParamError::File(source) => ParamError::BaseFile {
                 origin: origin.to_string(),
@@ -652,10 +773,26 @@ fn apply_toml<P: ParamSet>(
     for (k, item) in root.iter() {
         let (key, _) = root.get_key_value(k).expect("key from iteration");
         let line = key_line(key, item);
-        if k == "base" {
+        if k == "base" || k == MODEL_KEY {
             continue;
         }
         check_table(k, item, line)?;
+        if item.is_table() && !instances.contains(&k) {
+            if let Some((model, _)) = chain
+                .catalog
+                .models
+                .iter()
+                .find(|(m, inst)| *m != P::MODEL && inst.contains(&k))
+            {
+                return Err(ParamError::ForeignInstance {
+                    table: k.to_string(),
+                    model: model.to_string(),
+                    this_model: P::MODEL.to_string(),
+                    origin: origin.to_string(),
+                    line,
+                });
+            }
+        }
         let Some(table) = item.as_table_like() else {
             push(k.to_string(), item, line)?;
             continue;
@@ -678,6 +815,13 @@ fn apply_toml<P: ParamSet>(
                     origin: origin.to_string(),
                     line: line2,
                     reason: format!("`base` must be at the top level, not in [{k}]"),
+                });
+            }
+            if k2 == MODEL_KEY {
+                return Err(ParamError::BadModel {
+                    origin: origin.to_string(),
+                    line: line2,
+                    reason: format!("`{MODEL_KEY}` must be at the top level, not in [{k}]"),
                 });
             }
             if instances.contains(&k) {
@@ -818,10 +962,13 @@ fn toml_float(x: f64) -> String {
     }
 }
 
-/// The full parameter set as a flat TOML document (`name = value  # unit, doc`), in declaration
-/// order, for stamping outputs. [`load_toml`] reads it back to the same values.
+/// The full parameter set as a flat TOML document (`model = "NAME"` if the set names its model,
+/// then `name = value  # unit, doc` in declaration order), for stamping outputs. [`load_toml`] reads it back to the same values.
 pub fn to_toml<P: ParamSet>(p: &P) -> String {
     let mut out = String::new();
+    if !P::MODEL.is_empty() {
+        let _ = writeln!(out, "{MODEL_KEY} = \"{}\"", P::MODEL);
+    }
     for info in P::info() {
         let v = p.get(info.name).unwrap_or(f64::NAN);
         let _ = writeln!(

@@ -4,8 +4,9 @@ mod common;
 
 use common::{ChainParams, TwoRootParams};
 use squeal_runtime::params::{
-    apply_set, check_float_literal, load_toml, load_toml_file, read_text_file, to_toml, validated,
-    FileError, LiteralRange, ParamError, MAX_BASE_DEPTH, MAX_FILE_BYTES,
+    apply_set, apply_toml_file, apply_toml_text_in, check_float_literal, load_toml, load_toml_file,
+    read_text_file, to_toml, validated, Catalog, FileError, LiteralRange, ParamError,
+    MAX_BASE_DEPTH, MAX_FILE_BYTES,
 };
 use squeal_runtime::ParamSet as _;
 use std::path::PathBuf;
@@ -250,6 +251,15 @@ fn the_shipped_parameter_files_load_and_wheel_pair_follows_its_base() {
     assert!(!pair.0.contains_key("base"));
     let nd: AnyParams = load_toml_file(dir.join("negative_damping.toml")).unwrap();
     assert_eq!(nd.get("N"), Some(4.0), "integer value");
+    // Each says which model it is for.
+    for model in ["single_wheel", "wheel_pair", "negative_damping"] {
+        let text = read_text_file(&dir.join(format!("{model}.toml")), "parameter file").unwrap();
+        let line = format!("model = \"{model}\"");
+        assert!(
+            text.lines().any(|l| l.starts_with(&line)),
+            "{model}.toml lacks `{line}`"
+        );
+    }
 }
 
 /// A composite parameter set as the DSL generates for `instance a = …; instance b = …; own d;`:
@@ -296,6 +306,10 @@ const PAIR_INFO: &[squeal_runtime::ParamInfo] = &[
 ];
 
 impl squeal_runtime::ParamSet for PairParams {
+    const MODEL: &'static str = "pair";
+    fn instances() -> &'static [&'static str] {
+        &["a", "b"]
+    }
     fn info() -> &'static [squeal_runtime::ParamInfo] {
         PAIR_INFO
     }
@@ -677,4 +691,122 @@ fn a_file_of_200k_lines_parses() {
         ),
         "{e:?}"
     );
+}
+
+/// `point --model single_wheel --params wheel_pair.toml` was accepted: a file may say which model
+/// it is for, and the first `model` key along its `base` chain must name the model loaded.
+#[test]
+fn a_file_for_another_model_is_rejected() {
+    let e = load_toml::<PairParams>(
+        "# for the pair?\nmodel = \"single\"\n[a]\nd = 1\n",
+        "p.toml",
+    )
+    .unwrap_err();
+    assert!(
+        matches!(&e, ParamError::WrongModel { line: 2, found, expected, via_base: false, .. }
+            if found == "single" && expected == "pair"),
+        "{e:?}"
+    );
+    assert_eq!(
+        e.to_string(),
+        "p.toml:2: this file is for model `single`, not `pair`"
+    );
+    let p: PairParams = load_toml("model = \"pair\"\n[a]\nd = 1\n", "p.toml").unwrap();
+    assert_eq!(p.a_d, 1.0);
+    // A hand-written set without a model name takes any file.
+    let p: ChainParams = load_toml("model = \"anything\"\nk = 2\n", "c.toml").unwrap();
+    assert_eq!(p.k, 2.0);
+    for (text, line) in [("model = 3\n", 1), ("k = 1\n[x]\nmodel = \"pair\"\n", 3)] {
+        let e = load_toml::<PairParams>(text, "p.toml").unwrap_err();
+        assert!(
+            matches!(e, ParamError::BadModel { line: l, .. } if l == line),
+            "{text:?}: {e:?}"
+        );
+    }
+
+    // A file that names its model may build on another model's file (a composite on its
+    // component's); a file that names none inherits the model of its base.
+    let dir = tmpdir("model");
+    std::fs::write(dir.join("single.toml"), "model = \"single\"\nk = 2.0\n").unwrap();
+    std::fs::write(
+        dir.join("pair.toml"),
+        "model = \"pair\"\nbase = \"single.toml\"\n[b]\nd = 3.0\n",
+    )
+    .unwrap();
+    std::fs::write(dir.join("mine.toml"), "base = \"single.toml\"\n").unwrap();
+    std::fs::write(
+        dir.join("mine_pair.toml"),
+        "base = \"pair.toml\"\nd = 4.0\n",
+    )
+    .unwrap();
+    let p: PairParams = load_toml_file(dir.join("pair.toml")).unwrap();
+    assert_eq!((p.k, p.a_d, p.b_d), (2.0, 8.0, 3.0));
+    let p: PairParams = load_toml_file(dir.join("mine_pair.toml")).unwrap();
+    assert_eq!(
+        (p.k, p.a_d, p.b_d),
+        (2.0, 4.0, 4.0),
+        "a file's shared value over its base's"
+    );
+    let e = load_toml_file::<PairParams>(dir.join("mine.toml")).unwrap_err();
+    assert!(
+        matches!(&e, ParamError::WrongModel { origin, line: 1, via_base: true, .. }
+            if origin.ends_with("single.toml")),
+        "{e:?}"
+    );
+    assert!(
+        e.to_string()
+            .contains("add `model = \"pair\"` to the file you named"),
+        "{e}"
+    );
+    // The same through apply_toml_file on top of an existing set.
+    let mut p = PairParams::default();
+    apply_toml_file(&mut p, dir.join("pair.toml"), &Catalog::EMPTY).unwrap();
+    assert_eq!(p.b_d, 3.0);
+    std::fs::remove_dir_all(&dir).ok();
+
+    // The stamp names the model and reads back.
+    let text = to_toml(&PairParams::default());
+    assert!(text.starts_with("model = \"pair\"\n"), "{text}");
+    assert_eq!(
+        load_toml::<PairParams>(&text, "stamp.toml").unwrap(),
+        PairParams::default()
+    );
+}
+
+/// A file written for a composite (instance tables `[a]`, `[b]`) and loaded for a plain model
+/// had its instance tables flattened into shared values: with the catalog of models, a table
+/// named after another model's instance is rejected.
+#[test]
+fn another_models_instance_tables_are_rejected() {
+    let catalog = Catalog {
+        models: &[("chain", &[][..]), ("pair", &["a", "b"][..])],
+    };
+    let mut p = ChainParams::default();
+    let e = apply_toml_text_in(&mut p, "m = 1.0\n[b]\nk = 1.0\n", "c.toml", None, &catalog)
+        .unwrap_err();
+    assert!(
+        matches!(&e, ParamError::ForeignInstance { table, model, line: 2, .. }
+            if table == "b" && model == "pair"),
+        "{e:?}"
+    );
+    assert_eq!(
+        e.to_string(),
+        "c.toml:2: `[b]` is an instance table of model `pair`, and this model has no instance `b`: is this file for pair?"
+    );
+    // dotted keys are tables too
+    let e = apply_toml_text_in(&mut p, "a.k = 1.0\n", "c.toml", None, &catalog).unwrap_err();
+    assert!(matches!(e, ParamError::ForeignInstance { .. }), "{e:?}");
+    // the composite itself takes them; other tables stay plain groups
+    let mut q = PairParams::default();
+    apply_toml_text_in(
+        &mut q,
+        "[a]\nd = 1.0\n[lug]\nk = 3.0\n",
+        "p.toml",
+        None,
+        &catalog,
+    )
+    .unwrap();
+    assert_eq!((q.a_d, q.k), (1.0, 3.0));
+    apply_toml_text_in(&mut p, "[springs]\nk = 5.0\n", "c.toml", None, &catalog).unwrap();
+    assert_eq!(p.k, 5.0);
 }
