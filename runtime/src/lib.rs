@@ -11,7 +11,6 @@
 //!
 //! All workspaces and results are `Send + Sync`, so sweeps parallelize over grid points.
 
-pub mod balance;
 pub mod cut_annulus;
 pub mod eigen;
 pub mod elementary;
@@ -26,6 +25,7 @@ pub mod model;
 pub mod params;
 pub mod signal;
 
+pub use eigen::balance;
 pub use model::*;
 pub use num_dual;
 pub use serde;

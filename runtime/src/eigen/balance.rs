@@ -1,11 +1,11 @@
-//! Parlett–Reinsch balancing of a real square matrix (EISPACK `balanc`, LAPACK `dgebal` with
-//! `job = 'S'`, no permutations).
+//! Stage 1 of the eigenvalue solver: Parlett–Reinsch balancing of a real square matrix (EISPACK
+//! `balanc`, LAPACK `dgebal` with `job = 'S'`, no permutations).
 //!
 //! Finds a diagonal `D = diag(d_i)`, `d_i` powers of 2 (so no rounding error is introduced), such
 //! that in `B = D⁻¹ A D` the off-diagonal 1-norms of row i and column i are nearly equal. `B` has
 //! the same eigenvalues as `A`, but a much smaller norm when `A` mixes units (stiffness 1e2…1e8
 //! in lb/in and lb·in/rad next to 1): backward-stable eigenvalue solvers then deliver errors
-//! relative to ‖B‖ instead of ‖A‖ (DESIGN.md, "Numerics notes").
+//! relative to ‖B‖ instead of ‖A‖ (docs/conventions.md, "Numerical conventions").
 //!
 //! An eigenvector `y` of `B` gives the eigenvector `x = D y` of `A`.
 

@@ -1,0 +1,171 @@
+//! All eigenvalues of a real nonsymmetric matrix, and eigenvectors of selected eigenvalues.
+//!
+//! Algorithm (EISPACK `balanc` + `elmhes` + `hqr`, the eigenvalues-only path of EISPACK's `rg`;
+//! Golub & Van Loan, *Matrix Computations*, 4th ed., §7.4 and Algs. 7.5.1–7.5.2):
+//!
+//! 1. Parlett–Reinsch balancing `B = D⁻¹ A D` ([`mod@balance`]);
+//! 2. reduction to upper Hessenberg form `H = L B L⁻¹` by stabilized elementary similarity
+//!    transformations (Gaussian elimination with partial pivoting, multipliers `|y| ≤ 1`;
+//!    EISPACK `elmhes`, Martin & Wilkinson 1968): half the flops of the Householder reduction
+//!    (G&VL Alg. 7.4.2), which the tests keep as a reference;
+//! 3. Francis implicit double-shift QR steps on the active unreduced block `H[l..=e, l..=e]`:
+//!    the shifts are the eigenvalues of the trailing 2 × 2 block, a bulge is chased by 3 × 3
+//!    Householder reflectors; a subdiagonal entry is set to zero (deflation) when
+//!    `|h_{k,k-1}| ≤ u (|h_{k-1,k-1}| + |h_{kk}|)` with `u` the unit roundoff. After 10, 20, …
+//!    iterations without deflation an exceptional (ad hoc) shift breaks cycles; after
+//!    [`MAX_ITER_PER_EIGENVALUE`] the solver returns [`EigenError::NoConvergence`] — it never hangs.
+//!    Only eigenvalues are wanted, so every reflection is restricted to the active block
+//!    (EISPACK `hqr`).
+//!
+//! The work is O(n³) flops (≈ 5n³/3 for the reduction, ≈ 10n³ for the QR iterations) and uses
+//! only the buffers of [`EigenWorkspace`] (no allocation per call once the workspace has the
+//! right size). The inner loops run over contiguous row slices of the row-major matrix.
+//!
+//! Eigenvectors ([`eigenvector`]) come from inverse iteration with complex arithmetic on the
+//! original (unbalanced) matrix, `(A − σ I) v_{k+1} = v_k`, σ = λ perturbed by ~1e-10·‖A‖, with
+//! a residual check `‖A v − λ v‖∞ ≤ tol · ‖A‖∞ ‖v‖∞`.
+//!
+//! One file per stage: `balance.rs` (1), `hessenberg.rs` (2), `hqr.rs` (3) and `eigenvector.rs`
+//! (inverse iteration); this file holds the workspace, the drivers and the errors.
+
+pub mod balance;
+mod eigenvector;
+mod hessenberg;
+mod hqr;
+
+pub use eigenvector::{eigenvector, VECTOR_TOL};
+
+use balance::balance;
+use hessenberg::elmhes;
+use hqr::hqr;
+use nalgebra::Complex;
+
+/// Iterations allowed for one eigenvalue (one or two deflations) before giving up.
+pub const MAX_ITER_PER_EIGENVALUE: usize = 60;
+
+/// Complex eigenvalue type.
+pub type C64 = Complex<f64>;
+
+/// Failure of the eigen solver.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum EigenError {
+    /// The matrix has a NaN or infinite entry.
+    #[error("matrix entry ({row}, {col}) is {value}: eigenvalues need finite entries")]
+    NonFinite { row: usize, col: usize, value: f64 },
+    /// The slice length is not n².
+    #[error("matrix buffer has length {got}, expected {n}² = {}", n * n)]
+    Shape { n: usize, got: usize },
+    /// The QR iteration did not deflate within the iteration bound.
+    #[error("Francis QR did not converge: {found} of {n} eigenvalues found after {iterations} iterations on the active block ending at row {row}")]
+    NoConvergence {
+        n: usize,
+        found: usize,
+        iterations: usize,
+        row: usize,
+    },
+    /// Inverse iteration gave an eigenvector whose residual is too large (λ not an eigenvalue,
+    /// or an ill-conditioned / defective eigenvalue).
+    #[error("eigenvector of λ = {re:e} {im:+e}i: relative residual {residual:e} exceeds {tol:e}")]
+    VectorResidual {
+        re: f64,
+        im: f64,
+        residual: f64,
+        tol: f64,
+    },
+}
+
+/// Reusable buffers of the eigenvalue solver for matrices of one size. `Send + Sync`.
+#[derive(Debug, Clone, Default)]
+pub struct EigenWorkspace {
+    n: usize,
+    h: Vec<f64>,
+    d: Vec<f64>,
+    v: Vec<f64>,
+    values: Vec<C64>,
+    iterations: usize,
+}
+
+impl EigenWorkspace {
+    /// Workspace for `n × n` matrices (it resizes itself if given another size).
+    pub fn new(n: usize) -> Self {
+        let mut ws = EigenWorkspace::default();
+        ws.resize(n);
+        ws
+    }
+
+    fn resize(&mut self, n: usize) {
+        if self.n != n || self.h.len() != n * n {
+            self.n = n;
+            self.h = vec![0.0; n * n];
+            self.d = vec![1.0; n];
+            self.v = vec![0.0; 2 * n];
+            self.values = Vec::with_capacity(n);
+        }
+    }
+
+    /// All eigenvalues of the row-major `n × n` matrix `a` (balanced first). Complex conjugate
+    /// pairs are adjacent, the one with positive imaginary part first; order otherwise follows
+    /// deflation (bottom up). `a` is not modified.
+    pub fn eigenvalues(&mut self, a: &[f64], n: usize) -> Result<&[C64], EigenError> {
+        self.run(a, n, true)?;
+        Ok(&self.values)
+    }
+
+    /// As [`Self::eigenvalues`] but without the balancing step (for tests of its benefit).
+    pub fn eigenvalues_unbalanced(&mut self, a: &[f64], n: usize) -> Result<&[C64], EigenError> {
+        self.run(a, n, false)?;
+        Ok(&self.values)
+    }
+
+    /// Francis double-shift QR iterations of the last solve (diagnostics).
+    pub fn iterations(&self) -> usize {
+        self.iterations
+    }
+
+    /// The balancing scale `d` of the last solve (`B = D⁻¹ A D`).
+    pub fn balance_scale(&self) -> &[f64] {
+        &self.d
+    }
+
+    fn run(&mut self, a: &[f64], n: usize, do_balance: bool) -> Result<(), EigenError> {
+        if a.len() != n * n {
+            return Err(EigenError::Shape { n, got: a.len() });
+        }
+        if let Some(k) = a.iter().position(|x| !x.is_finite()) {
+            return Err(EigenError::NonFinite {
+                row: k / n,
+                col: k % n,
+                value: a[k],
+            });
+        }
+        self.resize(n);
+        self.h.copy_from_slice(a);
+        self.values.clear();
+        if do_balance {
+            balance(&mut self.h, n, &mut self.d);
+        } else {
+            self.d.fill(1.0);
+        }
+        elmhes(&mut self.h, n, &mut self.v);
+        self.iterations = hqr(&mut self.h, n, &mut self.values)?;
+        if let Some(bad) = self
+            .values
+            .iter()
+            .find(|z| !(z.re.is_finite() && z.im.is_finite()))
+        {
+            // Cannot happen for finite input short of overflow; report rather than return NaN.
+            return Err(EigenError::NonFinite {
+                row: 0,
+                col: 0,
+                value: if bad.re.is_finite() { bad.im } else { bad.re },
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Convenience: eigenvalues of a row-major `n × n` matrix (allocates a workspace).
+pub fn eigenvalues(a: &[f64], n: usize) -> Result<Vec<C64>, EigenError> {
+    let mut ws = EigenWorkspace::new(n);
+    ws.eigenvalues(a, n).map(<[C64]>::to_vec)
+}
