@@ -10,6 +10,12 @@
 //! Time in s. The observer receives `(t, state)` after every `every`-th step (and at t0) and may
 //! stop the integration by returning `ControlFlow::Break(())`. A non-finite state stops the
 //! integration with an error naming the time and the DOF.
+//!
+//! Bounds (no integration runs without end): RK4 takes `duration / dt` steps, refused above
+//! [`MAX_FIXED_STEPS`]; DOPRI stops after `max_steps` accepted plus rejected steps
+//! ([`IntegrateError::TooManySteps`]) and when a rejected step falls below `h_min` or below the
+//! resolution of `t` ([`IntegrateError::StepTooSmall`]); both errors give the counts, the time
+//! reached and the tolerances.
 
 use crate::jacobian::Workspace;
 use crate::model::{Model, Regime};
@@ -36,13 +42,35 @@ pub enum IntegrateError {
         dof: String,
         value: f64,
     },
-    /// The adaptive step fell below the minimum.
-    #[error("adaptive step size {h:e} s below the minimum {h_min:e} s at t = {time} s")]
-    StepTooSmall { time: f64, h: f64, h_min: f64 },
-    /// The adaptive integrator used its step budget.
-    #[error("adaptive integration stopped after {steps} steps at t = {time} s (max_steps)")]
-    TooManySteps { time: f64, steps: u64 },
+    /// The adaptive step fell below the minimum (`h_min`, or the resolution of `t` itself, below
+    /// which a step would not advance time).
+    #[error("adaptive step size {h:e} s fell below the minimum {h_min:e} s at t = {time} s after {steps} accepted and {rejected} rejected steps (rtol {rtol:e}, atol {atol:e}): the solution is not smooth there, or too stiff for an explicit method")]
+    StepTooSmall {
+        time: f64,
+        h: f64,
+        h_min: f64,
+        steps: u64,
+        rejected: u64,
+        rtol: f64,
+        atol: f64,
+    },
+    /// The adaptive integrator used its step budget (`max_steps`, accepted + rejected).
+    #[error("adaptive integration used its budget of {max_steps} steps ({steps} accepted, {rejected} rejected) and stopped at t = {time} s of {t_end} s; last step size {h:e} s (rtol {rtol:e}, atol {atol:e})")]
+    TooManySteps {
+        time: f64,
+        t_end: f64,
+        steps: u64,
+        rejected: u64,
+        max_steps: u64,
+        h: f64,
+        rtol: f64,
+        atol: f64,
+    },
 }
+
+/// Most steps [`rk4`] takes for one integration (`duration / dt`); more is refused before the
+/// first step as an invalid `dt`.
+pub const MAX_FIXED_STEPS: f64 = 1e15;
 
 /// Summary of a finished integration.
 #[derive(Debug, Clone, PartialEq)]
@@ -247,11 +275,11 @@ where
     }
     check_finite::<M>(state, t0, 0)?;
     let ratio = opts.duration / opts.dt;
-    if ratio > 1e15 {
+    if ratio > MAX_FIXED_STEPS {
         return Err(IntegrateError::Setting {
             name: "dt",
             value: opts.dt,
-            reason: "more than 1e15 steps for the duration",
+            reason: "more than MAX_FIXED_STEPS = 1e15 steps for the duration",
         });
     }
     // Number of steps: the last one shortened (never by more than one step's worth).
@@ -450,20 +478,41 @@ where
     }
     let (mut t, mut steps, mut rejected) = (t0, 0u64, 0u64);
     let mut err_vec = vec![0.0; n];
+    let too_small =
+        |t: f64, h: f64, h_min: f64, steps: u64, rejected: u64| IntegrateError::StepTooSmall {
+            time: t,
+            h,
+            h_min,
+            steps,
+            rejected,
+            rtol: opts.rtol,
+            atol: opts.atol,
+        };
     while t < t_end {
         if steps + rejected >= opts.max_steps {
-            return Err(IntegrateError::TooManySteps { time: t, steps });
+            return Err(IntegrateError::TooManySteps {
+                time: t,
+                t_end,
+                steps,
+                rejected,
+                max_steps: opts.max_steps,
+                h,
+                rtol: opts.rtol,
+                atol: opts.atol,
+            });
         }
         let last = t + h >= t_end - 1e-14 * opts.duration;
         if last {
             h = t_end - t;
         }
         if h < opts.h_min && !last {
-            return Err(IntegrateError::StepTooSmall {
-                time: t,
-                h,
-                h_min: opts.h_min,
-            });
+            return Err(too_small(t, h, opts.h_min, steps, rejected));
+        }
+        if !last && t + h <= t {
+            // Below the resolution of t: the step would not advance time (h_min = 0 or
+            // smaller than ulp(t)); without this the loop would spin until max_steps.
+            let resolution = (t.abs() * f64::EPSILON).max(f64::MIN_POSITIVE);
+            return Err(too_small(t, h, resolution, steps, rejected));
         }
         let stage = |tmp: &mut [f64], k: &[Vec<f64>], coef: &[(usize, f64)]| {
             for i in 0..n {
@@ -506,11 +555,7 @@ where
             h *= 0.2;
             if h < opts.h_min.max(f64::MIN_POSITIVE) {
                 check_finite::<M>(&y1, t + h, steps + 1)?;
-                return Err(IntegrateError::StepTooSmall {
-                    time: t,
-                    h,
-                    h_min: opts.h_min,
-                });
+                return Err(too_small(t, h, opts.h_min, steps, rejected));
             }
             continue;
         }

@@ -17,6 +17,10 @@
 //!
 //! Bad input (too few samples, non-finite samples, non-positive `dt`, empty frequency band, …) gives
 //! a [`SignalError`]; no function panics or returns NaN for finite input.
+//!
+//! No routine iterates to convergence: each makes a fixed number of passes over its input (the
+//! FFT is O(n log n), the fits are closed-form least squares), so none can hang; the work is
+//! bounded by the record length the caller passes.
 
 use rustfft::{num_complex::Complex, FftPlanner};
 

@@ -16,18 +16,37 @@ pub const MAX_SWEEPS: usize = 200;
 const RADIX: f64 = 2.0;
 
 /// Balance the row-major `n × n` matrix `a` in place (`a ← D⁻¹ A D`) and write `d` (length n).
-/// Returns the number of sweeps used. Rows/columns whose off-diagonal part is zero are left
-/// unscaled (`d_i = 1`).
+/// Returns the number of sweeps used (at most [`MAX_SWEEPS`]). Rows/columns whose off-diagonal
+/// part is zero are left unscaled (`d_i = 1`).
 ///
 /// # Panics
 /// If `a.len() != n²` or `d.len() != n` (a programming error, not a data error).
 pub fn balance(a: &mut [f64], n: usize, d: &mut [f64]) -> usize {
+    balance_bounded(a, n, d, MAX_SWEEPS).sweeps
+}
+
+/// What [`balance_bounded`] did.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Balancing {
+    /// Sweeps used.
+    pub sweeps: usize,
+    /// The last sweep changed no scale (`false`: the sweep bound stopped it). Either way `a` is
+    /// an exact similarity transform of the input (powers of 2), so the eigenvalues are those of
+    /// the input; an unconverged balancing is only less effective, never wrong.
+    pub converged: bool,
+}
+
+/// [`balance`] with at most `max_sweeps` sweeps; says whether it converged.
+///
+/// # Panics
+/// If `a.len() != n²` or `d.len() != n` (a programming error, not a data error).
+pub fn balance_bounded(a: &mut [f64], n: usize, d: &mut [f64], max_sweeps: usize) -> Balancing {
     assert_eq!(a.len(), n * n, "balance: matrix length");
     assert_eq!(d.len(), n, "balance: scale length");
     d.fill(1.0);
     let sqrdx = RADIX * RADIX;
     let mut sweeps = 0;
-    while sweeps < MAX_SWEEPS {
+    while sweeps < max_sweeps {
         sweeps += 1;
         let mut converged = true;
         for i in 0..n {
@@ -71,10 +90,16 @@ pub fn balance(a: &mut [f64], n: usize, d: &mut [f64]) -> usize {
             }
         }
         if converged {
-            break;
+            return Balancing {
+                sweeps,
+                converged: true,
+            };
         }
     }
-    sweeps
+    Balancing {
+        sweeps,
+        converged: false,
+    }
 }
 
 #[cfg(test)]

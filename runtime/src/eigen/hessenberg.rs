@@ -194,7 +194,7 @@ mod tests {
             }
         }
         let mut out = Vec::new();
-        hqr(&mut h, n, &mut out).expect("converges");
+        hqr(&mut h, n, &mut out, super::super::MAX_ITER_PER_EIGENVALUE).expect("converges");
         out.sort_by(|a, b| a.re.total_cmp(&b.re).then(a.im.total_cmp(&b.im)));
         out
     }

@@ -1,8 +1,8 @@
 //! Stage 3 of the eigenvalue solver: eigenvalues of an upper Hessenberg matrix by the Francis
-//! implicit double-shift QR iteration (EISPACK `hqr`), bounded by
-//! [`super::MAX_ITER_PER_EIGENVALUE`] iterations per eigenvalue.
+//! implicit double-shift QR iteration (EISPACK `hqr`), bounded by a number of iterations
+//! without a deflation ([`super::MAX_ITER_PER_EIGENVALUE`] by default).
 
-use super::{EigenError, C64, MAX_ITER_PER_EIGENVALUE};
+use super::{EigenError, C64};
 
 /// `|p| + |q| + |r|` range in which the bulge vector is used unscaled (`2^∓500`: its squared
 /// norm neither overflows nor loses its largest component to underflow).
@@ -40,7 +40,8 @@ fn sign(a: f64, b: f64) -> f64 {
 
 /// Eigenvalues of the row-major upper Hessenberg matrix `h` (destroyed) by the Francis
 /// implicit double-shift QR iteration (Golub & Van Loan Alg. 7.5.1–7.5.2, EISPACK `hqr`).
-/// Returns the number of double-shift iterations.
+/// Returns the number of double-shift iterations; after `max_iter` iterations without a
+/// deflation, [`EigenError::NoConvergence`].
 ///
 /// Each bulge-chase step `k` applies one reflector `P_k = I − w uᵀ` (`u = (1, q, r)`,
 /// `w = (x, y, z)`) from the left to rows `k..k+2` (columns `k..=e`) and from the right to
@@ -49,7 +50,12 @@ fn sign(a: f64, b: f64) -> f64 {
 /// lies outside `[2^−500, 2^500]` (the scaling only guards `p² + q² + r²` against overflow and
 /// underflow), the five reflector coefficients come from the two reciprocals `1/s`, `1/(p+s)`
 /// instead of five divisions, and the new bulge column is passed to the next step in registers.
-pub(crate) fn hqr(h: &mut [f64], n: usize, out: &mut Vec<C64>) -> Result<usize, EigenError> {
+pub(crate) fn hqr(
+    h: &mut [f64],
+    n: usize,
+    out: &mut Vec<C64>,
+    max_iter: usize,
+) -> Result<usize, EigenError> {
     let eps = f64::EPSILON;
     let idx = |i: usize, j: usize| i * n + j;
     let mut anorm = 0.0;
@@ -108,12 +114,13 @@ pub(crate) fn hqr(h: &mut [f64], n: usize, out: &mut Vec<C64>) -> Result<usize, 
             its = 0;
             continue;
         }
-        if its >= MAX_ITER_PER_EIGENVALUE {
+        if its >= max_iter {
             return Err(EigenError::NoConvergence {
                 n,
                 found: out.len(),
                 iterations: total,
                 row: e,
+                limit: max_iter,
             });
         }
         if its > 0 && its.is_multiple_of(10) {

@@ -13,7 +13,8 @@
 //!    Householder reflectors; a subdiagonal entry is set to zero (deflation) when
 //!    `|h_{k,k-1}| ≤ u (|h_{k-1,k-1}| + |h_{kk}|)` with `u` the unit roundoff. After 10, 20, …
 //!    iterations without deflation an exceptional (ad hoc) shift breaks cycles; after
-//!    [`MAX_ITER_PER_EIGENVALUE`] the solver returns [`EigenError::NoConvergence`] — it never hangs.
+//!    [`MAX_ITER_PER_EIGENVALUE`] (or [`EigenWorkspace::with_max_iterations`]) the solver returns
+//!    [`EigenError::NoConvergence`], naming what it found and the bound — it never hangs.
 //!    Only eigenvalues are wanted, so every reflection is restricted to the active block
 //!    (EISPACK `hqr`).
 //!
@@ -40,7 +41,8 @@ use hessenberg::elmhes;
 use hqr::hqr;
 use nalgebra::Complex;
 
-/// Iterations allowed for one eigenvalue (one or two deflations) before giving up.
+/// Iterations allowed for one eigenvalue (one or two deflations) before giving up (the default of
+/// [`EigenWorkspace::with_max_iterations`]).
 pub const MAX_ITER_PER_EIGENVALUE: usize = 60;
 
 /// Complex eigenvalue type.
@@ -56,12 +58,15 @@ pub enum EigenError {
     #[error("matrix buffer has length {got}, expected {n}² = {}", n * n)]
     Shape { n: usize, got: usize },
     /// The QR iteration did not deflate within the iteration bound.
-    #[error("Francis QR did not converge: {found} of {n} eigenvalues found after {iterations} iterations on the active block ending at row {row}")]
+    #[error("Francis QR did not converge: {found} of {n} eigenvalues found in {iterations} double-shift iterations; the active block ending at row {row} did not deflate within {limit} iterations (exceptional shifts after every 10)")]
     NoConvergence {
         n: usize,
         found: usize,
+        /// Double-shift iterations of the whole solve.
         iterations: usize,
         row: usize,
+        /// The bound: iterations allowed without a deflation.
+        limit: usize,
     },
     /// Inverse iteration gave an eigenvector whose residual is too large (λ not an eigenvalue,
     /// or an ill-conditioned / defective eigenvalue).
@@ -75,7 +80,7 @@ pub enum EigenError {
 }
 
 /// Reusable buffers of the eigenvalue solver for matrices of one size. `Send + Sync`.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone)]
 pub struct EigenWorkspace {
     n: usize,
     h: Vec<f64>,
@@ -83,6 +88,21 @@ pub struct EigenWorkspace {
     v: Vec<f64>,
     values: Vec<C64>,
     iterations: usize,
+    max_iter: usize,
+}
+
+impl Default for EigenWorkspace {
+    fn default() -> Self {
+        EigenWorkspace {
+            n: 0,
+            h: Vec::new(),
+            d: Vec::new(),
+            v: Vec::new(),
+            values: Vec::new(),
+            iterations: 0,
+            max_iter: MAX_ITER_PER_EIGENVALUE,
+        }
+    }
 }
 
 impl EigenWorkspace {
@@ -91,6 +111,19 @@ impl EigenWorkspace {
         let mut ws = EigenWorkspace::default();
         ws.resize(n);
         ws
+    }
+
+    /// The same workspace with another bound on the QR iterations without a deflation
+    /// (default [`MAX_ITER_PER_EIGENVALUE`]); past it a solve returns
+    /// [`EigenError::NoConvergence`].
+    pub fn with_max_iterations(mut self, per_eigenvalue: usize) -> Self {
+        self.max_iter = per_eigenvalue;
+        self
+    }
+
+    /// The bound on the QR iterations without a deflation.
+    pub fn max_iterations(&self) -> usize {
+        self.max_iter
     }
 
     fn resize(&mut self, n: usize) {
@@ -147,7 +180,7 @@ impl EigenWorkspace {
             self.d.fill(1.0);
         }
         elmhes(&mut self.h, n, &mut self.v);
-        self.iterations = hqr(&mut self.h, n, &mut self.values)?;
+        self.iterations = hqr(&mut self.h, n, &mut self.values, self.max_iter)?;
         if let Some(bad) = self
             .values
             .iter()
