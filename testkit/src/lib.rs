@@ -1,0 +1,17 @@
+//! The shared test kit of the squeal workspace (a dev-dependency only, never published).
+//!
+//! * [`Rng`] — the one deterministic PRNG of the tests and benchmarks (splitmix64);
+//! * [`fd`] — finite-difference Jacobians (central differences with one Richardson
+//!   extrapolation) to check the exact dual-number Jacobians against;
+//! * [`cli`] — running the `squeal` binary in end-to-end tests ([`squeal!`]), scratch
+//!   directories and CSV rows;
+//! * `models` (feature `models`) — small fixture models with known analytic results, written in
+//!   the model DSL, for the runtime's tests and benchmarks.
+
+pub mod cli;
+pub mod fd;
+#[cfg(feature = "models")]
+pub mod models;
+mod rng;
+
+pub use rng::Rng;
