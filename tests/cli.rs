@@ -2,33 +2,14 @@
 //! no-argument default map, and bad input (one-line error naming the parameter / file / line,
 //! non-zero exit, no output files left behind).
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn squeal(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_squeal"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("run squeal")
-}
-
-/// A fresh scratch directory for one test.
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("squeal-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn data_lines(text: &str) -> Vec<&str> {
-    text.lines().filter(|l| !l.starts_with('#')).collect()
-}
+use squeal_testkit::cli::{data_lines, scratch};
+use squeal_testkit::squeal;
+use std::path::Path;
 
 #[test]
 fn point_json_has_the_contract_keys() {
     let d = scratch("point");
-    let o = squeal(
+    let o = squeal!(
         &[
             "point",
             "--json",
@@ -74,7 +55,7 @@ fn point_json_has_the_contract_keys() {
 #[test]
 fn map_writes_the_contract_columns() {
     let d = scratch("map");
-    let o = squeal(
+    let o = squeal!(
         &[
             "map",
             "--x",
@@ -121,7 +102,7 @@ fn map_writes_the_contract_columns() {
 #[test]
 fn no_arguments_runs_the_default_map() {
     let d = scratch("default");
-    let o = squeal(&[], &d);
+    let o = squeal!(&[], &d);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let out = String::from_utf8_lossy(&o.stdout);
     assert!(out.contains("squeal-out/map"), "{out}");
@@ -144,7 +125,7 @@ fn fails(d: &Path, args: &[&str], needles: &[&str]) {
     }
     all.extend_from_slice(args);
     all.extend_from_slice(&["--out", "out"]);
-    let o = squeal(&all, d);
+    let o = squeal!(&all, d);
     let err = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
     assert_eq!(err.lines().count(), 1, "{args:?}: one line: {err}");
@@ -184,7 +165,7 @@ fn bad_input_is_one_line_nonzero_and_leaves_nothing() {
     fails(&d, &["--x", "P_nett=100:3000:3"], &["P_nett", "P_net"]);
     fails(&d, &["--x", "P_net=-100:3000:3"], &["P_net=-100", "P_net"]);
     // point takes the same checks.
-    let o = squeal(&["point", "--set", "R_i=12"], &d);
+    let o = squeal!(&["point", "--set", "R_i=12"], &d);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("R_i"));
     std::fs::remove_dir_all(&d).unwrap();
@@ -193,7 +174,7 @@ fn bad_input_is_one_line_nonzero_and_leaves_nothing() {
 #[test]
 fn skidding_wheel_is_an_analysis_error_with_a_reason() {
     let d = scratch("skid");
-    let o = squeal(
+    let o = squeal!(
         &[
             "point",
             "--set",

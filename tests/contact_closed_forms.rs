@@ -7,25 +7,10 @@
 use num_dual::Dual64;
 use squeal_models::SingleWheel;
 use squeal_runtime::{Model, ParamSet, Regime};
+use squeal_testkit::Rng;
 use std::f64::consts::PI;
 
 type P = <SingleWheel as Model>::Params;
-
-/// splitmix64 → uniform [0, 1).
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
 
 fn idx(name: &str) -> usize {
     SingleWheel::dofs()

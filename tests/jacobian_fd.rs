@@ -8,22 +8,8 @@
 use num_dual::Dual64;
 use squeal_models::{with_model, ModelVisitor, MODELS};
 use squeal_runtime::{DofKind, Model, ParamInfo, ParamSet, Regime};
-
-/// splitmix64 → uniform [0, 1).
-struct Rng(u64);
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn range(&mut self, lo: f64, hi: f64) -> f64 {
-        lo + (hi - lo) * self.next()
-    }
-}
+use squeal_testkit::fd::{self, relative_step};
+use squeal_testkit::Rng;
 
 /// `[force; rate]` at a state, f64.
 fn rhs<M: Model>(p: &M::Params, regime: Regime, s: &[f64]) -> Vec<f64> {
@@ -117,37 +103,21 @@ impl ModelVisitor for FdCheck {
             let s = random_state::<M>(&p, &mut rng);
             for regime in [Regime::Linearized, Regime::Nonlinear] {
                 let jd = jacobian_dual::<M>(&p, regime, &s);
-                let f0 = rhs::<M>(&p, regime, &s);
                 let row_max: Vec<f64> = (0..nr)
                     .map(|i| (0..nc).map(|j| jd[i * nc + j].abs()).fold(0.0, f64::max))
                     .collect();
+                let jfd = fd::jacobian(
+                    |x, out| out.copy_from_slice(&rhs::<M>(&p, regime, x)),
+                    &s,
+                    nr,
+                    relative_step(1e-4, 1e-2),
+                );
                 for j in 0..nc {
-                    let h = 1e-4 * s[j].abs().max(1e-2);
-                    let central = |h: f64| -> (Vec<f64>, f64) {
-                        let (mut sp, mut sm) = (s.clone(), s.clone());
-                        sp[j] += h;
-                        sm[j] -= h;
-                        let (fp, fm) = (rhs::<M>(&p, regime, &sp), rhs::<M>(&p, regime, &sm));
-                        let mag = fp
-                            .iter()
-                            .chain(fm.iter())
-                            .fold(0.0f64, |m, v| m.max(v.abs()));
-                        (
-                            fp.iter()
-                                .zip(&fm)
-                                .map(|(a, b)| (a - b) / (2.0 * h))
-                                .collect(),
-                            mag,
-                        )
-                    };
-                    let (d1, mag1) = central(h);
-                    let (d2, _) = central(h / 2.0);
                     for i in 0..nr {
-                        // Richardson: O(h^4)
-                        let fd = (4.0 * d2[i] - d1[i]) / 3.0;
+                        let fd = jfd.get(i, j);
                         let dual = jd[i * nc + j];
                         // round-off of the difference quotients, and a floor relative to the row
-                        let roundoff = 50.0 * f64::EPSILON * mag1.max(f0[i].abs()) / h;
+                        let roundoff = jfd.roundoff(i, j);
                         let floor = 1e-10 * row_max[i];
                         let err = (dual - fd).abs();
                         assert!(
@@ -206,7 +176,7 @@ impl ModelVisitor for PreparedCheck {
             let c = M::prepare(&p);
             n_prepared = c.len();
             let s = random_state::<M>(&p, &mut rng);
-            let j = (rng.next() * M::N_STATE as f64) as usize;
+            let j = (rng.uniform() * M::N_STATE as f64) as usize;
             let sd: Vec<Dual64> = s
                 .iter()
                 .enumerate()

@@ -3,45 +3,15 @@
 //! input (non-positive / non-finite times, unknown DOFs and columns, bad state files, a state
 //! that blows up).
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
 use serde_json::Value;
-
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("squeal-simcli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
-
-fn squeal(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_squeal"))
-        .args(args)
-        .output()
-        .expect("run squeal")
-}
-
-fn text(b: &[u8]) -> String {
-    String::from_utf8_lossy(b).into_owned()
-}
-
-fn data_rows(csv: &str) -> Vec<Vec<String>> {
-    csv.lines()
-        .filter(|l| !l.starts_with('#'))
-        .map(|l| l.split(',').map(String::from).collect())
-        .collect()
-}
-
-fn read(p: &Path) -> String {
-    std::fs::read_to_string(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-}
+use squeal_testkit::cli::{data_rows, read, scratch, text};
+use squeal_testkit::squeal;
 
 #[test]
 fn json_summary_files_and_columns() {
     let root = scratch("basic");
     let out = root.join("sim");
-    let o = squeal(&[
+    let o = squeal!(&[
         "simulate",
         "--t-end",
         "0.05",
@@ -109,7 +79,7 @@ fn default_point_limit_cycle_from_a_large_mode_perturbation() {
     // on a limit cycle of ≈ 3878 lb rod-load amplitude at ≈ 211.75 Hz (see tests/simulate.rs).
     let root = scratch("lc");
     let out = root.join("sim");
-    let o = squeal(&[
+    let o = squeal!(&[
         "simulate",
         "--t-end",
         "0.4",
@@ -159,7 +129,7 @@ fn perturbation_of_a_named_rate_and_dopri_method() {
             out.to_str().unwrap(),
         ];
         args.extend(extra);
-        let o = squeal(&args);
+        let o = squeal!(&args);
         assert!(o.status.success(), "{method}: {}", text(&o.stderr));
         let j: Value = serde_json::from_slice(&o.stdout).unwrap();
         assert_eq!(j["method"], method);
@@ -177,7 +147,7 @@ fn from_state_file() {
     let f = root.join("s.json");
     std::fs::write(&f, r#"{"theta_s": 0.0029, "x_s_dot": 0.5}"#).unwrap();
     let out = root.join("sim");
-    let o = squeal(&[
+    let o = squeal!(&[
         "simulate",
         "--t-end",
         "0.01",
@@ -202,7 +172,7 @@ fn from_state_file() {
         ("{ nope", "invalid JSON at line 1"),
     ] {
         std::fs::write(&f, body).unwrap();
-        let o = squeal(&[
+        let o = squeal!(&[
             "simulate",
             "--t-end",
             "0.01",
@@ -247,14 +217,14 @@ fn bad_times_unknown_dofs_and_columns_are_usage_errors() {
     for (extra, msg) in cases {
         let mut args = vec!["simulate", "--out", o_s];
         args.extend_from_slice(extra);
-        let o = squeal(&args);
+        let o = squeal!(&args);
         let e = text(&o.stderr);
         assert_eq!(o.status.code(), Some(2), "{extra:?}: {e}");
         assert!(e.contains(msg), "{extra:?}: {e}");
         assert_eq!(e.lines().count(), 1, "{extra:?}: one-line error: {e}");
     }
     // The unknown-DOF message lists the valid names, rates included.
-    let o = squeal(&["simulate", "--perturb", "theta=1e-5", "--out", o_s]);
+    let o = squeal!(&["simulate", "--perturb", "theta=1e-5", "--out", o_s]);
     let e = text(&o.stderr);
     for n in ["theta_s", "theta_s_dot", "omega_w", "y_lug_dot"] {
         assert!(e.contains(n), "{e}");
@@ -268,7 +238,7 @@ fn blow_up_stops_cleanly_with_valid_partial_output() {
     // dt = 1 ms: dt·|λ|max ≈ 77 for the regularized equations, far beyond RK4's stability.
     let root = scratch("blow");
     let out = root.join("sim");
-    let o = squeal(&[
+    let o = squeal!(&[
         "simulate",
         "--t-end",
         "1",
@@ -314,7 +284,7 @@ fn blow_up_stops_cleanly_with_valid_partial_output() {
 #[test]
 fn dt_warning_on_stderr() {
     let root = scratch("warn");
-    let o = squeal(&[
+    let o = squeal!(&[
         "simulate",
         "--t-end",
         "0.01",
@@ -330,7 +300,7 @@ fn dt_warning_on_stderr() {
         e.contains("warning: --dt 0.00006 s is more than 1/20"),
         "{e}"
     );
-    let o = squeal(&[
+    let o = squeal!(&[
         "simulate",
         "--t-end",
         "0.01",
@@ -349,7 +319,7 @@ fn dt_warning_on_stderr() {
 fn ensemble_over_pressure() {
     let root = scratch("ens");
     let out = root.join("ens");
-    let o = squeal(&[
+    let o = squeal!(&[
         "simulate",
         "--ensemble",
         "P_net=300:2000:3",

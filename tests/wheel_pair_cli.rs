@@ -2,30 +2,15 @@
 //! (map.csv column `family`), `squeal modes --model wheel_pair` shows both families with their
 //! centre-lug loads, and `--set` of a per-instance parameter sets both brakes (issue 5).
 
-use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
-
-fn squeal(args: &[&str], cwd: &Path) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_squeal"))
-        .args(args)
-        .current_dir(cwd)
-        .output()
-        .expect("run squeal")
-}
-
-fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("squeal-wp-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
+use squeal_testkit::cli::scratch;
+use squeal_testkit::squeal;
 
 #[test]
 fn map_marks_the_family_of_the_most_unstable_mode() {
     let d = scratch("map");
     // Low pressure, high friction: the out-of-phase ~166 Hz mode is the most unstable one
     // (tests/wheel_pair.rs); high pressure, stable.
-    let o = squeal(
+    let o = squeal!(
         &[
             "map",
             "--model",
@@ -64,7 +49,7 @@ fn map_marks_the_family_of_the_most_unstable_mode() {
 #[test]
 fn modes_show_both_families_with_lug_loads() {
     let d = scratch("modes");
-    let o = squeal(
+    let o = squeal!(
         &[
             "modes",
             "--model",
@@ -105,7 +90,7 @@ fn modes_show_both_families_with_lug_loads() {
 #[test]
 fn per_instance_parameter_set_reaches_both_brakes() {
     let d = scratch("set");
-    let o = squeal(
+    let o = squeal!(
         &["point", "--model", "wheel_pair", "--json", "--set", "d_e=0"],
         &d,
     );

@@ -8,42 +8,35 @@
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use nalgebra::DMatrix;
 use squeal_runtime::eigen::EigenWorkspace;
-
-fn splitmix(state: &mut u64) -> f64 {
-    *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-    let mut z = *state;
-    z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-    z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-    ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-}
+use squeal_testkit::Rng;
 
 /// Row-major 17 × 17 matrix [[0, I, 0], [−M⁻¹K, −M⁻¹C, M⁻¹b], [g, h, −r]].
 fn test_matrix() -> Vec<f64> {
     let (n2, n) = (8, 17);
-    let mut s = 0x5eed_u64;
+    let mut rng = Rng(0x5eed);
     let mass = [0.2, 8.5, 15.5, 0.3, 10.0, 2.0, 170.0, 0.45];
     let mut a = vec![0.0; n * n];
     for i in 0..n2 {
         a[i * n + n2 + i] = 1.0;
         for j in 0..n2 {
             let kij = if i == j {
-                10f64.powf(2.0 + 6.0 * splitmix(&mut s))
-            } else if splitmix(&mut s) < 0.4 {
-                (splitmix(&mut s) - 0.5) * 10f64.powf(2.0 + 5.0 * splitmix(&mut s))
+                10f64.powf(2.0 + 6.0 * rng.uniform())
+            } else if rng.uniform() < 0.4 {
+                (rng.uniform() - 0.5) * 10f64.powf(2.0 + 5.0 * rng.uniform())
             } else {
                 0.0
             };
             let cij = if i == j {
-                10.0 + 500.0 * splitmix(&mut s)
+                10.0 + 500.0 * rng.uniform()
             } else {
                 0.0
             };
             a[(n2 + i) * n + j] = -kij / mass[i];
             a[(n2 + i) * n + n2 + j] = -cij / mass[i];
         }
-        a[(n2 + i) * n + 16] = (splitmix(&mut s) - 0.5) * 50.0 / mass[i];
-        a[16 * n + i] = (splitmix(&mut s) - 0.5) * 100.0;
-        a[16 * n + n2 + i] = (splitmix(&mut s) - 0.5) * 1.0;
+        a[(n2 + i) * n + 16] = (rng.uniform() - 0.5) * 50.0 / mass[i];
+        a[16 * n + i] = (rng.uniform() - 0.5) * 100.0;
+        a[16 * n + n2 + i] = (rng.uniform() - 0.5) * 1.0;
     }
     a[16 * n + 16] = -30.0;
     a

@@ -4,16 +4,13 @@
 //!
 //! Run: `CARGO_TARGET_DIR=… cargo bench -p squeal-runtime --bench step`
 
-#[path = "../tests/common/mod.rs"]
-mod common;
-
-use common::{Chain8, Chain8Params};
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use squeal_runtime::equilibrium::{EquilibriumSolver, NewtonOptions};
 use squeal_runtime::integrate::Rk4Buffers;
 use squeal_runtime::jacobian::Workspace;
 use squeal_runtime::modal::{Analyzer, Shapes};
 use squeal_runtime::Regime;
+use squeal_testkit::models::{Chain8, Chain8Params};
 
 fn bench(c: &mut Criterion) {
     let p = Chain8Params::default();

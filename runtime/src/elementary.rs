@@ -117,20 +117,12 @@ pub fn exp_d<D: DualNum<Primitive = f64> + Copy>(u: D) -> D {
 mod tests {
     use super::*;
     use num_dual::{Dual2_64, Dual64, HyperDual64};
+    use squeal_testkit::Rng;
 
-    /// Deterministic uniform samples in [lo, hi) (splitmix64).
+    /// Deterministic uniform samples in [lo, hi).
     fn samples(lo: f64, hi: f64, n: usize, seed: u64) -> Vec<f64> {
-        let mut s = seed;
-        (0..n)
-            .map(|_| {
-                s = s.wrapping_add(0x9E37_79B9_7F4A_7C15);
-                let mut z = s;
-                z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-                z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-                z ^= z >> 31;
-                lo + (hi - lo) * ((z >> 11) as f64 / (1u64 << 53) as f64)
-            })
-            .collect()
+        let mut rng = Rng(seed);
+        (0..n).map(|_| rng.range(lo, hi)).collect()
     }
 
     #[test]

@@ -1,12 +1,10 @@
 //! Eigenvalue solver: against nalgebra `try_schur`, known spectra, balancing benefit,
 //! eigenvectors, errors.
 
-mod common;
-
-use common::Rng;
 use nalgebra::{Complex, DMatrix};
 use squeal_runtime::balance::balance;
 use squeal_runtime::eigen::{eigenvalues, eigenvector, EigenError, EigenWorkspace, C64};
+use squeal_testkit::Rng;
 
 /// Greedy matching of two spectra: the largest distance of an eigenvalue of `a` to its nearest
 /// unused eigenvalue of `b`.

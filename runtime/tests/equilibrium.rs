@@ -1,14 +1,12 @@
 //! Operating points: Newton, multi-start + deflation, primary selection, errors.
 
-mod common;
-
-use common::{Chain, ChainParams, TwoRoot, TwoRootParams};
 use squeal_runtime::equilibrium::{
     first_order_starts, select_primary, select_primary_by, EquilibriumError, EquilibriumSolver,
     NewtonOptions, SearchOptions,
 };
 use squeal_runtime::jacobian::Workspace;
 use squeal_runtime::{Model, Regime};
+use squeal_testkit::models::{Chain, ChainParams, TwoRoot, TwoRootParams};
 
 fn close(a: &[f64], b: &[f64], tol: f64) -> bool {
     a.iter()

@@ -1,12 +1,10 @@
 //! Time integration: RK4 order, DOPRI agreement, growth rate vs eigenvalue, errors.
 
-mod common;
-
-use common::{Duffing, DuffingParams, Lag, LagParams, TwoRoot, TwoRootParams};
 use squeal_runtime::integrate::{dopri5, rk4, DopriOptions, IntegrateError, Rk4Options};
 use squeal_runtime::jacobian::Workspace;
 use squeal_runtime::modal::{Analyzer, Shapes};
 use squeal_runtime::{Model, Regime};
+use squeal_testkit::models::{Duffing, DuffingParams, Lag, LagParams, TwoRoot, TwoRootParams};
 use std::ops::ControlFlow;
 
 fn duffing_rk4(dt: f64, t: f64) -> Vec<f64> {

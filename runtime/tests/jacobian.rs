@@ -1,10 +1,10 @@
 //! Right-hand side and exact Jacobians vs hand derivations and central finite differences.
 
-mod common;
-
-use common::{fd_jacobian, Chain, ChainParams, Rng, TwoRoot, TwoRootParams};
 use squeal_runtime::jacobian::{rhs, state_jacobian, EvalError, Workspace};
 use squeal_runtime::Regime;
+use squeal_testkit::fd::{jacobian as fd_jacobian, relative_step};
+use squeal_testkit::models::{Chain, ChainParams, TwoRoot, TwoRootParams};
+use squeal_testkit::Rng;
 
 #[test]
 fn rhs_is_qdot_then_force_over_mass_then_rates() {
@@ -41,7 +41,13 @@ fn state_jacobian_matches_finite_differences_at_random_states() {
             let mut jac = vec![0.0; 25];
             ws.jacobian(regime, &s, &mut jac).unwrap();
             let mut ws2 = ws.clone();
-            let fd = fd_jacobian(&mut |x, out| ws2.rhs(regime, x, out), &s, 5);
+            let fd = fd_jacobian(
+                |x, out| ws2.rhs(regime, x, out),
+                &s,
+                5,
+                relative_step(1e-4, 1.0),
+            )
+            .values;
             for (a, b) in jac.iter().zip(&fd) {
                 let scale = a.abs().max(b.abs()).max(1.0);
                 assert!((a - b).abs() <= 1e-6 * scale, "{regime:?}: {a} vs fd {b}");
@@ -79,10 +85,12 @@ fn residual_jacobian_matches_finite_differences() {
     assert_eq!(r, r2);
     let mut ws2 = ws.clone();
     let fd = fd_jacobian(
-        &mut |x, out| ws2.residual(Regime::Linearized, x, out).unwrap(),
+        |x, out| ws2.residual(Regime::Linearized, x, out).unwrap(),
         &x,
         3,
-    );
+        relative_step(1e-4, 1.0),
+    )
+    .values;
     for (a, b) in jac.iter().zip(&fd) {
         assert!((a - b).abs() <= 1e-6 * a.abs().max(1.0), "{a} vs {b}");
     }

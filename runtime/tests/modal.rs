@@ -1,13 +1,11 @@
 //! Linearization + modal analysis on models with known eigenvalues and mode shapes.
 
-mod common;
-
-use common::{Chain, ChainParams, Lag, LagParams, TwoRoot, TwoRootParams};
 use squeal_runtime::eigen::C64;
 use squeal_runtime::equilibrium::{EquilibriumSolver, NewtonOptions};
 use squeal_runtime::jacobian::Workspace;
 use squeal_runtime::linearize::state_matrix;
 use squeal_runtime::modal::{analyze, modes_from_eigenvalues, Analyzer, Shapes, STABILITY_TOL};
+use squeal_testkit::models::{Chain, ChainParams, Lag, LagParams, TwoRoot, TwoRootParams};
 
 #[test]
 fn chain_modes_match_the_analytic_eigenvalues_and_shapes() {

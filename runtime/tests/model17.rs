@@ -1,9 +1,6 @@
 //! The whole chain on a 17-state model of the single-wheel size: operating point → state
 //! matrix → modes, cross-checked against finite differences and nalgebra.
 
-mod common;
-
-use common::{fd_jacobian, Chain8, Chain8Params, Rng};
 use nalgebra::DMatrix;
 use squeal_runtime::equilibrium::{EquilibriumSolver, NewtonOptions};
 use squeal_runtime::integrate::{rk4, Rk4Options};
@@ -11,6 +8,9 @@ use squeal_runtime::jacobian::Workspace;
 use squeal_runtime::linearize::state_matrix;
 use squeal_runtime::modal::{Analyzer, Shapes};
 use squeal_runtime::{Model, Regime};
+use squeal_testkit::fd::{jacobian as fd_jacobian, relative_step};
+use squeal_testkit::models::{Chain8, Chain8Params};
+use squeal_testkit::Rng;
 use std::ops::ControlFlow;
 
 #[test]
@@ -53,10 +53,12 @@ fn operating_point_state_matrix_and_modes() {
     let a = state_matrix(&mut ws, &op.state).unwrap();
     let mut ws2 = ws.clone();
     let fd = fd_jacobian(
-        &mut |x, out| ws2.rhs(Regime::Linearized, x, out),
+        |x, out| ws2.rhs(Regime::Linearized, x, out),
         &op.state,
         17,
-    );
+        relative_step(1e-4, 1.0),
+    )
+    .values;
     let amax = a.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     for (x, y) in a.iter().zip(&fd) {
         assert!((x - y).abs() <= 1e-6 * amax, "{x} vs {y}");

@@ -1,14 +1,12 @@
 //! Parameter files: flattening, errors with file:line, base files, --set, to_toml round trip.
 
-mod common;
-
-use common::{ChainParams, TwoRootParams};
 use squeal_runtime::params::{
     apply_set, apply_toml_file, apply_toml_text_in, check_float_literal, load_toml, load_toml_file,
     read_text_file, to_toml, validated, Catalog, FileError, LiteralRange, ParamError,
     MAX_BASE_DEPTH, MAX_FILE_BYTES,
 };
 use squeal_runtime::ParamSet as _;
+use squeal_testkit::models::{ChainParams, TwoRootParams};
 use std::path::PathBuf;
 
 fn tmpdir(tag: &str) -> PathBuf {

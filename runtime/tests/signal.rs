@@ -1,6 +1,7 @@
 //! Tests of `squeal_runtime::signal` on synthetic signals with known answers.
 
 use squeal_runtime::signal::*;
+use squeal_testkit::Rng;
 use std::f64::consts::PI;
 
 /// `A e^{σt} sin(2π f t + φ) + offset` sampled at `t = i·dt`, `i = 0 .. n`.
@@ -11,19 +12,6 @@ fn damped_sine(a: f64, sigma: f64, f: f64, phi: f64, offset: f64, dt: f64, n: us
             a * (sigma * t).exp() * (2.0 * PI * f * t + phi).sin() + offset
         })
         .collect()
-}
-
-/// splitmix64 → uniform in [-1, 1).
-struct SplitMix(u64);
-impl SplitMix {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        z ^= z >> 31;
-        (z >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    }
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -101,10 +89,10 @@ fn spectrum_of_pure_sine_on_and_between_bins() {
     // Between bins (worst case, half a bin off) with a little deterministic noise: the corrected
     // amplitude is within 2 % and the frequency within a small fraction of the bin.
     for &f in &[180.5, 180.25, 179.9, 1234.56] {
-        let mut rng = SplitMix(42);
+        let mut rng = Rng(42);
         let x: Vec<f64> = damped_sine(2.5, 0.0, f, 1.1, 0.0, dt, n)
             .into_iter()
-            .map(|v| v + 0.01 * rng.next())
+            .map(|v| v + 0.01 * rng.range(-1.0, 1.0))
             .collect();
         let spec = spectrum(&x, dt).unwrap();
         let raw_max = spec.amplitude.iter().cloned().fold(0.0, f64::max);
@@ -164,10 +152,10 @@ fn envelope_independent_of_dc_offset() {
 #[test]
 fn tracker_matches_batch_envelope() {
     let dt = 3e-5;
-    let mut rng = SplitMix(7);
+    let mut rng = Rng(7);
     let x: Vec<f64> = damped_sine(0.5, 1.5, 180.0, 2.0, 0.8, dt, 40_000)
         .into_iter()
-        .map(|v| v + 1e-3 * rng.next())
+        .map(|v| v + 1e-3 * rng.range(-1.0, 1.0))
         .collect();
     let level = envelope_level(&x).unwrap();
     assert!((level - 0.8).abs() < 1e-4, "level {level}");
@@ -314,8 +302,8 @@ fn growing_decaying_and_resting_records_are_not_limit_cycles() {
     assert!(lc.t_settled < 2.0 / f);
     // Constant signal, and a constant with round-off chatter.
     assert_eq!(detect_limit_cycle(&vec![5.0; n], dt, &opts).unwrap(), None);
-    let mut rng = SplitMix(3);
-    let chatter: Vec<f64> = (0..n).map(|_| 5.0 + 1e-15 * rng.next()).collect();
+    let mut rng = Rng(3);
+    let chatter: Vec<f64> = (0..n).map(|_| 5.0 + 1e-15 * rng.range(-1.0, 1.0)).collect();
     assert_eq!(detect_limit_cycle(&chatter, dt, &opts).unwrap(), None);
     // Too few cycles in the tail.
     let short = damped_sine(1.0, 0.0, f, 0.0, 0.0, dt, (6.0 / f / dt) as usize);

@@ -8,10 +8,10 @@ use std::process::{Command, Output};
 /// the current directory, `squeal!(&["map", "--out", "o"], &dir)` in `dir`.
 #[macro_export]
 macro_rules! squeal {
-    ($args:expr) => {
+    ($args:expr $(,)?) => {
         $crate::cli::run(env!("CARGO_BIN_EXE_squeal"), $args, None)
     };
-    ($args:expr, $cwd:expr) => {
+    ($args:expr, $cwd:expr $(,)?) => {
         $crate::cli::run(
             env!("CARGO_BIN_EXE_squeal"),
             $args,
