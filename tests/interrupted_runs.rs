@@ -2,16 +2,10 @@
 //! hidden temporary output directory and the parents created for it, and the process exits with
 //! a failure code.
 
+use squeal_testkit::cli::scratch;
 use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
-
-fn scratch(name: &str) -> std::path::PathBuf {
-    let d = std::env::temp_dir().join(format!("squeal-interrupt-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
-}
 
 /// Hidden temporaries under `dir`, recursively.
 fn temporaries(dir: &Path) -> Vec<String> {

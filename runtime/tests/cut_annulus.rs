@@ -14,14 +14,11 @@
 
 use squeal_runtime::cut_annulus::{Annulus, ContactState};
 use squeal_runtime::num_dual::{Dual2_64, Dual64, DualNum};
+use squeal_testkit::Rng;
 use std::f64::consts::PI;
 
 /// Table length: stress degree ≤ N − 2 (M_b needs the moment of y^{deg+1}).
 const N: usize = 8;
-
-mod common;
-
-use common::Rng;
 
 /// ±1 with equal probability.
 fn sign(rng: &mut Rng) -> f64 {

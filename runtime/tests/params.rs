@@ -712,8 +712,8 @@ fn a_file_for_another_model_is_rejected() {
     let p: PairParams = load_toml("model = \"pair\"\n[a]\nd = 1\n", "p.toml").unwrap();
     assert_eq!(p.a_d, 1.0);
     // A hand-written set without a model name takes any file.
-    let p: ChainParams = load_toml("model = \"anything\"\nk = 2\n", "c.toml").unwrap();
-    assert_eq!(p.k, 2.0);
+    let p: AnyParams = load_toml("model = \"anything\"\nk = 2\n", "c.toml").unwrap();
+    assert_eq!(p.get("k"), Some(2.0));
     for (text, line) in [("model = 3\n", 1), ("k = 1\n[x]\nmodel = \"pair\"\n", 3)] {
         let e = load_toml::<PairParams>(text, "p.toml").unwrap_err();
         assert!(
@@ -779,7 +779,8 @@ fn another_models_instance_tables_are_rejected() {
     let catalog = Catalog {
         models: &[("chain", &[][..]), ("pair", &["a", "b"][..])],
     };
-    let mut p = ChainParams::default();
+    // a hand-written set without a model name (generated sets name their model)
+    let mut p = AnyParams::default();
     let e = apply_toml_text_in(&mut p, "m = 1.0\n[b]\nk = 1.0\n", "c.toml", None, &catalog)
         .unwrap_err();
     assert!(
@@ -806,5 +807,5 @@ fn another_models_instance_tables_are_rejected() {
     .unwrap();
     assert_eq!((q.a_d, q.k), (1.0, 3.0));
     apply_toml_text_in(&mut p, "[springs]\nk = 5.0\n", "c.toml", None, &catalog).unwrap();
-    assert_eq!(p.k, 5.0);
+    assert_eq!(p.get("k"), Some(5.0));
 }

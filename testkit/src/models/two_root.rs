@@ -16,7 +16,7 @@
 //! `min_contact_compression`, added; everything else is passed through.
 
 use squeal_runtime::num_dual::DualNum;
-use squeal_runtime::{DofInfo, Model, OutputInfo, Regime};
+use squeal_runtime::{AnalysisInfo, DofInfo, Model, OutputInfo, Regime};
 
 squeal_model_dsl::model! {
     /// two operating points
@@ -141,6 +141,12 @@ impl Model for TwoRoot {
         out: &mut [D],
     ) {
         E::outputs(p, regime, state, out)
+    }
+    fn analysis() -> &'static AnalysisInfo {
+        E::analysis()
+    }
+    fn hint_sides(p: &TwoRootParams, regime: Regime, state: &[f64], out: &mut [f64]) {
+        E::hint_sides(p, regime, state, out)
     }
     /// The gap `a = d − q1`.
     fn min_contact_compression(p: &TwoRootParams, state: &[f64]) -> Option<f64> {
