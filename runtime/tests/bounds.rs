@@ -4,9 +4,6 @@
 //! The signal routines (`squeal_runtime::signal`) have no such bound to reach: none iterates to
 //! convergence (each is a fixed number of passes over its input, the FFT O(n log n)).
 
-mod common;
-
-use common::{Duffing, DuffingParams, Rng, TwoRoot, TwoRootParams};
 use squeal_runtime::balance::{balance, balance_bounded, MAX_SWEEPS};
 use squeal_runtime::eigen::{EigenError, EigenWorkspace, MAX_ITER_PER_EIGENVALUE};
 use squeal_runtime::equilibrium::{EquilibriumError, EquilibriumSolver, NewtonOptions};
@@ -15,6 +12,8 @@ use squeal_runtime::integrate::{
 };
 use squeal_runtime::jacobian::Workspace;
 use squeal_runtime::{Model, Regime};
+use squeal_testkit::models::{Duffing, DuffingParams, TwoRoot, TwoRootParams};
+use squeal_testkit::Rng;
 use std::ops::ControlFlow;
 
 fn cont(_: f64, _: &[f64]) -> ControlFlow<()> {
