@@ -6,20 +6,18 @@
 //! Run: `CARGO_TARGET_DIR=… cargo bench --bench point -- --warm-up-time 1 --measurement-time 3`
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use squeal::stability::Engine;
+use squeal_analysis::operating_point::Engine;
+use squeal_analysis::Study;
 use squeal_models::SingleWheel;
 use squeal_runtime::eigen::EigenWorkspace;
 use squeal_runtime::jacobian::Workspace;
 use squeal_runtime::{Model, ParamSet, Regime};
 
 fn defaults() -> <SingleWheel as Model>::Params {
-    let origin = squeal::params::embedded_origin(SingleWheel::NAME);
-    squeal::params::resolve_with_defaults(
-        SingleWheel::default_toml().map(|t| (t, origin.as_str())),
-        None,
-        &[],
-    )
-    .expect("default parameters")
+    Study::<SingleWheel>::defaults()
+        .expect("default parameters")
+        .params()
+        .clone()
 }
 
 fn bench(c: &mut Criterion) {

@@ -11,6 +11,7 @@
 //! Run: `CARGO_TARGET_DIR=… cargo bench --bench rk4 -- --warm-up-time 1 --measurement-time 3`
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion, Throughput};
+use squeal_analysis::simulate::{linearize, mode_perturbation, primary_operating_point};
 use squeal_models::SingleWheel;
 use squeal_runtime::integrate::Rk4Buffers;
 use squeal_runtime::jacobian::Workspace;
@@ -18,9 +19,9 @@ use squeal_runtime::{Model, Regime};
 
 fn bench(c: &mut Criterion) {
     let p = <SingleWheel as Model>::Params::default();
-    let op = squeal::simulation::primary_operating_point::<SingleWheel>(&p).unwrap();
-    let lin = squeal::simulation::linearize::<SingleWheel>(&p, &op).unwrap();
-    let d = squeal::simulation::mode_perturbation::<SingleWheel>(&lin.a, lin.lambda, 1e-2).unwrap();
+    let op = primary_operating_point::<SingleWheel>(&p).unwrap();
+    let lin = linearize::<SingleWheel>(&p, &op).unwrap();
+    let d = mode_perturbation::<SingleWheel>(&lin.a, lin.lambda, 1e-2).unwrap();
     let s0: Vec<f64> = op.iter().zip(&d).map(|(x, dx)| x + dx).collect();
     let mut ws = Workspace::<SingleWheel>::new(p.clone()).unwrap();
     let n = SingleWheel::N_STATE;

@@ -1,23 +1,18 @@
 //! The command-line definition (clap derive).
 //!
 //! `squeal` with no subcommand runs the default stability map ([`Command::Map`] with
-//! [`MapArgs::default`]): paper Fig. 4, P_net × mu_brk for `single_wheel`.
+//! [`MapArgs::default`]) over the axes the model declares (for `single_wheel` paper Fig. 4).
 //!
 //! Grid and override values are taken as text here and parsed by [`crate::spec`] in the
-//! handlers, so malformed values get squeal's own one-line messages naming the flag.
+//! handlers, so malformed values get squeal's own one-line messages naming the flag. Flags whose
+//! default depends on the model (`--x`, `--y`, `--param`) are optional here and filled from the
+//! model's `analysis { ... }` block by the handlers.
 
 use std::path::PathBuf;
 
 use clap::{Args, Parser, Subcommand};
 
-/// Model used when `--model` is not given.
-pub const DEFAULT_MODEL: &str = "single_wheel";
-/// Default `--x` of `squeal map`: net brake pressure, 100–3000 psi in 50 psi steps.
-pub const DEFAULT_MAP_X: &str = "P_net=100:3000:59";
-/// Default `--y` of `squeal map`: brake friction coefficient, 0.1–0.7 in steps of 0.0125.
-pub const DEFAULT_MAP_Y: &str = "mu_brk=0.1:0.7:49";
-/// Default `--param` of `squeal sweep`.
-pub const DEFAULT_SWEEP: &str = "P_net=100:3000:59";
+pub use squeal_models::DEFAULT_MODEL;
 /// Parent of the default output directories: `squeal-out/<command>/`, relative to the cwd.
 pub const DEFAULT_OUT_ROOT: &str = "squeal-out";
 /// Default end time of `squeal simulate` (s).
@@ -30,7 +25,7 @@ Units are the paper's: lb, in, s, rad (pressure psi, mass lb·s²/in, inertia lb
 `squeal params MODEL` lists every parameter with its unit.
 
 Examples:
-  squeal                                   default Fig. 4 map of single_wheel into squeal-out/map/
+  squeal                                   default map of single_wheel (Fig. 4) into squeal-out/map/
   squeal params single_wheel               parameters, defaults, units and docs
   squeal point --set P_net=1500 --json     operating points and eigenvalues as JSON
   squeal map --x P_net=100:3000:30 --y mu_brk=0.1:0.7:25 --out fig4
@@ -44,8 +39,8 @@ CSV files start with `#` comment lines (model, software, parameters, grid).";
 ///
 /// Finds steady-state operating points of a brake model, linearizes, computes eigenvalues and
 /// mode shapes, maps stability over parameter grids and integrates the nonlinear equations in
-/// time. Without a subcommand it runs the default stability map (paper Fig. 4: P_net × mu_brk
-/// for single_wheel) and prints where the files are.
+/// time. Without a subcommand it runs the stability map over the axes the model declares (for
+/// single_wheel paper Fig. 4, P_net × mu_brk) and prints where the files are.
 #[derive(Debug, Clone, Parser)]
 #[command(name = "squeal", version, after_help = AFTER_HELP, propagate_version = true)]
 pub struct Cli {
@@ -128,7 +123,8 @@ pub enum Command {
     /// One-parameter sweep of the eigenvalues (root locus): CSV, JSON and plots
     Sweep(SweepArgs),
     /// Integrate the nonlinear equations of motion in time (RK4): growth rate, dominant
-    /// frequency, rod load, limit cycle; CSV, JSON and plots
+    /// frequency, amplitude and limit cycle of the signal the model declares; CSV, JSON and
+    /// plots
     Simulate(SimulateArgs),
 }
 
@@ -184,15 +180,17 @@ impl Default for ModesArgs {
     }
 }
 
-#[derive(Debug, Clone, Args)]
+#[derive(Debug, Clone, Default, Args)]
 pub struct MapArgs {
     /// Horizontal grid axis: parameter NAME from START to STOP in COUNT linearly spaced values
-    /// (inclusive; COUNT=1 means START only), in the parameter's unit
-    #[arg(long, value_name = "NAME=START:STOP:COUNT", default_value = DEFAULT_MAP_X)]
-    pub x: String,
-    /// Vertical grid axis, same syntax as --x
-    #[arg(long, value_name = "NAME=START:STOP:COUNT", default_value = DEFAULT_MAP_Y)]
-    pub y: String,
+    /// (inclusive; COUNT=1 means START only), in the parameter's unit [default: the x axis the
+    /// model declares; single_wheel: P_net=100:3000:59]
+    #[arg(long, value_name = "NAME=START:STOP:COUNT")]
+    pub x: Option<String>,
+    /// Vertical grid axis, same syntax as --x [default: the y axis the model declares;
+    /// single_wheel: mu_brk=0.1:0.7:49]
+    #[arg(long, value_name = "NAME=START:STOP:COUNT")]
+    pub y: Option<String>,
     /// Output directory: map.csv (one row per grid point), map.json, map.png, map.svg; replaced
     /// atomically, only when the whole map succeeded [default: squeal-out/map]
     #[arg(long, value_name = "DIR")]
@@ -204,24 +202,13 @@ pub struct MapArgs {
     pub common: GlobalArgs,
 }
 
-impl Default for MapArgs {
-    fn default() -> Self {
-        MapArgs {
-            common: GlobalArgs::default(),
-            x: DEFAULT_MAP_X.to_string(),
-            y: DEFAULT_MAP_Y.to_string(),
-            out: None,
-            json: false,
-        }
-    }
-}
-
-#[derive(Debug, Clone, Args)]
+#[derive(Debug, Clone, Default, Args)]
 pub struct SweepArgs {
     /// Swept parameter: NAME from START to STOP in COUNT linearly spaced values (inclusive),
-    /// in the parameter's unit
-    #[arg(long, value_name = "NAME=START:STOP:COUNT", default_value = DEFAULT_SWEEP)]
-    pub param: String,
+    /// in the parameter's unit [default: the sweep the model declares; single_wheel:
+    /// P_net=100:3000:59]
+    #[arg(long, value_name = "NAME=START:STOP:COUNT")]
+    pub param: Option<String>,
     /// Only modes up to this frequency (Hz) are drawn in the root-locus plot [default: all]
     #[arg(long, value_name = "HZ")]
     pub max_freq: Option<f64>,
@@ -234,18 +221,6 @@ pub struct SweepArgs {
     pub json: bool,
     #[command(flatten)]
     pub common: GlobalArgs,
-}
-
-impl Default for SweepArgs {
-    fn default() -> Self {
-        SweepArgs {
-            common: GlobalArgs::default(),
-            param: DEFAULT_SWEEP.to_string(),
-            max_freq: None,
-            out: None,
-            json: false,
-        }
-    }
 }
 
 #[derive(Debug, Clone, Args)]
@@ -267,8 +242,8 @@ pub struct SimulateArgs {
     /// Absolute tolerance of --method dopri (state units: in, rad, in/s, rad/s)
     #[arg(long, value_name = "TOL", default_value_t = 1e-13)]
     pub atol: f64,
-    /// Start from the operating point with one state component changed by SIZE: a DOF (e.g.
-    /// theta_s=1e-5, in its unit), a rate (theta_s_dot=0.01, unit/s) or a first-order state
+    /// Start from the operating point with one state component changed by SIZE: a DOF (in its
+    /// unit), a rate <dof>_dot (unit/s) or a first-order state
     #[arg(long, value_name = "DOF=SIZE", conflicts_with_all = ["mode_amplitude", "from_state"])]
     pub perturb: Option<String>,
     /// Start from the operating point plus the most unstable mode shape, scaled so its largest
@@ -285,8 +260,8 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "FILE.json")]
     pub from_state: Option<PathBuf>,
     /// Time-history columns, comma separated: DOFs, <dof>_dot, <dof>_ddot (accelerations),
-    /// model outputs (F_rod, F_n, T, M_b, F_drag, S, ...) [default: every DOF and state, F_rod,
-    /// F_n, T, M_b, F_drag, S]
+    /// model outputs [default: every DOF and first-order state, then the outputs the model
+    /// declares for time histories, or all its outputs]
     #[arg(long, value_name = "NAME,...", value_delimiter = ',')]
     pub output: Vec<String>,
     /// Write every K-th step to time_history.csv [default: automatic, at most 20000 rows]
@@ -301,7 +276,8 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "NAME=START:STOP:COUNT")]
     pub ensemble: Option<String>,
     /// Print the summary as JSON: growth_rate (1/s), dominant_freq_hz (Hz),
-    /// rod_load_amplitude (lb), limit_cycle (null or {amplitude, freq_hz, mean, t_settled}),
+    /// rod_load_amplitude (of the signal the model declares, in its unit: the rod load in lb
+    /// for the paper's models), limit_cycle (null or {amplitude, freq_hz, mean, t_settled}),
     /// rim_separation (s or null), stopped
     #[arg(long)]
     pub json: bool,
@@ -405,8 +381,7 @@ mod tests {
         assert_eq!(c3.effective_global().jobs, Some(3));
         match cli.command {
             Some(Command::Map(m)) => {
-                assert_eq!(m.x, DEFAULT_MAP_X);
-                assert_eq!(m.y, DEFAULT_MAP_Y);
+                assert_eq!((m.x, m.y), (None, None), "the model's axes");
             }
             other => panic!("{other:?}"),
         }
@@ -429,7 +404,7 @@ mod tests {
         }
         match parse(&["sweep", "--param", "K3=1:2:3", "--out", "d"]).command {
             Some(Command::Sweep(s)) => {
-                assert_eq!(s.param, "K3=1:2:3");
+                assert_eq!(s.param.as_deref(), Some("K3=1:2:3"));
                 assert_eq!(s.out, Some(PathBuf::from("d")));
             }
             other => panic!("{other:?}"),
@@ -468,6 +443,9 @@ mod tests {
         let sim = cmd.find_subcommand_mut("simulate").unwrap();
         let h = sim.render_long_help().to_string();
         assert!(h.contains("End time of the integration (s)"), "{h}");
-        assert!(h.contains("rod_load_amplitude (lb)"), "{h}");
+        assert!(h.contains("rod_load_amplitude"), "{h}");
+        let map = cmd.find_subcommand_mut("map").unwrap();
+        let h = map.render_long_help().to_string();
+        assert!(h.contains("the x axis the model declares"), "{h}");
     }
 }

@@ -92,7 +92,8 @@ pub fn contour_segments(xs: &[f64], ys: &[f64], f: &[f64], level: f64) -> Vec<Se
 }
 
 /// Total length of a set of segments (data units).
-pub fn total_length(segments: &[Segment]) -> f64 {
+#[cfg(test)]
+fn total_length(segments: &[Segment]) -> f64 {
     segments
         .iter()
         .map(|[(x0, y0), (x1, y1)]| (x1 - x0).hypot(y1 - y0))

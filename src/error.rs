@@ -13,6 +13,8 @@
 use std::fmt;
 use std::path::Path;
 
+use squeal_analysis::{Error as AnalysisError, Ref};
+
 /// Exit code for usage and input errors (same as clap's own usage errors).
 pub const EXIT_USAGE: i32 = 2;
 /// Exit code for analysis and output failures.
@@ -79,12 +81,6 @@ impl CliError {
     pub fn one_line(&self) -> String {
         fold_lines(&self.message)
     }
-
-    /// Prefix the message with context, e.g. the flag or file concerned.
-    pub fn context(mut self, ctx: impl fmt::Display) -> Self {
-        self.message = format!("{ctx}: {}", self.message);
-        self
-    }
 }
 
 impl fmt::Display for CliError {
@@ -94,6 +90,77 @@ impl fmt::Display for CliError {
 }
 
 impl std::error::Error for CliError {}
+
+/// The command-line name of an analysis input: its flag (`--dt`), and for the grid axes the
+/// value as given (`--x `P_net=100:3000:59``).
+#[derive(Debug, Clone, Default)]
+pub struct Names {
+    values: Vec<(Ref, String)>,
+}
+
+impl Names {
+    /// Cite `r` as `FLAG `text`` (the value as the user gave it, or the default in force).
+    pub fn with(mut self, r: Ref, text: impl Into<String>) -> Names {
+        self.values.push((r, text.into()));
+        self
+    }
+
+    /// The name of `r` in messages.
+    pub fn name(&self, r: Ref) -> String {
+        let flag = flag(r);
+        match self.values.iter().find(|(k, _)| *k == r) {
+            Some((_, v)) => format!("{flag} `{v}`"),
+            None => flag.to_string(),
+        }
+    }
+
+    /// An analysis error as a command-line error, its inputs named by their flags.
+    pub fn error(&self, e: AnalysisError) -> CliError {
+        let kind = match &e {
+            AnalysisError::Request(_) => ErrorKind::Usage,
+            AnalysisError::Input(_) => ErrorKind::Input,
+            AnalysisError::Output(_) => ErrorKind::Output,
+            AnalysisError::NoOperatingPoint(_)
+            | AnalysisError::Analysis(_)
+            | AnalysisError::Cancelled => ErrorKind::Analysis,
+        };
+        CliError::new(kind, e.render(&|r| self.name(r)))
+    }
+
+    /// A message of the analyses (e.g. a warning) with its inputs named by their flags.
+    pub fn message(&self, m: &squeal_analysis::Message) -> String {
+        m.render(&|r| self.name(r))
+    }
+}
+
+/// The flag (or command) an analysis input comes from on the command line.
+pub fn flag(r: Ref) -> &'static str {
+    match r {
+        Ref::Set => "--set",
+        Ref::Params => "--params",
+        Ref::X => "--x",
+        Ref::Y => "--y",
+        Ref::Param => "--param",
+        Ref::Ensemble => "--ensemble",
+        Ref::TEnd => "--t-end",
+        Ref::Dt => "--dt",
+        Ref::Method => "--method",
+        Ref::Rtol => "--rtol",
+        Ref::Atol => "--atol",
+        Ref::Every => "--every",
+        Ref::Perturb => "--perturb",
+        Ref::ModeAmplitude => "--mode-amplitude",
+        Ref::FitWindow => "--fit-window",
+        Ref::Output => "--output",
+        Ref::ParamList => "`squeal params`",
+    }
+}
+
+impl From<AnalysisError> for CliError {
+    fn from(e: AnalysisError) -> Self {
+        Names::default().error(e)
+    }
+}
 
 impl From<crate::spec::SpecError> for CliError {
     fn from(e: crate::spec::SpecError) -> Self {
@@ -107,14 +174,7 @@ impl From<crate::plot::PlotError> for CliError {
     }
 }
 
-/// Join the non-empty lines of `text` with `"; "` (trimmed), giving a single line.
-pub fn fold_lines(text: &str) -> String {
-    text.lines()
-        .map(str::trim)
-        .filter(|l| !l.is_empty())
-        .collect::<Vec<_>>()
-        .join("; ")
-}
+pub use squeal_analysis::error::fold_lines;
 
 /// Turn a clap parse error into a one-line [`CliError`] (usage, exit code 2).
 ///
@@ -151,10 +211,26 @@ mod tests {
     }
 
     #[test]
+    fn analysis_errors_name_the_flags() {
+        let e = AnalysisError::request(squeal_analysis::msg![
+            Ref::Dt,
+            " `2` is longer than ",
+            Ref::TEnd,
+            " `1`"
+        ]);
+        let c = CliError::from(e);
+        assert_eq!(c.to_string(), "--dt `2` is longer than --t-end `1`");
+        assert_eq!(c.exit_code(), 2);
+        let e = AnalysisError::input(squeal_analysis::msg![Ref::X, ": no parameter `P_nt`"]);
+        let c = Names::default().with(Ref::X, "P_nt=1:2:3").error(e);
+        assert_eq!(c.to_string(), "--x `P_nt=1:2:3`: no parameter `P_nt`");
+        let e = AnalysisError::NoOperatingPoint("m: no operating point".into());
+        assert_eq!(CliError::from(e).exit_code(), 1);
+    }
+
+    #[test]
     fn messages_fold_to_one_line() {
         let e = CliError::analysis("first\n\n  second  \nthird");
         assert_eq!(e.to_string(), "first; second; third");
-        let e = CliError::input("no such parameter `Q`").context("--set `Q=1`");
-        assert_eq!(e.to_string(), "--set `Q=1`: no such parameter `Q`");
     }
 }

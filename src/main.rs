@@ -1,147 +1,123 @@
-//! `squeal` binary: connects the models and the numerical runtime to the command-line library.
+//! `squeal`, the command-line front end of the analyses (`squeal-analysis`): argument parsing
+//! ([`cli`], [`spec`]), one dispatch through the model registry (`squeal_models::with_model`) to
+//! the handlers generic over the model ([`commands`]), rendering ([`render`]), figures
+//! ([`plot`]), output files ([`output_dir`], [`csv`], [`stamp`]) and progress bars
+//! ([`progress`]).
 //!
-//! Everything user-facing lives in the `squeal` library (`src/lib.rs`); this file supplies the
-//! [`Catalog`] of compiled models (the `squeal-models` registry) and turns the result into an
-//! exit code (0 success, 1 analysis/output failure, 2 usage/input error).
+//! Exit codes: 0 success, 1 analysis/output failure, 2 usage/input error ([`error`]). See
+//! `squeal --help` for the user-facing contract.
 
-use std::marker::PhantomData;
-use std::path::Path;
+mod cli;
+mod commands;
+mod contour;
+mod csv;
+mod error;
+mod output_dir;
+mod plot;
+mod progress;
+mod render;
+mod spec;
+mod stamp;
+#[cfg(test)]
+mod tests;
 
-use squeal::commands::{Analysis, Catalog, ModelSummary};
-use squeal::progress::Progress;
-use squeal::report::{GridPoint, ModesResult, OperatingPoint, Simulation};
-use squeal::spec::{Assignment, RangeSpec};
-use squeal::CliError;
+use std::io::Write;
+
+use clap::Parser;
+use squeal_analysis::suggest::did_you_mean;
 use squeal_models::{with_model, ModelVisitor, MODELS};
-use squeal_runtime::{Model, ParamInfo, ParamSet};
+use squeal_runtime::Model;
 
-/// The models of `squeal-models`.
-struct RuntimeCatalog;
+use crate::cli::{Cli, Command, GlobalArgs};
+use crate::error::CliError;
 
-struct Dims;
-impl ModelVisitor for Dims {
-    type Output = (usize, usize);
-    fn visit<M: Model>(self) -> (usize, usize) {
-        (M::N2, M::N1)
-    }
+/// Runs the command line for the model the registry resolved.
+struct Dispatch<'a> {
+    cli: &'a Cli,
+    global: &'a GlobalArgs,
+    out: &'a mut dyn Write,
 }
 
-struct Info;
-impl ModelVisitor for Info {
-    type Output = (&'static [ParamInfo], Option<&'static str>);
+impl ModelVisitor for Dispatch<'_> {
+    type Output = Result<(), CliError>;
     fn visit<M: Model>(self) -> Self::Output {
-        (M::Params::info(), M::default_toml())
+        commands::run::<M>(self.cli, self.global, self.out)
     }
 }
 
-struct Open<'a> {
-    file: Option<&'a Path>,
-    sets: &'a [Assignment],
-}
-impl ModelVisitor for Open<'_> {
-    type Output = Result<Box<dyn Analysis>, CliError>;
-    fn visit<M: Model>(self) -> Self::Output {
-        let origin = squeal::params::embedded_origin(M::NAME);
-        let params = squeal::params::resolve_with_defaults::<M::Params>(
-            M::default_toml().map(|t| (t, origin.as_str())),
-            self.file,
-            self.sets,
-        )?;
-        Ok(Box::new(RuntimeAnalysis::<M> {
-            params,
-            _model: PhantomData,
-        }))
-    }
+/// `--model NAME` is not in the registry: the error lists the models and suggests close names.
+fn unknown_model(name: &str) -> CliError {
+    let names: Vec<&str> = MODELS.iter().map(|(n, _)| *n).collect();
+    let list = if names.is_empty() {
+        "none are available in this build".to_string()
+    } else {
+        format!("available: {}", names.join(", "))
+    };
+    let hint = did_you_mean(name, &names).unwrap_or_default();
+    CliError::input(format!("--model `{name}`: no such model{hint} ({list})"))
 }
 
-fn unknown(model: &str) -> CliError {
-    CliError::input(format!("--model `{model}`: no such model"))
+/// Set the size of rayon's global pool (`--jobs`); `None` keeps rayon's default (all cores).
+fn configure_threads(jobs: Option<usize>) -> Result<(), CliError> {
+    if let Some(n) = jobs {
+        if n == 0 {
+            return Err(CliError::usage(
+                "--jobs `0`: expected a number of threads ≥ 1",
+            ));
+        }
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build_global()
+            .map_err(|e| CliError::usage(format!("--jobs `{n}`: {e}")))?;
+    }
+    Ok(())
 }
 
-impl Catalog for RuntimeCatalog {
-    fn models(&self) -> Vec<ModelSummary> {
-        MODELS
-            .iter()
-            .filter_map(|(name, doc)| {
-                with_model(name, Dims).map(|(n2, n1)| ModelSummary {
-                    name: name.to_string(),
-                    doc: doc.to_string(),
-                    n2,
-                    n1,
-                })
-            })
-            .collect()
+/// Run the parsed command line.
+fn run(cli: &Cli, out: &mut dyn Write) -> Result<(), CliError> {
+    let global = cli.effective_global();
+    configure_threads(global.jobs)?;
+    if let Some(Command::Models) = cli.command {
+        return commands::models::run(out);
     }
-    fn param_info(&self, model: &str) -> &'static [ParamInfo] {
-        with_model(model, Info).map_or(&[], |i| i.0)
-    }
-    fn default_toml(&self, model: &str) -> Option<&'static str> {
-        with_model(model, Info).and_then(|i| i.1)
-    }
-    fn open(
-        &self,
-        model: &str,
-        params_file: Option<&Path>,
-        sets: &[Assignment],
-    ) -> Result<Box<dyn Analysis>, CliError> {
-        with_model(
-            model,
-            Open {
-                file: params_file,
-                sets,
-            },
-        )
-        .unwrap_or_else(|| Err(unknown(model)))
-    }
+    let model = match &cli.command {
+        Some(Command::Params(a)) => a.model.as_deref().unwrap_or(global.model_name()),
+        _ => global.model_name(),
+    };
+    with_model(
+        model,
+        Dispatch {
+            cli,
+            global: &global,
+            out,
+        },
+    )
+    .unwrap_or_else(|| Err(unknown_model(model)))
 }
 
-/// The analyses of model `M` with a resolved parameter set.
-///
-/// Integration point: the stability analyses come from `squeal::stability` (operating points,
-/// modal analysis, maps and sweeps on the runtime, with continuation), the time integration from
-/// `squeal::simulation`; both return the plain `squeal::report` types.
-struct RuntimeAnalysis<M: Model> {
-    params: M::Params,
-    _model: PhantomData<M>,
-}
-
-impl<M: Model> Analysis for RuntimeAnalysis<M> {
-    fn parameters(&self) -> Vec<(&'static str, f64)> {
-        squeal::params::values(&self.params)
-    }
-    fn operating_points(&self) -> Result<Vec<OperatingPoint>, CliError> {
-        squeal::stability::operating_points::<M>(&self.params)
-    }
-    fn map(
-        &self,
-        x: &RangeSpec,
-        y: &RangeSpec,
-        progress: &Progress,
-    ) -> Result<Vec<GridPoint>, CliError> {
-        squeal::stability::map::<M>(
-            &self.params,
-            x,
-            y,
-            squeal::stability::Count::Reduced,
-            progress,
-        )
-    }
-    fn sweep(&self, param: &RangeSpec, progress: &Progress) -> Result<Vec<GridPoint>, CliError> {
-        squeal::stability::sweep::<M>(&self.params, param, progress)
-    }
-    fn map_method(&self) -> Option<String> {
-        Some(squeal::stability::MAP_METHOD.to_string())
-    }
-    fn modes(&self) -> Result<Vec<ModesResult>, CliError> {
-        squeal::stability::modes::<M>(&self.params)
-    }
-    fn simulate(
-        &self,
-        req: &squeal::simulation::SimRequest,
-        sink: &mut dyn squeal::simulation::RowSink,
-        progress: &Progress,
-    ) -> Result<Simulation, CliError> {
-        squeal::simulation::run::<M>(&self.params, req, sink, progress)
+/// Parse `args` (including the program name) and run, writing results to `out`. Returns the
+/// process exit code; errors are printed as one `error: ...` line on stderr. `--help` and
+/// `--version` print to `out` and return 0.
+fn main_with(args: impl IntoIterator<Item = std::ffi::OsString>, out: &mut dyn Write) -> i32 {
+    let cli = match Cli::try_parse_from(args) {
+        Ok(c) => c,
+        Err(e) => {
+            use clap::error::ErrorKind as K;
+            if matches!(e.kind(), K::DisplayHelp | K::DisplayVersion) {
+                let _ = write!(out, "{}", e.render());
+                return 0;
+            }
+            let err = error::from_clap(&e);
+            eprintln!("error: {err}");
+            return err.exit_code();
+        }
+    };
+    match run(&cli, out) {
+        Ok(()) => 0,
+        Err(err) => {
+            eprintln!("error: {err}");
+            err.exit_code()
+        }
     }
 }
 
@@ -151,7 +127,7 @@ fn main() {
         eprintln!("error: internal error (please report): {info}");
     }));
     // SIGINT/SIGTERM/SIGHUP remove the partial output of the run before exiting.
-    squeal::output::install_signal_cleanup();
-    let code = squeal::main_with(std::env::args_os(), &RuntimeCatalog, &mut std::io::stdout());
+    output_dir::install_signal_cleanup();
+    let code = main_with(std::env::args_os(), &mut std::io::stdout());
     std::process::exit(code);
 }

@@ -9,6 +9,9 @@
 
 use std::fmt;
 
+use squeal_analysis::Axis;
+use squeal_runtime::AxisDefault;
+
 /// A malformed command-line value. Its `Display` is the complete one-line message.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct SpecError {
@@ -46,46 +49,19 @@ pub struct RangeSpec {
 }
 
 impl RangeSpec {
-    /// Build a range, checking the same rules as [`parse_range`] (`flag` is for messages).
-    pub fn new(
-        flag: &str,
-        name: &str,
-        start: f64,
-        stop: f64,
-        count: usize,
-    ) -> Result<RangeSpec, SpecError> {
-        let text = format!("{name}={start}:{stop}:{count}");
-        check_name(flag, &text, name)?;
-        if !start.is_finite() || !stop.is_finite() {
-            return Err(err(flag, &text, "START and STOP must be finite numbers"));
-        }
-        if count == 0 {
-            return Err(err(flag, &text, "COUNT must be an integer ≥ 1"));
-        }
-        Ok(RangeSpec {
-            name: name.to_string(),
-            start,
-            stop,
-            count,
-        })
+    /// The axis of the analyses: `count` values from `start` to `stop`.
+    pub fn to_axis(&self) -> Axis {
+        Axis::linspace(self.name.clone(), self.start, self.stop, self.count)
     }
 
-    /// The grid values: `start + i·(stop − start)/(count − 1)` for `i = 0..count`, the last one
-    /// exactly `stop`; `[start]` when `count == 1`.
-    pub fn values(&self) -> Vec<f64> {
-        if self.count == 1 {
-            return vec![self.start];
+    /// The range of an axis a model declares.
+    pub fn from_default(d: &AxisDefault) -> RangeSpec {
+        RangeSpec {
+            name: d.name.to_string(),
+            start: d.start,
+            stop: d.stop,
+            count: d.count,
         }
-        let n = (self.count - 1) as f64;
-        (0..self.count)
-            .map(|i| {
-                if i == self.count - 1 {
-                    self.stop
-                } else {
-                    self.start + (self.stop - self.start) * (i as f64 / n)
-                }
-            })
-            .collect()
     }
 
     /// JSON description used in output stamps: `{"name", "start", "stop", "count"}`.
@@ -223,14 +199,19 @@ mod tests {
         let r = parse_range("--x", "P_net=100:3000:30").unwrap();
         assert_eq!(r.name, "P_net");
         assert_eq!((r.start, r.stop, r.count), (100.0, 3000.0, 30));
-        let v = r.values();
+        let v = r.to_axis().values;
         assert_eq!(v.len(), 30);
         assert_eq!(v[0], 100.0);
         assert_eq!(v[29], 3000.0);
         assert!((v[1] - 200.0).abs() < 1e-12);
         let r = parse_range("--y", " mu_brk = 0.1 : 7e-1 : 7 ").unwrap();
         assert_eq!(r.name, "mu_brk");
-        for (a, b) in r.values().iter().zip([0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]) {
+        for (a, b) in r
+            .to_axis()
+            .values
+            .iter()
+            .zip([0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7])
+        {
             assert!((a - b).abs() < 1e-15, "{a} vs {b}");
         }
     }
@@ -238,11 +219,11 @@ mod tests {
     #[test]
     fn count_one_is_start_only_and_descending_ranges_work() {
         assert_eq!(
-            parse_range("--param", "K3=5:9:1").unwrap().values(),
+            parse_range("--param", "K3=5:9:1").unwrap().to_axis().values,
             vec![5.0]
         );
         assert_eq!(
-            parse_range("--param", "a=3:1:3").unwrap().values(),
+            parse_range("--param", "a=3:1:3").unwrap().to_axis().values,
             vec![3.0, 2.0, 1.0]
         );
     }
@@ -271,8 +252,6 @@ mod tests {
         assert!(e.to_string().contains("missing parameter NAME"), "{e}");
         let e = parse_range("--x", "1P=1:2:3").unwrap_err();
         assert!(e.to_string().contains("must be an identifier"), "{e}");
-        assert!(RangeSpec::new("--x", "P", 1.0, f64::NAN, 3).is_err());
-        assert!(RangeSpec::new("--x", "P", 1.0, 2.0, 0).is_err());
     }
 
     #[test]

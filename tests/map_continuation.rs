@@ -1,26 +1,29 @@
 //! The map's continuation (first column along y, then every row along x from it) tracks the
-//! primary operating point that the full search picks at each point (ERRATA.md's rule), and the
-//! result does not depend on the number of threads.
+//! primary operating point that the full search picks at each point (the rule of
+//! docs/conventions.md, "Operating points"), and the result does not depend on the number of
+//! threads.
 
-use squeal::progress::Progress;
-use squeal::spec::parse_range;
-use squeal::stability::{map, primary_index, Count, Engine};
+use squeal_analysis::map::map;
+use squeal_analysis::operating_point::{primary_index, Engine};
+use squeal_analysis::{Axis, Count, Eigen, Silent};
 use squeal_models::SingleWheel;
 use squeal_runtime::{Model, ParamSet};
 
 type Params = <SingleWheel as Model>::Params;
 
-fn max_real(eigs: &[squeal::report::Eigen]) -> f64 {
+fn max_real(eigs: &[Eigen]) -> f64 {
     eigs.iter().map(|e| e.re).fold(f64::NEG_INFINITY, f64::max)
 }
 
 #[test]
 fn map_continuation_tracks_the_full_search_primary() {
     let base = Params::default();
-    let x = parse_range("--x", "P_net=100:3000:12").unwrap();
-    let y = parse_range("--y", "mu_brk=0.1:0.7:9").unwrap();
-    let grid = map::<SingleWheel>(&base, &x, &y, Count::Reduced, &Progress::hidden()).unwrap();
-    let (xs, ys) = (x.values(), y.values());
+    let x = Axis::linspace("P_net", 100.0, 3000.0, 12);
+    let y = Axis::linspace("mu_brk", 0.1, 0.7, 9);
+    let grid = map::<SingleWheel>(&base, &x, &y, Count::Reduced, &Silent)
+        .unwrap()
+        .points;
+    let (xs, ys) = (&x.values, &y.values);
     let mut compared = 0;
     for (iy, &mu) in ys.iter().enumerate() {
         for (ix, &p_net) in xs.iter().enumerate() {
@@ -57,14 +60,14 @@ fn map_continuation_tracks_the_full_search_primary() {
 #[test]
 fn map_is_independent_of_the_thread_count() {
     let base = Params::default();
-    let x = parse_range("--x", "P_net=100:3000:20").unwrap();
-    let y = parse_range("--y", "mu_brk=0.1:0.7:15").unwrap();
+    let x = Axis::linspace("P_net", 100.0, 3000.0, 20);
+    let y = Axis::linspace("mu_brk", 0.1, 0.7, 15);
     let run = |threads: usize| {
         rayon::ThreadPoolBuilder::new()
             .num_threads(threads)
             .build()
             .unwrap()
-            .install(|| map::<SingleWheel>(&base, &x, &y, Count::Reduced, &Progress::hidden()))
+            .install(|| map::<SingleWheel>(&base, &x, &y, Count::Reduced, &Silent))
             .unwrap()
     };
     assert_eq!(run(1), run(2));

@@ -1,13 +1,13 @@
 //! The qualitative findings of Liu, Gordon & Özbek (1998), Sec. IV.A–B and Fig. 4, reproduced
 //! with the default parameter files (`models/params/*.toml`, embedded in the models) through the
-//! library (`squeal::stability`), on coarse grids so the file runs in well under a second in a
+//! analysis library (`squeal_analysis`), on coarse grids so the file runs in well under a second in a
 //! release-like test profile. Every test states a property that a wrong model (missing coupling,
 //! wrong sign, wrong contact integral) would violate.
 
-use squeal::progress::Progress;
-use squeal::report::{is_unstable, GridSummary};
-use squeal::spec::parse_range;
-use squeal::stability::{self, Count, Engine};
+use squeal_analysis::map::map;
+use squeal_analysis::operating_point::{operating_points, Engine};
+use squeal_analysis::stability::is_unstable;
+use squeal_analysis::{Axis, Count, GridPoint, GridSummary, Silent};
 use squeal_models::{NegativeDamping, SingleWheel};
 use squeal_runtime::{Model, ParamSet, Regime};
 
@@ -15,31 +15,36 @@ type SwParams = <SingleWheel as Model>::Params;
 
 /// The model's embedded default file on top of its DSL defaults, then `sets`, validated.
 fn params<M: Model>(sets: &[(&str, f64)]) -> M::Params {
-    let origin = squeal::params::embedded_origin(M::NAME);
-    let sets: Vec<squeal::spec::Assignment> = sets
-        .iter()
-        .map(|(n, v)| squeal::spec::Assignment {
-            name: n.to_string(),
-            value: *v,
-        })
-        .collect();
-    squeal::params::resolve_with_defaults::<M::Params>(
-        M::default_toml().map(|t| (t, origin.as_str())),
-        None,
-        &sets,
+    let sets: Vec<(String, f64)> = sets.iter().map(|(n, v)| (n.to_string(), *v)).collect();
+    squeal_analysis::params::resolve::<M>(None, &sets).expect("valid parameters")
+}
+
+/// `NAME=START:STOP:COUNT`.
+fn axis(spec: &str) -> Axis {
+    let (name, rest) = spec.split_once('=').unwrap();
+    let f: Vec<&str> = rest.split(':').collect();
+    Axis::linspace(
+        name,
+        f[0].parse().unwrap(),
+        f[1].parse().unwrap(),
+        f[2].parse().unwrap(),
     )
-    .expect("valid parameters")
+}
+
+/// The single_wheel map over `x × y` on top of `p`.
+fn sw_map(p: &SwParams, x: &str, y: &str, count: Count) -> Vec<GridPoint> {
+    map::<SingleWheel>(p, &axis(x), &axis(y), count, &Silent)
+        .unwrap()
+        .points
 }
 
 /// A P_net × mu_brk map of single_wheel; `summary[iy][ix]`.
 fn fig4(p: &SwParams, x: &str, y: &str) -> (Vec<f64>, Vec<f64>, Vec<Vec<GridSummary>>) {
-    let (x, y) = (
-        parse_range("--x", x).unwrap(),
-        parse_range("--y", y).unwrap(),
-    );
-    let pts =
-        stability::map::<SingleWheel>(p, &x, &y, Count::PrimaryOnly, &Progress::hidden()).unwrap();
-    let nx = x.count;
+    let (x, y) = (axis(x), axis(y));
+    let pts = map::<SingleWheel>(p, &x, &y, Count::PrimaryOnly, &Silent)
+        .unwrap()
+        .points;
+    let nx = x.len();
     let s: Vec<GridSummary> = pts.iter().map(|g| g.summary()).collect();
     for (k, g) in s.iter().enumerate() {
         assert_eq!(
@@ -53,8 +58,8 @@ fn fig4(p: &SwParams, x: &str, y: &str) -> (Vec<f64>, Vec<f64>, Vec<Vec<GridSumm
         );
     }
     (
-        x.values(),
-        y.values(),
+        x.values,
+        y.values,
         s.chunks(nx).map(|r| r.to_vec()).collect(),
     )
 }
@@ -201,7 +206,7 @@ fn negative_damping_model_pressure_trend_and_closed_form() {
     for k in 0..30 {
         let p_net = 100.0 + 100.0 * k as f64;
         let p = params::<NegativeDamping>(&[("P_net", p_net)]);
-        let ops = stability::operating_points::<NegativeDamping>(&p).unwrap();
+        let ops = operating_points::<NegativeDamping>(&p).unwrap();
         assert_eq!(ops.len(), 1);
         let e = ops[0].eigenvalues[0];
         let g = |n: &str| p.get(n).unwrap();
@@ -224,14 +229,10 @@ fn negative_damping_model_pressure_trend_and_closed_form() {
         prev = Some((e.re, e.freq_hz));
     }
     // Less stable at higher pressure: stable at 100 psi, unstable at 3000 psi (default slope).
-    let lo = stability::operating_points::<NegativeDamping>(&params::<NegativeDamping>(&[(
-        "P_net", 100.0,
-    )]))
-    .unwrap();
-    let hi = stability::operating_points::<NegativeDamping>(&params::<NegativeDamping>(&[(
-        "P_net", 3000.0,
-    )]))
-    .unwrap();
+    let lo = operating_points::<NegativeDamping>(&params::<NegativeDamping>(&[("P_net", 100.0)]))
+        .unwrap();
+    let hi = operating_points::<NegativeDamping>(&params::<NegativeDamping>(&[("P_net", 3000.0)]))
+        .unwrap();
     assert!(!is_unstable(&lo[0].eigenvalues) && is_unstable(&hi[0].eigenvalues));
 }
 
@@ -278,10 +279,10 @@ fn lighter_wheel_load_has_a_second_unstable_operating_point() {
     // S = 1 (0.49) and its peak (0.75), so μ_grd(S) = T/(W R_r) has a root on the rising branch
     // (S ≈ 0.056) and one on the falling branch (S ≈ 0.57).
     let p = params::<SingleWheel>(&[("W", 12000.0), ("P_net", 2000.0), ("mu_brk", 0.5)]);
-    let ops = stability::operating_points::<SingleWheel>(&p).unwrap();
+    let ops = operating_points::<SingleWheel>(&p).unwrap();
     assert_eq!(ops.len(), 2, "{ops:#?}");
     let slip =
-        |o: &squeal::report::OperatingPoint| o.outputs.iter().find(|(n, _)| n == "S").unwrap().1;
+        |o: &squeal_analysis::OperatingPoint| o.outputs.iter().find(|(n, _)| n == "S").unwrap().1;
     let (a, b) = (&ops[0], &ops[1]);
     assert!(a.primary && !b.primary);
     assert!(
@@ -302,9 +303,7 @@ fn lighter_wheel_load_has_a_second_unstable_operating_point() {
     );
     assert!(a.residual <= 1e-9 && b.residual <= 1e-9);
     // The map's reduced count finds the second point as well.
-    let x = parse_range("--x", "P_net=2000:2000:1").unwrap();
-    let y = parse_range("--y", "mu_brk=0.5:0.5:1").unwrap();
-    let g = stability::map::<SingleWheel>(&p, &x, &y, Count::Reduced, &Progress::hidden()).unwrap();
+    let g = sw_map(&p, "P_net=2000:2000:1", "mu_brk=0.5:0.5:1", Count::Reduced);
     let s = g[0].summary();
     assert_eq!(s.n_operating_points, 2);
     assert!(!s.unstable, "the map reports the primary point's stability");
@@ -313,11 +312,9 @@ fn lighter_wheel_load_has_a_second_unstable_operating_point() {
 #[test]
 fn reduced_count_of_the_map_matches_the_full_search() {
     let p = params::<SingleWheel>(&[("W", 12000.0)]);
-    let x = parse_range("--x", "P_net=200:3000:8").unwrap();
-    let y = parse_range("--y", "mu_brk=0.1:0.7:7").unwrap();
-    let h = Progress::hidden();
-    let red = stability::map::<SingleWheel>(&p, &x, &y, Count::Reduced, &h).unwrap();
-    let full = stability::map::<SingleWheel>(&p, &x, &y, Count::Full, &h).unwrap();
+    let (x, y) = ("P_net=200:3000:8", "mu_brk=0.1:0.7:7");
+    let red = sw_map(&p, x, y, Count::Reduced);
+    let full = sw_map(&p, x, y, Count::Full);
     let (mut twos, mut nones) = (0, 0);
     for (k, (a, b)) in red.iter().zip(&full).enumerate() {
         let (sa, sb) = (a.summary(), b.summary());
@@ -340,17 +337,25 @@ fn reduced_count_of_the_map_matches_the_full_search() {
 #[test]
 fn skidding_wheel_has_no_operating_point_and_says_why() {
     let p = params::<SingleWheel>(&[("W", 10000.0), ("P_net", 3000.0), ("mu_brk", 0.7)]);
-    let e = stability::operating_points::<SingleWheel>(&p).unwrap_err();
-    assert_eq!(e.exit_code(), 1);
-    assert!(e.message.contains("the wheel skids"), "{e}");
-    assert!(e.message.contains("brake torque T ="), "{e}");
-    assert!(!e.message.contains('\n'));
+    let e = operating_points::<SingleWheel>(&p).unwrap_err();
+    assert!(
+        matches!(e, squeal_analysis::Error::NoOperatingPoint(_)),
+        "{e:?}"
+    );
+    let e = e.to_string();
+    // The model's declared hint, with the values of both sides over the scanned states.
+    assert!(e.contains("the wheel skids"), "{e}");
+    assert!(
+        e.contains("(T ≥ ") && e.contains(" > F_drag * R_r ≤ "),
+        "{e}"
+    );
+    assert!(!e.contains('\n'));
 }
 
 #[test]
 fn mode_shapes_name_the_unstable_mode() {
     let p = params::<SingleWheel>(&[("P_net", 300.0), ("mu_brk", 0.5)]);
-    let sets = stability::modes::<SingleWheel>(&p).unwrap();
+    let sets = squeal_analysis::modes::modes::<SingleWheel>(&p).unwrap();
     let set = &sets[0];
     assert!(set.point.primary);
     let m = &set.modes[0];
@@ -370,6 +375,6 @@ fn mode_shapes_name_the_unstable_mode() {
             .fold(0.0, f64::max);
         assert!((top - 1.0).abs() < 1e-12, "{kind:?}: {top}");
     }
-    let dom = squeal::commands::dominant_dofs(&set.dofs, &amp);
+    let dom = m.dominant_dofs(&set.dofs);
     assert!(!dom.is_empty());
 }

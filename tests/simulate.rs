@@ -17,11 +17,11 @@
 
 use std::ops::ControlFlow;
 
-use squeal::progress::Progress;
-use squeal::simulation::{
-    linearize, mode_perturbation, primary_operating_point, simulate_one, Method, NullSink,
-    SimRequest, Start,
+use squeal_analysis::simulate::{
+    linearize, mode_perturbation, primary_operating_point, simulate, Method, NullSink, SimRequest,
+    Simulation, Start,
 };
+use squeal_analysis::Silent;
 use squeal_models::SingleWheel;
 use squeal_runtime::integrate::{dopri5, rk4, DopriOptions, Rk4Options};
 use squeal_runtime::jacobian::Workspace;
@@ -44,8 +44,8 @@ fn no_coulomb(extra: &[(&str, f64)]) -> P {
     params(&s)
 }
 
-fn run(p: &P, req: &SimRequest) -> squeal::report::Simulation {
-    simulate_one::<SingleWheel>(p, req, &mut NullSink, &Progress::hidden(), false).unwrap()
+fn run(p: &P, req: &SimRequest) -> Simulation {
+    simulate::<SingleWheel>(p, req, &mut NullSink, &Silent, false).unwrap()
 }
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -86,7 +86,7 @@ fn small_perturbation_grows_at_the_most_unstable_eigenvalue() {
     assert!(s.limit_cycle.is_none(), "still growing: no limit cycle");
     assert!(s.rim_separation.is_none());
     // Still small at the end: the linear regime (rod-load amplitude ≪ the 1536 lb mean).
-    assert!(s.rod_load_amplitude < 1.0, "{}", s.rod_load_amplitude);
+    assert!(s.signal_amplitude < 1.0, "{}", s.signal_amplitude);
 }
 
 #[test]
@@ -100,7 +100,7 @@ fn sliding_direction_regularization_is_saturated_along_the_run() {
     for (x, dx) in s.iter_mut().zip(&d) {
         *x += dx;
     }
-    let names = squeal::simulation::state_names::<SingleWheel>();
+    let names = squeal_analysis::state_names::state_names::<SingleWheel>();
     let iw = names.iter().position(|n| n == "omega_w").unwrap();
     let it = names.iter().position(|n| n == "theta_s_dot").unwrap();
     let mut ws = Workspace::<SingleWheel>::new(p.clone()).unwrap();
@@ -272,11 +272,7 @@ fn coulomb_friction_suppresses_small_motion_and_keeps_a_limit_cycle() {
     assert!(small.limit_cycle.is_none());
     // Measured: ≈ 3e-3 lb left of an initial ≈ 200 lb oscillation (the motion sticks).
     assert!(small.growth_rate < 0.0, "{}", small.growth_rate);
-    assert!(
-        small.rod_load_amplitude < 1e-2,
-        "{}",
-        small.rod_load_amplitude
-    );
+    assert!(small.signal_amplitude < 1e-2, "{}", small.signal_amplitude);
     req.start = Start::ModeAmplitude(1e-2);
     let big = run(&p, &req).summary;
     eprintln!("big: {big:#?}");

@@ -14,14 +14,15 @@
 //!   statistics (printed), with the properties that hold asserted.
 
 use num_dual::Dual64;
+use squeal_analysis::family::classify_mode;
+use squeal_analysis::stability::{pairs_once, spectral_radius};
+use squeal_analysis::{Family, FamilyInfo};
 use squeal_models::{SingleWheel, WheelPair};
 use squeal_runtime::eigen::{eigenvalues, eigenvector, C64, VECTOR_TOL};
 use squeal_runtime::equilibrium::{EquilibriumSolver, NewtonOptions, OperatingPoint};
-use squeal_runtime::family::{classify_mode, Family, FamilyInfo};
 use squeal_runtime::jacobian::Workspace;
 use squeal_runtime::linearize::state_matrix;
-use squeal_runtime::modal::{analyze, Mode, Shapes};
-use squeal_runtime::{Model, ParamSet, Regime};
+use squeal_runtime::{DofKind, Model, ParamSet, Regime};
 
 type PairParams = <WheelPair as Model>::Params;
 type SingleParams = <SingleWheel as Model>::Params;
@@ -47,21 +48,63 @@ fn single_of(p: &PairParams, inst: &str) -> SingleParams {
     s
 }
 
-/// Modes of the pair at `o` with the family of each oscillatory mode that gets a shape.
+/// One mode of the pair (conjugate pairs once, im ≥ 0).
+struct Mode {
+    re: f64,
+    im: f64,
+    freq_hz: f64,
+    /// `squeal_analysis::stability`'s verdict.
+    unstable: bool,
+    /// |v[y_lug]| relative to the largest DOF component of the eigenvector (0 without a shape).
+    y_lug: f64,
+}
+
+/// Which modes get an eigenvector and a family.
+#[derive(Clone, Copy, PartialEq)]
+enum Shapes {
+    All,
+    Unstable,
+}
+
+/// Modes of the pair at `o` with the family (from the pair the model text declares) of each
+/// oscillatory mode that gets a shape.
 fn families(p: &PairParams, o: &OperatingPoint, shapes: Shapes) -> Vec<(Mode, Option<FamilyInfo>)> {
-    let ma = analyze::<WheelPair>(p, o, shapes).expect("modal analysis");
+    let n = WheelPair::N_STATE;
     let mut ws = Workspace::<WheelPair>::new(p.clone()).unwrap();
     let a = state_matrix(&mut ws, &o.state).unwrap();
-    ma.modes
-        .into_iter()
-        .map(|m| {
-            if m.im <= 0.0 || m.shape.is_none() {
+    let eigs = pairs_once(&eigenvalues(&a, n).unwrap());
+    let rho = spectral_radius(&eigs);
+    let i_lug = WheelPair::dofs()
+        .iter()
+        .position(|d| d.name == "y_lug")
+        .unwrap();
+    eigs.iter()
+        .map(|e| {
+            let mut m = Mode {
+                re: e.re,
+                im: e.im,
+                freq_hz: e.freq_hz,
+                unstable: e.is_unstable_in(rho),
+                y_lug: 0.0,
+            };
+            if e.im <= 0.0 || (shapes == Shapes::Unstable && !m.unstable) {
                 return (m, None);
             }
-            let (v, _) = eigenvector(&a, WheelPair::N_STATE, C64::new(m.re, m.im), VECTOR_TOL)
-                .expect("eigenvector");
+            let (v, _) = eigenvector(&a, n, C64::new(e.re, e.im), VECTOR_TOL).expect("eigenvector");
             let v: Vec<C64> = v.iter().copied().collect();
-            let f = classify_mode::<WheelPair>(p, &o.state, &v, PRE, "F_rod").expect("classify");
+            let n2 = WheelPair::N2;
+            let top = WheelPair::dofs()
+                .iter()
+                .enumerate()
+                .map(|(i, d)| match d.kind {
+                    DofKind::FirstOrder => v[n2 + i].norm(),
+                    _ => v[i].norm(),
+                })
+                .fold(0.0, f64::max);
+            m.y_lug = v[i_lug].norm() / top;
+            let f = classify_mode::<WheelPair>(p, &o.state, &v)
+                .expect("wheel_pair declares its pair")
+                .expect("classify");
             (m, Some(f))
         })
         .collect()
@@ -164,24 +207,16 @@ fn identical_brakes_give_in_phase_and_out_of_phase_families() {
             continue;
         }
         let l = f.loads.as_ref().unwrap();
-        let y_lug = m
-            .shape
-            .as_ref()
-            .unwrap()
-            .dofs
-            .iter()
-            .find(|d| d.name == "y_lug")
-            .unwrap();
         text += &format!(
             "{:7.1} Hz σ {:8.2}: {:12} Δθ {:7.2}°  lug/(|F_f|+|F_a|) {:.2e}  |y_lug| {:.1e}\n",
             m.freq_hz,
             m.re,
             f.family.label(PRE),
-            f.theta_phase_deg,
-            l.lug_ratio,
-            y_lug.amplitude
+            f.phase_deg,
+            l.ratio,
+            m.y_lug
         );
-        let ratio = f.theta_amplitude[0] / f.theta_amplitude[1];
+        let ratio = f.phase_amplitude[0] / f.phase_amplitude[1];
         // (1e-2: nearly degenerate pairs, e.g. two 81.9 Hz modes 2e-4 apart, have less accurate vectors)
         assert!(
             (ratio - 1.0).abs() < 1e-2,
@@ -190,14 +225,14 @@ fn identical_brakes_give_in_phase_and_out_of_phase_families() {
         match f.family {
             Family::InPhase => {
                 n_in += 1;
-                assert!(f.theta_phase_deg.abs() < 1.0, "{text}");
-                assert!(l.lug_ratio > 0.99, "{text}rod loads add on the lug");
+                assert!(f.phase_deg.abs() < 1.0, "{text}");
+                assert!(l.ratio > 0.99, "{text}rod loads add on the lug");
             }
             Family::OutOfPhase => {
                 n_out += 1;
-                assert!(f.theta_phase_deg.abs() > 179.0, "{text}");
-                assert!(l.lug_ratio < 1e-2, "{text}rod loads cancel on the lug");
-                assert!(y_lug.amplitude < 1e-3, "{text}the lug is quiescent");
+                assert!(f.phase_deg.abs() > 179.0, "{text}");
+                assert!(l.ratio < 1e-2, "{text}rod loads cancel on the lug");
+                assert!(m.y_lug < 1e-3, "{text}the lug is quiescent");
             }
             Family::Localized(_) => panic!("{text}identical brakes: no localized mode"),
         }

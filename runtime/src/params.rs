@@ -443,8 +443,8 @@ impl LineIndex {
     }
 }
 
-/// Levenshtein edit distance (ASCII-insensitive to case).
-fn edit_distance(a: &str, b: &str) -> usize {
+/// Levenshtein edit distance (ASCII-insensitive to case), for "did you mean" suggestions.
+pub fn edit_distance(a: &str, b: &str) -> usize {
     let a: Vec<char> = a.to_ascii_lowercase().chars().collect();
     let b: Vec<char> = b.to_ascii_lowercase().chars().collect();
     let mut prev: Vec<usize> = (0..=b.len()).collect();

@@ -1,6 +1,5 @@
-//! Result files: an atomic output directory, CSV and JSON writers, and the provenance stamp.
+//! An atomic output directory.
 //!
-//! # Atomicity
 //! [`OutputDir::create`] makes a hidden temporary sibling of the requested directory
 //! (`.NAME.tmp-PID-N` in the same parent, so the final rename never crosses file systems). All
 //! files are written there. Only [`OutputDir::commit`], called once the whole analysis has
@@ -22,29 +21,18 @@
 //! run writing into the same parent removes such directories of processes that no longer exist
 //! (only ones carrying the squeal marker).
 //!
-//! # CSV format
-//! Comma separated, one header row of column names, then one row per record. Lines starting with
-//! `#` are comments: every CSV begins with the stamp as `# key: value` lines (values of
-//! `parameters` and `grid` are one-line JSON). Read them with e.g.
-//! `pandas.read_csv(path, comment="#")` or `numpy.genfromtxt(path, delimiter=",", names=True,
-//! comments="#")`. Numbers are written in Rust's shortest round-trip form; a missing or undefined
-//! value (e.g. the frequency where no operating point was found) is an empty field, never `NaN`.
-//!
-//! # JSON format
-//! Pretty-printed objects. Every document has the stamp's keys `model`, `software`,
-//! `parameters`, `grid` at the top level next to the command's own keys (a key clash is an
-//! error); keys are written in sorted order.
 
 use std::fs;
-use std::io::{self, Write};
+use std::io;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicU64, Ordering};
 use std::sync::Mutex;
 
 use serde::Serialize;
-use serde_json::{Map, Value};
 
+use crate::csv::CsvTable;
 use crate::error::CliError;
+use crate::stamp::{json_text, software_id, Stamp};
 
 /// Name of the marker file that identifies a directory written by squeal: the manifest of the
 /// files it wrote there.
@@ -186,231 +174,6 @@ pub fn sweep_stale_temporaries(parent: &Path) -> Vec<PathBuf> {
         }
     }
     removed
-}
-
-/// The software identification written into every stamp: `"squeal <version>"`.
-pub fn software_id() -> String {
-    format!("squeal {}", env!("CARGO_PKG_VERSION"))
-}
-
-/// Provenance of a result: which model, which software, the complete parameter set used and the
-/// grid (or sweep/time-integration settings) — everything needed to reproduce it.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct Stamp {
-    /// Model name as on the command line, e.g. `"single_wheel"`.
-    pub model: String,
-    /// `"squeal <version>"`.
-    pub software: String,
-    /// Every parameter of the model with the value used (after `--params` and `--set`).
-    /// Serialized as a JSON object (keys sorted).
-    pub parameters: Map<String, Value>,
-    /// Grid/sweep/integration settings; an empty object where there are none.
-    pub grid: Value,
-}
-
-impl Stamp {
-    /// Stamp for `model` with `parameters` as (name, value) pairs and an empty grid.
-    pub fn new<'a>(model: &str, parameters: impl IntoIterator<Item = (&'a str, f64)>) -> Stamp {
-        let parameters = parameters
-            .into_iter()
-            .map(|(k, v)| (k.to_string(), finite_or_null(v)))
-            .collect();
-        Stamp {
-            model: model.to_string(),
-            software: software_id(),
-            parameters,
-            grid: Value::Object(Map::new()),
-        }
-    }
-
-    /// The same stamp with `grid` set.
-    pub fn with_grid(mut self, grid: Value) -> Stamp {
-        self.grid = grid;
-        self
-    }
-
-    /// The stamp as `# key: value` comment lines (each ending in `\n`).
-    pub fn csv_comment_lines(&self) -> String {
-        let params = Value::Object(self.parameters.clone());
-        format!(
-            "# model: {}\n# software: {}\n# parameters: {}\n# grid: {}\n",
-            self.model,
-            self.software,
-            serde_json::to_string(&params).expect("JSON of numbers and strings"),
-            serde_json::to_string(&self.grid).expect("JSON value"),
-        )
-    }
-
-    /// A JSON document: the stamp's keys plus the keys of `payload` (which must serialize to a
-    /// JSON object and must not reuse a stamp key).
-    pub fn document<T: Serialize>(&self, payload: &T) -> Result<Value, CliError> {
-        let payload = serde_json::to_value(payload)
-            .map_err(|e| CliError::output(format!("cannot serialize results: {e}")))?;
-        let Value::Object(fields) = payload else {
-            return Err(CliError::output(
-                "results must serialize to a JSON object".to_string(),
-            ));
-        };
-        let mut doc = match serde_json::to_value(self) {
-            Ok(Value::Object(m)) => m,
-            _ => unreachable!("Stamp serializes to an object"),
-        };
-        for (k, v) in fields {
-            if doc.contains_key(&k) {
-                return Err(CliError::output(format!(
-                    "result key `{k}` collides with a stamp key"
-                )));
-            }
-            doc.insert(k, v);
-        }
-        Ok(Value::Object(doc))
-    }
-}
-
-/// `v` as a JSON number, or `null` if it is not finite (JSON has no NaN/inf).
-pub fn finite_or_null(v: f64) -> Value {
-    serde_json::Number::from_f64(v).map_or(Value::Null, Value::Number)
-}
-
-/// Serialize an `f64` field as a number, or `null` when it is NaN/±inf. Use with
-/// `#[serde(serialize_with = "crate::output::ser_f64")]` on report structs.
-pub fn ser_f64<S: serde::Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
-    if v.is_finite() {
-        s.serialize_f64(*v)
-    } else {
-        s.serialize_none()
-    }
-}
-
-/// Pretty JSON text of `doc`, ending in a newline.
-pub fn json_text(doc: &Value) -> String {
-    let mut s = serde_json::to_string_pretty(doc).expect("serializing a JSON value cannot fail");
-    s.push('\n');
-    s
-}
-
-/// One CSV cell.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Cell {
-    /// A number; non-finite values are written as an empty field.
-    Num(f64),
-    /// An integer count or index.
-    Int(i64),
-    /// Text, quoted if it contains `,`, `"` or a line break.
-    Text(String),
-    /// An empty field (value undefined).
-    Empty,
-}
-
-impl From<f64> for Cell {
-    fn from(v: f64) -> Cell {
-        Cell::Num(v)
-    }
-}
-impl From<usize> for Cell {
-    fn from(v: usize) -> Cell {
-        Cell::Int(v as i64)
-    }
-}
-impl From<i64> for Cell {
-    fn from(v: i64) -> Cell {
-        Cell::Int(v)
-    }
-}
-impl From<bool> for Cell {
-    fn from(v: bool) -> Cell {
-        Cell::Int(v as i64)
-    }
-}
-impl From<&str> for Cell {
-    fn from(v: &str) -> Cell {
-        Cell::Text(v.to_string())
-    }
-}
-impl From<Option<f64>> for Cell {
-    fn from(v: Option<f64>) -> Cell {
-        v.map_or(Cell::Empty, Cell::Num)
-    }
-}
-
-/// Format a number for CSV: shortest round-trip decimal, exponent form for very large or small
-/// magnitudes; empty for NaN/±inf.
-pub fn format_number(v: f64) -> String {
-    if !v.is_finite() {
-        String::new()
-    } else if v == 0.0 {
-        "0".to_string()
-    } else if (1e-4..1e15).contains(&v.abs()) {
-        format!("{v}")
-    } else {
-        format!("{v:e}")
-    }
-}
-
-fn quote(s: &str) -> String {
-    if s.contains([',', '"', '\n', '\r']) || s.starts_with('#') {
-        format!("\"{}\"", s.replace('"', "\"\""))
-    } else {
-        s.to_string()
-    }
-}
-
-/// A table to be written as CSV.
-#[derive(Debug, Clone, PartialEq, Default)]
-pub struct CsvTable {
-    pub header: Vec<String>,
-    pub rows: Vec<Vec<Cell>>,
-}
-
-impl CsvTable {
-    pub fn new<S: Into<String>>(header: impl IntoIterator<Item = S>) -> CsvTable {
-        CsvTable {
-            header: header.into_iter().map(Into::into).collect(),
-            rows: Vec::new(),
-        }
-    }
-
-    /// Append a row; it must have one cell per header column.
-    pub fn push(&mut self, row: Vec<Cell>) -> Result<(), CliError> {
-        if row.len() != self.header.len() {
-            return Err(CliError::output(format!(
-                "CSV row {} has {} fields, the header has {}",
-                self.rows.len() + 1,
-                row.len(),
-                self.header.len()
-            )));
-        }
-        self.rows.push(row);
-        Ok(())
-    }
-
-    /// Write the stamp comment lines, the header and all rows.
-    pub fn write_to(&self, w: &mut impl Write, stamp: &Stamp) -> io::Result<()> {
-        w.write_all(stamp.csv_comment_lines().as_bytes())?;
-        let header: Vec<String> = self.header.iter().map(|h| quote(h)).collect();
-        writeln!(w, "{}", header.join(","))?;
-        for row in &self.rows {
-            let cells: Vec<String> = row
-                .iter()
-                .map(|c| match c {
-                    Cell::Num(v) => format_number(*v),
-                    Cell::Int(i) => i.to_string(),
-                    Cell::Text(t) => quote(t),
-                    Cell::Empty => String::new(),
-                })
-                .collect();
-            writeln!(w, "{}", cells.join(","))?;
-        }
-        Ok(())
-    }
-
-    /// The CSV text (stamp, header, rows).
-    pub fn to_text(&self, stamp: &Stamp) -> String {
-        let mut buf = Vec::new();
-        self.write_to(&mut buf, stamp)
-            .expect("writing to a Vec cannot fail");
-        String::from_utf8(buf).expect("CSV text is UTF-8")
-    }
 }
 
 static SEQ: AtomicU64 = AtomicU64::new(0);
@@ -687,6 +450,7 @@ fn read_manifest_text(marker: &Path) -> Result<String, CliError> {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::stamp::test_stamp as stamp;
 
     fn scratch(name: &str) -> PathBuf {
         let d =
@@ -696,11 +460,6 @@ mod tests {
         d
     }
 
-    fn stamp() -> Stamp {
-        Stamp::new("single_wheel", [("P_net", 300.0), ("mu_brk", 0.4)])
-            .with_grid(serde_json::json!({"x": {"name": "P_net"}}))
-    }
-
     fn listing(dir: &Path) -> Vec<String> {
         let mut v: Vec<String> = fs::read_dir(dir)
             .unwrap()
@@ -708,70 +467,6 @@ mod tests {
             .collect();
         v.sort();
         v
-    }
-
-    #[test]
-    fn csv_has_stamp_comments_header_and_rows() {
-        let mut t = CsvTable::new(["P_net", "max_real", "n", "note"]);
-        t.push(vec![
-            100.0.into(),
-            f64::NAN.into(),
-            2usize.into(),
-            "a,b".into(),
-        ])
-        .unwrap();
-        t.push(vec![1e-7.into(), (-3.5).into(), Cell::Empty, "x".into()])
-            .unwrap();
-        assert!(t.push(vec![1.0.into()]).is_err());
-        let text = t.to_text(&stamp());
-        let lines: Vec<&str> = text.lines().collect();
-        assert_eq!(lines[0], "# model: single_wheel");
-        assert_eq!(
-            lines[1],
-            format!("# software: squeal {}", env!("CARGO_PKG_VERSION"))
-        );
-        assert_eq!(lines[2], r#"# parameters: {"P_net":300.0,"mu_brk":0.4}"#);
-        assert_eq!(lines[3], r#"# grid: {"x":{"name":"P_net"}}"#);
-        assert_eq!(lines[4], "P_net,max_real,n,note");
-        assert_eq!(lines[5], "100,,2,\"a,b\"");
-        assert_eq!(lines[6], "1e-7,-3.5,,x");
-        assert_eq!(lines.len(), 7);
-    }
-
-    #[test]
-    fn numbers_round_trip() {
-        for v in [0.1, 1.0 / 3.0, 12345.678, 6.02e23, -1.5e-9, 2999.9999999] {
-            assert_eq!(format_number(v).parse::<f64>().unwrap(), v);
-        }
-        assert_eq!(format_number(f64::INFINITY), "");
-    }
-
-    #[test]
-    fn json_document_has_stamp_and_payload_keys() {
-        #[derive(Serialize)]
-        struct P {
-            operating_points: Vec<u32>,
-            #[serde(serialize_with = "ser_f64")]
-            x: f64,
-        }
-        let doc = stamp()
-            .document(&P {
-                operating_points: vec![1, 2],
-                x: f64::NAN,
-            })
-            .unwrap();
-        assert_eq!(doc["model"], "single_wheel");
-        assert_eq!(doc["software"], software_id());
-        assert_eq!(doc["parameters"]["mu_brk"], 0.4);
-        assert_eq!(doc["grid"]["x"]["name"], "P_net");
-        assert_eq!(doc["operating_points"][1], 2);
-        assert!(doc["x"].is_null());
-        #[derive(Serialize)]
-        struct Bad {
-            model: u8,
-        }
-        assert!(stamp().document(&Bad { model: 1 }).is_err());
-        assert!(stamp().document(&3).is_err());
     }
 
     #[test]

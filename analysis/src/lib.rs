@@ -1,0 +1,203 @@
+//! The analyses of squeal as a library, generic over any model the DSL compiles
+//! ([`squeal_runtime::Model`]): operating points (paper Eq. 35), eigenvalues and modes of the
+//! linearization (Eqs. 39–42) with mode families, stability maps and one-parameter sweeps
+//! (Fig. 4), time histories of the nonlinear equations (Sec. IV.C) and ensembles of them.
+//!
+//! A [`Study`] is a model with a resolved parameter set; every analysis is one method call that
+//! returns plain result types (serde-serializable). What the analyses need to know about a model
+//! beyond its equations — the default map axes, the signal a time history analyses, the default
+//! time-history columns, the two instances whose mode families to classify, what it means when
+//! there is no operating point — comes from the model text's `analysis { ... }` block
+//! ([`squeal_runtime::AnalysisInfo`]). Long analyses report progress to, and can be cancelled by,
+//! a [`Progress`] callback; errors are one [`Error`] enum whose messages name the inputs
+//! symbolically ([`Ref`]) so that every front end cites them its own way.
+//!
+//! # Example
+//!
+//! A small stability map of the single-wheel model over its declared axes and a short time
+//! history at one point:
+//!
+//! ```
+//! use squeal_analysis::{Axis, NullSink, SimRequest, Silent, Start, Study};
+//! use squeal_models::SingleWheel;
+//!
+//! # fn main() -> squeal_analysis::Result<()> {
+//! // The model's embedded defaults, one override (no parameter file).
+//! let study = Study::<SingleWheel>::resolve(None, &[("K3".to_string(), 9.0e5)])?;
+//!
+//! // 4 × 3 map over P_net × mu_brk (the model's declared axes are P_net × mu_brk as well).
+//! let x = Axis::linspace("P_net", 100.0, 3000.0, 4);
+//! let y = Axis::linspace("mu_brk", 0.1, 0.7, 3);
+//! let map = study.map(&x, &y, &Silent)?;
+//! let (points, with_operating_point, unstable) = map.counts();
+//! assert_eq!((points, with_operating_point), (12, 12));
+//! assert!(unstable > 0, "mu_brk = 0.7 at low pressure squeals");
+//! let s = map.summaries()[8]; // (P_net = 100, mu_brk = 0.7)
+//! assert!(s.unstable && (140.0..=250.0).contains(&s.freq_hz));
+//!
+//! // 20 ms of RK4 from the operating point plus the most unstable mode shape (1e-3 in or rad).
+//! let unstable_point = study.with(&[("mu_brk".to_string(), 0.7), ("P_net".to_string(), 100.0)])?;
+//! let mut req = SimRequest::new(0.02, 1e-5);
+//! req.start = Start::ModeAmplitude(1e-3);
+//! let sim = unstable_point.simulate(&req, &mut NullSink, &Silent)?;
+//! assert_eq!(sim.spectrum.signal, "F_rod"); // the signal single_wheel declares
+//! assert_eq!(sim.summary.linearly_unstable, Some(true));
+//! assert!(sim.summary.signal_amplitude > 0.0);
+//! # Ok(())
+//! # }
+//! ```
+
+pub mod axis;
+pub mod continuation;
+pub mod diagnosis;
+pub mod error;
+pub mod family;
+pub mod grid_point;
+pub mod map;
+pub mod modes;
+pub mod operating_point;
+pub mod params;
+pub mod progress;
+pub mod ser;
+pub mod simulate;
+pub mod stability;
+pub mod state_names;
+pub mod suggest;
+pub mod sweep;
+
+use std::path::Path;
+
+use squeal_runtime::params::Catalog;
+use squeal_runtime::Model;
+
+pub use axis::{Axis, MAX_GRID_POINTS};
+pub use continuation::Count;
+pub use error::{Error, Message, Part, Ref, Result};
+pub use family::{Family, FamilyInfo, SharedLoad};
+pub use grid_point::{GridPoint, GridSummary, PointSummary};
+pub use map::{Map, MAP_METHOD};
+pub use modes::{Mode, ModeSet};
+pub use operating_point::OperatingPoint;
+pub use progress::{Progress, Silent};
+pub use simulate::{
+    Ensemble, EnsembleMember, Method, NullSink, RowSink, SimRequest, SimSummary, Simulation, Start,
+};
+pub use stability::{Eigen, STABILITY_TOL};
+pub use sweep::Sweep;
+
+/// A model `M` with a resolved, validated parameter set: the entry point of every analysis.
+#[derive(Debug, Clone)]
+pub struct Study<M: Model> {
+    params: M::Params,
+}
+
+impl<M: Model> Study<M> {
+    /// A study of the parameter set `params` (checked against the model's constraints).
+    pub fn new(params: M::Params) -> Result<Self> {
+        params::validate(&params)?;
+        Ok(Study { params })
+    }
+
+    /// The model's embedded defaults (`Model::default_toml` on top of the model text's).
+    pub fn defaults() -> Result<Self> {
+        Self::new(params::baseline::<M>()?)
+    }
+
+    /// The embedded defaults, then the parameter file `file` if given, then the overrides
+    /// `(name, value)` in order (see [`params`]).
+    pub fn resolve(file: Option<&Path>, sets: &[(String, f64)]) -> Result<Self> {
+        Self::resolve_in(file, sets, &Catalog::EMPTY)
+    }
+
+    /// [`Study::resolve`], the file read with a `catalog` of every model's instance names (so a
+    /// file for another composite model is recognized as such; the model registry has one).
+    pub fn resolve_in(
+        file: Option<&Path>,
+        sets: &[(String, f64)],
+        catalog: &Catalog,
+    ) -> Result<Self> {
+        Ok(Study {
+            params: params::resolve_in::<M>(file, sets, catalog)?,
+        })
+    }
+
+    /// This study's parameters with the overrides `(name, value)` applied.
+    pub fn with(&self, sets: &[(String, f64)]) -> Result<Self> {
+        let mut p = self.params.clone();
+        params::apply_overrides(&mut p, sets)?;
+        Self::new(p)
+    }
+
+    /// The parameter set.
+    pub fn params(&self) -> &M::Params {
+        &self.params
+    }
+
+    /// Every parameter with its value, in declaration order.
+    pub fn parameter_values(&self) -> Vec<(&'static str, f64)> {
+        params::values(&self.params)
+    }
+
+    /// The map axes the model declares (`analysis { map = ...; }`).
+    pub fn default_map_axes() -> Option<[Axis; 2]> {
+        M::analysis().map.map(|a| a.map(|d| Axis::from_default(&d)))
+    }
+
+    /// The sweep axis the model declares (`analysis { sweep = ...; }`).
+    pub fn default_sweep_axis() -> Option<Axis> {
+        M::analysis().sweep.map(|d| Axis::from_default(&d))
+    }
+
+    /// All operating points in the physical range, the primary first
+    /// ([`operating_point::primary_index`]), with eigenvalues.
+    pub fn operating_points(&self) -> Result<Vec<OperatingPoint>> {
+        operating_point::operating_points::<M>(&self.params)
+    }
+
+    /// Modes at the primary operating point, then at the further ones.
+    pub fn modes(&self) -> Result<Vec<ModeSet>> {
+        modes::modes::<M>(&self.params)
+    }
+
+    /// Stability map over `x × y` counting further operating points by the rate scan
+    /// ([`Count::Reduced`]).
+    pub fn map(&self, x: &Axis, y: &Axis, progress: &dyn Progress) -> Result<Map> {
+        self.map_counting(x, y, Count::Reduced, progress)
+    }
+
+    /// Stability map over `x × y`, each point computing as much as `count` says.
+    pub fn map_counting(
+        &self,
+        x: &Axis,
+        y: &Axis,
+        count: Count,
+        progress: &dyn Progress,
+    ) -> Result<Map> {
+        map::map::<M>(&self.params, x, y, count, progress)
+    }
+
+    /// One-parameter sweep over `param`.
+    pub fn sweep(&self, param: &Axis, progress: &dyn Progress) -> Result<Sweep> {
+        sweep::sweep::<M>(&self.params, param, progress)
+    }
+
+    /// One time history, its rows streamed into `sink`.
+    pub fn simulate(
+        &self,
+        req: &SimRequest,
+        sink: &mut dyn RowSink,
+        progress: &dyn Progress,
+    ) -> Result<Simulation> {
+        simulate::simulate::<M>(&self.params, req, sink, progress, true)
+    }
+
+    /// One time history (summary only) per value of `over`.
+    pub fn ensemble(
+        &self,
+        req: &SimRequest,
+        over: &Axis,
+        progress: &dyn Progress,
+    ) -> Result<Ensemble> {
+        simulate::ensemble::<M>(&self.params, req, over, progress)
+    }
+}

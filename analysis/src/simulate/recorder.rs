@@ -1,0 +1,202 @@
+//! What a running time history keeps: the decimated rows it streams to a [`RowSink`], the
+//! analysed signal at its own sample rate (with a streaming envelope), the plotted points, and
+//! the first time the contact separates.
+
+use std::ops::ControlFlow;
+
+use squeal_runtime::jacobian::Workspace;
+use squeal_runtime::signal::EnvelopeTracker;
+use squeal_runtime::{Model, Regime};
+
+use crate::error::{Error, Message, Result};
+use crate::progress::Progress;
+use crate::simulate::columns::Col;
+use crate::simulate::request::SimRequest;
+
+/// Largest number of time-history rows written when no decimation is asked for: the
+/// decimation `every = ⌈steps / MAX_AUTO_ROWS⌉`.
+pub const MAX_AUTO_ROWS: u64 = 20_000;
+/// Largest number of points per plotted series kept in memory.
+pub const MAX_PLOT_POINTS: u64 = 20_000;
+/// Samples of the analysed signal per period of the highest natural frequency ρ/2π (so its
+/// Nyquist frequency is 10·ρ/2π and the envelope of every mode is resolved).
+pub const SAMPLES_PER_PERIOD: f64 = 20.0;
+/// Largest number of analysed-signal samples kept (16 MiB); longer runs sample more coarsely.
+pub const MAX_SIGNAL_SAMPLES: u64 = 1 << 21;
+/// Steps between two progress reports.
+const REPORT_EVERY: u64 = 4096;
+
+/// Receiver of the time-history rows while the integration runs.
+pub trait RowSink {
+    /// Called once before the first row with the column names and units (without `t`).
+    fn begin(&mut self, columns: &[(String, String)]) -> Result<()>;
+    /// One row: time (s) and one value per column.
+    fn row(&mut self, t: f64, values: &[f64]) -> Result<()>;
+    /// Called once after the last row (flush).
+    fn finish(&mut self) -> Result<()>;
+    /// A warning about the run, issued before the integration starts (e.g. a time step too
+    /// long for the highest natural frequency). Ignored by default.
+    fn warn(&mut self, _message: &Message) {}
+}
+
+/// A sink that discards the rows (ensembles, tests).
+#[derive(Debug, Default, Clone, Copy)]
+pub struct NullSink;
+
+impl RowSink for NullSink {
+    fn begin(&mut self, _: &[(String, String)]) -> Result<()> {
+        Ok(())
+    }
+    fn row(&mut self, _: f64, _: &[f64]) -> Result<()> {
+        Ok(())
+    }
+    fn finish(&mut self) -> Result<()> {
+        Ok(())
+    }
+}
+
+/// Cadences (in steps) of the rows, the analysed signal and the plotted points.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Cadence {
+    pub steps: u64,
+    pub every: u64,
+    pub signal: u64,
+    pub plot: u64,
+}
+
+impl Cadence {
+    /// For `req`, with the spectral radius `rho` (1/s) of the linearization if known.
+    pub fn new(req: &SimRequest, rho: Option<f64>) -> Cadence {
+        let steps = (req.t_end / req.dt * (1.0 - 1e-12)).ceil().max(1.0) as u64;
+        let every = req
+            .every
+            .unwrap_or_else(|| steps.div_ceil(MAX_AUTO_ROWS))
+            .max(1);
+        let mut signal = match rho {
+            Some(r) if r > 0.0 => {
+                let target = 2.0 * std::f64::consts::PI / r / SAMPLES_PER_PERIOD;
+                ((target / req.dt).floor() as u64).max(1)
+            }
+            _ => 1,
+        };
+        signal = signal.max(steps.div_ceil(MAX_SIGNAL_SAMPLES));
+        let plot = every.max(steps.div_ceil(MAX_PLOT_POINTS));
+        Cadence {
+            steps,
+            every,
+            signal,
+            plot,
+        }
+    }
+}
+
+pub(crate) struct Recorder<'a, M: Model> {
+    pub params: M::Params,
+    /// For derivative columns.
+    pub ws: Option<Workspace<M>>,
+    pub cols: Vec<Col>,
+    pub outs: Vec<f64>,
+    pub deriv: Vec<f64>,
+    pub row: Vec<f64>,
+    pub need_outputs: bool,
+    pub need_deriv: bool,
+    pub sink: &'a mut dyn RowSink,
+    pub cad: Cadence,
+    pub sig: Col,
+    pub signal: Vec<f64>,
+    pub tracker: Option<EnvelopeTracker>,
+    pub keep_plot: bool,
+    pub plot_cols: Vec<usize>,
+    pub plot_t: Vec<f64>,
+    pub plot_vals: Vec<Vec<f64>>,
+    pub rim: Option<f64>,
+    pub rows: u64,
+    pub error: Option<Error>,
+    pub progress: &'a dyn Progress,
+    pub reported: u64,
+    pub last_t: f64,
+}
+
+impl<M: Model> Recorder<'_, M> {
+    fn value(&self, c: Col, s: &[f64]) -> f64 {
+        match c {
+            Col::State(i) => s[i],
+            Col::Output(j) => self.outs[j],
+            Col::Deriv(i) => self.deriv[i],
+        }
+    }
+
+    /// Sample number `k` (time `t = k·dt` for uniform samples; `uniform = false` for the
+    /// shortened last RK4 step). `last` marks the final sample. `Break` stops the integration
+    /// (a sink error or a cancel, kept in `self.error`).
+    pub fn sample(
+        &mut self,
+        k: u64,
+        t: f64,
+        s: &[f64],
+        uniform: bool,
+        last: bool,
+    ) -> ControlFlow<()> {
+        if let Some(c) = M::min_contact_compression(&self.params, s) {
+            if c < 0.0 && self.rim.is_none() {
+                self.rim = Some(t);
+            }
+        }
+        self.last_t = t;
+        let want_sig = uniform && k.is_multiple_of(self.cad.signal);
+        let want_row = k.is_multiple_of(self.cad.every) || last;
+        let want_plot = self.keep_plot && (k.is_multiple_of(self.cad.plot) || last);
+        if !(want_sig || want_row || want_plot) {
+            return ControlFlow::Continue(());
+        }
+        if self.need_outputs {
+            M::outputs(&self.params, Regime::Nonlinear, s, &mut self.outs);
+        }
+        let sig_deriv = want_sig && matches!(self.sig, Col::Deriv(_));
+        if self.need_deriv && (want_row || want_plot || sig_deriv) {
+            if let Some(ws) = self.ws.as_mut() {
+                ws.rhs(Regime::Nonlinear, s, &mut self.deriv);
+            }
+        }
+        if want_sig {
+            let v = self.value(self.sig, s);
+            if v.is_finite() {
+                self.signal.push(v);
+                if let Some(tr) = self.tracker.as_mut() {
+                    let _ = tr.push(v);
+                }
+            }
+        }
+        if want_row || want_plot {
+            for (r, &c) in self.row.iter_mut().zip(&self.cols) {
+                *r = match c {
+                    Col::State(i) => s[i],
+                    Col::Output(j) => self.outs[j],
+                    Col::Deriv(i) => self.deriv[i],
+                };
+            }
+        }
+        if want_row {
+            if let Err(e) = self.sink.row(t, &self.row) {
+                self.error = Some(e);
+                return ControlFlow::Break(());
+            }
+            self.rows += 1;
+        }
+        if want_plot {
+            self.plot_t.push(t);
+            for (v, &c) in self.plot_vals.iter_mut().zip(&self.plot_cols) {
+                v.push(self.row[c]);
+            }
+        }
+        if k >= self.reported + REPORT_EVERY || last {
+            let flow = self.progress.advance(k - self.reported);
+            self.reported = k;
+            if flow.is_break() {
+                self.error = Some(Error::Cancelled);
+                return ControlFlow::Break(());
+            }
+        }
+        ControlFlow::Continue(())
+    }
+}

@@ -1,0 +1,176 @@
+//! Results of time histories and ensembles.
+
+use serde::Serialize;
+
+use crate::axis::Axis;
+use crate::error::Message;
+use crate::ser::ser_f64;
+use crate::simulate::request::Start;
+
+/// A finished time integration. The time history itself went to the row sink while
+/// integrating; only the plotted series (decimated to at most
+/// [`crate::simulate::MAX_PLOT_POINTS`] points) are kept here.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Simulation {
+    /// Names and units of the time-history columns after `t`.
+    pub columns: Vec<(String, String)>,
+    /// Times (s) of the plotted points.
+    pub t: Vec<f64>,
+    /// Plotted series, each sampled at `t`; the analysed signal first when it is a column.
+    pub series: Vec<Series>,
+    /// Spectrum of the analysed signal.
+    pub spectrum: SpectrumData,
+    pub summary: SimSummary,
+    /// Warnings about the run (e.g. a time step too long for the highest natural frequency).
+    pub warnings: Vec<Message>,
+    /// `"rk4"` or `"dopri"`.
+    pub method: &'static str,
+    /// How the initial state was formed.
+    pub start: Start,
+    /// Initial state, name → value (DOFs, `<dof>_dot` rates, first-order states).
+    pub initial_state: Vec<(String, f64)>,
+}
+
+/// One recorded quantity over time.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Series {
+    pub name: String,
+    pub unit: String,
+    pub values: Vec<f64>,
+}
+
+/// Amplitude spectrum of the analysed signal.
+#[derive(Debug, Clone, PartialEq, Default, Serialize)]
+pub struct SpectrumData {
+    /// Name and unit of the analysed signal.
+    pub signal: String,
+    pub unit: String,
+    /// Frequencies (Hz) of the bins.
+    pub freq_hz: Vec<f64>,
+    /// One-sided amplitude per bin (unit of the signal; Hann window, coherent-gain corrected).
+    pub amplitude: Vec<f64>,
+}
+
+/// A settled periodic oscillation of the analysed signal.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct LimitCycleInfo {
+    /// Amplitude (half peak-to-peak, the signal's unit).
+    #[serde(serialize_with = "ser_f64")]
+    pub amplitude: f64,
+    /// Fundamental frequency (Hz).
+    #[serde(serialize_with = "ser_f64")]
+    pub freq_hz: f64,
+    /// Centre (mean over the last half of the record).
+    #[serde(serialize_with = "ser_f64")]
+    pub mean: f64,
+    /// Time (s) from which every cycle amplitude stays within 1 % of `amplitude`.
+    #[serde(serialize_with = "ser_f64")]
+    pub t_settled: f64,
+}
+
+/// Summary of one time history. Non-finite numbers serialize as `null`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SimSummary {
+    /// Exponential growth rate σ of the analysed signal's envelope (1/s); < 0 decays.
+    #[serde(serialize_with = "ser_f64")]
+    pub growth_rate: f64,
+    /// R² of the log-linear envelope fit (−).
+    #[serde(serialize_with = "ser_f64")]
+    pub growth_r_squared: f64,
+    /// Window (s) of the envelope fit.
+    pub growth_fit_window: Option<(f64, f64)>,
+    /// Dominant frequency of the analysed signal's spectrum (Hz).
+    #[serde(serialize_with = "ser_f64")]
+    pub dominant_freq_hz: f64,
+    /// Half the peak-to-peak range of the analysed signal over the final part of the run (its
+    /// unit). Serialized as `rod_load_amplitude`: the paper's models analyse the brake-rod
+    /// load, and the command line's JSON contract keeps that key.
+    #[serde(rename = "rod_load_amplitude", serialize_with = "ser_f64")]
+    pub signal_amplitude: f64,
+    /// The settled limit cycle, or `null`.
+    pub limit_cycle: Option<LimitCycleInfo>,
+    /// First time (s) at which the contact stress became tensile somewhere on the annulus
+    /// (`min_contact_compression < 0`), or `null`.
+    pub rim_separation: Option<f64>,
+    /// Why the integration stopped early (non-finite state: time and DOF), or `null`.
+    pub stopped: Option<String>,
+    /// Time reached (s).
+    #[serde(serialize_with = "ser_f64")]
+    pub t_reached: f64,
+    /// Integration steps taken (accepted steps for DOPRI).
+    pub steps: u64,
+    /// Rows written to the sink.
+    pub rows: u64,
+    /// Decimation of the time history (every `every`-th step).
+    pub every: u64,
+    /// Sample interval of the analysed signal (s).
+    #[serde(serialize_with = "ser_f64")]
+    pub signal_dt: f64,
+    /// Samples of the analysed signal used for the spectrum and envelope.
+    pub signal_samples: u64,
+    /// Re λ of the most unstable eigenvalue at the operating point (1/s).
+    #[serde(serialize_with = "ser_f64")]
+    pub linear_growth_rate: f64,
+    /// |Im λ|/2π of that eigenvalue (Hz).
+    #[serde(serialize_with = "ser_f64")]
+    pub linear_freq_hz: f64,
+    /// Highest natural frequency max|λ|/2π of the linearized system (Hz).
+    #[serde(serialize_with = "ser_f64")]
+    pub max_natural_freq_hz: f64,
+    /// Whether the operating point is linearly unstable (`null` without one).
+    pub linearly_unstable: Option<bool>,
+    /// Post-processing steps that could not be done, and why.
+    pub notes: Vec<String>,
+}
+
+impl SimSummary {
+    /// A summary with every number undefined (NaN → null) and nothing detected.
+    pub fn empty() -> SimSummary {
+        SimSummary {
+            growth_rate: f64::NAN,
+            growth_r_squared: f64::NAN,
+            growth_fit_window: None,
+            dominant_freq_hz: f64::NAN,
+            signal_amplitude: f64::NAN,
+            limit_cycle: None,
+            rim_separation: None,
+            stopped: None,
+            t_reached: f64::NAN,
+            steps: 0,
+            rows: 0,
+            every: 0,
+            signal_dt: f64::NAN,
+            signal_samples: 0,
+            linear_growth_rate: f64::NAN,
+            linear_freq_hz: f64::NAN,
+            max_natural_freq_hz: f64::NAN,
+            linearly_unstable: None,
+            notes: Vec::new(),
+        }
+    }
+}
+
+impl Default for SimSummary {
+    fn default() -> Self {
+        SimSummary::empty()
+    }
+}
+
+/// An ensemble of time histories over one parameter.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Ensemble {
+    pub param: Axis,
+    /// One per value of `param`, in order.
+    pub members: Vec<EnsembleMember>,
+}
+
+/// One member of an ensemble.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EnsembleMember {
+    /// Value of the ensemble parameter.
+    pub value: f64,
+    /// Summary of the run (`None` if it could not start).
+    pub summary: Option<SimSummary>,
+    /// Why the run failed or stopped early.
+    pub error: Option<String>,
+}

@@ -1,0 +1,184 @@
+//! Where a time history starts: the primary operating point and its linearization (the most
+//! unstable mode, the spectral radius that sets the sampling and the step-size warning), and
+//! the initial state built from the request's [`Start`].
+
+use squeal_runtime::eigen::{eigenvector, C64, VECTOR_TOL};
+use squeal_runtime::jacobian::Workspace;
+use squeal_runtime::{Model, Regime};
+
+use crate::error::{Error, Message, Ref, Result};
+use crate::msg;
+use crate::operating_point::Engine;
+use crate::simulate::request::Start;
+use crate::stability::{is_unstable, least_stable, spectral_radius};
+use crate::state_names::state_index;
+
+/// The operating point and its linearization that a run starts from.
+#[derive(Debug, Clone)]
+pub struct Linearization {
+    /// Full state of the primary operating point.
+    pub state: Vec<f64>,
+    /// Most unstable eigenvalue λ (largest real part; the conjugate with im ≥ 0), 1/s.
+    pub lambda: C64,
+    /// Spectral radius ρ = max |λ| (1/s).
+    pub rho: f64,
+    /// Whether some mode is unstable ([`crate::stability::is_unstable`]).
+    pub unstable: bool,
+    /// Row-major state matrix A (Eq. 39).
+    pub a: Vec<f64>,
+}
+
+/// The primary operating point ([`crate::operating_point::primary_index`]) and its
+/// linearization.
+pub fn linearize_primary<M: Model>(p: &M::Params) -> Result<Linearization> {
+    let mut engine = Engine::<M>::new(p.clone())?;
+    let (point, _) = engine.primary(None)?;
+    linearize_with(&mut engine, &point.state)
+}
+
+/// The full state of the primary operating point.
+pub fn primary_operating_point<M: Model>(p: &M::Params) -> Result<Vec<f64>> {
+    let mut engine = Engine::<M>::new(p.clone())?;
+    let (point, _) = engine.primary(None)?;
+    Ok(point.state)
+}
+
+/// Linearize at `state` (Eq. 39, Regime::Linearized) and find the most unstable mode.
+pub fn linearize<M: Model>(p: &M::Params, state: &[f64]) -> Result<Linearization> {
+    let mut engine = Engine::<M>::new(p.clone())?;
+    linearize_with(&mut engine, state)
+}
+
+fn linearize_with<M: Model>(engine: &mut Engine<M>, state: &[f64]) -> Result<Linearization> {
+    let eigs = engine
+        .eigenvalues(state)
+        .map_err(|e| e.context(format!("{}: linearization", M::NAME)))?;
+    let top = least_stable(&eigs)
+        .map(|i| eigs[i])
+        .ok_or_else(|| Error::analysis(format!("{}: model has no states", M::NAME)))?;
+    Ok(Linearization {
+        state: state.to_vec(),
+        lambda: C64::new(top.re, top.im),
+        rho: spectral_radius(&eigs),
+        unstable: is_unstable(&eigs),
+        a: engine.a.clone(),
+    })
+}
+
+/// Spectral radius (1/s) of the Jacobian of the regularized equations (Regime::Nonlinear) at
+/// `state`, or `None` if it cannot be computed.
+pub fn nonlinear_spectral_radius<M: Model>(p: &M::Params, state: &[f64]) -> Option<f64> {
+    let n = M::N_STATE;
+    let mut ws = Workspace::<M>::new(p.clone()).ok()?;
+    let mut a = vec![0.0; n * n];
+    ws.jacobian(Regime::Nonlinear, state, &mut a).ok()?;
+    let ev = squeal_runtime::eigen::eigenvalues(&a, n).ok()?;
+    Some(ev.iter().map(|z| z.norm()).fold(0.0, f64::max))
+}
+
+/// Perturbation along the mode of eigenvalue `lambda` of the state matrix `a`: the real part of
+/// the eigenvector rotated so its largest displacement component is real and positive, scaled
+/// so that component equals `amplitude`. Length N_STATE.
+pub fn mode_perturbation<M: Model>(a: &[f64], lambda: C64, amplitude: f64) -> Result<Vec<f64>> {
+    let n = M::N_STATE;
+    let (v, _) = eigenvector(a, n, lambda, VECTOR_TOL)
+        .map_err(|e| Error::analysis(format!("{}: mode shape: {e}", M::NAME)))?;
+    let n2 = M::N2;
+    // Largest displacement component (second-order DOFs; first-order states if there are none).
+    let range = if n2 > 0 { 0..n2 } else { 0..n };
+    let (imax, vmax) = range
+        .map(|i| (i, v[i]))
+        .max_by(|x, y| x.1.norm().total_cmp(&y.1.norm()))
+        .ok_or_else(|| Error::analysis("empty mode shape"))?;
+    if vmax.norm() <= 0.0 || !vmax.norm().is_finite() {
+        return Err(Error::analysis(format!(
+            "{}: the mode has no displacement component",
+            M::NAME
+        )));
+    }
+    let rot = vmax.conj() / vmax.norm();
+    let scale = amplitude / vmax.norm();
+    let mut d: Vec<f64> = v.iter().map(|c| (c * rot).re * scale).collect();
+    d[imax] = amplitude;
+    Ok(d)
+}
+
+/// The origin of a [`Start`]'s state names in messages.
+fn origin(start: &Start) -> Message {
+    match start {
+        Start::Perturb { name, size } => msg![Ref::Perturb, format!(" `{name}={size}`")],
+        Start::FromState { origin, .. } => msg![origin.as_str()],
+        Start::ModeAmplitude(a) => msg![Ref::ModeAmplitude, format!(" `{a}`")],
+    }
+}
+
+/// Check that every state name of `start` is one of model `M`'s and every value finite.
+pub fn check_start<M: Model>(start: &Start) -> Result<()> {
+    match start {
+        Start::Perturb { name, .. } => state_index::<M>(origin(start), name).map(|_| ()),
+        Start::FromState {
+            origin: from,
+            values,
+        } => {
+            for (name, v) in values {
+                state_index::<M>(origin(start), name)?;
+                if !v.is_finite() {
+                    return Err(Error::input(format!(
+                        "{from}: `{name}` = {v} is not finite"
+                    )));
+                }
+            }
+            Ok(())
+        }
+        Start::ModeAmplitude(_) => Ok(()),
+    }
+}
+
+/// Initial state of the run and the linearization (if an operating point was found; without
+/// one only a [`Start::FromState`] can run, with a warning).
+pub fn initial_state<M: Model>(
+    p: &M::Params,
+    start: &Start,
+    warnings: &mut Vec<Message>,
+) -> Result<(Vec<f64>, Option<Linearization>)> {
+    check_start::<M>(start)?;
+    let lin = match linearize_primary::<M>(p) {
+        Ok(l) => Some(l),
+        Err(e @ (Error::NoOperatingPoint(_) | Error::Analysis(_))) => match start {
+            Start::FromState { .. } => {
+                warnings.push(e.message().then(msg![
+                    "; no linearization (no dt check, envelope about the signal's centre)"
+                ]));
+                None
+            }
+            _ => return Err(e),
+        },
+        Err(e) => return Err(e),
+    };
+    let mut s = match &lin {
+        Some(l) => l.state.clone(),
+        None => {
+            let mut s = vec![0.0; M::N_STATE];
+            M::initial_state(p, &mut s);
+            s
+        }
+    };
+    match start {
+        Start::Perturb { name, size } => {
+            s[state_index::<M>(origin(start), name)?] += size;
+        }
+        Start::ModeAmplitude(a) => {
+            let l = lin.as_ref().expect("linearization exists for this start");
+            let d = mode_perturbation::<M>(&l.a, l.lambda, *a)?;
+            for (x, dx) in s.iter_mut().zip(&d) {
+                *x += dx;
+            }
+        }
+        Start::FromState { values, .. } => {
+            for (name, v) in values {
+                s[state_index::<M>(origin(start), name)?] = *v;
+            }
+        }
+    }
+    Ok((s, lin))
+}

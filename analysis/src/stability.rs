@@ -1,0 +1,140 @@
+//! Eigenvalues of the linearization (paper Eq. 39) and the stability decision: the one home of
+//! the stability tolerance, "unstable" and "least stable".
+//!
+//! Each eigenvalue `λ = σ + iω` of the state matrix (1/s) is a mode with frequency `|ω|/2π` (Hz)
+//! and damping ratio `ζ = −σ/|λ|`. Conjugate pairs are kept once (ω ≥ 0, [`pairs_once`]).
+//!
+//! A set of eigenvalues is *unstable* when some `σ > STABILITY_TOL · ρ`, `ρ = max |λ|` the
+//! spectral radius: the QR algorithm is backward stable, so a real part that is exactly zero
+//! comes out as ±O(ε·ρ) and must not be read as growth (docs/conventions.md, "Numerical
+//! conventions").
+
+use serde::Serialize;
+use squeal_runtime::eigen::C64;
+
+use crate::ser::ser_f64;
+
+/// Relative stability tolerance: a real part counts as growth only above `STABILITY_TOL · ρ`.
+pub const STABILITY_TOL: f64 = 1e-9;
+
+/// One eigenvalue λ = re + i·im of the state matrix (Eq. 39).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Eigen {
+    /// Real part (1/s); > 0 means growth.
+    #[serde(serialize_with = "ser_f64")]
+    pub re: f64,
+    /// Imaginary part (rad/s).
+    #[serde(serialize_with = "ser_f64")]
+    pub im: f64,
+    /// Frequency |im| / 2π (Hz).
+    #[serde(serialize_with = "ser_f64")]
+    pub freq_hz: f64,
+    /// Damping ratio ζ = −re / |λ| (−); negative for growing modes, NaN (null) for λ = 0.
+    #[serde(serialize_with = "ser_f64")]
+    pub damping_ratio: f64,
+}
+
+impl Eigen {
+    /// From real part (1/s) and imaginary part (rad/s).
+    pub fn new(re: f64, im: f64) -> Eigen {
+        let mag = re.hypot(im);
+        Eigen {
+            re,
+            im,
+            freq_hz: im.abs() / (2.0 * std::f64::consts::PI),
+            damping_ratio: if mag > 0.0 { -re / mag } else { f64::NAN },
+        }
+    }
+
+    /// Whether this is (the upper member of) an oscillatory pair: im > 0.
+    pub fn is_oscillatory(&self) -> bool {
+        self.im > 0.0
+    }
+
+    /// Whether this eigenvalue is growth in a set of spectral radius `rho`: re > tol · ρ.
+    pub fn is_unstable_in(&self, rho: f64) -> bool {
+        self.re > STABILITY_TOL * rho
+    }
+}
+
+/// Spectral radius max |λ| (1/s); 0 for an empty set.
+pub fn spectral_radius(eigs: &[Eigen]) -> f64 {
+    eigs.iter().map(|e| e.re.hypot(e.im)).fold(0.0, f64::max)
+}
+
+/// Whether some eigenvalue is growth ([`Eigen::is_unstable_in`] the set's spectral radius).
+pub fn is_unstable(eigs: &[Eigen]) -> bool {
+    let rho = spectral_radius(eigs);
+    eigs.iter().any(|e| e.is_unstable_in(rho))
+}
+
+/// Index of the least stable eigenvalue (largest real part; among equal real parts the one
+/// with im ≥ 0). `None` for an empty or all-NaN set.
+pub fn least_stable(eigs: &[Eigen]) -> Option<usize> {
+    eigs.iter()
+        .enumerate()
+        .filter(|(_, e)| e.re.is_finite())
+        .max_by(|a, b| {
+            a.1.re
+                .total_cmp(&b.1.re)
+                .then((a.1.im >= 0.0).cmp(&(b.1.im >= 0.0)))
+        })
+        .map(|(i, _)| i)
+}
+
+/// The eigenvalues with im ≥ 0 (one per conjugate pair), least stable first.
+pub fn pairs_once(vals: &[C64]) -> Vec<Eigen> {
+    let mut v: Vec<Eigen> = vals
+        .iter()
+        .filter(|z| z.im >= 0.0)
+        .map(|z| Eigen::new(z.re, z.im))
+        .collect();
+    v.sort_by(|a, b| b.re.total_cmp(&a.re).then(b.im.total_cmp(&a.im)));
+    v
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn eigen_derived_quantities() {
+        let e = Eigen::new(-3.0, 4.0);
+        assert!((e.freq_hz - 4.0 / (2.0 * std::f64::consts::PI)).abs() < 1e-15);
+        assert!((e.damping_ratio - 0.6).abs() < 1e-15);
+        assert!(Eigen::new(0.0, 0.0).damping_ratio.is_nan());
+        let j = serde_json::to_value(Eigen::new(0.0, 0.0)).unwrap();
+        assert!(j["damping_ratio"].is_null());
+        assert_eq!(j["re"], 0.0);
+    }
+
+    #[test]
+    fn stability_uses_the_relative_tolerance() {
+        let big = Eigen::new(-10.0, 1e6);
+        assert!(!is_unstable(&[big, Eigen::new(1e-7, 100.0)]));
+        assert!(is_unstable(&[big, Eigen::new(1e-2, 100.0)]));
+        // A zero real part that QR returns as 1e-12·ρ is not growth; 2e-6·ρ is.
+        let rho = 1e4;
+        assert!(!Eigen::new(1e-12 * rho, rho).is_unstable_in(rho));
+        assert!(Eigen::new(2e-6 * rho, 10.0).is_unstable_in(rho));
+        assert_eq!(
+            least_stable(&[
+                Eigen::new(-1.0, 5.0),
+                Eigen::new(2.0, -7.0),
+                Eigen::new(2.0, 7.0)
+            ]),
+            Some(2)
+        );
+        assert_eq!(least_stable(&[]), None);
+        let v = pairs_once(&[
+            C64::new(-1.0, 3.0),
+            C64::new(-1.0, -3.0),
+            C64::new(5.0, 0.0),
+            C64::new(-7.0, 0.0),
+        ]);
+        assert_eq!(
+            v.iter().map(|e| (e.re, e.im)).collect::<Vec<_>>(),
+            [(5.0, 0.0), (-1.0, 3.0), (-7.0, 0.0)]
+        );
+    }
+}

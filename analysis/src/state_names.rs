@@ -1,0 +1,64 @@
+//! Names and units of a model's state components, in state order (runtime/src/model.rs): the
+//! second-order DOFs `q`, their rates `<dof>_dot`, then the first-order states `z`.
+
+use squeal_runtime::Model;
+
+use crate::error::{Error, Message, Result};
+use crate::msg;
+use crate::suggest::did_you_mean;
+
+/// Names of the state components: DOFs, `<dof>_dot` rates, first-order states.
+pub fn state_names<M: Model>() -> Vec<String> {
+    let d = M::dofs();
+    let n2 = M::N2;
+    (0..M::N_STATE)
+        .map(|i| {
+            if i < n2 {
+                d[i].name.to_string()
+            } else if i < 2 * n2 {
+                format!("{}_dot", d[i - n2].name)
+            } else {
+                d[i - n2].name.to_string()
+            }
+        })
+        .collect()
+}
+
+/// Units of the state components, in the order of [`state_names`].
+pub fn state_units<M: Model>() -> Vec<String> {
+    let d = M::dofs();
+    let n2 = M::N2;
+    (0..M::N_STATE)
+        .map(|i| {
+            if i < n2 {
+                d[i].unit.to_string()
+            } else if i < 2 * n2 {
+                format!("{}/s", d[i - n2].unit)
+            } else {
+                d[i - n2].unit.to_string()
+            }
+        })
+        .collect()
+}
+
+/// `state` by name, in state order.
+pub fn named_state<M: Model>(state: &[f64]) -> Vec<(String, f64)> {
+    state_names::<M>()
+        .into_iter()
+        .zip(state.iter().copied())
+        .collect()
+}
+
+/// Index of state component `name`; the error names `origin` (where the name came from) and
+/// lists the valid names.
+pub fn state_index<M: Model>(origin: Message, name: &str) -> Result<usize> {
+    let names = state_names::<M>();
+    names.iter().position(|n| n == name).ok_or_else(|| {
+        let refs: Vec<&str> = names.iter().map(String::as_str).collect();
+        Error::input(origin.then(msg![format!(
+            ": no state component `{name}`{} (valid: {})",
+            did_you_mean(name, &refs).unwrap_or_default(),
+            names.join(", ")
+        )]))
+    })
+}

@@ -1,0 +1,50 @@
+//! One-parameter sweeps (root loci): at every value the operating points (the full search where
+//! continuation from the previous value is not accepted), each with its eigenvalues.
+
+use serde::Serialize;
+use squeal_runtime::Model;
+
+use crate::axis::Axis;
+use crate::continuation::{Count, Worker};
+use crate::error::{Ref, Result};
+use crate::grid_point::GridPoint;
+use crate::msg;
+use crate::params::set_param;
+use crate::progress::{advance, Progress};
+
+/// A finished sweep: one [`GridPoint`] per value of `param`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Sweep {
+    pub param: Axis,
+    pub points: Vec<GridPoint>,
+}
+
+impl Sweep {
+    /// (values, with an operating point, unstable).
+    pub fn counts(&self) -> (usize, usize, usize) {
+        let found = self.points.iter().filter(|p| !p.points.is_empty()).count();
+        let unstable = self.points.iter().filter(|p| p.summary().unstable).count();
+        (self.points.len(), found, unstable)
+    }
+}
+
+/// Sweep of model `M` over `param` on top of `base`, in order, with continuation.
+pub fn sweep<M: Model>(base: &M::Params, param: &Axis, progress: &dyn Progress) -> Result<Sweep> {
+    param.check::<M::Params>(Ref::Param)?;
+    progress.begin("sweep", param.len() as u64);
+    let mut w = Worker::<M>::default();
+    let mut points = Vec::with_capacity(param.len());
+    for (i, v) in param.values.iter().enumerate() {
+        let mut p = base.clone();
+        set_param(&mut p, &param.name, *v, msg![Ref::Param])?;
+        let g = w
+            .point(p, i > 0, Count::Full)
+            .map_err(|e| e.context(format!("{}={v}", param.name)))?;
+        points.push(g);
+        advance(progress, 1)?;
+    }
+    Ok(Sweep {
+        param: param.clone(),
+        points,
+    })
+}

@@ -1,0 +1,90 @@
+//! `squeal map` (and `squeal` with no arguments): a stability map over two parameters, by
+//! default the axes the model declares.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use serde_json::{json, Value};
+use squeal_analysis::{Ref, MAP_METHOD};
+use squeal_runtime::{AxisDefault, Model};
+
+use crate::cli::{GlobalArgs, MapArgs};
+use crate::commands::{finish, open, out_dir, plot_both, stamp, unit_of, write_out};
+use crate::error::{CliError, Names};
+use crate::output_dir::OutputDir;
+use crate::plot::stability_map::stability_map;
+use crate::progress::Bar;
+use crate::render::map::{map_csv, map_json, map_plot};
+use crate::spec::{parse_range, RangeSpec};
+use crate::stamp::json_text;
+
+/// The axis given to `flag`, else the one the model declares (`what` names it in the error).
+pub(crate) fn axis_or_default<M: Model>(
+    flag: &str,
+    given: Option<&str>,
+    default: Option<AxisDefault>,
+    what: &str,
+) -> Result<RangeSpec, CliError> {
+    match (given, default) {
+        (Some(text), _) => Ok(parse_range(flag, text)?),
+        (None, Some(d)) => Ok(RangeSpec::from_default(&d)),
+        (None, None) => Err(CliError::usage(format!(
+            "{flag}: model `{}` declares no default {what}; give {flag} NAME=START:STOP:COUNT",
+            M::NAME
+        ))),
+    }
+}
+
+/// `squeal map`. Returns the output directory.
+pub fn run<M: Model>(
+    global: &GlobalArgs,
+    args: &MapArgs,
+    out: &mut dyn Write,
+) -> Result<PathBuf, CliError> {
+    let declared = M::analysis().map;
+    let x = axis_or_default::<M>("--x", args.x.as_deref(), declared.map(|a| a[0]), "map axes")?;
+    let y = axis_or_default::<M>("--y", args.y.as_deref(), declared.map(|a| a[1]), "map axes")?;
+    let names = Names::default()
+        .with(Ref::X, x.to_string())
+        .with(Ref::Y, y.to_string());
+    let (xa, ya) = (x.to_axis(), y.to_axis());
+    squeal_analysis::map::check_axes::<M::Params>(&xa, &ya).map_err(|e| names.error(e))?;
+    let study = open::<M>(global)?;
+    let mut dir = OutputDir::create(&out_dir(&args.out, "map"))?;
+    let bar = Bar::new(global.quiet);
+    let map = study.map(&xa, &ya, &bar);
+    bar.finish();
+    let map = map.map_err(|e| names.error(e))?;
+    let counts = map.counts();
+    let (total, found, unstable) = counts;
+    if found == 0 {
+        return Err(CliError::analysis(format!(
+            "{}: no operating point found at any of the {total} grid points",
+            M::NAME
+        )));
+    }
+    let mut grid = json!({ "x": x.to_json(), "y": y.to_json() });
+    grid["method"] = Value::String(MAP_METHOD.to_string());
+    let stamp = stamp(&study).with_grid(grid);
+    dir.write_csv("map.csv", &stamp, &map_csv(&map))?;
+    let pd = map_plot(M::NAME, &map, &unit_of::<M::Params>);
+    dir.write_json("map.json", &stamp, &map_json(&pd, counts))?;
+    plot_both(&mut dir, "map", &pd, stability_map)?;
+    if args.json {
+        write_out(
+            out,
+            &json_text(&stamp.document(&json!({
+                "n_points": total,
+                "n_with_operating_point": found,
+                "n_unstable": unstable,
+                "out_dir": dir.target().display().to_string(),
+                "files": dir.files(),
+            }))?),
+        )?;
+    }
+    let summary = format!(
+        "{}: map of {x} × {y}: {total} grid points, {found} with an operating point, {unstable} unstable",
+        M::NAME
+    );
+    finish(global, args.json, out, dir, &summary)
+}

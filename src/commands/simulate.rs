@@ -1,0 +1,216 @@
+//! `squeal simulate`: one time history (streamed to time_history.csv), or an ensemble of them
+//! with `--ensemble`.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use serde_json::{json, Value};
+use squeal_analysis::simulate::columns::signal;
+use squeal_analysis::{Method, Ref, SimRequest, Start, MAX_GRID_POINTS};
+use squeal_runtime::Model;
+
+use crate::cli::{GlobalArgs, SimulateArgs};
+use crate::commands::{finish, open, out_dir, plot_both, stamp, unit_of, write_out};
+use crate::csv::CsvSink;
+use crate::error::{CliError, Names};
+use crate::output_dir::OutputDir;
+use crate::plot::ensemble::ensemble;
+use crate::plot::spectrum::spectrum;
+use crate::plot::time_history::time_history;
+use crate::plot::Axis;
+use crate::progress::Bar;
+use crate::render::ensemble::{ensemble_counts, ensemble_csv, ensemble_json, ensemble_plot};
+use crate::render::simulate::{
+    history_plot, spectrum_csv, spectrum_csv_limit, spectrum_plot, summary_json, summary_text,
+};
+use crate::spec::{parse_assignment, parse_range, RangeSpec};
+use crate::stamp::json_text;
+
+/// The start of `--perturb`, `--from-state` (read here) or `--mode-amplitude`.
+fn start(args: &SimulateArgs) -> Result<Start, CliError> {
+    if let Some(p) = &args.perturb {
+        let a = parse_assignment("--perturb", p)?;
+        return Ok(Start::Perturb {
+            name: a.name,
+            size: a.value,
+        });
+    }
+    if let Some(path) = &args.from_state {
+        return from_state(path);
+    }
+    Ok(Start::ModeAmplitude(args.mode_amplitude.unwrap_or(
+        squeal_analysis::simulate::DEFAULT_MODE_AMPLITUDE,
+    )))
+}
+
+/// `--from-state FILE.json`: a JSON object of state components.
+fn from_state(path: &Path) -> Result<Start, CliError> {
+    let origin = format!("--from-state `{}`", path.display());
+    let text = squeal_runtime::params::read_text_file(path, "state file")
+        .map_err(|e| CliError::input(format!("{origin}: {}", e.reason())))?;
+    let v: Value = serde_json::from_str(&text).map_err(|e| {
+        CliError::input(format!(
+            "{origin}: invalid JSON at line {}, column {}: {e}",
+            e.line(),
+            e.column()
+        ))
+    })?;
+    let Value::Object(map) = v else {
+        return Err(CliError::input(format!(
+            "{origin}: expected a JSON object {{\"name\": value, ...}}"
+        )));
+    };
+    let mut values = Vec::new();
+    for (k, x) in map {
+        let x = x
+            .as_f64()
+            .ok_or_else(|| CliError::input(format!("{origin}: `{k}` is {x}, expected a number")))?;
+        values.push((k, x));
+    }
+    Ok(Start::FromState { origin, values })
+}
+
+/// The analysis request of `squeal simulate`'s flags (reads `--from-state`), checked. Errors
+/// name the flag (usage/input errors, exit code 2).
+pub fn request(args: &SimulateArgs) -> Result<SimRequest, CliError> {
+    let method = match args.method.as_str() {
+        "rk4" => Method::Rk4,
+        "dopri" => Method::Dopri {
+            rtol: args.rtol,
+            atol: args.atol,
+        },
+        m => {
+            return Err(CliError::usage(format!(
+                "--method `{m}`: expected rk4 or dopri"
+            )))
+        }
+    };
+    let fit_window = match &args.fit_window {
+        None => None,
+        Some(w) => {
+            let bad = || CliError::usage(format!("--fit-window `{w}`: expected T0:T1 in s"));
+            let (a, b) = w.split_once(':').ok_or_else(bad)?;
+            let a: f64 = a.trim().parse().map_err(|_| bad())?;
+            let b: f64 = b.trim().parse().map_err(|_| bad())?;
+            Some((a, b))
+        }
+    };
+    let mut req = SimRequest::new(args.t_end, args.dt);
+    req.method = method;
+    req.every = args.every;
+    req.fit_window = fit_window;
+    req.outputs = (!args.output.is_empty()).then(|| args.output.clone());
+    req.start = start(args)?;
+    req.check()?;
+    Ok(req)
+}
+
+/// The grid stamp of a run: `t_end`, `dt`, `method` (and tolerances of DOPRI).
+fn grid(req: &SimRequest) -> Value {
+    let mut grid = json!({ "t_end": req.t_end, "dt": req.dt, "method": req.method.name() });
+    if let Method::Dopri { rtol, atol } = req.method {
+        grid["rtol"] = json!(rtol);
+        grid["atol"] = json!(atol);
+    }
+    grid
+}
+
+/// `squeal simulate`. A run stopped by a non-finite state still writes (and commits) its
+/// partial results, then fails with exit code 1.
+pub fn run<M: Model>(
+    global: &GlobalArgs,
+    args: &SimulateArgs,
+    out: &mut dyn Write,
+) -> Result<PathBuf, CliError> {
+    let req = request(args)?;
+    if let Some(e) = &args.ensemble {
+        let range = parse_range("--ensemble", e)?;
+        if range.count > MAX_GRID_POINTS {
+            return Err(CliError::usage(format!(
+                "--ensemble `{e}`: too many values (at most {MAX_GRID_POINTS})"
+            )));
+        }
+        return run_ensemble::<M>(global, args, &req, &range, out);
+    }
+    let study = open::<M>(global)?;
+    let names = Names::default();
+    let mut dir = OutputDir::create(&out_dir(&args.out, "simulate"))?;
+    let stamp = stamp(&study).with_grid(grid(&req));
+    let csv_path = dir.path_for("time_history.csv")?;
+    let file = std::fs::File::create(&csv_path)
+        .map_err(|e| CliError::io("cannot create", &csv_path, &e))?;
+    let mut sink = CsvSink::new(
+        std::io::BufWriter::with_capacity(1 << 16, file),
+        stamp.clone(),
+        csv_path.display().to_string(),
+    );
+    sink.echo_warnings = true;
+    let bar = Bar::new(global.quiet);
+    let sim = study.simulate(&req, &mut sink, &bar);
+    bar.finish();
+    let sim = sim.map_err(|e| names.error(e))?;
+    drop(sink);
+    let f_csv = spectrum_csv_limit(&sim);
+    dir.write_csv("spectrum.csv", &stamp, &spectrum_csv(&sim, f_csv))?;
+    let summary = summary_json(&sim, &names)?;
+    dir.write_json("simulate.json", &stamp, &summary)?;
+    if let Some(h) = history_plot(M::NAME, &sim, req.dt) {
+        plot_both(&mut dir, "time_history", &h, time_history)?;
+    }
+    if let Some(s) = spectrum_plot(M::NAME, &sim, f_csv) {
+        plot_both(&mut dir, "spectrum", &s, spectrum)?;
+    }
+    if args.json {
+        write_out(out, &json_text(&stamp.document(&summary)?))?;
+    }
+    let text = summary_text(M::NAME, &sim, req.dt);
+    let stopped = sim.summary.stopped.clone();
+    let path = finish(global, args.json, out, dir, &text)?;
+    match stopped {
+        Some(m) => Err(CliError::analysis(format!(
+            "{m} (partial results written to {}/)",
+            path.display()
+        ))),
+        None => Ok(path),
+    }
+}
+
+/// `squeal simulate --ensemble NAME=START:STOP:COUNT`.
+fn run_ensemble<M: Model>(
+    global: &GlobalArgs,
+    args: &SimulateArgs,
+    req: &SimRequest,
+    range: &RangeSpec,
+    out: &mut dyn Write,
+) -> Result<PathBuf, CliError> {
+    let study = open::<M>(global)?;
+    let names = Names::default().with(Ref::Ensemble, range.to_string());
+    let axis = range.to_axis();
+    axis.check::<M::Params>(Ref::Ensemble)
+        .map_err(|e| names.error(e))?;
+    let mut dir = OutputDir::create(&out_dir(&args.out, "simulate"))?;
+    let mut grid = grid(req);
+    grid["ensemble"] = range.to_json();
+    let stamp = stamp(&study).with_grid(grid);
+    let bar = Bar::new(global.quiet);
+    let ens = study.ensemble(req, &axis, &bar);
+    bar.finish();
+    let ens = ens.map_err(|e| names.error(e))?;
+    dir.write_csv("ensemble.csv", &stamp, &ensemble_csv(&ens))?;
+    let unit = unit_of::<M::Params>(&range.name);
+    let body = ensemble_json(&ens, &unit);
+    dir.write_json("ensemble.json", &stamp, &body)?;
+    let (_, sig_name, sig_unit) = signal::<M>()?;
+    let data = ensemble_plot(M::NAME, &ens, &unit, &Axis::new(sig_name, sig_unit));
+    plot_both(&mut dir, "ensemble", &data, ensemble)?;
+    if args.json {
+        write_out(out, &json_text(&stamp.document(&body)?))?;
+    }
+    let (failed, with_lc) = ensemble_counts(&ens);
+    let text = format!(
+        "{}: ensemble of {} runs over {range}: {with_lc} with a limit cycle, {failed} failed or stopped",
+        M::NAME,
+        range.count
+    );
+    finish(global, args.json, out, dir, &text)
+}

@@ -1,0 +1,81 @@
+//! `squeal sweep`: eigenvalues along one parameter (root locus), by default the sweep the model
+//! declares.
+
+use std::io::Write;
+use std::path::PathBuf;
+
+use serde_json::json;
+use squeal_analysis::Ref;
+use squeal_runtime::Model;
+
+use crate::cli::{GlobalArgs, SweepArgs};
+use crate::commands::map::axis_or_default;
+use crate::commands::{finish, open, out_dir, plot_both, stamp, unit_of, write_out};
+use crate::error::{CliError, Names};
+use crate::output_dir::OutputDir;
+use crate::plot::root_locus::root_locus;
+use crate::progress::Bar;
+use crate::render::sweep::{eigen_csv, locus_plot, sweep_csv, sweep_json};
+use crate::stamp::json_text;
+
+/// `squeal sweep`. Returns the output directory.
+pub fn run<M: Model>(
+    global: &GlobalArgs,
+    args: &SweepArgs,
+    out: &mut dyn Write,
+) -> Result<PathBuf, CliError> {
+    let param = axis_or_default::<M>(
+        "--param",
+        args.param.as_deref(),
+        M::analysis().sweep,
+        "sweep",
+    )?;
+    if let Some(f) = args.max_freq {
+        if !(f.is_finite() && f > 0.0) {
+            return Err(CliError::usage(format!(
+                "--max-freq `{f}`: expected a frequency > 0 (Hz)"
+            )));
+        }
+    }
+    let names = Names::default().with(Ref::Param, param.to_string());
+    let axis = param.to_axis();
+    axis.check::<M::Params>(Ref::Param)
+        .map_err(|e| names.error(e))?;
+    let study = open::<M>(global)?;
+    let mut dir = OutputDir::create(&out_dir(&args.out, "sweep"))?;
+    let bar = Bar::new(global.quiet);
+    let sweep = study.sweep(&axis, &bar);
+    bar.finish();
+    let sweep = sweep.map_err(|e| names.error(e))?;
+    let (n, found, unstable) = sweep.counts();
+    if found == 0 {
+        return Err(CliError::analysis(format!(
+            "{}: no operating point found at any of the {n} sweep values",
+            M::NAME
+        )));
+    }
+    let stamp = stamp(&study).with_grid(json!({ "param": param.to_json() }));
+    dir.write_csv("sweep.csv", &stamp, &sweep_csv(&sweep))?;
+    dir.write_csv("eigenvalues.csv", &stamp, &eigen_csv(&sweep))?;
+    let unit = unit_of::<M::Params>(&sweep.param.name);
+    dir.write_json("sweep.json", &stamp, &sweep_json(&sweep, &unit))?;
+    let locus = locus_plot(M::NAME, &sweep, &unit, args.max_freq);
+    plot_both(&mut dir, "root_locus", &locus, root_locus)?;
+    if args.json {
+        write_out(
+            out,
+            &json_text(&stamp.document(&json!({
+                "n_values": n,
+                "n_with_operating_point": found,
+                "n_unstable": unstable,
+                "out_dir": dir.target().display().to_string(),
+                "files": dir.files(),
+            }))?),
+        )?;
+    }
+    let summary = format!(
+        "{}: sweep of {param}: {n} values, {found} with an operating point, {unstable} unstable",
+        M::NAME
+    );
+    finish(global, args.json, out, dir, &summary)
+}

@@ -1,0 +1,258 @@
+//! CSV tables and streamed CSV rows.
+//!
+//! Comma separated, one header row of column names, then one row per record. Lines starting
+//! with `#` are comments: every CSV begins with the stamp as `# key: value` lines (values of
+//! `parameters` and `grid` are one-line JSON). Read them with e.g.
+//! `pandas.read_csv(path, comment="#")` or `numpy.genfromtxt(path, delimiter=",", names=True,
+//! comments="#")`. Numbers are written in Rust's shortest round-trip form; a missing or
+//! undefined value (e.g. the frequency where no operating point was found) is an empty field,
+//! never `NaN`.
+
+use std::io::{self, Write};
+
+use squeal_analysis::{Message, RowSink};
+
+use crate::error::{CliError, Names};
+use crate::stamp::Stamp;
+
+/// One CSV cell.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Cell {
+    /// A number; non-finite values are written as an empty field.
+    Num(f64),
+    /// An integer count or index.
+    Int(i64),
+    /// Text, quoted if it contains `,`, `"` or a line break.
+    Text(String),
+    /// An empty field (value undefined).
+    Empty,
+}
+
+impl From<f64> for Cell {
+    fn from(v: f64) -> Cell {
+        Cell::Num(v)
+    }
+}
+impl From<usize> for Cell {
+    fn from(v: usize) -> Cell {
+        Cell::Int(v as i64)
+    }
+}
+impl From<i64> for Cell {
+    fn from(v: i64) -> Cell {
+        Cell::Int(v)
+    }
+}
+impl From<bool> for Cell {
+    fn from(v: bool) -> Cell {
+        Cell::Int(v as i64)
+    }
+}
+impl From<&str> for Cell {
+    fn from(v: &str) -> Cell {
+        Cell::Text(v.to_string())
+    }
+}
+impl From<Option<f64>> for Cell {
+    fn from(v: Option<f64>) -> Cell {
+        v.map_or(Cell::Empty, Cell::Num)
+    }
+}
+
+/// Format a number for CSV: shortest round-trip decimal, exponent form for very large or small
+/// magnitudes; empty for NaN/±inf.
+pub fn format_number(v: f64) -> String {
+    if !v.is_finite() {
+        String::new()
+    } else if v == 0.0 {
+        "0".to_string()
+    } else if (1e-4..1e15).contains(&v.abs()) {
+        format!("{v}")
+    } else {
+        format!("{v:e}")
+    }
+}
+
+fn quote(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) || s.starts_with('#') {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// A table to be written as CSV.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct CsvTable {
+    pub header: Vec<String>,
+    pub rows: Vec<Vec<Cell>>,
+}
+
+impl CsvTable {
+    pub fn new<S: Into<String>>(header: impl IntoIterator<Item = S>) -> CsvTable {
+        CsvTable {
+            header: header.into_iter().map(Into::into).collect(),
+            rows: Vec::new(),
+        }
+    }
+
+    /// Append a row; it must have one cell per header column.
+    pub fn push(&mut self, row: Vec<Cell>) -> Result<(), CliError> {
+        if row.len() != self.header.len() {
+            return Err(CliError::output(format!(
+                "CSV row {} has {} fields, the header has {}",
+                self.rows.len() + 1,
+                row.len(),
+                self.header.len()
+            )));
+        }
+        self.rows.push(row);
+        Ok(())
+    }
+
+    /// Write the stamp comment lines, the header and all rows.
+    pub fn write_to(&self, w: &mut impl Write, stamp: &Stamp) -> io::Result<()> {
+        w.write_all(stamp.csv_comment_lines().as_bytes())?;
+        let header: Vec<String> = self.header.iter().map(|h| quote(h)).collect();
+        writeln!(w, "{}", header.join(","))?;
+        for row in &self.rows {
+            let cells: Vec<String> = row
+                .iter()
+                .map(|c| match c {
+                    Cell::Num(v) => format_number(*v),
+                    Cell::Int(i) => i.to_string(),
+                    Cell::Text(t) => quote(t),
+                    Cell::Empty => String::new(),
+                })
+                .collect();
+            writeln!(w, "{}", cells.join(","))?;
+        }
+        Ok(())
+    }
+
+    /// The CSV text (stamp, header, rows).
+    pub fn to_text(&self, stamp: &Stamp) -> String {
+        let mut buf = Vec::new();
+        self.write_to(&mut buf, stamp)
+            .expect("writing to a Vec cannot fail");
+        String::from_utf8(buf).expect("CSV text is UTF-8")
+    }
+}
+
+/// Streams time-history rows as CSV (stamp comment lines, header `t,<columns>`, one line per
+/// row) to a writer, in the format of [`CsvTable`]. `what` names the file in messages.
+pub struct CsvSink<W: Write> {
+    w: W,
+    stamp: Stamp,
+    what: String,
+    line: String,
+    /// Print warnings to stderr as `warning: …` when they arrive.
+    pub echo_warnings: bool,
+}
+
+impl<W: Write> CsvSink<W> {
+    pub fn new(w: W, stamp: Stamp, what: impl Into<String>) -> Self {
+        CsvSink {
+            w,
+            stamp,
+            what: what.into(),
+            line: String::new(),
+            echo_warnings: false,
+        }
+    }
+    fn err(&self, e: io::Error) -> squeal_analysis::Error {
+        squeal_analysis::Error::Output(format!("cannot write `{}`: {e}", self.what).into())
+    }
+}
+
+impl<W: Write> RowSink for CsvSink<W> {
+    fn begin(&mut self, columns: &[(String, String)]) -> squeal_analysis::Result<()> {
+        let mut head = self.stamp.csv_comment_lines();
+        head.push('t');
+        for (name, _) in columns {
+            head.push(',');
+            head.push_str(name);
+        }
+        head.push('\n');
+        self.w.write_all(head.as_bytes()).map_err(|e| self.err(e))
+    }
+    fn row(&mut self, t: f64, values: &[f64]) -> squeal_analysis::Result<()> {
+        self.line.clear();
+        self.line.push_str(&format_number(t));
+        for v in values {
+            self.line.push(',');
+            self.line.push_str(&format_number(*v));
+        }
+        self.line.push('\n');
+        let r = self.w.write_all(self.line.as_bytes());
+        r.map_err(|e| self.err(e))
+    }
+    fn finish(&mut self) -> squeal_analysis::Result<()> {
+        self.w.flush().map_err(|e| self.err(e))
+    }
+    fn warn(&mut self, message: &Message) {
+        if self.echo_warnings {
+            eprintln!("warning: {}", Names::default().message(message));
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::stamp::test_stamp as stamp;
+
+    #[test]
+    fn csv_has_stamp_comments_header_and_rows() {
+        let mut t = CsvTable::new(["P_net", "max_real", "n", "note"]);
+        t.push(vec![
+            100.0.into(),
+            f64::NAN.into(),
+            2usize.into(),
+            "a,b".into(),
+        ])
+        .unwrap();
+        t.push(vec![1e-7.into(), (-3.5).into(), Cell::Empty, "x".into()])
+            .unwrap();
+        assert!(t.push(vec![1.0.into()]).is_err());
+        let text = t.to_text(&stamp());
+        let lines: Vec<&str> = text.lines().collect();
+        assert_eq!(lines[0], "# model: single_wheel");
+        assert_eq!(
+            lines[1],
+            format!("# software: squeal {}", env!("CARGO_PKG_VERSION"))
+        );
+        assert_eq!(lines[2], r#"# parameters: {"P_net":300.0,"mu_brk":0.4}"#);
+        assert_eq!(lines[3], r#"# grid: {"x":{"name":"P_net"}}"#);
+        assert_eq!(lines[4], "P_net,max_real,n,note");
+        assert_eq!(lines[5], "100,,2,\"a,b\"");
+        assert_eq!(lines[6], "1e-7,-3.5,,x");
+        assert_eq!(lines.len(), 7);
+    }
+
+    #[test]
+    fn numbers_round_trip() {
+        for v in [0.1, 1.0 / 3.0, 12345.678, 6.02e23, -1.5e-9, 2999.9999999] {
+            assert_eq!(format_number(v).parse::<f64>().unwrap(), v);
+        }
+        assert_eq!(format_number(f64::INFINITY), "");
+    }
+
+    #[test]
+    fn csv_sink_streams_the_stamp_header_and_rows() {
+        let stamp = Stamp::new("m", [("a", 1.0)]);
+        let mut buf = Vec::new();
+        {
+            let mut sink = CsvSink::new(&mut buf, stamp, "x.csv");
+            sink.begin(&[("q".into(), "in".into()), ("F".into(), "lb".into())])
+                .unwrap();
+            sink.row(0.0, &[1.5, -2e-7]).unwrap();
+            sink.row(1e-5, &[f64::NAN, 3.0]).unwrap();
+            sink.finish().unwrap();
+        }
+        let text = String::from_utf8(buf).unwrap();
+        let lines: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
+        assert!(text.starts_with("# model: m\n"));
+        assert_eq!(lines, ["t,q,F", "0,1.5,-2e-7", "1e-5,,3"]);
+    }
+}

@@ -1,0 +1,147 @@
+//! `squeal simulate` (one time history): the simulate.json body, spectrum.csv, the summary
+//! text and the data of the time-history and spectrum figures.
+
+use serde_json::{json, Value};
+use squeal_analysis::Simulation;
+
+use crate::csv::CsvTable;
+use crate::error::{CliError, Names};
+use crate::plot::spectrum::Spectrum;
+use crate::plot::time_history::TimeHistory;
+use crate::plot::Axis;
+use crate::render::point::named_values;
+
+/// The simulate.json body (also `simulate --json`): the summary's fields plus
+/// `spectrum_signal`, `method`, `start`, `columns`, `initial_state` and `warnings`.
+pub fn summary_json(sim: &Simulation, names: &Names) -> Result<Value, CliError> {
+    let mut j = serde_json::to_value(&sim.summary)
+        .map_err(|e| CliError::output(format!("cannot serialize the summary: {e}")))?;
+    j["spectrum_signal"] = json!(sim.spectrum.signal);
+    j["method"] = json!(sim.method);
+    j["start"] = serde_json::to_value(&sim.start)
+        .map_err(|e| CliError::output(format!("cannot serialize the start: {e}")))?;
+    j["columns"] = json!(sim.columns.iter().map(|c| &c.0).collect::<Vec<_>>());
+    j["initial_state"] = named_values(&sim.initial_state);
+    j["warnings"] = json!(sim
+        .warnings
+        .iter()
+        .map(|w| names.message(w))
+        .collect::<Vec<_>>());
+    Ok(j)
+}
+
+/// The highest frequency of spectrum.csv (Hz): twice the highest natural frequency, at most the
+/// Nyquist frequency.
+pub fn spectrum_csv_limit(sim: &Simulation) -> f64 {
+    let nyquist = sim.spectrum.freq_hz.last().copied().unwrap_or(0.0);
+    let f = sim.summary.max_natural_freq_hz;
+    if f.is_finite() {
+        (2.0 * f).min(nyquist)
+    } else {
+        nyquist
+    }
+}
+
+/// spectrum.csv: `freq_hz, amplitude` for the bins up to `f_max` Hz.
+pub fn spectrum_csv(sim: &Simulation, f_max: f64) -> CsvTable {
+    let mut t = CsvTable::new(["freq_hz", "amplitude"]);
+    for (f, a) in sim.spectrum.freq_hz.iter().zip(&sim.spectrum.amplitude) {
+        if *f > f_max {
+            break;
+        }
+        t.push(vec![(*f).into(), (*a).into()])
+            .expect("row matches header");
+    }
+    t
+}
+
+/// "RK4" or "Dormand–Prince 5(4)".
+pub fn method_text(method: &str) -> &'static str {
+    if method == "dopri" {
+        "Dormand–Prince 5(4)"
+    } else {
+        "RK4"
+    }
+}
+
+/// The time-history figure, if there are at least two plotted samples.
+pub fn history_plot(model: &str, sim: &Simulation, dt: f64) -> Option<TimeHistory> {
+    (sim.t.len() >= 2 && !sim.series.is_empty()).then(|| TimeHistory {
+        title: format!(
+            "{model}: time history ({}, dt = {dt} s){}",
+            method_text(sim.method),
+            if sim.summary.stopped.is_some() {
+                " — stopped: non-finite state"
+            } else {
+                ""
+            }
+        ),
+        t: sim.t.clone(),
+        series: sim.series.clone(),
+    })
+}
+
+/// The spectrum figure up to max(4 × the dominant frequency, 500 Hz) (at most `f_max`), if at
+/// least two bins lie below.
+pub fn spectrum_plot(model: &str, sim: &Simulation, f_max: f64) -> Option<Spectrum> {
+    let sm = &sim.summary;
+    let f_plot = if sm.dominant_freq_hz.is_finite() {
+        (4.0 * sm.dominant_freq_hz).max(500.0).min(f_max)
+    } else {
+        f_max
+    };
+    let n = sim.spectrum.freq_hz.partition_point(|f| *f <= f_plot);
+    (n >= 2).then(|| Spectrum {
+        title: format!(
+            "{model}: spectrum of {} (Hann window, 0 – {:.3} s)",
+            sim.spectrum.signal, sm.t_reached
+        ),
+        freq_hz: sim.spectrum.freq_hz[..n].to_vec(),
+        amplitude: sim.spectrum.amplitude[..n].to_vec(),
+        amplitude_label: Axis::new(
+            format!("{} amplitude", sim.spectrum.signal),
+            sim.spectrum.unit.clone(),
+        )
+        .label(),
+        peak_hz: sm
+            .dominant_freq_hz
+            .is_finite()
+            .then_some(sm.dominant_freq_hz),
+    })
+}
+
+/// The summary printed on stdout.
+pub fn summary_text(model: &str, sim: &Simulation, dt: f64) -> String {
+    let sm = &sim.summary;
+    let unit = &sim.spectrum.unit;
+    let lc = match &sm.limit_cycle {
+        Some(c) => format!(
+            "amplitude {:.4e} {unit} at {:.3} Hz about {:.6e} (settled at {:.3} s)",
+            c.amplitude, c.freq_hz, c.mean, c.t_settled
+        ),
+        None => "none".to_string(),
+    };
+    format!(
+        "{model}: simulated {} s with {}, dt = {dt} s ({} steps, {} rows)\n  \
+         growth rate          {:+.4} 1/s (linearized: {:+.4} 1/s)\n  \
+         dominant frequency   {:.3} Hz (linearized: {:.3} Hz)\n  \
+         {:<20} {:.4e} {unit}\n  \
+         limit cycle          {lc}\n  \
+         rim separation       {}{}",
+        sm.t_reached,
+        method_text(sim.method),
+        sm.steps,
+        sm.rows,
+        sm.growth_rate,
+        sm.linear_growth_rate,
+        sm.dominant_freq_hz,
+        sm.linear_freq_hz,
+        format!("{} amplitude", sim.spectrum.signal),
+        sm.signal_amplitude,
+        sm.rim_separation
+            .map_or("none".to_string(), |t| format!("at t = {t:.6} s")),
+        sm.stopped
+            .as_ref()
+            .map_or(String::new(), |m| format!("\n  STOPPED: {m}")),
+    )
+}

@@ -1,0 +1,418 @@
+//! The command line in process: each command end to end on the one-DOF negative_damping model
+//! (fast, with a closed-form eigenvalue, paper Eqs. 1–2) and the checks that stop bad input
+//! before any analysis runs, on single_wheel.
+
+use std::path::PathBuf;
+
+use clap::Parser;
+use serde_json::Value;
+
+use crate::main_with;
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("squeal-cmd-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// Run `squeal ARGS -q` in process: (exit code, stdout).
+fn run(args: &[&str]) -> (i32, String) {
+    let all = ["squeal", "-q"]
+        .into_iter()
+        .chain(args.iter().copied())
+        .map(std::ffi::OsString::from);
+    let mut out = Vec::new();
+    let code = main_with(all, &mut out);
+    (code, String::from_utf8(out).unwrap())
+}
+
+/// The error of a failing command line, as `main` prints it (without `error: `).
+fn error(args: &[&str]) -> (i32, String) {
+    let cli =
+        crate::cli::Cli::try_parse_from(std::iter::once("squeal").chain(args.iter().copied()))
+            .unwrap();
+    let e = crate::run(&cli, &mut Vec::new()).unwrap_err();
+    (e.exit_code(), e.to_string())
+}
+
+fn data_lines(csv: &str) -> Vec<&str> {
+    csv.lines().filter(|l| !l.starts_with('#')).collect()
+}
+
+/// Re λ of the negative-damping model (Eqs. 1–2, underdamped).
+fn nd_growth(p_net: f64, mu_nd: f64, c_theta: f64) -> f64 {
+    let (ro, ri): (f64, f64) = (9.5, 5.5);
+    let r_eff = 2.0 / 3.0 * (ro.powi(3) - ri.powi(3)) / (ro.powi(2) - ri.powi(2));
+    (-c_theta + 2.0 * 4.0 * mu_nd * 20.0 * p_net * r_eff) / (2.0 * 15.5)
+}
+
+#[test]
+fn map_writes_csv_json_and_plots() {
+    let root = scratch("map");
+    let out = root.join("m");
+    let (code, text) = run(&[
+        "map",
+        "--model",
+        "negative_damping",
+        "--x",
+        "P_net=100:3000:12",
+        "--y",
+        "mu_nd=0:0.0015:9",
+        "--set",
+        "C_theta=900",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{text}");
+    assert!(
+        text.contains("108 grid points, 108 with an operating point"),
+        "{text}"
+    );
+    assert!(
+        text.contains(&format!("wrote 4 files to {}/", out.display())),
+        "{text}"
+    );
+    let csv = std::fs::read_to_string(out.join("map.csv")).unwrap();
+    assert!(csv.starts_with("# model: negative_damping\n# software: squeal "));
+    assert!(
+        csv.contains(r#""C_theta":900.0"#),
+        "stamp has the --set value"
+    );
+    let rows = data_lines(&csv);
+    assert_eq!(
+        rows[0],
+        "P_net,mu_nd,n_operating_points,max_real,freq_hz,damping_ratio,unstable,max_residual,family"
+    );
+    assert_eq!(rows.len(), 1 + 108);
+    for r in &rows[1..] {
+        let f: Vec<f64> = r.split(',').take(4).map(|v| v.parse().unwrap()).collect();
+        let expect = nd_growth(f[0], f[1], 900.0);
+        assert!(
+            (f[3] - expect).abs() < 1e-9 * (1.0 + expect.abs()),
+            "{r}: {expect}"
+        );
+        assert_eq!(
+            r.split(',').nth(6),
+            Some(if expect > 1e-6 { "1" } else { "0" }),
+            "{r}"
+        );
+    }
+    let j: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("map.json")).unwrap()).unwrap();
+    assert_eq!(j["model"], "negative_damping");
+    assert_eq!(j["grid"]["x"]["count"], 12);
+    assert_eq!(j["parameters"]["C_theta"], 900.0);
+    assert_eq!(j["max_real"].as_array().unwrap().len(), 9);
+    assert!(!j["stability_boundary"].as_array().unwrap().is_empty());
+    for f in ["map.png", "map.svg", crate::output_dir::MARKER_FILE] {
+        assert!(out.join(f).is_file(), "{f}");
+    }
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
+#[test]
+fn map_over_the_axes_the_model_declares() {
+    // negative_damping declares P_net × mu_nd (not the single wheel's P_net × mu_brk).
+    let root = scratch("declared");
+    let out = root.join("m");
+    let (code, text) = run(&[
+        "--model",
+        "negative_damping",
+        "map",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{text}");
+    assert!(
+        text.contains("map of P_net=100:3000:59 × mu_nd=0:0.0015:31"),
+        "{text}"
+    );
+    let csv = std::fs::read_to_string(out.join("map.csv")).unwrap();
+    assert!(data_lines(&csv)[0].starts_with("P_net,mu_nd,"));
+    assert_eq!(data_lines(&csv).len(), 1 + 59 * 31);
+    // One axis given, the other the model's.
+    let (code, text) = run(&[
+        "map",
+        "--model",
+        "negative_damping",
+        "--x",
+        "C_theta=500:900:3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{text}");
+    assert!(
+        text.contains("C_theta=500:900:3 × mu_nd=0:0.0015:31"),
+        "{text}"
+    );
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
+#[test]
+fn failed_map_leaves_no_output() {
+    let root = scratch("mapfail");
+    let out = root.join("m");
+    // The last column has P_net < 0: invalid after the first points were computed.
+    let (code, _) = run(&[
+        "map",
+        "--model",
+        "negative_damping",
+        "--x",
+        "P_net=3000:-100:5",
+        "--y",
+        "mu_nd=0:0.001:3",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 2);
+    assert_eq!(
+        std::fs::read_dir(&root).unwrap().count(),
+        0,
+        "nothing left behind"
+    );
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
+#[test]
+fn input_and_usage_errors() {
+    let cases: &[(&[&str], i32, &str)] = &[
+        (
+            &["map", "--x", "P_net=100:3000"],
+            2,
+            "--x `P_net=100:3000`: expected NAME=START:STOP:COUNT, got 2 fields after `=`",
+        ),
+        (
+            &["map", "--x", "P_nt=1:2:3"],
+            2,
+            "--x `P_nt=1:2:3`: the model has no parameter `P_nt`; did you mean `P_net`?",
+        ),
+        (
+            &["map", "--x", "P_net=1:2:3", "--y", "P_net=1:2:3"],
+            2,
+            "--x `P_net=1:2:3` and --y `P_net=1:2:3` sweep the same parameter; choose two different ones",
+        ),
+        (
+            &["map", "--x", "P_net=1:2:2000", "--y", "mu_brk=1:2:2000"],
+            2,
+            "--x `P_net=1:2:2000` × --y `mu_brk=1:2:2000`: grid too large (at most 1000000 points)",
+        ),
+        (
+            &["point", "--set", "mu_brk"],
+            2,
+            "--set `mu_brk`: expected name=value (no `=` found)",
+        ),
+        (
+            &["point", "--set", "mu=0.3"],
+            2,
+            "--set `mu=0.3`: the model has no parameter `mu`",
+        ),
+        (
+            &["point", "--set", "zzzzzz=1"],
+            2,
+            "(`squeal params` lists them)",
+        ),
+        (&["point", "--set", "P_net=-5"], 2, "invalid parameters: "),
+        (
+            &["point", "--params", "/nonexistent/p.toml"],
+            2,
+            "--params `/nonexistent/p.toml`",
+        ),
+        (
+            &["simulate", "--dt", "0"],
+            2,
+            "--dt `0`: expected a time step > 0 (s)",
+        ),
+        (
+            &["simulate", "--t-end", "1", "--dt", "2"],
+            2,
+            "--dt `2` is longer than --t-end `1`",
+        ),
+        (
+            &["simulate", "--t-end", "1e9", "--dt", "1e-6"],
+            2,
+            "steps is more than the limit",
+        ),
+        (
+            &["simulate", "--ensemble", "P_nett=1:2:3"],
+            2,
+            "--ensemble `P_nett=1:2:3`: the model has no parameter `P_nett`; did you mean `P_net`?",
+        ),
+        (
+            &["sweep", "--param", "K3=1:2:0"],
+            2,
+            "COUNT must be an integer ≥ 1, got 0",
+        ),
+        (&["modes", "--count", "0"], 2, "--count `0`"),
+        (
+            &["point", "--model", "single_whel"],
+            2,
+            "--model `single_whel`: no such model; did you mean `single_wheel`? (available: single_wheel, negative_damping, wheel_pair)",
+        ),
+        (
+            &["params", "negative_dampin"],
+            2,
+            "did you mean `negative_damping`?",
+        ),
+    ];
+    for (args, code, msg) in cases {
+        let (c, e) = error(args);
+        assert_eq!(c, *code, "{args:?}: {e}");
+        assert!(e.contains(msg), "{args:?}: {e}");
+        assert!(!e.contains('\n'));
+    }
+}
+
+#[test]
+fn point_json_contract() {
+    let (code, text) = run(&[
+        "point",
+        "--model",
+        "negative_damping",
+        "--json",
+        "--set",
+        "P_net=3000",
+    ]);
+    assert_eq!(code, 0);
+    let j: Value = serde_json::from_str(&text).unwrap();
+    assert_eq!(j["software"], crate::stamp::software_id());
+    assert_eq!(j["parameters"]["P_net"], 3000.0);
+    let op = &j["operating_points"][0];
+    assert!(op["state"]["theta"].as_f64().unwrap() > 0.0);
+    assert_eq!(op["stable"], false, "unstable at 3000 psi");
+    assert_eq!(op["primary"], true);
+    let e = &op["eigenvalues"][0];
+    let expect = nd_growth(3000.0, 6.9e-4, 850.0);
+    assert!((e["re"].as_f64().unwrap() - expect).abs() < 1e-9 * expect);
+    assert!(e["im"].is_f64() && e["damping_ratio"].as_f64().unwrap() < 0.0);
+    let (code, text) = run(&["point", "--model", "negative_damping"]);
+    assert_eq!(code, 0);
+    assert!(
+        text.contains("negative_damping: 1 operating point") && text.contains("stable"),
+        "{text}"
+    );
+}
+
+#[test]
+fn sweep_modes_simulate_outputs() {
+    let root = scratch("others");
+    let o = |n: &str| root.join(n).to_str().unwrap().to_string();
+    let nd = ["--model", "negative_damping"];
+    let with =
+        |args: &[&str]| -> Vec<String> { args.iter().chain(&nd).map(|s| s.to_string()).collect() };
+    let argv = with(&["sweep", "--param", "P_net=100:3000:15", "--out", &o("sw")]);
+    let (code, _) = run(&argv.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 0);
+    let csv = std::fs::read_to_string(root.join("sw/sweep.csv")).unwrap();
+    assert_eq!(data_lines(&csv).len(), 16);
+    let ev = std::fs::read_to_string(root.join("sw/eigenvalues.csv")).unwrap();
+    assert_eq!(data_lines(&ev).len(), 1 + 15, "one pair per value");
+    assert!(root.join("sw/root_locus.png").is_file() && root.join("sw/root_locus.svg").is_file());
+
+    let argv = with(&["modes", "--out", &o("md"), "--json"]);
+    let (code, text) = run(&argv.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 0);
+    let j: Value = serde_json::from_str(&text).unwrap();
+    let modes = j["operating_points"][0]["modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 1, "the one oscillatory mode with im > 0");
+    let shape = &modes[0]["shape"][0];
+    assert!(
+        (shape["amplitude"].as_f64().unwrap() - 1.0).abs() < 1e-12,
+        "{shape}"
+    );
+    assert!(shape["phase_deg"].as_f64().unwrap().abs() < 1e-9, "{shape}");
+    assert_eq!(modes[0]["dominant_dofs"][0], "theta");
+    assert!(modes[0]["family"].is_null());
+    assert!(root.join("md/mode_01.png").is_file());
+    let mc = std::fs::read_to_string(root.join("md/modes.csv")).unwrap();
+    assert!(data_lines(&mc)[0].ends_with("theta_amp,theta_phase_deg"));
+
+    let argv = with(&[
+        "simulate",
+        "--t-end",
+        "0.2",
+        "--dt",
+        "1e-4",
+        "--set",
+        "P_net=3000",
+        "--json",
+        "--out",
+        &o("sim"),
+    ]);
+    let (code, text) = run(&argv.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 0, "{text}");
+    let j: Value = serde_json::from_str(&text).unwrap();
+    for k in ["growth_rate", "dominant_freq_hz", "rod_load_amplitude"] {
+        assert!(!j[k].is_null(), "{k}");
+    }
+    assert_eq!(
+        j["spectrum_signal"], "theta",
+        "the signal the model declares"
+    );
+    let expect = nd_growth(3000.0, 6.9e-4, 850.0);
+    let g = j["growth_rate"].as_f64().unwrap();
+    assert!(
+        (g - expect).abs() < 0.05 * expect,
+        "growth {g} vs Re λ {expect}"
+    );
+    assert!(j["rim_separation"].is_null() && j["stopped"].is_null());
+    assert_eq!(j["grid"]["dt"], 1e-4);
+    let th = std::fs::read_to_string(root.join("sim/time_history.csv")).unwrap();
+    assert_eq!(data_lines(&th)[0], "t,theta,r_eff,K_theta,mu_brk,T");
+    assert_eq!(data_lines(&th).len(), 1 + 2001);
+    for f in [
+        "time_history.png",
+        "time_history.svg",
+        "spectrum.png",
+        "spectrum.svg",
+        "spectrum.csv",
+        "simulate.json",
+    ] {
+        assert!(root.join("sim").join(f).is_file(), "{f}");
+    }
+    std::fs::remove_dir_all(&root).unwrap();
+}
+
+#[test]
+fn models_and_params_listing() {
+    let (code, text) = run(&["models"]);
+    assert_eq!(code, 0);
+    for m in ["single_wheel", "negative_damping", "wheel_pair"] {
+        assert!(text.contains(m), "{text}");
+    }
+    let (code, text) = run(&["params", "negative_damping"]);
+    assert_eq!(code, 0);
+    assert!(text.contains("mu_nd") && text.contains("s/rad"), "{text}");
+    let (code, text) = run(&["params", "--toml", "--model", "negative_damping"]);
+    assert_eq!(code, 0);
+    assert_eq!(
+        Some(text.as_str()),
+        <squeal_models::NegativeDamping as squeal_runtime::Model>::default_toml()
+    );
+}
+
+#[test]
+fn main_with_exit_codes() {
+    let args = |v: &[&str]| v.iter().map(std::ffi::OsString::from).collect::<Vec<_>>();
+    let mut out = Vec::new();
+    assert_eq!(main_with(args(&["squeal", "--help"]), &mut out), 0);
+    assert!(String::from_utf8(out).unwrap().contains("Exit codes"));
+    assert_eq!(
+        main_with(args(&["squeal", "map", "--bogus"]), &mut Vec::new()),
+        2
+    );
+    assert_eq!(
+        main_with(
+            args(&["squeal", "point", "--model", "nope"]),
+            &mut Vec::new()
+        ),
+        2
+    );
+    let e =
+        crate::error::from_clap(&crate::cli::Cli::try_parse_from(["squeal", "mapp"]).unwrap_err());
+    assert!(
+        e.to_string().starts_with("unrecognized subcommand 'mapp'"),
+        "{e}"
+    );
+    assert!(!e.to_string().contains('\n'));
+}
