@@ -15,38 +15,34 @@ pub trait ModelVisitor {
     fn visit<M: squeal_runtime::Model>(self) -> Self::Output;
 }
 
-/// Every model of this crate: `(name, one-line description)`.
-pub const MODELS: &[(&str, &str)] = &[
-    (
-        <SingleWheel as squeal_runtime::Model>::NAME,
-        <SingleWheel as squeal_runtime::Model>::DOC,
-    ),
-    (
-        <NegativeDamping as squeal_runtime::Model>::NAME,
-        <NegativeDamping as squeal_runtime::Model>::DOC,
-    ),
-    (
-        <WheelPair as squeal_runtime::Model>::NAME,
-        <WheelPair as squeal_runtime::Model>::DOC,
-    ),
-];
+/// The registry: [`MODELS`] and [`with_model`] for the listed model types, in listing order.
+macro_rules! registry {
+    ($($model:ty),+ $(,)?) => {
+        /// Every model of this crate: `(name, one-line description)`, in listing order.
+        pub const MODELS: &[(&str, &str)] = &[$((
+            <$model as squeal_runtime::Model>::NAME,
+            <$model as squeal_runtime::Model>::DOC,
+        )),+];
+
+        /// Run `v` with the model called `name`; `None` if there is no such model (see
+        /// [`MODELS`]).
+        pub fn with_model<V: ModelVisitor>(name: &str, v: V) -> Option<V::Output> {
+            $(
+                if name == <$model as squeal_runtime::Model>::NAME {
+                    return Some(v.visit::<$model>());
+                }
+            )+
+            None
+        }
+    };
+}
+
+// Adding a model to squeal (the CLI, the benchmarks' and tests' loops over every model) is
+// adding its type here.
+registry!(SingleWheel, NegativeDamping, WheelPair);
 
 /// The model used when none is named.
 pub const DEFAULT_MODEL: &str = "single_wheel";
-
-/// Run `v` with the model called `name`; `None` if there is no such model (see [`MODELS`]).
-pub fn with_model<V: ModelVisitor>(name: &str, v: V) -> Option<V::Output> {
-    use squeal_runtime::Model;
-    if name == SingleWheel::NAME {
-        Some(v.visit::<SingleWheel>())
-    } else if name == NegativeDamping::NAME {
-        Some(v.visit::<NegativeDamping>())
-    } else if name == WheelPair::NAME {
-        Some(v.visit::<WheelPair>())
-    } else {
-        None
-    }
-}
 
 /// Every model's instance names, `(model, instances)` (empty for a plain model): the
 /// parameter-file loader's [`squeal_runtime::params::Catalog`], so that a table named after an
@@ -408,7 +404,7 @@ mod tests {
                 .unwrap()
         };
         let o = |name: &str| out[idx(name)];
-        let f_rod = p.K_rod * (p.R_e * q[2] - p.d_e * q[1] + q[5] - q[7]); // Eq. 16 (ERRATA)
+        let f_rod = p.K_rod * (p.R_e * q[2] - p.d_e * q[1] + q[5] - q[7]); // Eq. 16 (docs/errata.md E6)
         assert!((o("F_rod") - f_rod).abs() < 1e-9 * f_rod.abs());
         let slip = ((p.v - v[5]) - s[16] * p.R_r) / (p.v - v[5]); // Eq. 17
         assert!((o("S") - slip).abs() < 1e-14);

@@ -5,10 +5,11 @@
 //! Run: `CARGO_TARGET_DIR=… cargo bench -p squeal-runtime --bench step`
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
+use squeal_runtime::eigen::EigenWorkspace;
 use squeal_runtime::equilibrium::{EquilibriumSolver, NewtonOptions};
 use squeal_runtime::integrate::Rk4Buffers;
 use squeal_runtime::jacobian::Workspace;
-use squeal_runtime::modal::{Analyzer, Shapes};
+use squeal_runtime::linearize::state_matrix_into;
 use squeal_runtime::Regime;
 use squeal_testkit::models::{Chain8, Chain8Params};
 
@@ -43,22 +44,26 @@ fn bench(c: &mut Criterion) {
             black_box(jac[0])
         })
     });
-    let mut an = Analyzer::<Chain8>::new();
+    // State matrix (Eq. 39) and all its eigenvalues; the spectral radius from them.
+    let mut eig = EigenWorkspace::new(17);
+    let mut a = vec![0.0; 17 * 17];
+    let mut spectrum = |ws: &mut Workspace<Chain8>, state: &[f64]| -> f64 {
+        state_matrix_into(ws, state, &mut a).unwrap();
+        eig.eigenvalues(&a, 17)
+            .unwrap()
+            .iter()
+            .map(|z| z.norm())
+            .fold(0.0, f64::max)
+    };
     g.bench_function("state_matrix_and_eigenvalues", |b| {
-        b.iter(|| {
-            let ma = an
-                .analyze_state(&mut ws, black_box(&op.state), Shapes::None)
-                .unwrap();
-            black_box(ma.spectral_radius)
-        })
+        b.iter(|| black_box(spectrum(&mut ws, black_box(&op.state))))
     });
     g.bench_function("newton_warm_start_plus_modes", |b| {
         b.iter(|| {
             let o = solver
                 .solve_from(black_box(&op.state), &NewtonOptions::default())
                 .unwrap();
-            let ma = an.analyze_state(&mut ws, &o.state, Shapes::None).unwrap();
-            black_box(ma.spectral_radius)
+            black_box(spectrum(&mut ws, &o.state))
         })
     });
     g.finish();

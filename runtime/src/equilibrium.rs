@@ -36,14 +36,8 @@
 //! the full step (a merit line search on ‖μ r‖ stalls in the valleys deflation creates); the
 //! iteration count stays bounded. Roots are deduplicated.
 //!
-//! **Primary operating point** ([`select_primary`], ERRATA.md "Operating points": compressive
-//! contact everywhere on the annulus, smallest |b|, smallest slip S). Generically the runtime
-//! ranks by (1) compressive contact (`Model::min_contact_compression ≥ 0`, or no contacts);
-//! (2) smallest relative deviation of the first-order states from the nominal state
-//! (`Model::initial_state`; for the single-wheel model Ω_w = v/R_r, i.e. smallest |S|);
-//! (3) the point reached from the nominal guess; (4) smallest scaled deviation of `q` from
-//! nominal (the nominal has zero tilt, so this favours small |b|).
-//! [`select_primary_by`] takes a caller-supplied key instead (e.g. |b| from the model outputs).
+//! Which of the points found is the *primary* one is an analysis decision, not the solver's:
+//! `squeal_analysis::operating_point::primary_index` (docs/conventions.md, "Operating points").
 
 use crate::jacobian::{expand_unknowns, EvalError, Workspace};
 use crate::lu::{lu_factor, lu_solve};
@@ -717,73 +711,4 @@ pub fn first_order_starts<M: Model>(
         }
     }
     out
-}
-
-/// Index of the primary operating point (see module docs): compressive first, then smallest
-/// relative first-order deviation from `nominal`, then reached from start 0, then smallest
-/// scaled `q` deviation from `nominal`. `None` for an empty slice.
-pub fn select_primary<M: Model>(points: &[OperatingPoint], nominal: &[f64]) -> Option<usize> {
-    let n2 = M::N2;
-    let zdev = |p: &OperatingPoint| -> f64 {
-        (0..M::N1)
-            .map(|k| {
-                let (z, z0) = (p.state[2 * n2 + k], nominal[2 * n2 + k]);
-                (z - z0).abs() / z0.abs().max(1e-12)
-            })
-            .fold(0.0, f64::max)
-    };
-    // q scale per DOF: largest |q_i| among the points (so the deviation is dimensionless).
-    let qscale: Vec<f64> = (0..n2)
-        .map(|i| {
-            points
-                .iter()
-                .map(|p| (p.state[i] - nominal[i]).abs())
-                .fold(0.0, f64::max)
-                .max(f64::MIN_POSITIVE)
-        })
-        .collect();
-    let qdev = |p: &OperatingPoint| -> f64 {
-        (0..n2)
-            .map(|i| ((p.state[i] - nominal[i]) / qscale[i]).powi(2))
-            .sum::<f64>()
-    };
-    let rel_eq = |a: f64, b: f64| (a - b).abs() <= 1e-9 * a.abs().max(b.abs()).max(1e-300);
-    let mut best: Option<usize> = None;
-    for (i, p) in points.iter().enumerate() {
-        let Some(b) = best else {
-            best = Some(i);
-            continue;
-        };
-        let q = &points[b];
-        let better = if p.compressive != q.compressive {
-            p.compressive
-        } else if !rel_eq(zdev(p), zdev(q)) {
-            zdev(p) < zdev(q)
-        } else if (p.start_index == 0) != (q.start_index == 0) {
-            p.start_index == 0
-        } else {
-            qdev(p) < qdev(q)
-        };
-        if better {
-            best = Some(i);
-        }
-    }
-    best
-}
-
-/// Index of the point with compressive contact and the smallest `key` (e.g. |b| or |S| computed
-/// by the caller from `Model::outputs`); non-compressive points only if no point is compressive.
-pub fn select_primary_by(
-    points: &[OperatingPoint],
-    key: impl Fn(&OperatingPoint) -> f64,
-) -> Option<usize> {
-    let pick = |compressive: bool| {
-        points
-            .iter()
-            .enumerate()
-            .filter(|(_, p)| p.compressive == compressive)
-            .min_by(|a, b| key(a.1).total_cmp(&key(b.1)))
-            .map(|(i, _)| i)
-    };
-    pick(true).or_else(|| pick(false))
 }

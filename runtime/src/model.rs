@@ -20,7 +20,8 @@
 
 use num_dual::DualNum;
 
-/// Which meaning the model's Coulomb and sliding-direction terms take (DESIGN.md, ERRATA.md).
+/// Which meaning the model's Coulomb and sliding-direction terms take (docs/conventions.md,
+/// "Two regimes").
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Regime {
     /// Time integration of the full nonlinear equations: `sgn(v)` is regularized as
@@ -297,6 +298,7 @@ pub trait Model: Send + Sync + 'static {
 
     /// Minimum over the model's contact patches of the contact stress's local compression
     /// `a − R_o·|b|` at the most-separated point of the annulus (in); negative means the rim would
-    /// separate (ERRATA.md "contact law applied as written"). `None` for a model without contacts.
+    /// separate (docs/conventions.md, "The contact law is applied as written"). `None` for a model
+    /// without contacts.
     fn min_contact_compression(p: &Self::Params, state: &[f64]) -> Option<f64>;
 }

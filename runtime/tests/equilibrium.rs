@@ -1,8 +1,8 @@
-//! Operating points: Newton, multi-start + deflation, primary selection, errors.
+//! Operating points: Newton, multi-start + deflation, errors. (Which point is primary is the
+//! analysis crate's rule: analysis/tests/operating_point.rs.)
 
 use squeal_runtime::equilibrium::{
-    first_order_starts, select_primary, select_primary_by, EquilibriumError, EquilibriumSolver,
-    NewtonOptions, SearchOptions,
+    first_order_starts, EquilibriumError, EquilibriumSolver, NewtonOptions, SearchOptions,
 };
 use squeal_runtime::jacobian::Workspace;
 use squeal_runtime::{Model, Regime};
@@ -78,13 +78,13 @@ fn deflation_finds_the_second_root_from_a_single_start() {
             "missing {e:?}"
         );
     }
-    // Primary: compressive first (the z = 0.5 point), although Newton from nominal found the other.
-    let i = select_primary::<TwoRoot>(&pts, &nominal).unwrap();
-    assert!(close(&pts[i].state, &exact[0], 1e-9));
-    assert!(pts[i].compressive);
-    // Custom key: compressive first, then smallest key.
-    let j = select_primary_by(&pts, |q| -q.state[4]).unwrap();
-    assert_eq!(j, i, "only one compressive point");
+    // Only the z = 0.5 point is compressive, although Newton from nominal found the other first.
+    let lower = pts
+        .iter()
+        .find(|q| close(&q.state, &exact[0], 1e-9))
+        .unwrap();
+    assert!(lower.compressive);
+    assert!(!pts[0].compressive);
 }
 
 #[test]
@@ -111,29 +111,6 @@ fn multi_start_without_deflation_finds_both_roots() {
     let pts = s.find_all(&starts, &opts).unwrap();
     assert_eq!(pts.len(), 1);
     assert!(close(&pts[0].state, &exact[0], 1e-9));
-}
-
-#[test]
-fn primary_without_contacts_is_the_smallest_first_order_deviation() {
-    // Make both points compressive (large gap): the primary is the one whose z is nearest z0.
-    let p = TwoRootParams {
-        d: 10.0,
-        z0: 0.9,
-        ..TwoRootParams::default()
-    };
-    let exact = TwoRoot::exact_points(&p);
-    let mut s = EquilibriumSolver::<TwoRoot>::from_params(p).unwrap();
-    let nominal = s.nominal_state();
-    let pts = s
-        .find_all(std::slice::from_ref(&nominal), &SearchOptions::default())
-        .unwrap();
-    assert_eq!(pts.len(), 2);
-    assert!(pts.iter().all(|q| q.compressive));
-    let i = select_primary::<TwoRoot>(&pts, &nominal).unwrap();
-    assert!(
-        close(&pts[i].state, &exact[0], 1e-9),
-        "z = 0.5 is nearer z0 = 0.9"
-    );
 }
 
 #[test]

@@ -2,7 +2,6 @@
 
 use squeal_runtime::integrate::{dopri5, rk4, DopriOptions, IntegrateError, Rk4Options};
 use squeal_runtime::jacobian::Workspace;
-use squeal_runtime::modal::{Analyzer, Shapes};
 use squeal_runtime::{Model, Regime};
 use squeal_testkit::models::{Duffing, DuffingParams, Lag, LagParams, TwoRoot, TwoRootParams};
 use std::ops::ControlFlow;
@@ -108,10 +107,12 @@ fn growth_of_a_perturbation_matches_the_unstable_eigenvalue() {
         ..LagParams::default()
     };
     let mut ws = Workspace::<Lag>::new(p.clone()).unwrap();
-    let ma = Analyzer::<Lag>::new()
-        .analyze_state(&mut ws, &[0.0; 3], Shapes::None)
+    let a = squeal_runtime::linearize::state_matrix(&mut ws, &[0.0; 3]).unwrap();
+    let mode = squeal_runtime::eigen::eigenvalues(&a, 3)
+        .unwrap()
+        .into_iter()
+        .max_by(|x, y| x.re.total_cmp(&y.re).then(x.im.total_cmp(&y.im)))
         .unwrap();
-    let mode = ma.most_unstable().unwrap();
     let (sigma, omega) = (mode.re, mode.im);
     assert!(sigma > 1.0);
     // Perturb and integrate several periods; fit ln of the energy-like amplitude.

@@ -132,12 +132,9 @@ fn everything_is_send_and_sync() {
     check::<Workspace<TwoRoot>>();
     check::<squeal_runtime::equilibrium::EquilibriumSolver<TwoRoot>>();
     check::<squeal_runtime::equilibrium::OperatingPoint>();
-    check::<squeal_runtime::modal::Analyzer<TwoRoot>>();
-    check::<squeal_runtime::modal::ModalAnalysis>();
     check::<squeal_runtime::eigen::EigenWorkspace>();
     check::<squeal_runtime::integrate::Rk4Buffers>();
     check::<squeal_runtime::params::ParamError>();
     check::<squeal_runtime::equilibrium::EquilibriumError>();
     check::<squeal_runtime::integrate::IntegrateError>();
-    check::<squeal_runtime::modal::ModalError>();
 }

@@ -6,7 +6,6 @@ use squeal_runtime::equilibrium::{EquilibriumSolver, NewtonOptions};
 use squeal_runtime::integrate::{rk4, Rk4Options};
 use squeal_runtime::jacobian::Workspace;
 use squeal_runtime::linearize::state_matrix;
-use squeal_runtime::modal::{Analyzer, Shapes};
 use squeal_runtime::{Model, Regime};
 use squeal_testkit::fd::{jacobian as fd_jacobian, relative_step};
 use squeal_testkit::models::{Chain8, Chain8Params};
@@ -63,11 +62,11 @@ fn operating_point_state_matrix_and_modes() {
     for (x, y) in a.iter().zip(&fd) {
         assert!((x - y).abs() <= 1e-6 * amax, "{x} vs {y}");
     }
-    let mut an = Analyzer::<Chain8>::new();
-    let ma = an.analyze_state(&mut ws, &op.state, Shapes::All).unwrap();
-    // Nine modes: eight oscillatory pairs and the real state.
-    let n_modes = ma.modes.len();
+    let vals = squeal_runtime::eigen::eigenvalues(&a, 17).unwrap();
+    // Nine modes: eight oscillatory pairs and the real state (pairs counted once).
+    let n_modes = vals.iter().filter(|z| z.im >= 0.0).count();
     assert!((9..=17).contains(&n_modes), "{n_modes}");
+    let rho = vals.iter().map(|z| z.norm()).fold(0.0, f64::max);
     // nalgebra on the balanced matrix agrees on the largest real part.
     let mut b = a.clone();
     let mut d = vec![0.0; 17];
@@ -80,16 +79,15 @@ fn operating_point_state_matrix_and_modes() {
         .iter()
         .map(|z| z.re)
         .fold(f64::NEG_INFINITY, f64::max);
-    let ours = ma.most_unstable().unwrap().re;
-    assert!(
-        (ours - re_max).abs() <= 1e-9 * ma.spectral_radius,
-        "{ours} vs {re_max}"
-    );
-    for m in &ma.modes {
-        let sh = m.shape.as_ref().unwrap();
-        assert!(sh.residual <= 1e-8);
-        assert_eq!(sh.dofs.len(), 9);
-        assert!(!sh.dominant.is_empty());
+    let ours = vals.iter().map(|z| z.re).fold(f64::NEG_INFINITY, f64::max);
+    assert!((ours - re_max).abs() <= 1e-9 * rho, "{ours} vs {re_max}");
+    // Every eigenvector by inverse iteration has a small relative residual.
+    for z in vals.iter().filter(|z| z.im >= 0.0) {
+        let (v, residual) =
+            squeal_runtime::eigen::eigenvector(&a, 17, *z, squeal_runtime::eigen::VECTOR_TOL)
+                .unwrap();
+        assert!(residual <= 1e-8, "{z}: {residual:e}");
+        assert_eq!(v.len(), 17);
     }
 }
 
