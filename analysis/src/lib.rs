@@ -10,7 +10,8 @@
 //! there is no operating point — comes from the model text's `analysis { ... }` block
 //! ([`squeal_runtime::AnalysisInfo`]). Long analyses report progress to, and can be cancelled by,
 //! a [`Progress`] callback; errors are one [`Error`] enum whose messages name the inputs
-//! symbolically ([`Ref`]) so that every front end cites them its own way.
+//! symbolically ([`Ref`]) so that every front end cites them its own way. A front end that picks
+//! the model at run time and cannot be generic holds a `Box<dyn` [`AnyStudy`]`>`.
 //!
 //! # Example
 //!
@@ -50,6 +51,7 @@
 pub mod axis;
 pub mod continuation;
 pub mod diagnosis;
+pub mod dynamic;
 pub mod error;
 pub mod family;
 pub mod grid_point;
@@ -72,6 +74,7 @@ use squeal_runtime::Model;
 
 pub use axis::{Axis, MAX_GRID_POINTS};
 pub use continuation::Count;
+pub use dynamic::AnyStudy;
 pub use error::{Error, Message, Part, Ref, Result};
 pub use family::{Family, FamilyInfo, SharedLoad};
 pub use grid_point::{GridPoint, GridSummary, PointSummary};

@@ -7,38 +7,34 @@ use crate::error::{Error, Message, Result};
 use crate::msg;
 use crate::suggest::did_you_mean;
 
-/// Names of the state components: DOFs, `<dof>_dot` rates, first-order states.
-pub fn state_names<M: Model>() -> Vec<String> {
+/// Name and unit of every state component: DOFs, `<dof>_dot` rates (unit/s), first-order
+/// states.
+pub fn state_components<M: Model>() -> Vec<(String, String)> {
     let d = M::dofs();
     let n2 = M::N2;
     (0..M::N_STATE)
         .map(|i| {
             if i < n2 {
-                d[i].name.to_string()
+                (d[i].name.to_string(), d[i].unit.to_string())
             } else if i < 2 * n2 {
-                format!("{}_dot", d[i - n2].name)
+                let d = &d[i - n2];
+                (format!("{}_dot", d.name), format!("{}/s", d.unit))
             } else {
-                d[i - n2].name.to_string()
+                let d = &d[i - n2];
+                (d.name.to_string(), d.unit.to_string())
             }
         })
         .collect()
 }
 
+/// Names of the state components ([`state_components`]).
+pub fn state_names<M: Model>() -> Vec<String> {
+    state_components::<M>().into_iter().map(|c| c.0).collect()
+}
+
 /// Units of the state components, in the order of [`state_names`].
 pub fn state_units<M: Model>() -> Vec<String> {
-    let d = M::dofs();
-    let n2 = M::N2;
-    (0..M::N_STATE)
-        .map(|i| {
-            if i < n2 {
-                d[i].unit.to_string()
-            } else if i < 2 * n2 {
-                format!("{}/s", d[i - n2].unit)
-            } else {
-                d[i - n2].unit.to_string()
-            }
-        })
-        .collect()
+    state_components::<M>().into_iter().map(|c| c.1).collect()
 }
 
 /// `state` by name, in state order.

@@ -9,14 +9,13 @@ use squeal_analysis::{Ref, MAP_METHOD};
 use squeal_runtime::{AxisDefault, Model};
 
 use crate::cli::{GlobalArgs, MapArgs};
-use crate::commands::{finish, open, out_dir, plot_both, stamp, unit_of, write_out};
+use crate::commands::{finish, json_summary, open, out_dir, plot_both, stamp, unit_of};
 use crate::error::{CliError, Names};
 use crate::output_dir::OutputDir;
 use crate::plot::stability_map::stability_map;
 use crate::progress::Bar;
 use crate::render::map::{map_csv, map_json, map_plot};
 use crate::spec::{parse_range, RangeSpec};
-use crate::stamp::json_text;
 
 /// The axis given to `flag`, else the one the model declares (`what` names it in the error).
 pub(crate) fn axis_or_default<M: Model>(
@@ -70,18 +69,13 @@ pub fn run<M: Model>(
     let pd = map_plot(M::NAME, &map, &unit_of::<M::Params>);
     dir.write_json("map.json", &stamp, &map_json(&pd, counts))?;
     plot_both(&mut dir, "map", &pd, stability_map)?;
-    if args.json {
-        write_out(
-            out,
-            &json_text(&stamp.document(&json!({
-                "n_points": total,
-                "n_with_operating_point": found,
-                "n_unstable": unstable,
-                "out_dir": dir.target().display().to_string(),
-                "files": dir.files(),
-            }))?),
-        )?;
-    }
+    json_summary(
+        args.json,
+        out,
+        &stamp,
+        &dir,
+        json!({ "n_points": total, "n_with_operating_point": found, "n_unstable": unstable, }),
+    )?;
     let summary = format!(
         "{}: map of {x} × {y}: {total} grid points, {found} with an operating point, {unstable} unstable",
         M::NAME

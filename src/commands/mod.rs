@@ -15,7 +15,7 @@ use crate::error::CliError;
 use crate::output_dir::OutputDir;
 use crate::plot::PlotError;
 use crate::spec::parse_assignments;
-use crate::stamp::Stamp;
+use crate::stamp::{json_text, Stamp};
 
 pub mod map;
 pub mod models;
@@ -87,6 +87,22 @@ pub(crate) fn note(global: &GlobalArgs, text: &str) {
 
 pub(crate) fn out_dir(arg: &Option<PathBuf>, command: &str) -> PathBuf {
     arg.clone().unwrap_or_else(|| default_out(command))
+}
+
+/// With `--json`: the command's summary on stdout, `counts` plus `out_dir` and `files`.
+pub(crate) fn json_summary(
+    json_mode: bool,
+    out: &mut dyn Write,
+    stamp: &Stamp,
+    dir: &OutputDir,
+    mut counts: serde_json::Value,
+) -> Result<(), CliError> {
+    if !json_mode {
+        return Ok(());
+    }
+    counts["out_dir"] = serde_json::json!(dir.target().display().to_string());
+    counts["files"] = serde_json::json!(dir.files());
+    write_out(out, &json_text(&stamp.document(&counts)?))
 }
 
 /// Commit `dir` and report the files written: with `summary` on stdout, or on stderr in JSON

@@ -10,13 +10,12 @@ use squeal_runtime::Model;
 
 use crate::cli::{GlobalArgs, SweepArgs};
 use crate::commands::map::axis_or_default;
-use crate::commands::{finish, open, out_dir, plot_both, stamp, unit_of, write_out};
+use crate::commands::{finish, json_summary, open, out_dir, plot_both, stamp, unit_of};
 use crate::error::{CliError, Names};
 use crate::output_dir::OutputDir;
 use crate::plot::root_locus::root_locus;
 use crate::progress::Bar;
 use crate::render::sweep::{eigen_csv, locus_plot, sweep_csv, sweep_json};
-use crate::stamp::json_text;
 
 /// `squeal sweep`. Returns the output directory.
 pub fn run<M: Model>(
@@ -61,18 +60,13 @@ pub fn run<M: Model>(
     dir.write_json("sweep.json", &stamp, &sweep_json(&sweep, &unit))?;
     let locus = locus_plot(M::NAME, &sweep, &unit, args.max_freq);
     plot_both(&mut dir, "root_locus", &locus, root_locus)?;
-    if args.json {
-        write_out(
-            out,
-            &json_text(&stamp.document(&json!({
-                "n_values": n,
-                "n_with_operating_point": found,
-                "n_unstable": unstable,
-                "out_dir": dir.target().display().to_string(),
-                "files": dir.files(),
-            }))?),
-        )?;
-    }
+    json_summary(
+        args.json,
+        out,
+        &stamp,
+        &dir,
+        json!({ "n_values": n, "n_with_operating_point": found, "n_unstable": unstable, }),
+    )?;
     let summary = format!(
         "{}: sweep of {param}: {n} values, {found} with an operating point, {unstable} unstable",
         M::NAME

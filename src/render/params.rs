@@ -64,31 +64,24 @@ pub fn params_json(model: &str, info: &[ParamInfo]) -> serde_json::Value {
 mod tests {
     use super::*;
 
-    static INFO: [ParamInfo; 2] = [
-        ParamInfo {
-            name: "P_net",
-            unit: "psi",
-            doc: "Net brake pressure.",
-            default: 300.0,
-            constraint: Constraint::NonNegative,
-        },
-        ParamInfo {
-            name: "K3",
-            unit: "psi/in^3",
-            doc: "Cubic contact-stress coefficient.",
-            default: 9.0e5,
-            constraint: Constraint::Finite,
-        },
-    ];
-
     #[test]
     fn listing() {
-        let t = params_table("test", &INFO);
-        assert!(t.contains("P_net"));
-        assert!(t.lines().nth(2).unwrap().contains("psi"));
-        assert!(t.contains("Cubic contact-stress coefficient."));
-        let j = params_json("test", &INFO);
-        assert_eq!(j["parameters"][1]["unit"], "psi/in^3");
-        assert_eq!(j["parameters"][0]["constraint"], "≥ 0");
+        use squeal_runtime::{Model, ParamSet};
+        let info = <squeal_models::NegativeDamping as Model>::Params::info();
+        let t = params_table("negative_damping", info);
+        assert!(
+            t.starts_with("parameters of negative_damping (12):\n"),
+            "{t}"
+        );
+        // I_theta: "lb*in*s^2" = 15.5 (positive)
+        let row = t.lines().nth(2).unwrap();
+        assert!(
+            row.starts_with("I_theta") && row.contains("lb*in*s^2") && row.contains("> 0"),
+            "{row}"
+        );
+        let j = params_json("negative_damping", info);
+        assert_eq!(j["parameters"][0]["default"], 15.5);
+        assert_eq!(j["parameters"][1]["constraint"], "≥ 0");
+        assert_eq!(j["parameters"].as_array().unwrap().len(), 12);
     }
 }
