@@ -35,10 +35,14 @@ squeal_model_dsl::model! {
     }
 }
 
-fn main() {
+#[test]
+fn composite_model_compiles_and_runs() {
     let names: Vec<&str> = Pair::dofs().iter().map(|d| d.name).collect();
     assert_eq!(names, ["a.y", "b.y", "lug", "a.w", "b.w"]);
-    let params: Vec<&str> = <Pair as Model>::Params::info().iter().map(|i| i.name).collect();
+    let params: Vec<&str> = <Pair as Model>::Params::info()
+        .iter()
+        .map(|i| i.name)
+        .collect();
     assert_eq!(params, ["m", "k_lug", "a.k", "b.k"]);
     let outs: Vec<&str> = Pair::output_info().iter().map(|o| o.name).collect();
     assert_eq!(outs, ["a.F", "b.F"]);
@@ -50,7 +54,14 @@ fn main() {
     let s = [1.0, 2.0, 0.5, 0.0, 0.0, 0.0, 3.0, 4.0];
     let (mut f, mut r) = ([0.0; 3], [0.0; 2]);
     Pair::forces(&p, Regime::Linearized, &s, &mut f, &mut r);
-    assert_eq!(f, [-10.0 * 0.5, -20.0 * 1.5, 10.0 * 0.5 + 20.0 * 1.5 - 100.0 * 0.5]);
+    assert_eq!(
+        f,
+        [
+            -10.0 * 0.5,
+            -20.0 * 1.5,
+            10.0 * 0.5 + 20.0 * 1.5 - 100.0 * 0.5
+        ]
+    );
     assert_eq!(r, [-3.0, -4.0]);
     let mut x = [0.0; 8];
     Pair::initial_state(&p, &mut x);

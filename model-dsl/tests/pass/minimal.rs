@@ -56,7 +56,8 @@ squeal_model_dsl::model! {
     }
 }
 
-fn main() {
+#[test]
+fn minimal_model_compiles_and_runs() {
     let p = <Mini as Model>::Params::default();
     assert!(p.validate().is_ok());
     let mut s = [0.0; 9];
