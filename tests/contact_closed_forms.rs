@@ -1,6 +1,6 @@
 //! The DSL-generated contact outputs of `single_wheel` against the paper's closed forms.
 //!
-//! F_n, M_b, T must equal the ERRATA-corrected Eqs. 11–13, and their dual-number derivatives
+//! F_n, M_b, T must equal the corrected Eqs. 11–13 (docs/errata.md E1–E3), and their dual-number derivatives
 //! with respect to x_s, x_r, φ_s, φ_r must equal the corrected linearized forms Eqs. 43–45
 //! ((3/2)A4 K3 Bx Bφ in Eq. 43, 2 A3 Bx² in Eq. 45), with Bx = x̄_s − x̄_r, Bφ = φ̄_s − φ̄_r.
 
@@ -31,16 +31,16 @@ fn closed_forms(p: &P, a: f64, b: f64) -> (f64, f64, f64) {
     let ak = |k: i32| PI * (p.R_o.powi(k) - p.R_i.powi(k));
     let (a2, a3, a4, a5, a6) = (ak(2), ak(3), ak(4), ak(5), ak(6));
     let (k0, k1, k2, k3) = (p.K0, p.K1, p.K2, p.K3);
-    // Eq. 11 (ERRATA)
+    // Eq. 11 (docs/errata.md E1)
     let f_n = k0 * a2
         + k1 * a2 * a
         + a2 * a * a * (k2 + k3 * a)
         + 0.25 * a4 * b * b * (k2 + 3.0 * k3 * a);
-    // Eq. 12 (sign as printed, ERRATA)
+    // Eq. 12 (sign as printed, docs/errata.md E2)
     let m_b = -a4 * b * (0.25 * k1 + 0.5 * k2 * a)
         - 0.75 * k3 * a4 * a * a * b
         - 0.125 * k3 * a6 * b.powi(3);
-    // Eq. 13 (ERRATA: 1/5 A5)
+    // Eq. 13 (docs/errata.md E3: 1/5 A5)
     let t = p.mu_brk
         * (2.0 / 3.0 * a3 * (k0 + k1 * a)
             + 2.0 / 3.0 * a3 * a * a * (k2 + k3 * a)
@@ -53,7 +53,7 @@ fn linearized(p: &P, bx: f64, bp: f64) -> [(f64, f64); 3] {
     let ak = |k: i32| PI * (p.R_o.powi(k) - p.R_i.powi(k));
     let (a2, a3, a4, a5, a6) = (ak(2), ak(3), ak(4), ak(5), ak(6));
     let (k1, k2, k3, mu) = (p.K1, p.K2, p.K3, p.mu_brk);
-    // Eq. 43 (ERRATA: 3/2 A4 K3 Bx Bφ)
+    // Eq. 43 (docs/errata.md E4: 3/2 A4 K3 Bx Bφ)
     let fn_a = k1 * a2 + 2.0 * k2 * a2 * bx + k3 * (3.0 * a2 * bx * bx + 0.75 * a4 * bp * bp);
     let fn_b = 0.5 * k2 * a4 * bp + 1.5 * a4 * k3 * bx * bp;
     // Eq. 44
@@ -61,7 +61,7 @@ fn linearized(p: &P, bx: f64, bp: f64) -> [(f64, f64); 3] {
         - 0.75 * k3 * a4 * bx * bx
         - 0.375 * k3 * a6 * bp * bp;
     let mb_a = -a4 * bp * (0.5 * k2 + 1.5 * k3 * bx);
-    // Eq. 45 (ERRATA: 2 A3 Bx²)
+    // Eq. 45 (docs/errata.md E5: 2 A3 Bx²)
     let t_a = 2.0 / 3.0 * mu * a3 * (k1 + 2.0 * k2 * bx)
         + mu * k3 * (2.0 * a3 * bx * bx + 0.6 * a5 * bp * bp);
     let t_b = 0.4 * mu * k2 * a5 * bp + 1.2 * mu * k3 * a5 * bx * bp;

@@ -52,7 +52,7 @@ squeal_model_dsl::model! {
             theta: rotation,
         }
 
-        /// Friction-material effective radius (ERRATA.md, Eq. 1).
+        /// Friction-material effective radius (docs/errata.md E9, Eq. 1).
         let r_eff: "in" = 2.0 / 3.0 * (R_o^3 - R_i^3) / (R_o^2 - R_i^2);
         /// Torsional stiffness from the brake rod, K_theta = R_e^2 K_rod (Eq. 1).
         let K_theta: "lb*in/rad" = R_e^2 * K_rod;

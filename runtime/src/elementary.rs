@@ -2,7 +2,7 @@
 //!
 //! The nonlinear right-hand side of the squeal models evaluates a handful of transcendental
 //! functions per call: `tanh` for each regularized Coulomb term and contact sliding direction
-//! (ERRATA.md, `sgn(v) ≈ tanh(v/ε)`), and `sin`/`atan` in the tire–runway magic formula (paper
+//! (docs/conventions.md, "Two regimes": `sgn(v) ≈ tanh(v/ε)`), and `sin`/`atan` in the tire–runway magic formula (paper
 //! Eq. 19). The values come from the standard library (the system libm, which selects FMA code
 //! at run time where the CPU has it — measured faster in the force code than inline polynomial
 //! versions compiled for baseline x86-64). The derivatives come from closed forms:
