@@ -250,6 +250,14 @@ pub enum ParamError {
         line: usize,
         reason: String,
     },
+    /// A (quoted) key with a control character such as a newline.
+    #[error("{origin}:{line}: key `{key}` contains a control character")]
+    ControlInKey {
+        /// The key with its control characters escaped.
+        key: String,
+        origin: String,
+        line: usize,
+    },
     /// A key given twice in one file (tables are flattened, so keys must be unique across them).
     #[error("{origin}:{line}: parameter `{key}` is given twice (first at line {first_line}); keys must be unique across tables")]
     DuplicateKey {
@@ -653,7 +661,14 @@ fn apply_toml<P: ParamSet>(
         ParamError::Syntax {
             origin: origin.to_string(),
             line,
-            message: e.message().trim().to_string(),
+            // one line: toml_edit's messages may span several
+            message: e
+                .message()
+                .lines()
+                .map(str::trim)
+                .filter(|l| !l.is_empty())
+                .collect::<Vec<_>>()
+                .join("; "),
             source_line: lines.snippet(text, line),
         }
     })?;
@@ -752,6 +767,17 @@ fn apply_toml<P: ParamSet>(
         Ok(())
     };
 
+    let no_control = |k: &str, line: usize| {
+        if k.chars().any(char::is_control) {
+            Err(ParamError::ControlInKey {
+                key: k.escape_debug().to_string(),
+                origin: origin.to_string(),
+                line,
+            })
+        } else {
+            Ok(())
+        }
+    };
     let instances = instance_prefixes::<P>();
     // (key, value, line) flattened one level, with duplicate detection; keys of an instance
     // table are qualified (`[aft] d_e` -> `aft.d_e`).
@@ -776,6 +802,7 @@ fn apply_toml<P: ParamSet>(
         if k == "base" || k == MODEL_KEY {
             continue;
         }
+        no_control(k, line)?;
         check_table(k, item, line)?;
         if item.is_table() && !instances.contains(&k) {
             if let Some((model, _)) = chain
@@ -800,6 +827,7 @@ fn apply_toml<P: ParamSet>(
         for (k2, item2) in table.iter() {
             let (key2, _) = table.get_key_value(k2).expect("key from iteration");
             let line2 = key_line(key2, item2);
+            no_control(k2, line2)?;
             let qualified = format!("{k}.{k2}");
             if item2.is_table_like() {
                 check_table(k2, item2, line2)?;

@@ -809,3 +809,28 @@ fn another_models_instance_tables_are_rejected() {
     apply_toml_text_in(&mut p, "[springs]\nk = 5.0\n", "c.toml", None, &catalog).unwrap();
     assert_eq!(p.get("k"), Some(5.0));
 }
+
+/// Found by the fuzzer (fuzz/corpus/params_file/syntax.toml): toml_edit's syntax messages may
+/// span lines ("invalid string\nexpected `\"`, `'`"), and a quoted key may hold a newline;
+/// every error is one line.
+#[test]
+fn errors_are_one_line_whatever_the_text() {
+    for text in [
+        "P_net = = 1\n",
+        "k = \"abc\n",
+        "\"a\\nb\" = 1\n",
+        "[s]\n\"x\\ty\" = 2\n",
+    ] {
+        let e = load_toml::<ChainParams>(text, "f.toml").unwrap_err();
+        let msg = e.to_string();
+        assert!(
+            !msg.contains('\n') && msg.starts_with("f.toml:"),
+            "{text:?}: {msg:?}"
+        );
+    }
+    let e = load_toml::<ChainParams>("\"a\\nb\" = 1\n", "f.toml").unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "f.toml:1: key `a\\nb` contains a control character"
+    );
+}
