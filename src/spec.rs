@@ -2,7 +2,8 @@
 //!
 //! * grid axes `NAME=START:STOP:COUNT` (`--x`, `--y`, `--param`): COUNT ≥ 1 linearly spaced
 //!   values from START to STOP inclusive; COUNT = 1 means START only;
-//! * parameter overrides `name=value` (`--set`).
+//! * parameter overrides `name=value` (`--set`, `--perturb`);
+//! * the state file of `simulate --from-state`: a JSON object `{"name": value, ...}`.
 //!
 //! Errors quote the flag and the offending text and say what was expected, e.g.
 //! ``--x `P_net=100:3000`: expected NAME=START:STOP:COUNT, got 2 fields after `=` ``.
@@ -116,7 +117,11 @@ fn check_name(flag: &str, text: &str, name: &str) -> Result<(), SpecError> {
 fn parse_number(flag: &str, text: &str, what: &str, s: &str) -> Result<f64, SpecError> {
     let t = s.trim();
     match t.parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok(v),
+        // `1e-400` parses as 0: refused like in parameter files, not silently changed
+        Ok(v) if v.is_finite() => match squeal_runtime::params::check_float_literal(t, v) {
+            Ok(()) => Ok(v),
+            Err(problem) => Err(err(flag, text, format!("{what} `{t}` {problem}"))),
+        },
         Ok(_) => Err(err(
             flag,
             text,
@@ -183,6 +188,31 @@ pub fn parse_assignment(flag: &str, text: &str) -> Result<Assignment, SpecError>
         name: name.to_string(),
         value,
     })
+}
+
+/// Parse the text of a `--from-state` file (`origin` names it in messages): a JSON object of
+/// state components `{"name": value, ...}`, sorted by name. The message of an error is one line.
+pub fn parse_state(origin: &str, text: &str) -> Result<Vec<(String, f64)>, String> {
+    let v: serde_json::Value = serde_json::from_str(text).map_err(|e| {
+        format!(
+            "{origin}: invalid JSON at line {}, column {}: {e}",
+            e.line(),
+            e.column()
+        )
+    })?;
+    let serde_json::Value::Object(map) = v else {
+        return Err(format!(
+            "{origin}: expected a JSON object {{\"name\": value, ...}}"
+        ));
+    };
+    let mut values = Vec::new();
+    for (k, x) in map {
+        let x = x
+            .as_f64()
+            .ok_or_else(|| format!("{origin}: `{k}` is {x}, expected a number"))?;
+        values.push((k, x));
+    }
+    Ok(values)
 }
 
 /// Parse every `--set` value, in order (later ones win when applied in order).
@@ -279,5 +309,39 @@ mod tests {
         assert!(parse_assignment("--set", "K3=NaN").is_err());
         let all = parse_assignments("--set", &["a=1".into(), "a=2".into()]).unwrap();
         assert_eq!(all.len(), 2);
+    }
+
+    #[test]
+    fn underflowing_and_overflowing_literals_are_refused() {
+        // issue 9: `P_net = 1e-400` became 0 without a word; the same on the command line
+        let e = parse_assignment("--set", "P_net=1e-400")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("--set `P_net=1e-400`") && e.contains("1e-400"),
+            "{e}"
+        );
+        let e = parse_range("--x", "P_net=1e-400:1:3")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("START `1e-400`"), "{e}");
+        assert!(parse_assignment("--set", "P_net=1e308").is_ok());
+        assert!(parse_assignment("--set", "P_net=0").is_ok());
+        assert!(parse_assignment("--set", "P_net=0e-400").is_ok());
+    }
+
+    #[test]
+    fn state_files_are_objects_of_numbers() {
+        let v = parse_state("f", r#"{"x_s": 1e-3, "v_s": -2}"#).unwrap();
+        assert_eq!(v, [("v_s".to_string(), -2.0), ("x_s".to_string(), 1e-3)]);
+        let e = parse_state("f", "[1, 2]").unwrap_err();
+        assert!(e.contains("expected a JSON object"), "{e}");
+        let e = parse_state("f", r#"{"x_s": "1"}"#).unwrap_err();
+        assert!(e.contains("`x_s` is \"1\", expected a number"), "{e}");
+        let e = parse_state("f", "{\n\"x_s\": 1e400}").unwrap_err();
+        assert!(
+            e.starts_with("f: invalid JSON at line 2") && !e.contains('\n'),
+            "{e}"
+        );
     }
 }

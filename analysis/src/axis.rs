@@ -40,8 +40,12 @@ impl Axis {
                     .map(|i| {
                         if i == count - 1 {
                             stop
-                        } else {
+                        } else if (stop - start).is_finite() {
                             start + (stop - start) * (i as f64 / n)
+                        } else {
+                            // the span overflows (e.g. -1e308..1e308): interpolate without it
+                            let t = i as f64 / n;
+                            start * (1.0 - t) + stop * t
                         }
                     })
                     .collect()
@@ -109,5 +113,15 @@ mod tests {
         for (v, e) in a.values.iter().zip([0.1, 0.2, 0.3, 0.4, 0.5, 0.6, 0.7]) {
             assert!((v - e).abs() < 1e-15, "{v} vs {e}");
         }
+    }
+
+    #[test]
+    fn linspace_of_a_span_beyond_f64_is_finite() {
+        // issue 9: `map --x d_e=-1e308:1e308:3` reported the grid point d_e=NaN
+        let a = Axis::linspace("d_e", -1e308, 1e308, 3);
+        assert_eq!(a.values, [-1e308, 0.0, 1e308]);
+        let a = Axis::linspace("d_e", f64::MAX, -f64::MAX, 5);
+        assert!(a.values.iter().all(|v| v.is_finite()), "{:?}", a.values);
+        assert!(a.values.windows(2).all(|w| w[1] < w[0]), "{:?}", a.values);
     }
 }

@@ -23,7 +23,7 @@ use crate::render::ensemble::{ensemble_counts, ensemble_csv, ensemble_json, ense
 use crate::render::simulate::{
     history_plot, spectrum_csv, spectrum_csv_limit, spectrum_plot, summary_json, summary_text,
 };
-use crate::spec::{parse_assignment, parse_range, RangeSpec};
+use crate::spec::{parse_assignment, parse_range, parse_state, RangeSpec};
 use crate::stamp::json_text;
 
 /// The start of `--perturb`, `--from-state` (read here) or `--mode-amplitude`.
@@ -43,30 +43,12 @@ fn start(args: &SimulateArgs) -> Result<Start, CliError> {
     )))
 }
 
-/// `--from-state FILE.json`: a JSON object of state components.
+/// `--from-state FILE.json`: a JSON object of state components ([`parse_state`]).
 fn from_state(path: &Path) -> Result<Start, CliError> {
     let origin = format!("--from-state `{}`", path.display());
     let text = squeal_runtime::params::read_text_file(path, "state file")
         .map_err(|e| CliError::input(format!("{origin}: {}", e.reason())))?;
-    let v: Value = serde_json::from_str(&text).map_err(|e| {
-        CliError::input(format!(
-            "{origin}: invalid JSON at line {}, column {}: {e}",
-            e.line(),
-            e.column()
-        ))
-    })?;
-    let Value::Object(map) = v else {
-        return Err(CliError::input(format!(
-            "{origin}: expected a JSON object {{\"name\": value, ...}}"
-        )));
-    };
-    let mut values = Vec::new();
-    for (k, x) in map {
-        let x = x
-            .as_f64()
-            .ok_or_else(|| CliError::input(format!("{origin}: `{k}` is {x}, expected a number")))?;
-        values.push((k, x));
-    }
+    let values = parse_state(&origin, &text).map_err(CliError::input)?;
     Ok(Start::FromState { origin, values })
 }
 
