@@ -6,6 +6,7 @@
 
 use squeal_runtime::{AnalysisInfo, DofInfo, Model, OutputInfo, ParamInfo, ParamSet};
 
+use crate::simulate::columns::{default_columns, signal, valid_columns};
 use crate::{
     Axis, Count, Ensemble, Map, ModeSet, OperatingPoint, Progress, Result, RowSink, SimRequest,
     Simulation, Study, Sweep,
@@ -31,6 +32,12 @@ pub trait AnyStudy: Send + Sync {
     fn default_map_axes(&self) -> Option<[Axis; 2]>;
     /// [`Study::default_sweep_axis`].
     fn default_sweep_axis(&self) -> Option<Axis>;
+    /// The time-history columns recorded when none are asked for ([`default_columns`]).
+    fn default_columns(&self) -> Vec<String>;
+    /// Every name a time-history column may have ([`valid_columns`]).
+    fn valid_columns(&self) -> Vec<String>;
+    /// Name and unit of the signal a time history analyses ([`signal`]).
+    fn signal(&self) -> Result<(String, String)>;
     /// [`Study::operating_points`].
     fn operating_points(&self) -> Result<Vec<OperatingPoint>>;
     /// [`Study::modes`].
@@ -77,6 +84,15 @@ impl<M: Model> AnyStudy for Study<M> {
     }
     fn default_sweep_axis(&self) -> Option<Axis> {
         Study::<M>::default_sweep_axis()
+    }
+    fn default_columns(&self) -> Vec<String> {
+        default_columns::<M>()
+    }
+    fn valid_columns(&self) -> Vec<String> {
+        valid_columns::<M>()
+    }
+    fn signal(&self) -> Result<(String, String)> {
+        signal::<M>().map(|(_, name, unit)| (name, unit))
     }
     fn operating_points(&self) -> Result<Vec<OperatingPoint>> {
         Study::operating_points(self)

@@ -1,0 +1,603 @@
+//! `squeal._squeal`: the native half of the `squeal` Python package, a thin binding of
+//! [`squeal_analysis`] for the models of the registry ([`squeal_models::MODELS`]).
+//!
+//! One class, [`PyStudy`] (`squeal._squeal.Study`), holds a model with a resolved parameter set
+//! ([`study::Analyses`]); each analysis method checks and converts its arguments, runs the
+//! analysis without the GIL and interruptibly ([`run`]), and returns its result as JSON text and
+//! named arrays ([`convert`]). The Python layer (`squeal/_model.py`) turns those into NumPy
+//! arrays and result classes, so that this file changes only when the analysis API does. The
+//! numbers are the analysis crate's, computed by the same code as the CLI's.
+
+mod convert;
+mod errors;
+mod run;
+mod study;
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use pyo3::prelude::*;
+use pyo3::types::PyDict;
+use serde_json::{json, Value};
+use squeal_analysis::suggest::did_you_mean;
+use squeal_analysis::{
+    msg, AnyStudy, Axis, Count, Error, Message, Method, Ref, RowSink, Silent, SimRequest, Start,
+    MAX_GRID_POINTS,
+};
+use squeal_models::MODELS;
+use squeal_runtime::{Constraint, DofKind};
+
+use crate::convert::Arrays;
+use crate::run::Stop;
+
+/// Largest number of values (rows × (1 + columns)) of a time history held in memory: 2²⁵
+/// `f64`, 256 MiB.
+pub const MAX_HISTORY_VALUES: usize = 1 << 25;
+
+/// A model with a resolved, validated parameter set (`squeal.Model` wraps it).
+#[pyclass(frozen, module = "squeal._squeal", name = "Study")]
+struct PyStudy {
+    inner: Box<dyn AnyStudy>,
+}
+
+/// An axis as Python receives it: `(name, values)`.
+type NamedValues = (String, Vec<f64>);
+
+/// A `dict` of named arrays (`bytearray`s), see [`convert`].
+type Named<'py> = Bound<'py, PyDict>;
+
+impl PyStudy {
+    fn err(&self, py: Python<'_>, e: &Error) -> PyErr {
+        errors::to_py(py, e, self.inner.model())
+    }
+
+    fn stop(&self, py: Python<'_>, s: Stop) -> PyErr {
+        match s {
+            Stop::Analysis(e) => self.err(py, &e),
+            Stop::Python(e) => e,
+        }
+    }
+
+    fn request(&self, py: Python<'_>, m: Message) -> PyErr {
+        self.err(py, &Error::request(m))
+    }
+
+    /// The axis `arg` given as `input`: `(name, start, stop, count)` (linearly spaced, as the
+    /// CLI's `NAME=START:STOP:COUNT`) or `(name, [values])`.
+    fn axis(&self, py: Python<'_>, arg: &Bound<'_, PyAny>, input: Ref) -> PyResult<Axis> {
+        if let Ok((name, start, stop, count)) = arg.extract::<(String, f64, f64, i64)>() {
+            if count < 1 {
+                return Err(self.request(
+                    py,
+                    msg![input, format!(": count `{count}` must be an integer ≥ 1")],
+                ));
+            }
+            if count as u64 > MAX_GRID_POINTS as u64 {
+                return Err(self.request(
+                    py,
+                    msg![
+                        input,
+                        format!(": too many values (at most {MAX_GRID_POINTS})")
+                    ],
+                ));
+            }
+            return Ok(Axis::linspace(name, start, stop, count as usize));
+        }
+        match arg.extract::<(String, Vec<f64>)>() {
+            Ok((name, values)) => Ok(Axis::new(name, values)),
+            Err(_) => Err(self.request(
+                py,
+                msg![
+                    input,
+                    format!(
+                        ": expected (name, start, stop, count) or (name, values), got {}",
+                        arg.repr().map(|r| r.to_string()).unwrap_or_default()
+                    )
+                ],
+            )),
+        }
+    }
+
+    /// The simulation request of [`PyStudy::simulate`]'s arguments, checked.
+    #[allow(clippy::too_many_arguments)]
+    fn sim_request(
+        &self,
+        py: Python<'_>,
+        t_end: f64,
+        dt: f64,
+        method: &str,
+        rtol: f64,
+        atol: f64,
+        mode_amplitude: Option<f64>,
+        perturb: Option<(String, f64)>,
+        initial_state: Option<Vec<(String, f64)>>,
+        outputs: Option<Vec<String>>,
+        every: Option<u64>,
+        fit_window: Option<(f64, f64)>,
+    ) -> PyResult<SimRequest> {
+        let mut req = SimRequest::new(t_end, dt);
+        req.method = match method {
+            "rk4" => Method::Rk4,
+            "dopri" => Method::Dopri { rtol, atol },
+            m => {
+                return Err(self.request(
+                    py,
+                    msg![Ref::Method, format!(" `{m}`: expected rk4 or dopri")],
+                ))
+            }
+        };
+        let starts = [
+            mode_amplitude.is_some(),
+            perturb.is_some(),
+            initial_state.is_some(),
+        ];
+        if starts.iter().filter(|s| **s).count() > 1 {
+            return Err(self.request(
+                py,
+                msg![
+                    "give at most one of ",
+                    Ref::ModeAmplitude,
+                    ", ",
+                    Ref::Perturb,
+                    " and initial_state"
+                ],
+            ));
+        }
+        if let Some(a) = mode_amplitude {
+            req.start = Start::ModeAmplitude(a);
+        }
+        if let Some((name, size)) = perturb {
+            req.start = Start::Perturb { name, size };
+        }
+        if let Some(values) = initial_state {
+            req.start = Start::FromState {
+                origin: "initial_state".into(),
+                values,
+            };
+        }
+        req.outputs = outputs;
+        req.every = every;
+        req.fit_window = fit_window;
+        req.check().map_err(|e| self.err(py, &e))?;
+        Ok(req)
+    }
+}
+
+/// Collects a time history in memory (at most [`MAX_HISTORY_VALUES`] values).
+#[derive(Default)]
+struct Collect {
+    columns: usize,
+    t: Vec<f64>,
+    values: Vec<f64>,
+}
+
+impl RowSink for Collect {
+    fn begin(&mut self, columns: &[(String, String)]) -> squeal_analysis::Result<()> {
+        self.columns = columns.len();
+        Ok(())
+    }
+    fn row(&mut self, t: f64, values: &[f64]) -> squeal_analysis::Result<()> {
+        if (self.t.len() + 1) * (self.columns + 1) > MAX_HISTORY_VALUES {
+            return Err(Error::Output(msg![
+                format!(
+                    "the time history would hold more than {MAX_HISTORY_VALUES} values in memory \
+                     (at t = {t} s); write fewer rows ("
+                ),
+                Ref::Every,
+                ") or fewer columns (",
+                Ref::Output,
+                ")"
+            ]));
+        }
+        self.t.push(t);
+        self.values.extend_from_slice(values);
+        Ok(())
+    }
+    fn finish(&mut self) -> squeal_analysis::Result<()> {
+        Ok(())
+    }
+}
+
+fn json_text(v: &Value) -> String {
+    serde_json::to_string(v).expect("JSON values serialize")
+}
+
+fn constraint_name(c: Constraint) -> &'static str {
+    match c {
+        Constraint::Finite => "finite",
+        Constraint::Positive => "positive",
+        Constraint::NonNegative => "nonnegative",
+    }
+}
+
+fn kind_name(k: DofKind) -> &'static str {
+    match k {
+        DofKind::Translation => "translation",
+        DofKind::Rotation => "rotation",
+        DofKind::FirstOrder => "first_order",
+    }
+}
+
+/// The count of a map: `"primary"`, `"reduced"` (the CLI's) or `"full"`.
+fn count(py: Python<'_>, s: &str) -> PyResult<Count> {
+    match s {
+        "primary" => Ok(Count::PrimaryOnly),
+        "reduced" => Ok(Count::Reduced),
+        "full" => Ok(Count::Full),
+        c => Err(errors::raise(
+            py,
+            "RequestError",
+            format!("count `{c}`: expected \"reduced\", \"primary\" or \"full\""),
+        )),
+    }
+}
+
+#[pymethods]
+impl PyStudy {
+    /// Model `model` with its embedded defaults, then the parameter file `params_file`, then
+    /// the overrides `params` (`(name, value)` pairs, applied in order).
+    #[new]
+    #[pyo3(signature = (model, params, params_file=None))]
+    fn new(
+        py: Python<'_>,
+        model: &str,
+        params: Vec<(String, f64)>,
+        params_file: Option<PathBuf>,
+    ) -> PyResult<Self> {
+        match study::open(model, params_file.as_deref(), &params) {
+            Some(Ok(inner)) => Ok(PyStudy { inner }),
+            Some(Err(e)) => Err(errors::to_py(py, &e, model)),
+            None => {
+                let names: Vec<&str> = MODELS.iter().map(|(n, _)| *n).collect();
+                Err(errors::raise(
+                    py,
+                    "InputError",
+                    format!(
+                        "model `{model}`: no such model{} (available: {})",
+                        did_you_mean(model, &names).unwrap_or_default(),
+                        names.join(", ")
+                    ),
+                ))
+            }
+        }
+    }
+
+    /// The model's name.
+    #[getter]
+    fn model(&self) -> &'static str {
+        self.inner.model()
+    }
+
+    /// The model's one-line description.
+    #[getter]
+    fn doc(&self) -> &'static str {
+        let name = self.inner.model();
+        MODELS
+            .iter()
+            .find(|(n, _)| *n == name)
+            .map_or("", |(_, doc)| doc)
+    }
+
+    /// Every parameter: `(name, unit, doc, default, constraint, value)`, in declaration order.
+    fn params(
+        &self,
+    ) -> Vec<(
+        &'static str,
+        &'static str,
+        &'static str,
+        f64,
+        &'static str,
+        f64,
+    )> {
+        self.inner
+            .param_info()
+            .iter()
+            .zip(self.inner.parameter_values())
+            .map(|(i, (_, v))| {
+                (
+                    i.name,
+                    i.unit,
+                    i.doc,
+                    i.default,
+                    constraint_name(i.constraint),
+                    v,
+                )
+            })
+            .collect()
+    }
+
+    /// The same model with the overrides `params` applied on top of this one's parameters.
+    fn with_params(&self, py: Python<'_>, params: Vec<(String, f64)>) -> PyResult<Self> {
+        match self.inner.with(&params) {
+            Ok(inner) => Ok(PyStudy { inner }),
+            Err(e) => Err(self.err(py, &e)),
+        }
+    }
+
+    /// The DOFs and first-order states: `(name, unit, kind, doc)` in state order.
+    fn dofs(&self) -> Vec<(&'static str, &'static str, &'static str, &'static str)> {
+        self.inner
+            .dofs()
+            .iter()
+            .map(|d| (d.name, d.unit, kind_name(d.kind), d.doc))
+            .collect()
+    }
+
+    /// The model's named outputs: `(name, unit, doc)`.
+    fn outputs(&self) -> Vec<(&'static str, &'static str, &'static str)> {
+        self.inner
+            .output_info()
+            .iter()
+            .map(|o| (o.name, o.unit, o.doc))
+            .collect()
+    }
+
+    /// The map axes the model declares, `((x name, x values), (y name, y values))`, or `None`.
+    fn default_map_axes(&self) -> Option<(NamedValues, NamedValues)> {
+        self.inner
+            .default_map_axes()
+            .map(|[x, y]| ((x.name, x.values), (y.name, y.values)))
+    }
+
+    /// The sweep axis the model declares, `(name, values)`, or `None`.
+    fn default_sweep_axis(&self) -> Option<NamedValues> {
+        self.inner.default_sweep_axis().map(|a| (a.name, a.values))
+    }
+
+    /// The time-history columns written when none are asked for.
+    fn default_columns(&self) -> Vec<String> {
+        self.inner.default_columns()
+    }
+
+    /// Every name a time-history column may have.
+    fn valid_columns(&self) -> Vec<String> {
+        self.inner.valid_columns()
+    }
+
+    /// Name and unit of the signal a time history analyses.
+    fn signal(&self, py: Python<'_>) -> PyResult<(String, String)> {
+        self.inner.signal().map_err(|e| self.err(py, &e))
+    }
+
+    /// All operating points (JSON list), the primary first.
+    fn operating_points(&self, py: Python<'_>) -> PyResult<String> {
+        let r = py.detach(|| self.inner.operating_points());
+        let points = r.map_err(|e| self.err(py, &e))?;
+        Ok(json_text(&Value::Array(
+            points.iter().map(convert::operating_point).collect(),
+        )))
+    }
+
+    /// The modes at the primary operating point, then at the further ones (JSON list).
+    fn modes(&self, py: Python<'_>) -> PyResult<String> {
+        let r = py.detach(|| self.inner.modes());
+        let sets = r.map_err(|e| self.err(py, &e))?;
+        Ok(json_text(&Value::Array(
+            sets.iter().map(convert::mode_set).collect(),
+        )))
+    }
+
+    /// Stability map over `x × y`: `(meta JSON, arrays)`.
+    #[pyo3(signature = (x, y, count, threads, progress))]
+    fn map<'py>(
+        &self,
+        py: Python<'py>,
+        x: &Bound<'py, PyAny>,
+        y: &Bound<'py, PyAny>,
+        count: &str,
+        threads: Option<usize>,
+        progress: Option<Py<PyAny>>,
+    ) -> PyResult<(String, Named<'py>)> {
+        let (x, y) = (self.axis(py, x, Ref::X)?, self.axis(py, y, Ref::Y)?);
+        let count = crate::count(py, count)?;
+        let pool = run::pool(py, threads)?;
+        let map = run::run(py, progress.as_ref(), pool.as_ref(), |p| {
+            self.inner.map(&x, &y, count, p)
+        })
+        .map_err(|s| self.stop(py, s))?;
+        let a = Arrays::new(py);
+        a.f64("x_values", map.x.values.iter().copied())?;
+        a.f64("y_values", map.y.values.iter().copied())?;
+        let labels = convert::summaries(&a, &map.summaries())?;
+        let meta = json!({
+            "x": map.x.name,
+            "y": map.y.name,
+            "counts": map.counts(),
+            "family_labels": labels,
+        });
+        Ok((json_text(&meta), a.dict))
+    }
+
+    /// One-parameter sweep over `param`: `(meta JSON, arrays)`.
+    #[pyo3(signature = (param, progress))]
+    fn sweep<'py>(
+        &self,
+        py: Python<'py>,
+        param: &Bound<'py, PyAny>,
+        progress: Option<Py<PyAny>>,
+    ) -> PyResult<(String, Named<'py>)> {
+        let axis = self.axis(py, param, Ref::Param)?;
+        let sweep = run::run(py, progress.as_ref(), None, |p| self.inner.sweep(&axis, p))
+            .map_err(|s| self.stop(py, s))?;
+        let a = Arrays::new(py);
+        a.f64("values", sweep.param.values.iter().copied())?;
+        let summaries: Vec<_> = sweep.points.iter().map(|g| g.summary()).collect();
+        let mut labels = convert::summaries(&a, &summaries)?;
+        convert::grid_points(&a, &sweep.points, &mut labels)?;
+        let meta = json!({
+            "param": sweep.param.name,
+            "counts": sweep.counts(),
+            "family_labels": labels,
+        });
+        Ok((json_text(&meta), a.dict))
+    }
+
+    /// One time history: `(meta JSON, arrays)`.
+    #[pyo3(signature = (t_end, dt, method, rtol, atol, mode_amplitude, perturb, initial_state, outputs, every, fit_window, progress))]
+    #[allow(clippy::too_many_arguments)]
+    fn simulate<'py>(
+        &self,
+        py: Python<'py>,
+        t_end: f64,
+        dt: f64,
+        method: &str,
+        rtol: f64,
+        atol: f64,
+        mode_amplitude: Option<f64>,
+        perturb: Option<(String, f64)>,
+        initial_state: Option<Vec<(String, f64)>>,
+        outputs: Option<Vec<String>>,
+        every: Option<u64>,
+        fit_window: Option<(f64, f64)>,
+        progress: Option<Py<PyAny>>,
+    ) -> PyResult<(String, Named<'py>)> {
+        let req = self.sim_request(
+            py,
+            t_end,
+            dt,
+            method,
+            rtol,
+            atol,
+            mode_amplitude,
+            perturb,
+            initial_state,
+            outputs,
+            every,
+            fit_window,
+        )?;
+        let (sim, rows) = run::run(py, progress.as_ref(), None, |p| {
+            let mut rows = Collect::default();
+            let sim = self.inner.simulate(&req, &mut rows, p)?;
+            Ok((sim, rows))
+        })
+        .map_err(|s| self.stop(py, s))?;
+        let model = self.inner.model();
+        let mut summary = serde_json::to_value(&sim.summary).expect("summaries serialize");
+        // The library's name of the field (JSON keeps the CLI's `rod_load_amplitude`).
+        if let Some(o) = summary.as_object_mut() {
+            if let Some(v) = o.remove("rod_load_amplitude") {
+                o.insert("signal_amplitude".into(), v);
+            }
+        }
+        let meta = json!({
+            "columns": sim.columns,
+            "summary": summary,
+            "signal": [sim.spectrum.signal, sim.spectrum.unit],
+            "method": sim.method,
+            "start": sim.start,
+            "initial_state": sim.initial_state,
+            "warnings": sim.warnings.iter().map(|w| errors::render(w, model)).collect::<Vec<_>>(),
+        });
+        let a = Arrays::new(py);
+        a.f64("t", rows.t)?;
+        a.f64("values", rows.values)?;
+        a.f64("spectrum_freq_hz", sim.spectrum.freq_hz)?;
+        a.f64("spectrum_amplitude", sim.spectrum.amplitude)?;
+        Ok((json_text(&meta), a.dict))
+    }
+
+    /// One time history (summary only) per value of `param`: JSON list of members.
+    #[pyo3(signature = (param, t_end, dt, method, rtol, atol, mode_amplitude, perturb, initial_state, fit_window, threads, progress))]
+    #[allow(clippy::too_many_arguments)]
+    fn ensemble(
+        &self,
+        py: Python<'_>,
+        param: &Bound<'_, PyAny>,
+        t_end: f64,
+        dt: f64,
+        method: &str,
+        rtol: f64,
+        atol: f64,
+        mode_amplitude: Option<f64>,
+        perturb: Option<(String, f64)>,
+        initial_state: Option<Vec<(String, f64)>>,
+        fit_window: Option<(f64, f64)>,
+        threads: Option<usize>,
+        progress: Option<Py<PyAny>>,
+    ) -> PyResult<String> {
+        let axis = self.axis(py, param, Ref::Ensemble)?;
+        let req = self.sim_request(
+            py,
+            t_end,
+            dt,
+            method,
+            rtol,
+            atol,
+            mode_amplitude,
+            perturb,
+            initial_state,
+            None,
+            None,
+            fit_window,
+        )?;
+        let pool = run::pool(py, threads)?;
+        let ens = run::run(py, progress.as_ref(), pool.as_ref(), |p| {
+            self.inner.ensemble(&req, &axis, p)
+        })
+        .map_err(|s| self.stop(py, s))?;
+        let mut j = serde_json::to_value(&ens).expect("ensembles serialize");
+        if let Some(members) = j["members"].as_array_mut() {
+            for m in members {
+                if let Some(o) = m["summary"].as_object_mut() {
+                    if let Some(v) = o.remove("rod_load_amplitude") {
+                        o.insert("signal_amplitude".into(), v);
+                    }
+                }
+            }
+        }
+        Ok(json_text(&j))
+    }
+}
+
+/// Every model: `(name, one-line description)`.
+#[pyfunction]
+fn models() -> Vec<(&'static str, &'static str)> {
+    MODELS.to_vec()
+}
+
+/// The stability map of `study.map(x, y, count, threads)` computed `repeat` times in Rust
+/// alone (no Python objects, no progress callback, no conversion of the result): the seconds
+/// each took. The baseline of `python/bench/map_bench.py`.
+#[pyfunction]
+fn _bench_map(
+    py: Python<'_>,
+    study: &Bound<'_, PyStudy>,
+    x: &Bound<'_, PyAny>,
+    y: &Bound<'_, PyAny>,
+    count: &str,
+    threads: usize,
+    repeat: usize,
+) -> PyResult<Vec<f64>> {
+    let study = study.get();
+    let (x, y) = (study.axis(py, x, Ref::X)?, study.axis(py, y, Ref::Y)?);
+    let count = crate::count(py, count)?;
+    let pool = run::pool(py, Some(threads))?.expect("a pool of `threads`");
+    let r = py.detach(|| {
+        (0..repeat)
+            .map(|_| {
+                let t0 = Instant::now();
+                let m = pool.install(|| study.inner.map(&x, &y, count, &Silent))?;
+                let dt = t0.elapsed().as_secs_f64();
+                std::hint::black_box(m.points.len());
+                Ok(dt)
+            })
+            .collect::<squeal_analysis::Result<Vec<f64>>>()
+    });
+    r.map_err(|e| study.err(py, &e))
+}
+
+#[pymodule]
+fn _squeal(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<PyStudy>()?;
+    m.add_function(wrap_pyfunction!(models, m)?)?;
+    m.add_function(wrap_pyfunction!(_bench_map, m)?)?;
+    m.add("DEFAULT_MODEL", squeal_models::DEFAULT_MODEL)?;
+    m.add(
+        "DEFAULT_MODE_AMPLITUDE",
+        squeal_analysis::simulate::DEFAULT_MODE_AMPLITUDE,
+    )?;
+    m.add("MAX_GRID_POINTS", MAX_GRID_POINTS)?;
+    m.add("MAX_HISTORY_VALUES", MAX_HISTORY_VALUES)?;
+    m.add("VERSION", env!("CARGO_PKG_VERSION"))?;
+    Ok(())
+}

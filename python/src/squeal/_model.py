@@ -1,0 +1,409 @@
+"""The :class:`Model` class: one squeal model with a parameter set, and its analyses."""
+
+from __future__ import annotations
+
+import json
+import math
+import numbers
+import os
+import types
+import warnings
+from typing import Any, Callable, Mapping, Optional, Sequence, Tuple, Union
+
+import numpy as np
+
+from . import _squeal
+from ._errors import RequestError, SquealWarning
+from ._results import (
+    Axis,
+    Dof,
+    Eigenvalues,
+    Ensemble,
+    EnsembleMember,
+    ModeSet,
+    ModelInfo,
+    OperatingPoint,
+    Output,
+    Param,
+    SimSummary,
+    Simulation,
+    Spectrum,
+    StabilityMap,
+    Sweep,
+)
+
+__all__ = ["Model", "models", "AxisLike", "Progress"]
+
+#: A map, sweep or ensemble axis: ``(name, start, stop, count)`` — ``count`` linearly spaced
+#: values from ``start`` to ``stop`` inclusive, exactly as the command line's
+#: ``NAME=START:STOP:COUNT`` — or ``(name, values)``, or an :class:`~squeal.Axis`.
+AxisLike = Union[Tuple[str, float, float, int], Tuple[str, Sequence[float]], Axis]
+
+#: A progress callback ``progress(what, done, total)``: called from the calling thread about
+#: every 50 ms while an analysis runs and once when it has finished, with ``what`` one of
+#: ``"map"``, ``"sweep"``, ``"simulate"``, ``"ensemble"`` and ``done`` of ``total`` steps
+#: (grid points, values, integration steps, runs). Returning ``False`` cancels the analysis
+#: (:class:`~squeal.CancelledError`); an exception it raises is raised by the analysis.
+Progress = Callable[[str, int, int], Optional[bool]]
+
+# The command line's defaults of `squeal simulate --rtol/--atol` (DOPRI only); the
+# test_same_numbers_as_cli tests run both front ends with their defaults.
+_RTOL = 1e-9
+_ATOL = 1e-13
+
+
+def models() -> list[ModelInfo]:
+    """Every model squeal has: ``(name, doc)`` pairs (as ``squeal models`` lists them)."""
+    return [ModelInfo(n, d) for n, d in _squeal.models()]
+
+
+def _axis(arg: Any, what: str) -> tuple:
+    """`arg` (an :data:`AxisLike`) as the native layer takes it."""
+    if isinstance(arg, Axis):
+        return (arg.name, np.asarray(arg.values, dtype=np.float64).ravel().tolist())
+    if isinstance(arg, (tuple, list)) and arg and isinstance(arg[0], str):
+        if len(arg) == 4:
+            name, start, stop, count = arg
+            if not isinstance(count, numbers.Integral) or isinstance(count, bool):
+                raise RequestError(f"{what}: count `{count!r}` must be an integer ≥ 1")
+            return (name, float(start), float(stop), int(count))
+        if len(arg) == 2:
+            values = np.asarray(arg[1], dtype=np.float64).ravel()
+            return (arg[0], values.tolist())
+    raise RequestError(
+        f"{what}: expected (name, start, stop, count) or (name, values), got {arg!r}"
+    )
+
+
+def _pairs(params: Mapping[str, float] | None, what: str) -> list[tuple[str, float]]:
+    if params is None:
+        return []
+    if not isinstance(params, Mapping):
+        raise TypeError(f"{what}: expected a mapping name -> value, got {type(params).__name__}")
+    return [(str(k), float(v)) for k, v in params.items()]
+
+
+def _count(v: Any, what: str) -> int | None:
+    if v is None:
+        return None
+    if not isinstance(v, numbers.Integral) or isinstance(v, bool) or v < 1:
+        raise RequestError(f"{what} `{v!r}`: expected an integer ≥ 1")
+    return int(v)
+
+
+class Model:
+    """A squeal model with a resolved, validated parameter set.
+
+    ``Model(name, params=None, params_file=None)``: the model's embedded default parameters,
+    then the TOML parameter file ``params_file`` (as ``squeal --params``), then the overrides
+    ``params`` in order (as ``squeal --set name=value``), each in the parameter's own unit
+    (:attr:`params` lists them). Raises :class:`~squeal.InputError` for an unknown model or
+    parameter, an unreadable file or values that violate the model's constraints.
+
+    A model is immutable: :meth:`with_params` makes a changed copy. Every analysis runs in
+    Rust without holding the GIL and can be interrupted with Ctrl-C.
+
+    >>> m = squeal.Model("single_wheel", params={"P_net": 300})
+    >>> m.map(x=("P_net", 100, 3000, 59), y=("mu_brk", 0.1, 0.7, 49)).n_unstable
+    """
+
+    __slots__ = ("_study", "_params")
+
+    def __init__(
+        self,
+        name: str = _squeal.DEFAULT_MODEL,
+        params: Mapping[str, float] | None = None,
+        params_file: str | os.PathLike[str] | None = None,
+    ) -> None:
+        self._study = _squeal.Study(
+            str(name),
+            _pairs(params, "params"),
+            None if params_file is None else os.fspath(params_file),
+        )
+        self._params: types.MappingProxyType[str, Param] | None = None
+
+    @classmethod
+    def _wrap(cls, study: Any) -> "Model":
+        m = cls.__new__(cls)
+        m._study = study
+        m._params = None
+        return m
+
+    def __repr__(self) -> str:
+        return f"squeal.Model({self.name!r})"
+
+    @property
+    def name(self) -> str:
+        """The model's name."""
+        return self._study.model
+
+    @property
+    def doc(self) -> str:
+        """The model's one-line description."""
+        return self._study.doc
+
+    @property
+    def params(self) -> Mapping[str, Param]:
+        """Every parameter by name, in declaration order, with unit, description, the model
+        text's default and the value in this model (read-only)."""
+        if self._params is None:
+            self._params = types.MappingProxyType(
+                {p[0]: Param(*p) for p in self._study.params()}
+            )
+        return self._params
+
+    @property
+    def dofs(self) -> list[Dof]:
+        """The DOFs, then the first-order states, in state order."""
+        return [Dof(*d) for d in self._study.dofs()]
+
+    @property
+    def outputs(self) -> list[Output]:
+        """The model's named derived quantities (e.g. the brake-rod load ``F_rod``)."""
+        return [Output(*o) for o in self._study.outputs()]
+
+    @property
+    def columns(self) -> list[str]:
+        """Every quantity a time history can record (``simulate(outputs=...)``)."""
+        return self._study.valid_columns()
+
+    @property
+    def default_columns(self) -> list[str]:
+        """The time-history columns recorded when ``outputs`` is not given."""
+        return self._study.default_columns()
+
+    @property
+    def signal(self) -> tuple[str, str]:
+        """Name and unit of the signal a time history analyses (the model declares it)."""
+        return self._study.signal()
+
+    def default_map_axes(self) -> tuple[Axis, Axis] | None:
+        """The map axes the model declares (used by :meth:`map` when none are given)."""
+        axes = self._study.default_map_axes()
+        if axes is None:
+            return None
+        (xn, xv), (yn, yv) = axes
+        return Axis(xn, np.array(xv)), Axis(yn, np.array(yv))
+
+    def default_sweep_axis(self) -> Axis | None:
+        """The sweep axis the model declares (used by :meth:`sweep` when none is given)."""
+        a = self._study.default_sweep_axis()
+        return None if a is None else Axis(a[0], np.array(a[1]))
+
+    def with_params(
+        self, params: Mapping[str, float] | None = None, /, **overrides: float
+    ) -> "Model":
+        """A copy with the overrides ``params`` (then ``overrides``) applied on top of this
+        model's parameters: ``m.with_params(P_net=1500)``."""
+        pairs = _pairs(params, "params") + _pairs(overrides, "params")
+        return Model._wrap(self._study.with_params(pairs))
+
+    def _units(self) -> dict[str, str]:
+        units = {n: p.unit for n, p in self.params.items()}
+        # a per-instance parameter of a composite model is also set by its plain name
+        for n, p in self.params.items():
+            if "." in n:
+                units.setdefault(n.split(".", 1)[1], p.unit)
+        return units
+
+    def operating_points(self) -> list[OperatingPoint]:
+        """All operating points (paper Eq. 35) in the physical range with their eigenvalues,
+        the primary first (as ``squeal point``). Raises
+        :class:`~squeal.NoOperatingPointError` where there is none, saying why."""
+        return [OperatingPoint._from_json(p) for p in json.loads(self._study.operating_points())]
+
+    def eigenvalues(self) -> Eigenvalues:
+        """The eigenvalues of the linearization at the primary operating point (Eq. 39), one
+        per conjugate pair, least stable first."""
+        return self.operating_points()[0].eigenvalues
+
+    def modes(self) -> list[ModeSet]:
+        """Modes (eigenvalues, normalized shapes, energy shares, dominant DOFs, families) at
+        the primary operating point, then at the further ones (as ``squeal modes``)."""
+        return [ModeSet._from_json(s) for s in json.loads(self._study.modes())]
+
+    def map(
+        self,
+        x: AxisLike | None = None,
+        y: AxisLike | None = None,
+        *,
+        count: str = "reduced",
+        threads: int | None = None,
+        progress: Progress | None = None,
+    ) -> StabilityMap:
+        """Stability map over ``x × y`` (paper Fig. 4), as ``squeal map``.
+
+        ``x`` and ``y`` default to the axes the model declares (for ``single_wheel``
+        ``("P_net", 100, 3000, 59)`` and ``("mu_brk", 0.1, 0.7, 49)``). ``count`` is how much
+        each point computes: ``"reduced"`` (the command line's: the primary operating point
+        plus further roots found by a scan of the rates), ``"primary"`` (the primary point
+        only, fastest) or ``"full"`` (the full search everywhere). ``threads`` bounds the
+        worker threads (default: all cores, as ``--jobs``); the result does not depend on it.
+        """
+        if x is None or y is None:
+            d = self.default_map_axes()
+            if d is None:
+                raise RequestError(
+                    f"model `{self.name}` declares no default map axes; give x and y as "
+                    "(name, start, stop, count)"
+                )
+            x = d[0] if x is None else x
+            y = d[1] if y is None else y
+        meta, arrays = self._study.map(
+            _axis(x, "x"), _axis(y, "y"), count, _count(threads, "threads"), progress
+        )
+        return StabilityMap._from_native(self.name, self._units(), json.loads(meta), arrays)
+
+    def sweep(
+        self, param: AxisLike | None = None, *, progress: Progress | None = None
+    ) -> Sweep:
+        """One-parameter sweep (root locus) over ``param`` (default: the axis the model
+        declares), as ``squeal sweep``: every operating point at every value, by
+        continuation from the previous value."""
+        if param is None:
+            param = self.default_sweep_axis()
+            if param is None:
+                raise RequestError(
+                    f"model `{self.name}` declares no default sweep; give param as "
+                    "(name, start, stop, count)"
+                )
+        meta, arrays = self._study.sweep(_axis(param, "param"), progress)
+        return Sweep._from_native(self.name, self._units(), json.loads(meta), arrays)
+
+    @staticmethod
+    def _start(
+        mode_amplitude: float | None,
+        perturb: tuple[str, float] | None,
+        initial_state: Mapping[str, float] | None,
+    ) -> tuple:
+        if perturb is not None:
+            if not (isinstance(perturb, (tuple, list)) and len(perturb) == 2):
+                raise RequestError(f"perturb: expected (state name, size), got {perturb!r}")
+            perturb = (str(perturb[0]), float(perturb[1]))
+        state = None if initial_state is None else _pairs(initial_state, "initial_state")
+        amp = None if mode_amplitude is None else float(mode_amplitude)
+        return amp, perturb, state
+
+    def simulate(
+        self,
+        t_end: float,
+        dt: float,
+        *,
+        method: str = "rk4",
+        rtol: float = _RTOL,
+        atol: float = _ATOL,
+        mode_amplitude: float | None = None,
+        perturb: tuple[str, float] | None = None,
+        initial_state: Mapping[str, float] | None = None,
+        outputs: Sequence[str] | str | None = None,
+        every: int | None = None,
+        fit_window: tuple[float, float] | None = None,
+        progress: Progress | None = None,
+    ) -> Simulation:
+        """Integrate the nonlinear equations from the primary operating point for ``t_end``
+        seconds (as ``squeal simulate``) and analyse the signal the model declares.
+
+        ``method``: ``"rk4"`` (fixed step ``dt``, the paper's) or ``"dopri"`` (adaptive
+        Dormand–Prince 5(4) with ``rtol``/``atol``, sampled every ``dt``). The start is the
+        operating point plus at most one of: the most unstable mode shape scaled to
+        ``mode_amplitude`` (in or rad; the default, with the library's default amplitude),
+        ``perturb=(state, size)``, or the explicit state ``initial_state`` (name → value, the
+        rest from the operating point). ``outputs``: the recorded columns (default
+        :attr:`default_columns`); ``every``: keep every ``every``-th step (default: at most
+        20 000 rows); ``fit_window``: ``(t0, t1)`` of the growth-rate fit (default
+        automatic). Warnings about the run are issued as :class:`~squeal.SquealWarning`.
+        """
+        amp, pert, state = self._start(mode_amplitude, perturb, initial_state)
+        if isinstance(outputs, str):
+            outputs = [outputs]
+        meta, a = self._study.simulate(
+            float(t_end),
+            float(dt),
+            method,
+            float(rtol),
+            float(atol),
+            amp,
+            pert,
+            state,
+            None if outputs is None else [str(o) for o in outputs],
+            _count(every, "every"),
+            None if fit_window is None else (float(fit_window[0]), float(fit_window[1])),
+            progress,
+        )
+        j = json.loads(meta)
+        columns = [c for c, _ in j["columns"]]
+        t = np.frombuffer(a["t"], dtype=np.float64)
+        values = np.frombuffer(a["values"], dtype=np.float64).reshape(len(t), len(columns))
+        for w in j["warnings"]:
+            warnings.warn(w, SquealWarning, stacklevel=2)
+        signal, unit = j["signal"]
+        return Simulation(
+            model=self.name,
+            t=t,
+            columns=columns,
+            units={c: u for c, u in j["columns"]},
+            values=values,
+            summary=SimSummary._from_json(j["summary"]),
+            spectrum=Spectrum(
+                signal,
+                unit,
+                np.frombuffer(a["spectrum_freq_hz"], dtype=np.float64),
+                np.frombuffer(a["spectrum_amplitude"], dtype=np.float64),
+            ),
+            method=j["method"],
+            start=j["start"],
+            initial_state={k: (math.nan if v is None else v) for k, v in j["initial_state"]},
+            warnings=list(j["warnings"]),
+        )
+
+    def ensemble(
+        self,
+        param: AxisLike,
+        t_end: float,
+        dt: float,
+        *,
+        method: str = "rk4",
+        rtol: float = _RTOL,
+        atol: float = _ATOL,
+        mode_amplitude: float | None = None,
+        perturb: tuple[str, float] | None = None,
+        initial_state: Mapping[str, float] | None = None,
+        fit_window: tuple[float, float] | None = None,
+        threads: int | None = None,
+        progress: Progress | None = None,
+    ) -> Ensemble:
+        """One time history per value of ``param`` (summaries only, in parallel), as
+        ``squeal simulate --ensemble``; the other arguments as :meth:`simulate`. A run that
+        fails (no operating point, a blow-up) is reported in its member's ``error``."""
+        amp, pert, state = self._start(mode_amplitude, perturb, initial_state)
+        j = json.loads(
+            self._study.ensemble(
+                _axis(param, "param"),
+                float(t_end),
+                float(dt),
+                method,
+                float(rtol),
+                float(atol),
+                amp,
+                pert,
+                state,
+                None if fit_window is None else (float(fit_window[0]), float(fit_window[1])),
+                _count(threads, "threads"),
+                progress,
+            )
+        )
+        name = j["param"]["name"]
+        return Ensemble(
+            model=self.name,
+            param=name,
+            unit=self._units().get(name, ""),
+            values=np.array(j["param"]["values"], dtype=np.float64),
+            members=[
+                EnsembleMember(
+                    value=float(m["value"]),
+                    summary=None if m["summary"] is None else SimSummary._from_json(m["summary"]),
+                    error=m["error"],
+                )
+                for m in j["members"]
+            ],
+        )

@@ -1,0 +1,88 @@
+"""Type stubs of ``squeal._squeal``, the native (Rust) half of the package. Use the public API
+in :mod:`squeal` instead: this module's results are JSON text and ``bytearray``s of
+native-endian numbers that :mod:`squeal` turns into result classes and NumPy arrays."""
+
+from typing import Callable, Optional, Sequence, Tuple, Union
+
+_Axis = Union[Tuple[str, float, float, int], Tuple[str, Sequence[float]]]
+_Progress = Optional[Callable[[str, int, int], Optional[bool]]]
+_Arrays = dict[str, bytearray]
+
+VERSION: str
+DEFAULT_MODEL: str
+DEFAULT_MODE_AMPLITUDE: float
+MAX_GRID_POINTS: int
+MAX_HISTORY_VALUES: int
+
+def models() -> list[tuple[str, str]]:
+    """Every model: ``(name, one-line description)``."""
+
+def _bench_map(
+    study: Study, x: _Axis, y: _Axis, count: str, threads: int, repeat: int
+) -> list[float]:
+    """The map of ``study.map(x, y, count, threads)`` computed ``repeat`` times in Rust alone;
+    the seconds each took."""
+
+class Study:
+    """A model with a resolved, validated parameter set."""
+
+    def __init__(
+        self, model: str, params: list[tuple[str, float]], params_file: Optional[str] = None
+    ) -> None: ...
+    @property
+    def model(self) -> str: ...
+    @property
+    def doc(self) -> str: ...
+    def params(self) -> list[tuple[str, str, str, float, str, float]]:
+        """``(name, unit, doc, default, constraint, value)`` per parameter."""
+    def with_params(self, params: list[tuple[str, float]]) -> Study: ...
+    def dofs(self) -> list[tuple[str, str, str, str]]:
+        """``(name, unit, kind, doc)`` per DOF and first-order state."""
+    def outputs(self) -> list[tuple[str, str, str]]:
+        """``(name, unit, doc)`` per output."""
+    def default_map_axes(
+        self,
+    ) -> Optional[Tuple[Tuple[str, list[float]], Tuple[str, list[float]]]]: ...
+    def default_sweep_axis(self) -> Optional[Tuple[str, list[float]]]: ...
+    def default_columns(self) -> list[str]: ...
+    def valid_columns(self) -> list[str]: ...
+    def signal(self) -> Tuple[str, str]: ...
+    def operating_points(self) -> str:
+        """JSON list of operating points."""
+    def modes(self) -> str:
+        """JSON list of mode sets."""
+    def map(
+        self, x: _Axis, y: _Axis, count: str, threads: Optional[int], progress: _Progress
+    ) -> Tuple[str, _Arrays]: ...
+    def sweep(self, param: _Axis, progress: _Progress) -> Tuple[str, _Arrays]: ...
+    def simulate(
+        self,
+        t_end: float,
+        dt: float,
+        method: str,
+        rtol: float,
+        atol: float,
+        mode_amplitude: Optional[float],
+        perturb: Optional[Tuple[str, float]],
+        initial_state: Optional[list[tuple[str, float]]],
+        outputs: Optional[list[str]],
+        every: Optional[int],
+        fit_window: Optional[Tuple[float, float]],
+        progress: _Progress,
+    ) -> Tuple[str, _Arrays]: ...
+    def ensemble(
+        self,
+        param: _Axis,
+        t_end: float,
+        dt: float,
+        method: str,
+        rtol: float,
+        atol: float,
+        mode_amplitude: Optional[float],
+        perturb: Optional[Tuple[str, float]],
+        initial_state: Optional[list[tuple[str, float]]],
+        fit_window: Optional[Tuple[float, float]],
+        threads: Optional[int],
+        progress: _Progress,
+    ) -> str: ...
+

@@ -1,0 +1,128 @@
+"""The package computes the command line's numbers to the last bit: the same analyses, read
+back from the command line's JSON and CSV output (shortest round-trip decimals)."""
+
+from __future__ import annotations
+
+import json
+
+import numpy as np
+
+import squeal
+from conftest import assert_same_bits, column, read_csv, read_json
+
+
+def test_operating_points_and_eigenvalues(cli):
+    for model, sets in [
+        ("single_wheel", {"P_net": 300.0, "mu_brk": 0.5}),
+        ("wheel_pair", {}),
+        ("negative_damping", {}),
+    ]:
+        args = [a for k, v in sets.items() for a in ("--set", f"{k}={v!r}")]
+        j = json.loads(cli("point", "--json", "--model", model, *args))
+        ours = squeal.Model(model, params=sets).operating_points()
+        theirs = j["operating_points"]
+        assert len(ours) == len(theirs), model
+        for p, q in zip(ours, theirs):
+            # the command line's JSON objects are keyed by name (in name order)
+            names = sorted(p.state)
+            assert names == sorted(q["state"]), model
+            assert_same_bits(
+                [p.state[n] for n in names], [q["state"][n] for n in names], f"{model} state"
+            )
+            assert p.primary == q["primary"] and p.stable == q["stable"], model
+            assert_same_bits(p.residual, q["residual"], f"{model} residual")
+            assert_same_bits(p.max_real, q["max_real"], f"{model} max_real")
+            for k in ("re", "im", "freq_hz", "damping_ratio"):
+                e = [np.nan if x[k] is None else x[k] for x in q["eigenvalues"]]
+                assert_same_bits(getattr(p.eigenvalues, k), e, f"{model} eigenvalues.{k}")
+            names = sorted(p.outputs)
+            assert names == sorted(q["outputs"]), model
+            assert_same_bits(
+                [p.outputs[n] for n in names], [q["outputs"][n] for n in names], f"{model} outputs"
+            )
+
+
+def test_map(cli, tmp_path):
+    out = tmp_path / "map"
+    cli(
+        "map", "--quiet", "--out", str(out), "--set", "K3=9e5",
+        "--x", "P_net=100:3000:12", "--y", "mu_brk=0.1:0.7:9",
+    )  # fmt: skip
+    m = squeal.Model("single_wheel", params={"K3": 9e5}).map(
+        x=("P_net", 100, 3000, 12), y=("mu_brk", 0.1, 0.7, 9)
+    )
+    header, rows = read_csv(out / "map.csv")
+    assert header[:2] == ["P_net", "mu_brk"]
+    df_x, df_y = column(rows, header, "P_net"), column(rows, header, "mu_brk")
+    gx, gy = np.meshgrid(m.x_values, m.y_values)
+    assert_same_bits(gx.ravel(), df_x, "P_net")
+    assert_same_bits(gy.ravel(), df_y, "mu_brk")
+    for f in ("n_operating_points", "max_real", "freq_hz", "damping_ratio", "max_residual"):
+        assert_same_bits(getattr(m, f).ravel(), column(rows, header, f), f)
+    unstable = [r[header.index("unstable")] == "1" for r in rows]
+    assert m.unstable.ravel().tolist() == unstable
+    j = read_json(out / "map.json")
+    assert (m.n_points, m.n_with_operating_point, m.n_unstable) == (
+        j["n_points"],
+        j["n_with_operating_point"],
+        j["n_unstable"],
+    )
+    assert m.n_unstable > 0, "the grid crosses the paper's stability boundary"
+    assert m.n_unstable < m.n_points
+
+
+def test_map_of_the_wheel_pair_with_families(cli, tmp_path):
+    out = tmp_path / "map"
+    cli("map", "--quiet", "--model", "wheel_pair", "--out", str(out),
+        "--x", "P_net=100:3000:5", "--y", "mu_brk=0.1:0.7:4")  # fmt: skip
+    m = squeal.Model("wheel_pair").map(x=("P_net", 100, 3000, 5), y=("mu_brk", 0.1, 0.7, 4))
+    header, rows = read_csv(out / "map.csv")
+    assert_same_bits(m.max_real.ravel(), column(rows, header, "max_real"), "max_real")
+    family = [r[header.index("family")] or None for r in rows]
+    assert m.family.ravel().tolist() == family
+
+
+def test_sweep(cli, tmp_path):
+    out = tmp_path / "sweep"
+    cli("sweep", "--quiet", "--out", str(out), "--param", "mu_brk=0.1:0.7:13")
+    s = squeal.Model("single_wheel").sweep(("mu_brk", 0.1, 0.7, 13))
+    header, rows = read_csv(out / "sweep.csv")
+    assert_same_bits(s.values, column(rows, header, "mu_brk"), "mu_brk")
+    for f in ("n_operating_points", "max_real", "freq_hz", "damping_ratio", "max_residual"):
+        assert_same_bits(getattr(s, f), column(rows, header, f), f)
+    header, rows = read_csv(out / "eigenvalues.csv")
+    ours = [
+        (v, j, *e)
+        for v, ops in zip(s.values, s.operating_points)
+        for j, op in enumerate(ops)
+        for e in zip(op.eigenvalues.re, op.eigenvalues.im)
+    ]
+    assert len(ours) == len(rows)
+    for k, name in [(0, "mu_brk"), (2, "re"), (3, "im")]:
+        assert_same_bits([o[k] for o in ours], column(rows, header, name), f"eigenvalues {name}")
+
+
+def test_simulate(cli, tmp_path):
+    out = tmp_path / "sim"
+    sets = {"P_net": 100.0, "mu_brk": 0.7}
+    cli("simulate", "--quiet", "--out", str(out), "--t-end", "0.03", "--dt", "1e-5",
+        "--set", "P_net=100", "--set", "mu_brk=0.7")  # fmt: skip
+    sim = squeal.Model("single_wheel", params=sets).simulate(t_end=0.03, dt=1e-5)
+    header, rows = read_csv(out / "time_history.csv")
+    assert header == ["t", *sim.columns]
+    assert_same_bits(sim.t, column(rows, header, "t"), "t")
+    for c in sim.columns:
+        assert_same_bits(sim[c], column(rows, header, c), c)
+    j = read_json(out / "simulate.json")
+    s = sim.summary
+    assert_same_bits(s.growth_rate, j["growth_rate"], "growth_rate")
+    assert_same_bits(s.dominant_freq_hz, j["dominant_freq_hz"], "dominant_freq_hz")
+    assert_same_bits(s.signal_amplitude, j["rod_load_amplitude"], "rod_load_amplitude")
+    # spectrum.csv holds the bins up to twice the highest natural frequency
+    header, rows = read_csv(out / "spectrum.csv")
+    n = len(rows)
+    assert 0 < n < len(sim.spectrum.freq_hz)
+    assert_same_bits(sim.spectrum.freq_hz[:n], column(rows, header, "freq_hz"), "spectrum freq_hz")
+    assert_same_bits(
+        sim.spectrum.amplitude[:n], column(rows, header, "amplitude"), "spectrum amplitude"
+    )
