@@ -79,18 +79,23 @@ fn venv(target: &Path) -> PathBuf {
     );
     run(
         "installing the test requirements from PyPI",
-        Command::new(&python)
-            .args([
-                "-m",
-                "pip",
-                "install",
-                "--quiet",
-                "--disable-pip-version-check",
-            ])
-            .args(REQUIREMENTS),
+        pip(&python).args(REQUIREMENTS),
     );
     std::fs::write(&stamp, wanted).expect("write the venv's requirements stamp");
     python
+}
+
+/// `python -m pip install` quietly.
+fn pip(python: &Path) -> Command {
+    let mut cmd = Command::new(python);
+    cmd.args([
+        "-m",
+        "pip",
+        "install",
+        "--quiet",
+        "--disable-pip-version-check",
+    ]);
+    cmd
 }
 
 /// `cmd` without the variables `cargo test` sets for this test binary (a nested cargo must
@@ -131,15 +136,8 @@ fn pytest_suite_of_the_python_package_passes() {
     run(
         "pip install ./python",
         clean_env(
-            Command::new(&python)
+            pip(&python)
                 .current_dir(repo())
-                .args([
-                    "-m",
-                    "pip",
-                    "install",
-                    "--quiet",
-                    "--disable-pip-version-check",
-                ])
                 .args(["--no-build-isolation", "--force-reinstall", "--no-deps"])
                 .arg("./python"),
             &target,
