@@ -32,6 +32,12 @@ Examples:
   squeal sweep --param K3=1e5:2e6:40 --set mu_brk=0.5
   squeal simulate --set P_net=800 --t-end 1 --dt 1e-5 --json
 
+Bounds (every input that scales work, memory or disk): --jobs 1 to 256; map grids and --ensemble
+at most 1000000 values; a time history at most 1e8 steps; simulations and ensembles at most
+--max-steps steps in all (default 1e9); estimated output (time_history.csv, a sweep's results) at
+most --max-output-mb (default 2000 MB); parameter and state files at most 16 MiB, regular files
+only, `base` chains at most 8 deep. A refusal prints the estimate and the flag that raises it.
+
 Exit codes: 0 success, 1 analysis or output failure, 2 usage or input error.
 CSV files start with `#` comment lines (model, software, parameters, grid).";
 
@@ -70,9 +76,19 @@ pub struct GlobalArgs {
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
 
-    /// Worker threads for maps and sweeps [default: all cores]
+    /// Worker threads for maps and sweeps, 1 to 256 [default: all cores]
     #[arg(long, value_name = "N")]
     pub jobs: Option<usize>,
+
+    /// Refuse a run whose estimated output files or in-memory results exceed MB megabytes; the
+    /// estimate is printed with the refusal [default: 2000]
+    #[arg(long, value_name = "MB")]
+    pub max_output_mb: Option<f64>,
+
+    /// Refuse a simulation or ensemble of more than N integration steps in all (members ×
+    /// t_end/dt) [default: 1e9; one time history is at most 1e8 steps]
+    #[arg(long, value_name = "N")]
+    pub max_steps: Option<f64>,
 
     /// No progress bar and no informational messages on stderr
     #[arg(short, long)]
@@ -87,6 +103,8 @@ impl GlobalArgs {
             params: later.params.clone().or_else(|| self.params.clone()),
             set: self.set.iter().chain(&later.set).cloned().collect(),
             jobs: later.jobs.or(self.jobs),
+            max_output_mb: later.max_output_mb.or(self.max_output_mb),
+            max_steps: later.max_steps.or(self.max_steps),
             quiet: self.quiet || later.quiet,
         }
     }
@@ -319,6 +337,8 @@ impl Command {
             params: None,
             set: Vec::new(),
             jobs: None,
+            max_output_mb: None,
+            max_steps: None,
             quiet: false,
         };
         match self {

@@ -62,14 +62,10 @@ impl From<Option<f64>> for Cell {
 /// Format a number for CSV: shortest round-trip decimal, exponent form for very large or small
 /// magnitudes; empty for NaN/±inf.
 pub fn format_number(v: f64) -> String {
-    if !v.is_finite() {
-        String::new()
-    } else if v == 0.0 {
-        "0".to_string()
-    } else if (1e-4..1e15).contains(&v.abs()) {
-        format!("{v}")
+    if v.is_finite() {
+        squeal_analysis::ser::number_text(v)
     } else {
-        format!("{v:e}")
+        String::new()
     }
 }
 

@@ -12,6 +12,7 @@ mod commands;
 mod contour;
 mod csv;
 mod error;
+mod limits;
 mod output_dir;
 mod plot;
 mod progress;
@@ -57,13 +58,17 @@ fn unknown_model(name: &str) -> CliError {
     CliError::input(format!("--model `{name}`: no such model{hint} ({list})"))
 }
 
+/// Largest `--jobs`: more threads than this only cost memory and scheduling on any machine the
+/// tool targets (documented in `--help`).
+pub const MAX_JOBS: usize = 256;
+
 /// Set the size of rayon's global pool (`--jobs`); `None` keeps rayon's default (all cores).
 fn configure_threads(jobs: Option<usize>) -> Result<(), CliError> {
     if let Some(n) = jobs {
-        if n == 0 {
-            return Err(CliError::usage(
-                "--jobs `0`: expected a number of threads ≥ 1",
-            ));
+        if n == 0 || n > MAX_JOBS {
+            return Err(CliError::usage(format!(
+                "--jobs `{n}`: expected a number of threads from 1 to {MAX_JOBS}"
+            )));
         }
         rayon::ThreadPoolBuilder::new()
             .num_threads(n)
@@ -121,6 +126,36 @@ fn main_with(args: impl IntoIterator<Item = std::ffi::OsString>, out: &mut dyn W
     }
 }
 
+/// Whether file descriptor 1 was open when the process started. A closed stdout (`squeal point
+/// >&-`) would lose the results with exit code 0: the Rust runtime replaces a closed standard
+/// descriptor by `/dev/null`, opened read-write, before `main`. A shell redirect to `/dev/null`
+/// opens it write-only, so on Linux a read-write `/dev/null` on descriptor 1 is that replacement.
+fn stdout_is_open() -> std::io::Result<()> {
+    #[cfg(target_os = "linux")]
+    {
+        use std::os::unix::fs::{FileTypeExt, MetadataExt};
+        const DEV_NULL: u64 = (1 << 8) | 3; // character device 1:3
+        const O_ACCMODE: u32 = 0o3;
+        const O_RDWR: u32 = 0o2;
+        let m = std::fs::metadata("/proc/self/fd/1");
+        let is_null = m.is_ok_and(|m| m.file_type().is_char_device() && m.rdev() == DEV_NULL);
+        if is_null {
+            let info = std::fs::read_to_string("/proc/self/fdinfo/1").unwrap_or_default();
+            let flags = info
+                .lines()
+                .find_map(|l| l.strip_prefix("flags:"))
+                .and_then(|f| u32::from_str_radix(f.trim(), 8).ok());
+            if flags.is_some_and(|f| f & O_ACCMODE == O_RDWR) {
+                return Err(std::io::Error::new(
+                    std::io::ErrorKind::BrokenPipe,
+                    "it is closed (results would be lost)",
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 fn main() {
     // A panic is a bug, never the user's fault: report it on one line, no backtrace dump.
     std::panic::set_hook(Box::new(|info| {
@@ -128,6 +163,10 @@ fn main() {
     }));
     // SIGINT/SIGTERM/SIGHUP remove the partial output of the run before exiting.
     output_dir::install_signal_cleanup();
+    if let Err(e) = stdout_is_open() {
+        eprintln!("error: cannot write to stdout: {e}");
+        std::process::exit(error::EXIT_FAILURE);
+    }
     let code = main_with(std::env::args_os(), &mut std::io::stdout());
     std::process::exit(code);
 }

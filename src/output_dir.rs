@@ -189,6 +189,15 @@ pub struct OutputDir {
     committed: bool,
 }
 
+/// `--out TARGET` cannot be written because its directory `parent` does not take new entries.
+fn cannot_create(target: &Path, parent: &Path, e: &std::io::Error) -> CliError {
+    CliError::output(format!(
+        "--out `{}`: cannot create the output directory in `{}`: {e}",
+        target.display(),
+        parent.display()
+    ))
+}
+
 impl OutputDir {
     /// Start writing results destined for `target`. Checks up front that `target` may be
     /// (re)placed, and creates the temporary sibling directory (creating missing parents).
@@ -238,11 +247,12 @@ impl OutputDir {
             // registered before it exists, so a signal never misses it
             let mut live = lock_live();
             live.push((dir.tmp.clone(), dir.made_parents.clone()));
-            fs::create_dir(&tmp).map_err(|e| CliError::io("cannot create directory", &tmp, &e))?;
+            // named by the user's path: the temporary one means nothing to them
+            fs::create_dir(&tmp).map_err(|e| cannot_create(target, &parent, &e))?;
         }
         let marker = dir.tmp.join(MARKER_FILE);
         fs::write(&marker, format!("{MANIFEST_HEAD} (being written)\n"))
-            .map_err(|e| CliError::io("cannot write", &marker, &e))?;
+            .map_err(|e| cannot_create(target, &parent, &e))?;
         Ok(dir)
     }
 
@@ -467,6 +477,18 @@ mod tests {
             .collect();
         v.sort();
         v
+    }
+
+    /// issue 9: `--out /proc/x` reported "cannot create directory `/proc/.x.tmp-…`".
+    #[test]
+    fn an_unwritable_parent_is_reported_by_the_users_path() {
+        let e = OutputDir::create(Path::new("/proc/x")).unwrap_err();
+        let m = e.to_string();
+        assert!(
+            m.starts_with("--out `/proc/x`: cannot create the output directory in `/proc`: "),
+            "{m}"
+        );
+        assert!(!m.contains(".tmp-"), "{m}");
     }
 
     #[test]

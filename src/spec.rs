@@ -10,6 +10,7 @@
 
 use std::fmt;
 
+use squeal_analysis::ser::number_text;
 use squeal_analysis::Axis;
 use squeal_runtime::AxisDefault;
 
@@ -81,7 +82,10 @@ impl fmt::Display for RangeSpec {
         write!(
             f,
             "{}={}:{}:{}",
-            self.name, self.start, self.stop, self.count
+            self.name,
+            number_text(self.start),
+            number_text(self.stop),
+            self.count
         )
     }
 }
@@ -93,15 +97,30 @@ pub struct Assignment {
     pub value: f64,
 }
 
-fn check_name(flag: &str, text: &str, name: &str) -> Result<(), SpecError> {
-    let mut chars = name.chars();
-    let ok = match chars.next() {
-        Some(c) if c.is_ascii_alphabetic() || c == '_' => {
-            chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+/// Whether `s` is an identifier: a letter or `_`, then letters, digits and `_`.
+fn is_identifier(s: &str) -> bool {
+    let mut chars = s.chars();
+    matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+}
+
+/// A parameter name as `squeal params` lists them: identifiers joined by `.` (a per-instance
+/// parameter `fore.d_e`), each optionally indexed `[N]` (`K_sp[2]`). Whether the model has it is
+/// checked later, with "did you mean".
+fn is_parameter_name(name: &str) -> bool {
+    name.split('.').all(|seg| match seg.split_once('[') {
+        None => is_identifier(seg),
+        Some((id, idx)) => {
+            is_identifier(id)
+                && idx
+                    .strip_suffix(']')
+                    .is_some_and(|n| !n.is_empty() && n.bytes().all(|b| b.is_ascii_digit()))
         }
-        _ => false,
-    };
-    if ok {
+    })
+}
+
+fn check_name(flag: &str, text: &str, name: &str) -> Result<(), SpecError> {
+    if is_parameter_name(name) {
         Ok(())
     } else if name.is_empty() {
         Err(err(flag, text, "missing parameter NAME before `=`"))
@@ -109,7 +128,10 @@ fn check_name(flag: &str, text: &str, name: &str) -> Result<(), SpecError> {
         Err(err(
             flag,
             text,
-            format!("parameter NAME `{name}` must be an identifier (letters, digits, `_`)"),
+            format!(
+                "parameter NAME `{name}` must be a parameter name (letters, digits, `_`; `.` \
+                 between an instance and its parameter, e.g. `fore.d_e`)"
+            ),
         ))
     }
 }
@@ -281,7 +303,7 @@ mod tests {
         let e = parse_range("--x", "=1:2:3").unwrap_err();
         assert!(e.to_string().contains("missing parameter NAME"), "{e}");
         let e = parse_range("--x", "1P=1:2:3").unwrap_err();
-        assert!(e.to_string().contains("must be an identifier"), "{e}");
+        assert!(e.to_string().contains("must be a parameter name"), "{e}");
     }
 
     #[test]
@@ -309,6 +331,29 @@ mod tests {
         assert!(parse_assignment("--set", "K3=NaN").is_err());
         let all = parse_assignments("--set", &["a=1".into(), "a=2".into()]).unwrap();
         assert_eq!(all.len(), 2);
+    }
+
+    #[test]
+    fn instance_and_indexed_names_are_names() {
+        // issue 9: `--set fore.d_e=7.5` was "must be an identifier" though `params` lists it
+        assert_eq!(
+            parse_assignment("--set", "fore.d_e=7.5").unwrap().name,
+            "fore.d_e"
+        );
+        assert_eq!(
+            parse_range("--x", "fore.d_e=5:8:3").unwrap().name,
+            "fore.d_e"
+        );
+        assert_eq!(
+            parse_assignment("--set", "K_sp[2]=1").unwrap().name,
+            "K_sp[2]"
+        );
+        for bad in [
+            "fore.=1", ".d_e=1", "a..b=1", "K[]=1", "K[x]=1", "K[2=1", "1a.b=1",
+        ] {
+            let e = parse_assignment("--set", bad).unwrap_err().to_string();
+            assert!(e.contains("must be a parameter name"), "{bad}: {e}");
+        }
     }
 
     #[test]

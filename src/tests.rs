@@ -249,6 +249,50 @@ fn input_and_usage_errors() {
             2,
             "--model `single_whel`: no such model; did you mean `single_wheel`? (available: single_wheel, negative_damping, wheel_pair)",
         ),
+        // issue 9: `params --set P_nett=1` exited 0, ignoring the bad --set
+        (
+            &["params", "--set", "P_nett=1"],
+            2,
+            "--set `P_nett=1`: the model has no parameter `P_nett`; did you mean `P_net`?",
+        ),
+        (
+            &["params", "--params", "/nonexistent/p.toml"],
+            2,
+            "--params `/nonexistent/p.toml`",
+        ),
+        // issue 9: extreme values printed as 300-digit decimals
+        (
+            &["point", "--model", "negative_damping", "--set", "K_theta=1e300"],
+            2,
+            "--set `K_theta=1e300`: the model has no parameter `K_theta`",
+        ),
+        // issue 9: unbounded work and output, refused with the estimate and the flag
+        (
+            &["sweep", "--param", "P_net=100:3000:150000"],
+            2,
+            "sweep over --param `P_net=100:3000:150000` would be about 3.6 GB (150000 values × 17 states), more than the limit of 2000 MB; raise it with --max-output-mb",
+        ),
+        (
+            &["--max-output-mb", "1", "sweep", "--param", "P_net=100:3000:100"],
+            2,
+            "would be about 2.4 MB (100 values × 17 states), more than the limit of 1 MB",
+        ),
+        (
+            &["simulate", "--t-end", "100", "--dt", "1e-6", "--every", "1"],
+            2,
+            "simulate: time_history.csv would be about 32.0 GB (100000001 rows × 16 columns; fewer with a larger --every or fewer --output columns), more than the limit of 2000 MB; raise it with --max-output-mb",
+        ),
+        (
+            &["simulate", "--ensemble", "P_net=100:3000:1000000"],
+            2,
+            "--ensemble `P_net=100:3000:1000000` would take 5.000e10 integration steps (1000000 members × 50000 steps), more than the limit of 1e9; raise it with --max-steps",
+        ),
+        // issue 9: `--jobs 100000` tried to spawn 100 000 threads
+        (
+            &["--jobs", "100000", "point"],
+            2,
+            "--jobs `100000`: expected a number of threads from 1 to 256",
+        ),
         (
             &["params", "negative_dampin"],
             2,
@@ -415,4 +459,229 @@ fn main_with_exit_codes() {
         "{e}"
     );
     assert!(!e.to_string().contains('\n'));
+}
+
+/// issue 9: `simulate --t-end 0.01` printed "growth rate NaN 1/s" with exit 0; the default run
+/// (linearly unstable, decaying: Coulomb stick at small amplitude) printed −71.5 1/s at "3 Hz"
+/// without a word.
+#[test]
+fn simulate_summary_says_what_it_could_not_measure() {
+    let root = scratch("summary");
+    let o = |n: &str| root.join(n).to_str().unwrap().to_string();
+    let (code, text) = run(&["simulate", "--t-end", "0.01", "--out", &o("short")]);
+    assert_eq!(code, 0, "{text}");
+    assert!(!text.contains("NaN"), "{text}");
+    assert!(
+        text.contains("growth rate          not enough cycles to fit a growth rate (needs ≥ 3"),
+        "{text}"
+    );
+    let (code, text) = run(&["simulate", "--t-end", "0.01", "--out", &o("sj"), "--json"]);
+    assert_eq!(code, 0);
+    let j: Value = serde_json::from_str(&text).unwrap();
+    assert!(j["growth_rate"].is_null());
+    let why = j["growth_rate_reason"].as_str().unwrap();
+    assert!(
+        why.starts_with("not enough cycles to fit a growth rate"),
+        "{why}"
+    );
+
+    let (code, text) = run(&["simulate", "--out", &o("default")]);
+    assert_eq!(code, 0, "{text}");
+    assert!(
+        text.contains("the motion decays although the linearization grows")
+            && text.contains("Coulomb friction sticking"),
+        "{text}"
+    );
+    assert!(
+        text.contains("dominant frequency   none: the signal does not oscillate"),
+        "{text}"
+    );
+    let j: Value =
+        serde_json::from_str(&std::fs::read_to_string(root.join("default/simulate.json")).unwrap())
+            .unwrap();
+    assert_eq!(j["decays_though_linearly_unstable"], true);
+    assert_eq!(j["dominant_is_oscillation"], false);
+    assert!(j["growth_rate_reason"].is_null() && j["growth_rate"].is_f64());
+    std::fs::remove_dir_all(&root).ok();
+}
+
+/// issue 9: `--ensemble m_s=-1:1:3` and `--ensemble W=100:200:2` exited 0 with invalid or
+/// all-failed members.
+#[test]
+fn ensembles_of_invalid_or_failed_members_are_errors() {
+    let root = scratch("ensemble");
+    let o = |n: &str| root.join(n).to_str().unwrap().to_string();
+    let (code, e) = error(&["simulate", "--ensemble", "m_s=-1:1:3", "--out", &o("e1")]);
+    assert_eq!(code, 2, "{e}");
+    assert!(
+        e.starts_with("--ensemble `m_s=-1:1:3`: member m_s = -1: "),
+        "{e}"
+    );
+    assert!(
+        !root.join("e1").exists(),
+        "nothing written for invalid input"
+    );
+    let args = [
+        "simulate",
+        "--ensemble",
+        "W=100:200:2",
+        "--t-end",
+        "0.02",
+        "--out",
+        &o("e2"),
+    ];
+    let (code, e) = error(&args);
+    assert_eq!(code, 1, "{e}");
+    assert!(
+        e.starts_with(
+            "every member of the ensemble over W=100:200:2 failed or stopped; the first: "
+        ),
+        "{e}"
+    );
+    assert!(
+        root.join("e2/ensemble.json").is_file(),
+        "the summaries are kept"
+    );
+    std::fs::remove_dir_all(&root).ok();
+}
+
+/// issue 9: `point --set m_s=1e-300` printed "— stable" beside λ = +264.8 1/s (the stability
+/// tolerance scales with a spectral radius of 8e300); `1e300` likewise beside λ = 0.
+#[test]
+fn no_verdict_beside_eigenvalues_it_cannot_classify() {
+    for m_s in ["m_s=1e-300", "m_s=1e300"] {
+        let (code, text) = run(&["point", "--set", m_s]);
+        assert_eq!(code, 0, "{text}");
+        assert!(
+            text.contains("— stability undetermined: ") && text.contains("<- not resolved"),
+            "{m_s}: {text}"
+        );
+        assert!(!text.contains("— stable"), "{m_s}: {text}");
+        let (_, json) = run(&["point", "--set", m_s, "--json"]);
+        let j: Value = serde_json::from_str(&json).unwrap();
+        let op = &j["operating_points"][0];
+        assert!(op["stable"].is_null(), "{m_s}: {op}");
+        assert!(op["stability_undetermined"]
+            .as_str()
+            .unwrap()
+            .contains("below the resolution"));
+    }
+    let (_, json) = run(&["point", "--json"]);
+    let j: Value = serde_json::from_str(&json).unwrap();
+    assert!(j["operating_points"][0]["stability_undetermined"].is_null());
+    assert!(j["operating_points"][0]["stable"].is_boolean());
+}
+
+/// issue 9: the bounds are documented in `--help`.
+#[test]
+fn help_documents_the_bounds() {
+    let (code, text) = run(&["--help"]);
+    assert_eq!(code, 0);
+    for s in [
+        "Bounds (every input that scales work, memory or disk)",
+        "--jobs 1 to 256",
+        "--max-output-mb <MB>",
+        "--max-steps <N>",
+        "regular files",
+    ] {
+        assert!(text.contains(s), "{s}: {text}");
+    }
+}
+
+/// issue 9: negative_damping's stiffness warning blamed regularized Coulomb terms tanh(v/eps)
+/// that the model does not have.
+#[test]
+fn stiffness_warning_blames_only_terms_the_model_has() {
+    let root = scratch("stiff");
+    let out = root.join("s");
+    let args = [
+        "simulate",
+        "--model",
+        "negative_damping",
+        "--dt",
+        "5e-3",
+        "--t-end",
+        "0.3",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ];
+    let (code, text) = run(&args);
+    assert_eq!(code, 0, "{text}");
+    let j: Value = serde_json::from_str(&text).unwrap();
+    let w: Vec<&str> = j["warnings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|w| w.as_str().unwrap())
+        .collect();
+    assert!(
+        w.iter()
+            .any(|w| w.contains("for the Jacobian of the nonlinear equations")),
+        "{w:?}"
+    );
+    assert!(!w.iter().any(|w| w.contains("regulariz")), "{w:?}");
+    std::fs::remove_dir_all(&root).ok();
+}
+
+/// issue 9: `--set fore.d_e=7.5` and `map --x fore.d_e=…` were "must be an identifier" though
+/// `params wheel_pair` lists `fore.d_e`; `map --model wheel_pair --x d_e=…` said there is no
+/// `d_e`.
+#[test]
+fn instance_parameters_by_their_listed_and_plain_names() {
+    let root = scratch("instance");
+    let (code, json) = run(&[
+        "point",
+        "--model",
+        "wheel_pair",
+        "--set",
+        "fore.d_e=7.5",
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{json}");
+    let j: Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(j["parameters"]["fore.d_e"], 7.5);
+    assert_ne!(j["parameters"]["aft.d_e"], 7.5);
+    for x in ["fore.d_e=7:8:2", "d_e=7:8:2"] {
+        let out = root.join(x.split('=').next().unwrap());
+        let (code, text) = run(&[
+            "map",
+            "--model",
+            "wheel_pair",
+            "--x",
+            x,
+            "--y",
+            "mu_brk=0.3:0.4:2",
+            "--out",
+            out.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{x}: {text}");
+    }
+    let (code, e) = error(&["point", "--model", "wheel_pair", "--set", "fore.d_ee=1"]);
+    assert_eq!(code, 2);
+    assert!(
+        e.contains("the model has no parameter `fore.d_ee`; did you mean ")
+            && e.contains("`fore.d_e`"),
+        "{e}"
+    );
+    std::fs::remove_dir_all(&root).ok();
+}
+
+/// issue 9: `point --json` for wheel_pair lacked each mode's family, which `modes --json` has.
+#[test]
+fn point_json_carries_each_modes_family() {
+    let (code, json) = run(&["point", "--model", "wheel_pair", "--json"]);
+    assert_eq!(code, 0, "{json}");
+    let j: Value = serde_json::from_str(&json).unwrap();
+    let eigs = j["operating_points"][0]["eigenvalues"].as_array().unwrap();
+    let families: Vec<&str> = eigs.iter().filter_map(|e| e["family"].as_str()).collect();
+    assert!(
+        families.contains(&"in-phase") && families.contains(&"out-of-phase"),
+        "{families:?}"
+    );
+    assert!(eigs.iter().all(|e| e.get("family").is_some()));
+    // a model without an instance pair: the key, null
+    let (_, json) = run(&["point", "--model", "negative_damping", "--json"]);
+    let j: Value = serde_json::from_str(&json).unwrap();
+    assert!(j["operating_points"][0]["eigenvalues"][0]["family"].is_null());
 }

@@ -190,5 +190,36 @@ fn skidding_wheel_is_an_analysis_error_with_a_reason() {
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert_eq!(err.lines().count(), 1);
     assert!(err.contains("the wheel skids"), "{err}");
+    // issue 9: the skid message was one line of ~600 characters
+    assert!(
+        err.chars().count() < 400,
+        "{} chars: {err}",
+        err.chars().count()
+    );
+    assert!(
+        err.contains(" starts, ") && err.contains(" Newton iterations"),
+        "what was tried: {err}"
+    );
     std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// issue 9: `squeal point >&-` exited 0 with its output lost; a closed stdout is an error.
+#[test]
+fn closed_stdout_is_an_error() {
+    let o = std::process::Command::new("sh")
+        .args(["-c", "exec \"$0\" point >&-", env!("CARGO_BIN_EXE_squeal")])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.starts_with("error: cannot write to stdout: "), "{e}");
+    let o = std::process::Command::new("sh")
+        .args([
+            "-c",
+            "exec \"$0\" point >/dev/full",
+            env!("CARGO_BIN_EXE_squeal"),
+        ])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(1));
 }

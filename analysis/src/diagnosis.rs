@@ -76,13 +76,22 @@ pub fn no_operating_point<M: Model>(p: &M::Params) -> String {
         }
         if rmax < 0.0 || rmin > 0.0 {
             let sign = if rmax < 0.0 { "negative" } else { "positive" };
-            let mut s = format!(
-                "with the forces balanced, the rate of `{name}` stays {sign} for every `{name}` in [{lo:.4}, {hi:.4}] (between {rmin:.4e} and {rmax:.4e} per second)"
-            );
-            for t in tally.iter().filter(|t| t.held_throughout()) {
-                s.push_str(&format!(": {}", t.describe()));
-            }
-            reasons.push(s);
+            let held: Vec<String> = tally
+                .iter()
+                .filter(|t| t.held_throughout())
+                .map(HintTally::describe)
+                .collect();
+            reasons.push(if held.is_empty() {
+                format!(
+                    "with the forces balanced, the rate of `{name}` stays {sign} for every `{name}` in [{lo:.4}, {hi:.4}] (between {rmin:.4e} and {rmax:.4e} per second)"
+                )
+            } else {
+                // the model's own explanation first, the scan that shows it in brief
+                format!(
+                    "{}; the rate of `{name}` stays {sign} for `{name}` in [{lo:.4}, {hi:.4}]",
+                    held.join("; ")
+                )
+            });
         }
     }
     if reasons.is_empty() {

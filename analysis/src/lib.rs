@@ -84,6 +84,7 @@ pub use operating_point::OperatingPoint;
 pub use progress::{Progress, Silent};
 pub use simulate::{
     Ensemble, EnsembleMember, Method, NullSink, RowSink, SimRequest, SimSummary, Simulation, Start,
+    MIN_OSCILLATION_CYCLES,
 };
 pub use stability::{Eigen, STABILITY_TOL};
 pub use sweep::Sweep;

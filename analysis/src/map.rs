@@ -20,6 +20,7 @@ use crate::grid_point::{GridPoint, GridSummary};
 use crate::msg;
 use crate::params::set_param;
 use crate::progress::{advance, Progress};
+use crate::ser::number_text;
 
 /// How a map point is computed (recorded with a map's results).
 pub const MAP_METHOD: &str = "primary operating point (compressive, smallest tilt, smallest first-order deviation) by Newton continuation with a secant predictor, along y for the first column and from it along x for every row, full multi-start + deflation search at the first point and where continuation fails; max_real/freq_hz of the primary point; n_operating_points = primary + roots seeded by a scan of the first-order rates at the primary's q";
@@ -93,7 +94,10 @@ pub fn map<M: Model>(
         w.point(p, continuing, count).map_err(|e| {
             e.context(format!(
                 "grid point {}={}, {}={}",
-                x.name, xs[ix], y.name, ys[iy]
+                x.name,
+                number_text(xs[ix]),
+                y.name,
+                number_text(ys[iy])
             ))
         })
     };

@@ -185,7 +185,21 @@ impl<M: Model> Engine<M> {
 
     fn no_point_error(&mut self, e: Option<EquilibriumError>) -> Error {
         let why = crate::diagnosis::no_operating_point::<M>(self.solver.ws.params());
-        let detail = e.map_or(String::new(), |e| format!(" ({e})"));
+        // what was tried, in brief (the full EquilibriumError would double the line's length)
+        let detail = match e {
+            Some(EquilibriumError::NoConvergence {
+                starts,
+                iterations,
+                best_residual,
+                tol,
+                ..
+            }) => format!(
+                " ({starts} starts, {iterations} Newton iterations, best relative residual \
+                 {best_residual:.2e}, tolerance {tol:e})"
+            ),
+            Some(e) => format!(" ({e})"),
+            None => String::new(),
+        };
         Error::NoOperatingPoint(format!("{}: no operating point: {why}{detail}", M::NAME).into())
     }
 

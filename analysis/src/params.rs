@@ -13,6 +13,7 @@ use squeal_runtime::{Model, ParamSet};
 
 use crate::error::{fold_lines, Error, Message, Ref, Result};
 use crate::msg;
+use crate::ser::number_text;
 use crate::suggest::did_you_mean;
 
 /// Origin named in messages about a model's embedded default file.
@@ -91,7 +92,7 @@ pub fn apply_overrides<P: ParamSet>(p: &mut P, sets: &[(String, f64)]) -> Result
             p,
             name,
             *value,
-            msg![Ref::Set, format!(" `{name}={value}`")],
+            msg![Ref::Set, format!(" `{name}={}`", number_text(*value))],
         )?;
     }
     Ok(())

@@ -51,6 +51,12 @@ impl Eigen {
         self.im > 0.0
     }
 
+    /// Whether this eigenvalue can be classified in a set of spectral radius `rho`:
+    /// |λ| > tol · ρ ([`unresolved`]).
+    pub fn is_resolved_in(&self, rho: f64) -> bool {
+        self.re.hypot(self.im) > STABILITY_TOL * rho
+    }
+
     /// Whether this eigenvalue is growth in a set of spectral radius `rho`: re > tol · ρ.
     pub fn is_unstable_in(&self, rho: f64) -> bool {
         self.re > STABILITY_TOL * rho
@@ -66,6 +72,20 @@ pub fn spectral_radius(eigs: &[Eigen]) -> f64 {
 pub fn is_unstable(eigs: &[Eigen]) -> bool {
     let rho = spectral_radius(eigs);
     eigs.iter().any(|e| e.is_unstable_in(rho))
+}
+
+/// The eigenvalues of a set too small beside its spectral radius to be classified:
+/// `|λ| ≤ STABILITY_TOL · ρ`. Their real parts lie below the tolerance (and below the accuracy
+/// ε·ρ of QR), so a set containing one has no stability verdict: growth and decay cannot be told
+/// apart. This happens when the parameters' scales are extreme (a mass of 1e-300 gives
+/// ρ = 8e300 1/s beside λ = +265 1/s) or when a mode is frozen (λ = 0). No shipped model has such
+/// eigenvalues at sensible parameters (smallest |λ|/ρ ≈ 0.07).
+pub fn unresolved(eigs: &[Eigen]) -> Vec<Eigen> {
+    let rho = spectral_radius(eigs);
+    eigs.iter()
+        .filter(|e| !e.is_resolved_in(rho))
+        .copied()
+        .collect()
 }
 
 /// Index of the least stable eigenvalue (largest real part; among equal real parts the one
@@ -106,6 +126,24 @@ mod tests {
         let j = serde_json::to_value(Eigen::new(0.0, 0.0)).unwrap();
         assert!(j["damping_ratio"].is_null());
         assert_eq!(j["re"], 0.0);
+    }
+
+    #[test]
+    fn eigenvalues_below_the_resolution_are_unresolved() {
+        // issue 9: m_s = 1e-300 gave ρ = 8e300 and a "stable" verdict beside λ = +264.8 1/s
+        let eigs = [
+            Eigen::new(264.8, 0.0),
+            Eigen::new(-57.0, 529.0),
+            Eigen::new(-8e300, 0.0),
+        ];
+        assert!(!is_unstable(&eigs), "the tolerance hides the growth");
+        // beside ρ = 8e300 neither 264.8 nor -57 ± 529i can be classified
+        assert_eq!(unresolved(&eigs), [eigs[0], eigs[1]]);
+        assert!(unresolved(&[Eigen::new(-57.0, 529.0), Eigen::new(-1.5e5, 0.0)]).is_empty());
+        assert_eq!(
+            unresolved(&[Eigen::new(0.0, 0.0), Eigen::new(-1.0, 1.0)]).len(),
+            1
+        );
     }
 
     #[test]

@@ -31,7 +31,11 @@ pub fn run<M: Model>(cli: &Cli, global: &GlobalArgs, out: &mut dyn Write) -> Res
     match &cli.command {
         None => map::run::<M>(global, &MapArgs::default(), out).map(|_| ()),
         Some(Command::Models) => models::run(out),
-        Some(Command::Params(a)) => params::run::<M>(a, out),
+        Some(Command::Params(a)) => {
+            // `--params`/`--set` do not change the listing, but a bad one is still an error
+            open::<M>(global)?;
+            params::run::<M>(a, out)
+        }
         Some(Command::Point(a)) => point::run::<M>(global, a, out),
         Some(Command::Modes(a)) => modes::run::<M>(global, a, out).map(|_| ()),
         Some(Command::Map(a)) => map::run::<M>(global, a, out).map(|_| ()),

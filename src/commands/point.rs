@@ -2,7 +2,7 @@
 
 use std::io::Write;
 
-use serde_json::json;
+use serde_json::{json, Value};
 use squeal_runtime::Model;
 
 use crate::cli::{GlobalArgs, PointArgs};
@@ -18,13 +18,42 @@ pub fn run<M: Model>(
     out: &mut dyn Write,
 ) -> Result<(), CliError> {
     let study = open::<M>(global)?;
-    let points = study.operating_points()?;
     if args.json {
-        let body = json!({
-            "operating_points": points.iter().map(operating_point_json).collect::<Vec<_>>()
-        });
+        // each eigenvalue with its mode's family (`null` for a model without an instance pair,
+        // whose modes are not classified; the mode shapes are computed only for those with one)
+        let points: Vec<Value> = if M::analysis().pair.is_some() {
+            study
+                .modes()?
+                .iter()
+                .map(|set| {
+                    let families = set
+                        .modes
+                        .iter()
+                        .map(|m| m.family.as_ref().map(|f| f.label.as_str()));
+                    with_families(operating_point_json(&set.point), families)
+                })
+                .collect()
+        } else {
+            study
+                .operating_points()?
+                .iter()
+                .map(|p| with_families(operating_point_json(p), std::iter::repeat(None)))
+                .collect()
+        };
+        let body = json!({ "operating_points": points });
         write_out(out, &json_text(&stamp(&study).document(&body)?))
     } else {
+        let points = study.operating_points()?;
         write_out(out, &operating_points_text(M::NAME, &points))
     }
+}
+
+/// `families[j]` as the `family` key of eigenvalue `j` of an operating point's JSON.
+fn with_families<'a>(mut p: Value, families: impl Iterator<Item = Option<&'a str>>) -> Value {
+    if let Some(eigs) = p["eigenvalues"].as_array_mut() {
+        for (e, f) in eigs.iter_mut().zip(families) {
+            e["family"] = json!(f);
+        }
+    }
+    p
 }

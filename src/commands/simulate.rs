@@ -6,6 +6,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::{json, Value};
 use squeal_analysis::simulate::columns::signal;
+use squeal_analysis::simulate::default_columns;
 use squeal_analysis::{Method, Ref, SimRequest, Start, MAX_GRID_POINTS};
 use squeal_runtime::Model;
 
@@ -13,6 +14,7 @@ use crate::cli::{GlobalArgs, SimulateArgs};
 use crate::commands::{finish, open, out_dir, plot_both, stamp, unit_of, write_out};
 use crate::csv::CsvSink;
 use crate::error::{CliError, Names};
+use crate::limits;
 use crate::output_dir::OutputDir;
 use crate::plot::ensemble::ensemble;
 use crate::plot::spectrum::spectrum;
@@ -112,8 +114,32 @@ pub fn run<M: Model>(
                 "--ensemble `{e}`: too many values (at most {MAX_GRID_POINTS})"
             )));
         }
+        let steps = req.steps();
+        limits::check_steps(
+            global,
+            &format!("--ensemble `{e}`"),
+            range.count as f64 * steps as f64,
+            &format!("{} members × {steps} steps", range.count),
+        )?;
         return run_ensemble::<M>(global, args, &req, &range, out);
     }
+    let steps = req.steps();
+    limits::check_steps(global, "simulate", steps as f64, "--t-end / --dt")?;
+    let (rows, cols) = (
+        req.rows(),
+        1 + req
+            .outputs
+            .as_ref()
+            .map_or_else(|| default_columns::<M>().len(), Vec::len),
+    );
+    limits::check_output(
+        global,
+        "simulate: time_history.csv",
+        rows as f64 * cols as f64 * limits::CSV_BYTES_PER_VALUE,
+        &format!(
+            "{rows} rows × {cols} columns; fewer with a larger --every or fewer --output columns"
+        ),
+    )?;
     let study = open::<M>(global)?;
     let names = Names::default();
     let mut dir = OutputDir::create(&out_dir(&args.out, "simulate"))?;
@@ -170,6 +196,17 @@ fn run_ensemble<M: Model>(
     let axis = range.to_axis();
     axis.check::<M::Params>(Ref::Ensemble)
         .map_err(|e| names.error(e))?;
+    // A value outside a parameter's valid range is an input error before anything runs, not
+    // a member that "failed".
+    for &v in &axis.values {
+        study.with(&[(range.name.clone(), v)]).map_err(|e| {
+            CliError::input(format!(
+                "--ensemble `{range}`: member {} = {v}: {}",
+                range.name,
+                names.error(e)
+            ))
+        })?;
+    }
     let mut dir = OutputDir::create(&out_dir(&args.out, "simulate"))?;
     let mut grid = grid(req);
     grid["ensemble"] = range.to_json();
@@ -194,5 +231,15 @@ fn run_ensemble<M: Model>(
         M::NAME,
         range.count
     );
-    finish(global, args.json, out, dir, &text)
+    let first_error = ens.members.iter().find_map(|m| m.error.clone());
+    let path = finish(global, args.json, out, dir, &text)?;
+    match first_error {
+        // every member failed or stopped: nothing of the ensemble is a result
+        Some(e) if failed == ens.members.len() => Err(CliError::analysis(format!(
+            "every member of the ensemble over {range} failed or stopped; the first: {e} \
+             (summaries written to {}/)",
+            path.display()
+        ))),
+        _ => Ok(path),
+    }
 }

@@ -12,6 +12,7 @@ use crate::cli::{GlobalArgs, SweepArgs};
 use crate::commands::map::axis_or_default;
 use crate::commands::{finish, json_summary, open, out_dir, plot_both, stamp, unit_of};
 use crate::error::{CliError, Names};
+use crate::limits;
 use crate::output_dir::OutputDir;
 use crate::plot::root_locus::root_locus;
 use crate::progress::Bar;
@@ -36,6 +37,12 @@ pub fn run<M: Model>(
             )));
         }
     }
+    limits::check_output(
+        global,
+        &format!("sweep over --param `{param}`"),
+        limits::sweep_bytes(param.count, M::N_STATE),
+        &format!("{} values × {} states", param.count, M::N_STATE),
+    )?;
     let names = Names::default().with(Ref::Param, param.to_string());
     let axis = param.to_axis();
     axis.check::<M::Params>(Ref::Param)

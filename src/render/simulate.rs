@@ -2,7 +2,7 @@
 //! text and the data of the time-history and spectrum figures.
 
 use serde_json::{json, Value};
-use squeal_analysis::Simulation;
+use squeal_analysis::{Simulation, MIN_OSCILLATION_CYCLES};
 
 use crate::csv::CsvTable;
 use crate::error::{CliError, Names};
@@ -18,6 +18,8 @@ pub fn summary_json(sim: &Simulation, names: &Names) -> Result<Value, CliError> 
         .map_err(|e| CliError::output(format!("cannot serialize the summary: {e}")))?;
     j["spectrum_signal"] = json!(sim.spectrum.signal);
     j["method"] = json!(sim.method);
+    j["dominant_is_oscillation"] = json!(sim.summary.dominant_is_oscillation());
+    j["decays_though_linearly_unstable"] = json!(sim.summary.decays_though_linearly_unstable());
     j["start"] = serde_json::to_value(&sim.start)
         .map_err(|e| CliError::output(format!("cannot serialize the start: {e}")))?;
     j["columns"] = json!(sim.columns.iter().map(|c| &c.0).collect::<Vec<_>>());
@@ -121,23 +123,46 @@ pub fn summary_text(model: &str, sim: &Simulation, dt: f64) -> String {
         ),
         None => "none".to_string(),
     };
+    let growth = match (&sm.growth_rate_reason, sm.growth_rate.is_finite()) {
+        (_, true) if sm.decays_though_linearly_unstable() => format!(
+            "{:+.4} 1/s: the motion decays although the linearization grows — the nonlinear \
+             terms hold it (e.g. Coulomb friction sticking at small amplitude)",
+            sm.growth_rate
+        ),
+        (_, true) => format!("{:+.4} 1/s", sm.growth_rate),
+        (Some(why), false) => why.clone(),
+        (None, false) => "undefined".to_string(),
+    };
+    let freq = if sm.dominant_is_oscillation() {
+        format!("{:.3} Hz", sm.dominant_freq_hz)
+    } else if sm.dominant_freq_hz.is_finite() {
+        format!(
+            "none: the signal does not oscillate (its spectral peak, {:.3} Hz, is fewer than \
+             {MIN_OSCILLATION_CYCLES} cycles in the record)",
+            sm.dominant_freq_hz
+        )
+    } else {
+        "undefined".to_string()
+    };
+    let amplitude = if sm.signal_amplitude.is_finite() {
+        format!("{:.4e} {unit}", sm.signal_amplitude)
+    } else {
+        "undefined".to_string()
+    };
     format!(
         "{model}: simulated {} s with {}, dt = {dt} s ({} steps, {} rows)\n  \
-         growth rate          {:+.4} 1/s (linearized: {:+.4} 1/s)\n  \
-         dominant frequency   {:.3} Hz (linearized: {:.3} Hz)\n  \
-         {:<20} {:.4e} {unit}\n  \
+         growth rate          {growth} (linearized: {:+.4} 1/s)\n  \
+         dominant frequency   {freq} (linearized: {:.3} Hz)\n  \
+         {:<20} {amplitude}\n  \
          limit cycle          {lc}\n  \
          rim separation       {}{}",
         sm.t_reached,
         method_text(sim.method),
         sm.steps,
         sm.rows,
-        sm.growth_rate,
         sm.linear_growth_rate,
-        sm.dominant_freq_hz,
         sm.linear_freq_hz,
         format!("{} amplitude", sim.spectrum.signal),
-        sm.signal_amplitude,
         sm.rim_separation
             .map_or("none".to_string(), |t| format!("at t = {t:.6} s")),
         sm.stopped

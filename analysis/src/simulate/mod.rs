@@ -55,6 +55,7 @@ pub use recorder::{
 pub use request::{Method, SimRequest, Start, DEFAULT_MODE_AMPLITUDE, MAX_STEPS};
 pub use result::{
     Ensemble, EnsembleMember, LimitCycleInfo, Series, SimSummary, Simulation, SpectrumData,
+    MIN_OSCILLATION_CYCLES,
 };
 pub use run::{simulate, DT_WARN_FRACTION, RK4_STIFF_LIMIT};
 pub use signal::{analyse_signal, auto_fit_window, SignalSettings};

@@ -5,6 +5,7 @@ use serde::ser::SerializeMap;
 
 use crate::error::{Error, Ref, Result};
 use crate::msg;
+use crate::simulate::recorder::Cadence;
 
 /// Largest number of integration steps (`t_end / dt`) one time history accepts.
 pub const MAX_STEPS: f64 = 1e8;
@@ -103,6 +104,18 @@ impl SimRequest {
             every: None,
             fit_window: None,
         }
+    }
+
+    /// Integration steps of the run (RK4; for DOPRI the output samples), known before it runs.
+    pub fn steps(&self) -> u64 {
+        Cadence::new(self, None).steps
+    }
+
+    /// Rows of its time history (every `every`-th step, the start included), known before it
+    /// runs: what a caller bounds the output size by.
+    pub fn rows(&self) -> u64 {
+        let c = Cadence::new(self, None);
+        c.steps / c.every + 1
     }
 
     /// Check the settings: times, step count, tolerances, decimation, start, fit window.

@@ -79,6 +79,9 @@ pub struct SimSummary {
     pub growth_r_squared: f64,
     /// Window (s) of the envelope fit.
     pub growth_fit_window: Option<(f64, f64)>,
+    /// Why `growth_rate` is undefined (`null`), e.g. "not enough cycles to fit a growth rate
+    /// (needs ≥ 3 envelope peaks …)"; `null` when it is defined.
+    pub growth_rate_reason: Option<String>,
     /// Dominant frequency of the analysed signal's spectrum (Hz).
     #[serde(serialize_with = "ser_f64")]
     pub dominant_freq_hz: f64,
@@ -123,13 +126,32 @@ pub struct SimSummary {
     pub notes: Vec<String>,
 }
 
+/// A dominant frequency with fewer of its cycles than this in the record is not an oscillation.
+pub const MIN_OSCILLATION_CYCLES: f64 = 3.0;
+
 impl SimSummary {
+    /// Whether the dominant frequency is that of an oscillation: at least
+    /// [`MIN_OSCILLATION_CYCLES`] of its cycles fit in the record. A signal that only drifts or
+    /// decays puts its spectral peak into the lowest bins, which is no squeal frequency.
+    pub fn dominant_is_oscillation(&self) -> bool {
+        self.dominant_freq_hz.is_finite()
+            && self.dominant_freq_hz * self.t_reached >= MIN_OSCILLATION_CYCLES
+    }
+
+    /// Whether the run decays although its operating point is linearly unstable: the nonlinear
+    /// terms the linearization replaces hold the motion (for Coulomb friction: sticking at small
+    /// amplitude, where the equivalent viscous damper of the linearization does not apply).
+    pub fn decays_though_linearly_unstable(&self) -> bool {
+        self.linearly_unstable == Some(true) && self.growth_rate < 0.0
+    }
+
     /// A summary with every number undefined (NaN → null) and nothing detected.
     pub fn empty() -> SimSummary {
         SimSummary {
             growth_rate: f64::NAN,
             growth_r_squared: f64::NAN,
             growth_fit_window: None,
+            growth_rate_reason: None,
             dominant_freq_hz: f64::NAN,
             signal_amplitude: f64::NAN,
             limit_cycle: None,

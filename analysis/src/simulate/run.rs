@@ -26,6 +26,9 @@ pub const DT_WARN_FRACTION: f64 = 1.0 / 20.0;
 /// Coulomb terms tanh(v/eps) are stiff dampers (slope μ·|F|/eps) that the linearization with
 /// C_eq = 0 does not see. RK4's stability interval on the negative real axis ends at ≈ 2.785.
 pub const RK4_STIFF_LIMIT: f64 = 2.5;
+/// The second warning blames regularized terms only when ρ_NL exceeds the linearization's
+/// spectral radius by this factor; otherwise the stiffness is the model's own.
+pub const REGULARIZED_STIFFNESS_RATIO: f64 = 1.5;
 
 /// The step-size warnings of an RK4 run from `state` (module docs of [`crate::simulate`]).
 fn step_warnings<M: Model>(
@@ -59,7 +62,25 @@ fn step_warnings<M: Model>(
         }
     }
     if let Some(rho) = nonlinear_spectral_radius::<M>(p, state) {
-        if req.dt * rho > RK4_STIFF_LIMIT {
+        // Stiffer than the linearization: regularized terms that it replaces. As stiff: the
+        // model's own (negative_damping has no regularized term), so no regularization to widen.
+        let regularized = lin.is_none_or(|l| rho > REGULARIZED_STIFFNESS_RATIO * l.rho);
+        if req.dt * rho > RK4_STIFF_LIMIT && !regularized {
+            warnings.push(msg![
+                Ref::Dt,
+                format!(
+                    " {} s: dt·|λ|max = {:.2} for the Jacobian of the nonlinear equations at the \
+                     initial state (|λ|max = {:.4e} 1/s); RK4 is stable only up to ≈ 2.8 — use ",
+                    req.dt,
+                    req.dt * rho,
+                    rho,
+                ),
+                Ref::Dt,
+                format!(" ≤ {:.2e} or ", RK4_STIFF_LIMIT / rho),
+                Ref::Method,
+                " dopri"
+            ]);
+        } else if req.dt * rho > RK4_STIFF_LIMIT {
             warnings.push(msg![
                 Ref::Dt,
                 format!(

@@ -3,6 +3,7 @@
 
 use squeal_runtime::signal::{
     detect_limit_cycle, dominant_frequency, fit_growth_rate, spectrum, LimitCycleOptions,
+    SignalError,
 };
 
 use crate::simulate::result::{LimitCycleInfo, SimSummary, SpectrumData};
@@ -49,8 +50,9 @@ pub fn analyse_signal(
     let mut spec = SpectrumData::default();
     let n = x.len();
     if n < 8 {
-        sum.notes
-            .push(format!("only {n} signal samples: no post-processing"));
+        let why = format!("only {n} signal samples: no post-processing");
+        sum.growth_rate_reason = Some(not_enough_cycles(&why));
+        sum.notes.push(why);
         return (sum, spec);
     }
     let t_rec = (n - 1) as f64 * set.dt;
@@ -108,7 +110,16 @@ pub fn analyse_signal(
             sum.growth_rate = f.rate_per_s;
             sum.growth_r_squared = f.r_squared;
         }
-        Err(e) => sum.notes.push(format!("growth rate: {e}")),
+        Err(e) => {
+            sum.growth_rate_reason = Some(match &e {
+                SignalError::TooFewEnvelopePoints { got, .. } => not_enough_cycles(&format!(
+                    "{got} envelope peak(s) in the fit window {ta:.4}–{tb:.4} s; a peak is half a \
+                     cycle: lengthen the run or the fit window"
+                )),
+                other => format!("no growth-rate fit: {other}"),
+            });
+            sum.notes.push(format!("growth rate: {e}"));
+        }
     }
     let period = if sum.dominant_freq_hz.is_finite() && sum.dominant_freq_hz > 0.0 {
         1.0 / sum.dominant_freq_hz
@@ -126,6 +137,14 @@ pub fn analyse_signal(
         });
     sum.signal_amplitude = 0.5 * (hi - lo);
     (sum, spec)
+}
+
+/// The reason of an undefined growth rate when the record holds too few oscillations to fit one.
+fn not_enough_cycles(detail: &str) -> String {
+    format!(
+        "not enough cycles to fit a growth rate (needs ≥ {} envelope peaks in the fit window; {detail})",
+        squeal_runtime::signal::MIN_FIT_POINTS
+    )
 }
 
 /// Automatic growth-fit window (s) over the envelope points `env` of a record of length
@@ -229,5 +248,38 @@ mod tests {
         // Too short a record: nothing, with a note, no panic.
         let (s, _) = analyse_signal(&x[..5], &set, None);
         assert!(s.growth_rate.is_nan() && !s.notes.is_empty());
+        let why = s.growth_rate_reason.unwrap();
+        assert!(
+            why.starts_with("not enough cycles to fit a growth rate (needs ≥ 3"),
+            "{why}"
+        );
+    }
+
+    #[test]
+    fn too_few_cycles_give_a_reason_not_a_nan() {
+        // issue 9: `simulate --t-end 0.01` printed "growth rate NaN 1/s": one cycle of 150 Hz
+        let dt = 1e-5;
+        let x: Vec<f64> = (0..700)
+            .map(|i| (2.0 * std::f64::consts::PI * 150.0 * i as f64 * dt).sin())
+            .collect();
+        let set = SignalSettings {
+            dt,
+            level: Some(0.0),
+            fit_window: None,
+        };
+        let (s, _) = analyse_signal(&x, &set, None);
+        assert!(s.growth_rate.is_nan());
+        let why = s.growth_rate_reason.clone().unwrap();
+        assert!(why.starts_with("not enough cycles to fit a growth rate (needs ≥ 3 envelope peaks in the fit window; "), "{why}");
+        let j = serde_json::to_value(&s).unwrap();
+        assert!(j["growth_rate"].is_null());
+        assert_eq!(j["growth_rate_reason"], why.as_str());
+        // a fitted rate has no reason
+        let x: Vec<f64> = (0..50_000)
+            .map(|i| (2.0 * std::f64::consts::PI * 150.0 * i as f64 * dt).sin())
+            .collect();
+        let (s, _) = analyse_signal(&x, &set, None);
+        assert!(s.growth_rate.is_finite() && s.growth_rate_reason.is_none());
+        assert!(serde_json::to_value(&s).unwrap()["growth_rate_reason"].is_null());
     }
 }
