@@ -39,7 +39,8 @@ most --max-output-mb (default 2000 MB); parameter and state files at most 16 MiB
 only, `base` chains at most 8 deep. A refusal prints the estimate and the flag that raises it.
 
 Exit codes: 0 success, 1 analysis or output failure, 2 usage or input error.
-CSV files start with `#` comment lines (model, software, parameters, grid).";
+CSV files are plain (header row first); the provenance (model, software, parameters, grid) is in
+the JSON file written beside each (map.json, sweep.json, modes.json, simulate.json, ensemble.json).";
 
 /// squeal — aircraft brake-squeal analysis (Liu, Gordon & Özbek, J. Aircraft 1998).
 ///

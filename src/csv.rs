@@ -1,10 +1,10 @@
 //! CSV tables and streamed CSV rows.
 //!
-//! Comma separated, one header row of column names, then one row per record. Lines starting
-//! with `#` are comments: every CSV begins with the stamp as `# key: value` lines (values of
-//! `parameters` and `grid` are one-line JSON). Read them with e.g.
-//! `pandas.read_csv(path, comment="#")` or `numpy.genfromtxt(path, delimiter=",", names=True,
-//! comments="#")`. Numbers are written in Rust's shortest round-trip form; a missing or
+//! Plain CSV that default readers open (`pandas.read_csv(path)`, `csv.DictReader`): comma
+//! separated, the header row of column names first, then one row per record. The provenance
+//! (model, software, parameters, grid) is not repeated here: it is the stamp of the JSON file
+//! written beside every CSV (map.json, sweep.json, modes.json, simulate.json, ensemble.json).
+//! Numbers are written in Rust's shortest round-trip form; a missing or
 //! undefined value (e.g. the frequency where no operating point was found) is an empty field,
 //! never `NaN`.
 
@@ -13,7 +13,6 @@ use std::io::{self, Write};
 use squeal_analysis::{Message, RowSink};
 
 use crate::error::{CliError, Names};
-use crate::stamp::Stamp;
 
 /// One CSV cell.
 #[derive(Debug, Clone, PartialEq)]
@@ -106,9 +105,8 @@ impl CsvTable {
         Ok(())
     }
 
-    /// Write the stamp comment lines, the header and all rows.
-    pub fn write_to(&self, w: &mut impl Write, stamp: &Stamp) -> io::Result<()> {
-        w.write_all(stamp.csv_comment_lines().as_bytes())?;
+    /// Write the header and all rows.
+    pub fn write_to(&self, w: &mut impl Write) -> io::Result<()> {
         let header: Vec<String> = self.header.iter().map(|h| quote(h)).collect();
         writeln!(w, "{}", header.join(","))?;
         for row in &self.rows {
@@ -126,20 +124,19 @@ impl CsvTable {
         Ok(())
     }
 
-    /// The CSV text (stamp, header, rows).
-    pub fn to_text(&self, stamp: &Stamp) -> String {
+    /// The CSV text (header, rows).
+    pub fn to_text(&self) -> String {
         let mut buf = Vec::new();
-        self.write_to(&mut buf, stamp)
+        self.write_to(&mut buf)
             .expect("writing to a Vec cannot fail");
         String::from_utf8(buf).expect("CSV text is UTF-8")
     }
 }
 
-/// Streams time-history rows as CSV (stamp comment lines, header `t,<columns>`, one line per
-/// row) to a writer, in the format of [`CsvTable`]. `what` names the file in messages.
+/// Streams time-history rows as CSV (header `t,<columns>`, one line per row) to a writer, in
+/// the format of [`CsvTable`]. `what` names the file in messages.
 pub struct CsvSink<W: Write> {
     w: W,
-    stamp: Stamp,
     what: String,
     line: String,
     /// Print warnings to stderr as `warning: …` when they arrive.
@@ -147,10 +144,9 @@ pub struct CsvSink<W: Write> {
 }
 
 impl<W: Write> CsvSink<W> {
-    pub fn new(w: W, stamp: Stamp, what: impl Into<String>) -> Self {
+    pub fn new(w: W, what: impl Into<String>) -> Self {
         CsvSink {
             w,
-            stamp,
             what: what.into(),
             line: String::new(),
             echo_warnings: false,
@@ -163,8 +159,7 @@ impl<W: Write> CsvSink<W> {
 
 impl<W: Write> RowSink for CsvSink<W> {
     fn begin(&mut self, columns: &[(String, String)]) -> squeal_analysis::Result<()> {
-        let mut head = self.stamp.csv_comment_lines();
-        head.push('t');
+        let mut head = String::from("t");
         for (name, _) in columns {
             head.push(',');
             head.push_str(name);
@@ -196,10 +191,11 @@ impl<W: Write> RowSink for CsvSink<W> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::stamp::test_stamp as stamp;
 
+    /// issue 9: `#` provenance lines made pandas.read_csv and csv.DictReader take the comment
+    /// for the header.
     #[test]
-    fn csv_has_stamp_comments_header_and_rows() {
+    fn csv_is_plain_header_first_then_rows() {
         let mut t = CsvTable::new(["P_net", "max_real", "n", "note"]);
         t.push(vec![
             100.0.into(),
@@ -211,19 +207,12 @@ mod tests {
         t.push(vec![1e-7.into(), (-3.5).into(), Cell::Empty, "x".into()])
             .unwrap();
         assert!(t.push(vec![1.0.into()]).is_err());
-        let text = t.to_text(&stamp());
+        let text = t.to_text();
         let lines: Vec<&str> = text.lines().collect();
-        assert_eq!(lines[0], "# model: single_wheel");
-        assert_eq!(
-            lines[1],
-            format!("# software: squeal {}", env!("CARGO_PKG_VERSION"))
-        );
-        assert_eq!(lines[2], r#"# parameters: {"P_net":300.0,"mu_brk":0.4}"#);
-        assert_eq!(lines[3], r#"# grid: {"x":{"name":"P_net"}}"#);
-        assert_eq!(lines[4], "P_net,max_real,n,note");
-        assert_eq!(lines[5], "100,,2,\"a,b\"");
-        assert_eq!(lines[6], "1e-7,-3.5,,x");
-        assert_eq!(lines.len(), 7);
+        assert_eq!(lines[0], "P_net,max_real,n,note");
+        assert_eq!(lines[1], "100,,2,\"a,b\"");
+        assert_eq!(lines[2], "1e-7,-3.5,,x");
+        assert_eq!(lines.len(), 3);
     }
 
     #[test]
@@ -235,11 +224,10 @@ mod tests {
     }
 
     #[test]
-    fn csv_sink_streams_the_stamp_header_and_rows() {
-        let stamp = Stamp::new("m", [("a", 1.0)]);
+    fn csv_sink_streams_the_header_and_rows() {
         let mut buf = Vec::new();
         {
-            let mut sink = CsvSink::new(&mut buf, stamp, "x.csv");
+            let mut sink = CsvSink::new(&mut buf, "x.csv");
             sink.begin(&[("q".into(), "in".into()), ("F".into(), "lb".into())])
                 .unwrap();
             sink.row(0.0, &[1.5, -2e-7]).unwrap();
@@ -247,8 +235,7 @@ mod tests {
             sink.finish().unwrap();
         }
         let text = String::from_utf8(buf).unwrap();
-        let lines: Vec<&str> = text.lines().filter(|l| !l.starts_with('#')).collect();
-        assert!(text.starts_with("# model: m\n"));
+        let lines: Vec<&str> = text.lines().collect();
         assert_eq!(lines, ["t,q,F", "0,1.5,-2e-7", "1e-5,,3"]);
     }
 }

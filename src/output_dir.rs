@@ -291,14 +291,10 @@ impl OutputDir {
         fs::write(&path, bytes).map_err(|e| CliError::io("cannot write", &path, &e))
     }
 
-    /// Write `table` to `name` as CSV with the stamp as comment header.
-    pub fn write_csv(
-        &mut self,
-        name: &str,
-        stamp: &Stamp,
-        table: &CsvTable,
-    ) -> Result<(), CliError> {
-        self.write_bytes(name, table.to_text(stamp).as_bytes())
+    /// Write `table` to `name` as plain CSV (the provenance is the stamp of the JSON file
+    /// written beside it).
+    pub fn write_csv(&mut self, name: &str, table: &CsvTable) -> Result<(), CliError> {
+        self.write_bytes(name, table.to_text().as_bytes())
     }
 
     /// Write `payload` to `name` as pretty JSON with the stamp keys added at the top level.

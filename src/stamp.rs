@@ -51,18 +51,6 @@ impl Stamp {
         self
     }
 
-    /// The stamp as `# key: value` comment lines (each ending in `\n`).
-    pub fn csv_comment_lines(&self) -> String {
-        let params = Value::Object(self.parameters.clone());
-        format!(
-            "# model: {}\n# software: {}\n# parameters: {}\n# grid: {}\n",
-            self.model,
-            self.software,
-            serde_json::to_string(&params).expect("JSON of numbers and strings"),
-            serde_json::to_string(&self.grid).expect("JSON value"),
-        )
-    }
-
     /// A JSON document: the stamp's keys plus the keys of `payload` (which must serialize to a
     /// JSON object and must not reuse a stamp key).
     pub fn document<T: Serialize>(&self, payload: &T) -> Result<Value, CliError> {

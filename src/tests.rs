@@ -74,9 +74,16 @@ fn map_writes_csv_json_and_plots() {
         "{text}"
     );
     let csv = std::fs::read_to_string(out.join("map.csv")).unwrap();
-    assert!(csv.starts_with("# model: negative_damping\n# software: squeal "));
+    // plain CSV, header first (issue 9); the provenance is the stamp of map.json
     assert!(
-        csv.contains(r#""C_theta":900.0"#),
+        csv.starts_with("P_net,mu_nd,") && !csv.contains('#'),
+        "{csv}"
+    );
+    let stamp: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("map.json")).unwrap()).unwrap();
+    assert_eq!(stamp["model"], "negative_damping");
+    assert_eq!(
+        stamp["parameters"]["C_theta"], 900.0,
         "stamp has the --set value"
     );
     let rows = data_lines(&csv);

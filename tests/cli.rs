@@ -70,7 +70,10 @@ fn map_writes_the_contract_columns() {
     );
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let csv = std::fs::read_to_string(d.join("fig4/map.csv")).unwrap();
-    assert!(csv.starts_with("# model: single_wheel\n"));
+    assert!(
+        csv.starts_with("P_net,mu_brk,"),
+        "plain CSV, header first: {csv}"
+    );
     let rows = data_lines(&csv);
     let header: Vec<&str> = rows[0].split(',').collect();
     for c in [

@@ -38,7 +38,7 @@ fn json_summary_files_and_columns() {
     assert_eq!(j["start"]["mode_amplitude"], 1e-6);
     assert_eq!(j["steps"], 5000);
     let csv = read(&out.join("time_history.csv"));
-    assert!(csv.starts_with("# model: single_wheel\n"));
+    assert!(csv.starts_with("t,"), "plain CSV, header first");
     let rows = data_rows(&csv);
     assert_eq!(
         rows[0],

@@ -65,7 +65,7 @@ pub fn run<M: Model>(
     let mut grid = json!({ "x": x.to_json(), "y": y.to_json() });
     grid["method"] = Value::String(MAP_METHOD.to_string());
     let stamp = stamp(&study).with_grid(grid);
-    dir.write_csv("map.csv", &stamp, &map_csv(&map))?;
+    dir.write_csv("map.csv", &map_csv(&map))?;
     let pd = map_plot(M::NAME, &map, &unit_of::<M::Params>);
     dir.write_json("map.json", &stamp, &map_json(&pd, counts))?;
     plot_both(&mut dir, "map", &pd, stability_map)?;

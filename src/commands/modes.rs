@@ -32,7 +32,7 @@ pub fn run<M: Model>(
     for (stem, shape) in &report.figures {
         plot_both(&mut dir, stem, shape, mode_shape)?;
     }
-    dir.write_csv("modes.csv", &stamp, &report.table)?;
+    dir.write_csv("modes.csv", &report.table)?;
     dir.write_json("modes.json", &stamp, &report.json)?;
     if args.json {
         write_out(out, &json_text(&stamp.document(&report.json)?))?;

@@ -149,7 +149,6 @@ pub fn run<M: Model>(
         .map_err(|e| CliError::io("cannot create", &csv_path, &e))?;
     let mut sink = CsvSink::new(
         std::io::BufWriter::with_capacity(1 << 16, file),
-        stamp.clone(),
         csv_path.display().to_string(),
     );
     sink.echo_warnings = true;
@@ -159,7 +158,7 @@ pub fn run<M: Model>(
     let sim = sim.map_err(|e| names.error(e))?;
     drop(sink);
     let f_csv = spectrum_csv_limit(&sim);
-    dir.write_csv("spectrum.csv", &stamp, &spectrum_csv(&sim, f_csv))?;
+    dir.write_csv("spectrum.csv", &spectrum_csv(&sim, f_csv))?;
     let summary = summary_json(&sim, &names)?;
     dir.write_json("simulate.json", &stamp, &summary)?;
     if let Some(h) = history_plot(M::NAME, &sim, req.dt) {
@@ -215,7 +214,7 @@ fn run_ensemble<M: Model>(
     let ens = study.ensemble(req, &axis, &bar);
     bar.finish();
     let ens = ens.map_err(|e| names.error(e))?;
-    dir.write_csv("ensemble.csv", &stamp, &ensemble_csv(&ens))?;
+    dir.write_csv("ensemble.csv", &ensemble_csv(&ens))?;
     let unit = unit_of::<M::Params>(&range.name);
     let body = ensemble_json(&ens, &unit);
     dir.write_json("ensemble.json", &stamp, &body)?;

@@ -61,8 +61,8 @@ pub fn run<M: Model>(
         )));
     }
     let stamp = stamp(&study).with_grid(json!({ "param": param.to_json() }));
-    dir.write_csv("sweep.csv", &stamp, &sweep_csv(&sweep))?;
-    dir.write_csv("eigenvalues.csv", &stamp, &eigen_csv(&sweep))?;
+    dir.write_csv("sweep.csv", &sweep_csv(&sweep))?;
+    dir.write_csv("eigenvalues.csv", &eigen_csv(&sweep))?;
     let unit = unit_of::<M::Params>(&sweep.param.name);
     dir.write_json("sweep.json", &stamp, &sweep_json(&sweep, &unit))?;
     let locus = locus_plot(M::NAME, &sweep, &unit, args.max_freq);
