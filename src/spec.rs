@@ -304,6 +304,18 @@ mod tests {
         assert!(e.to_string().contains("missing parameter NAME"), "{e}");
         let e = parse_range("--x", "1P=1:2:3").unwrap_err();
         assert!(e.to_string().contains("must be a parameter name"), "{e}");
+        for ok in ["aft.d_e=1:2:3", "K_sp[2]=1:2:3", "fore.face[3].F_n=1:2:3"] {
+            assert!(parse_range("--x", ok).is_ok(), "{ok}");
+        }
+        for bad in [
+            "K_sp[]=1:2:3",
+            "K_sp[a]=1:2:3",
+            "K_sp[2=1:2:3",
+            "a..b=1:2:3",
+            ".a=1:2:3",
+        ] {
+            assert!(parse_range("--x", bad).is_err(), "{bad}");
+        }
     }
 
     #[test]

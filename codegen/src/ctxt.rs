@@ -9,6 +9,9 @@ use std::cell::RefCell;
 pub struct Ctxt {
     /// `None` once the errors have been taken by [`Ctxt::check`].
     errors: RefCell<Option<Vec<syn::Error>>>,
+    /// (span, message) of every recorded error: a check that runs once per element of an
+    /// unrolled family reports a mistake in the family's text once, not once per element.
+    seen: RefCell<std::collections::HashSet<(String, String)>>,
 }
 
 impl Default for Ctxt {
@@ -21,11 +24,16 @@ impl Ctxt {
     pub fn new() -> Self {
         Ctxt {
             errors: RefCell::new(Some(Vec::new())),
+            seen: RefCell::default(),
         }
     }
 
-    /// Record an error.
+    /// Record an error (an identical one at the same span is recorded once).
     pub fn push(&self, e: syn::Error) {
+        let key = (format!("{:?}", e.span()), e.to_string());
+        if !self.seen.borrow_mut().insert(key) {
+            return;
+        }
         self.errors
             .borrow_mut()
             .as_mut()

@@ -10,7 +10,7 @@
 //! composite's `Default` parameter values, and a self-contained TOML text of them (no `base`)
 //! is what the generated `default_toml()` returns.
 
-use crate::ast::{public_name, ConstraintKw, ModelDecl, QUAL_SEP};
+use crate::ast::{family_of, public_name, ConstraintKw, ModelDecl, ParamDecl, QUAL_SEP};
 use crate::ctxt::Ctxt;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -24,12 +24,71 @@ fn key_line_from(text: &str, key: &str, from: usize) -> usize {
         .enumerate()
         .skip(from.saturating_sub(1))
         .find(|(_, l)| {
-            l.trim_start()
-                .strip_prefix(key)
+            let t = l.trim_start();
+            let quoted = format!("\"{key}\"");
+            t.strip_prefix(key)
+                .or_else(|| t.strip_prefix(&quoted))
                 .is_some_and(|r| r.trim_start().starts_with('='))
         })
         .map(|(i, _)| i + 1)
         .unwrap_or(0)
+}
+
+/// The parameters a defaults-file key names, by public name: the parameter `key` itself
+/// (`K_sp[2]`, `fore.d_e`), or every element of the family `key` (`K_sp`, `fore.K_sp`) in
+/// declaration order. The flag says whether `key` names a family.
+fn key_targets<'d>(params: &'d [ParamDecl], key: &str) -> (Vec<&'d ParamDecl>, bool) {
+    let name = |p: &ParamDecl| p.name.to_string();
+    if let Some(p) = params.iter().find(|p| public_name(&name(p)) == key) {
+        return (vec![p], false);
+    }
+    let fam: Vec<&ParamDecl> = params
+        .iter()
+        .filter(|p| {
+            let n = name(p);
+            family_of(&n) != n && public_name(family_of(&n)) == key
+        })
+        .collect();
+    (fam, true)
+}
+
+/// The values a key gives its `n` targets: one number for all, or (a family) an array of
+/// exactly `n` numbers.
+fn key_values(value: &toml::Value, n: usize, family: bool) -> Result<Vec<f64>, String> {
+    let num = |v: &toml::Value| match v {
+        toml::Value::Float(f) if f.is_finite() => Ok(*f),
+        toml::Value::Integer(i) => Ok(*i as f64),
+        toml::Value::Float(_) => Err("must be finite".to_string()),
+        _ => Err("must be a number".to_string()),
+    };
+    match value {
+        toml::Value::Array(a) if family => {
+            if a.len() != n {
+                return Err(format!(
+                    "has {n} elements, but the array has {} values",
+                    a.len()
+                ));
+            }
+            a.iter().map(num).collect()
+        }
+        toml::Value::Array(_) => {
+            Err("must be a number (an array sets the elements of a family)".to_string())
+        }
+        v => Ok(vec![num(v)?; n]),
+    }
+}
+
+/// The public names of the parameters and families, for "declares:" lists.
+fn param_list(params: &[ParamDecl]) -> Vec<String> {
+    let mut out: Vec<String> = Vec::new();
+    for p in params {
+        let n = p.name.to_string();
+        let f = public_name(family_of(&n));
+        if !out.contains(&f) {
+            out.push(f);
+        }
+    }
+    out
 }
 
 /// Line of the `[table]` header.
@@ -52,10 +111,6 @@ struct Resolver<'a> {
 }
 
 impl Resolver<'_> {
-    fn has_param(&self, name: &str) -> bool {
-        self.decl.params.iter().any(|p| p.name == name)
-    }
-
     fn err(&self, msg: String) {
         self.cx.error_spanned_by(self.lit, msg);
     }
@@ -145,19 +200,21 @@ impl Resolver<'_> {
                 Some(t) => format!("`{shown}` line {line}, table [{t}]"),
                 None => format!("`{shown}` line {line}"),
             };
-            let Some(x) = self.number(&key, value, &place) else {
-                continue;
-            };
-            let targets: Vec<String> = if self.has_param(&key) {
-                vec![key.clone()]
-            } else {
-                self.instances
-                    .iter()
-                    .map(|i| format!("{i}{QUAL_SEP}{key}"))
-                    .filter(|n| self.has_param(n))
-                    .collect()
-            };
-            if targets.is_empty() {
+            // the parameter or family itself, or every instance's copy of it
+            let params = &self.decl.params;
+            let (own, mut family) = key_targets(params, &key);
+            let mut groups = vec![own];
+            if groups[0].is_empty() {
+                groups.clear();
+                for i in self.instances {
+                    let (t, f) = key_targets(params, &format!("{i}.{key}"));
+                    if !t.is_empty() {
+                        groups.push(t);
+                        family = f;
+                    }
+                }
+            }
+            if groups.is_empty() {
                 self.err(format!(
                     "unknown parameter `{key}` in the defaults file {place}; model `{}` has no parameter `{key}`",
                     self.decl.ident
@@ -171,28 +228,34 @@ impl Resolver<'_> {
                 continue;
             }
             seen.push(key.clone());
-            for t in targets {
-                self.values.push((t, x));
+            for g in groups {
+                match key_values(value, g.len(), family) {
+                    Ok(xs) => self
+                        .values
+                        .extend(g.iter().zip(xs).map(|(p, x)| (p.name.to_string(), x))),
+                    Err(why) => {
+                        self.err(format!("parameter `{key}` in {place} {why}"));
+                        break;
+                    }
+                }
             }
         }
         for (key, value, line, i) in inst {
             let place = format!("`{shown}` line {line}, table [{i}]");
-            let Some(x) = self.number(&key, value, &place) else {
-                continue;
-            };
-            let name = format!("{i}{QUAL_SEP}{key}");
-            if !self.has_param(&name) {
-                let own: Vec<String> = self
-                    .decl
-                    .params
-                    .iter()
-                    .filter_map(|p| {
-                        let n = p.name.to_string();
-                        n.strip_prefix(&format!("{i}{QUAL_SEP}"))
-                            .map(str::to_string)
-                    })
-                    .collect();
-                let why = if self.has_param(&key) {
+            let params = &self.decl.params;
+            let (g, family) = key_targets(params, &format!("{i}.{key}"));
+            if g.is_empty() {
+                let mut own: Vec<String> = Vec::new();
+                for p in params {
+                    let n = p.name.to_string();
+                    if let Some(m) = n.strip_prefix(&format!("{i}{QUAL_SEP}")) {
+                        let m = public_name(family_of(m));
+                        if !own.contains(&m) {
+                            own.push(m);
+                        }
+                    }
+                }
+                let why = if !key_targets(params, &key).0.is_empty() {
                     format!("`{key}` is shared by all instances (set it outside the instance tables, or declare `own {key};` in the model text)")
                 } else {
                     format!("the model has no parameter `{key}`")
@@ -203,26 +266,17 @@ impl Resolver<'_> {
                 ));
                 continue;
             }
+            let name = format!("{i}.{key}");
             if seen.contains(&name) {
                 self.err(format!("key `{key}` appears twice in {place}"));
                 continue;
             }
-            seen.push(name.clone());
-            self.values.push((name, x));
-        }
-    }
-
-    fn number(&self, key: &str, v: &toml::Value, place: &str) -> Option<f64> {
-        match v {
-            toml::Value::Float(f) if f.is_finite() => Some(*f),
-            toml::Value::Integer(i) => Some(*i as f64),
-            toml::Value::Float(_) => {
-                self.err(format!("parameter `{key}` in {place} must be finite"));
-                None
-            }
-            _ => {
-                self.err(format!("parameter `{key}` in {place} must be a number"));
-                None
+            seen.push(name);
+            match key_values(value, g.len(), family) {
+                Ok(xs) => self
+                    .values
+                    .extend(g.iter().zip(xs).map(|(p, x)| (p.name.to_string(), x))),
+                Err(why) => self.err(format!("parameter `{key}` in {place} {why}")),
             }
         }
     }
@@ -311,6 +365,13 @@ pub fn resolve(
         decl.name.as_ref().map(|n| n.value()).unwrap_or_default(),
     );
     let line = |text: &mut String, key: &str, p: &crate::ast::ParamDecl| {
+        // a family element's public name (`K_sp[2]`) is a quoted TOML key
+        let key = public_name(key);
+        let key = if key.bytes().all(|b| b.is_ascii_alphanumeric() || b == b'_') {
+            key
+        } else {
+            format!("\"{key}\"")
+        };
         let _ = writeln!(
             text,
             "{key} = {}  # {}, {}",
@@ -319,11 +380,11 @@ pub fn resolve(
             p.docs.join(" ").replace('\n', " ")
         );
     };
-    for p in decl
-        .params
-        .iter()
-        .filter(|p| !p.name.to_string().contains(QUAL_SEP))
-    {
+    let of_instance = |p: &&ParamDecl| {
+        crate::ast::split_qualified(&p.name.to_string())
+            .is_some_and(|(i, _)| instances.iter().any(|x| x == i))
+    };
+    for p in decl.params.iter().filter(|p| !of_instance(p)) {
         line(&mut text, &p.name.to_string(), p);
     }
     for i in instances {
@@ -401,8 +462,9 @@ pub fn check_file(decl: &ModelDecl, dir: &Path, lit: &syn::LitStr, cx: &Ctxt) {
             return;
         }
         seen.push(key.to_string());
-        if !decl.params.iter().any(|p| p.name == key) {
-            let known: Vec<String> = decl.params.iter().map(|p| p.name.to_string()).collect();
+        let (targets, family) = key_targets(&decl.params, key);
+        if targets.is_empty() {
+            let known = param_list(&decl.params);
             let hint = known
                 .iter()
                 .filter(|k| k.eq_ignore_ascii_case(key))
@@ -415,11 +477,8 @@ pub fn check_file(decl: &ModelDecl, dir: &Path, lit: &syn::LitStr, cx: &Ctxt) {
             );
             return;
         }
-        if !matches!(value, toml::Value::Float(_) | toml::Value::Integer(_)) {
-            cx.error_spanned_by(
-                lit,
-                format!("parameter `{key}` in {place} must be a number"),
-            );
+        if let Err(why) = key_values(value, targets.len(), family) {
+            cx.error_spanned_by(lit, format!("parameter `{key}` in {place} {why}"));
         }
     };
     for (k, v) in &table {

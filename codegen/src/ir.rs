@@ -111,19 +111,30 @@ pub enum TKind {
     Neg(Box<TExpr>),
     Bin(BinOp, Box<TExpr>, Box<TExpr>),
     Pow(Box<TExpr>, i32),
+    /// `regime(nonlinear = a, linearized = b)` (always of type `Dyn`: the regime is an input
+    /// of the force code, like the state).
+    Regime(Box<TExpr>, Box<TExpr>),
+    /// `sgnpow(u, p)` = sgn(u)·|u|^p, `p` parameter-only.
+    SgnPow(Box<TExpr>, Box<TExpr>),
 }
 
 impl TExpr {
-    /// The first state-dependent reference in the expression, for error messages.
-    pub fn first_dyn_ref(&self) -> Option<(Ref, Sp)> {
+    /// The first state-dependent reference in the expression (`None` inside it: a
+    /// `regime(...)`), for error messages.
+    pub fn first_dyn_ref(&self) -> Option<(Option<Ref>, Sp)> {
         if self.ty == Ty::Const {
             return None;
         }
         match &self.kind {
             TKind::Num(_) => None,
-            TKind::Ref(r) => Some((*r, self.sp)),
+            TKind::Ref(r) => Some((Some(*r), self.sp)),
             TKind::Call(_, a) | TKind::Neg(a) | TKind::Pow(a, _) => a.first_dyn_ref(),
             TKind::Bin(_, a, b) => a.first_dyn_ref().or_else(|| b.first_dyn_ref()),
+            TKind::SgnPow(a, _) => a.first_dyn_ref(),
+            TKind::Regime(a, b) => a
+                .first_dyn_ref()
+                .or_else(|| b.first_dyn_ref())
+                .or(Some((None, self.sp))),
         }
     }
 
@@ -138,7 +149,7 @@ impl TExpr {
             }
             TKind::Ref(_) => {}
             TKind::Call(_, a) | TKind::Neg(a) | TKind::Pow(a, _) => a.params(out),
-            TKind::Bin(_, a, b) => {
+            TKind::Bin(_, a, b) | TKind::Regime(a, b) | TKind::SgnPow(a, b) => {
                 a.params(out);
                 b.params(out);
             }
@@ -155,6 +166,8 @@ impl TExpr {
             TKind::Neg(a) => format!("-({})", a.key()),
             TKind::Bin(op, a, b) => format!("({} {op:?} {})", a.key(), b.key()),
             TKind::Pow(a, n) => format!("({})^{n}", a.key()),
+            TKind::Regime(a, b) => format!("regime({}; {})", a.key(), b.key()),
+            TKind::SgnPow(a, b) => format!("sgnpow({}; {})", a.key(), b.key()),
         }
     }
 

@@ -1,7 +1,8 @@
 //! The squeal model compiler as a plain library (the `model!` proc macro is a thin wrapper).
 //!
-//! Pipeline: model text → [`ast`] (syn parser, spans kept) → [`compose`] (a composite's
-//! instances flattened into one model) → [`check`] (semantic checks, errors collected in
+//! Pipeline: model text → [`parse`] into the [`ast`] (spans kept) → [`unroll`] (constants,
+//! families, `for` blocks, conditions, sums) → [`compose`] (a composite's instances flattened
+//! into one model) → [`check`] (semantic checks, errors collected in
 //! [`ctxt::Ctxt`]) → [`ir`] (typed: parameter-only `f64` vs state-dependent `D`), with
 //! [`symbolic`] (stress polynomials, closed-form annulus integrals) and [`assemble`] (K, C) →
 //! [`emit`] (quote-based generation of the `Model` / `ParamSet` implementations). A model text
@@ -15,8 +16,10 @@ pub mod ctxt;
 pub mod defaults;
 pub mod emit;
 pub mod ir;
+pub mod parse;
 pub mod suggest;
 pub mod symbolic;
+pub mod unroll;
 
 use proc_macro2::TokenStream;
 use std::path::{Path, PathBuf};
@@ -76,7 +79,12 @@ fn compile(
     cx: &ctxt::Ctxt,
 ) -> Option<TokenStream> {
     if !compose::is_composite(input) {
-        let decl = &input.model;
+        let consts = unroll::constants(&input.model, &[], cx);
+        let (decl, _) = unroll::unroll(&input.model, consts, &Default::default(), cx);
+        if cx.has_errors() {
+            return None;
+        }
+        let decl = &decl;
         let model = check::lower(decl, cx);
         if let (Some(dir), Some(lit)) = (manifest_dir, &decl.defaults) {
             defaults::check_file(decl, dir, lit, cx);

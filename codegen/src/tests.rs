@@ -669,3 +669,428 @@ fn a_failing_model_expands_to_its_errors_and_stub_items() {
         "{out}"
     );
 }
+
+/// A chain of `N` masses written with families: constants, a parameter family with per-element
+/// defaults, a DOF family with index-dependent `init`, `let` and contact families, an equation
+/// family with conditional lines, a `for` block of beams, a strided sum, `pi`.
+fn chain(n: i64) -> TokenStream {
+    let n = proc_macro2::Literal::i64_unsuffixed(n);
+    quote! {
+        /// Chain.
+        pub model Chain {
+            name = "chain";
+            const N = #n;
+            const M = N - 1;
+            params {
+                /// Spring stiffness per link.
+                k[i in 1..=M]: "lb/in" = 2.0 (positive),
+                /// Per-element defaults.
+                c[i in 1..=2]: "lb*s/in" = [0.5, 0.25],
+                /// Mass.
+                m: "lb*s^2/in" = 1.0 (positive),
+                /// Radii.
+                r_i: "in" = 1.0 (positive),
+                r_o: "in" = 2.0 (positive),
+            }
+            dofs {
+                /// Axial displacement.
+                x[i in 1..=N]: translation, init = 0.1 * i,
+                /// Yaw.
+                phi[i in 1..=N]: rotation,
+            }
+            /// Link force.
+            let F[j in 1..=M]: "lb" = k[j] * (x[j] - x[j + 1]);
+            /// Every other link.
+            let F_even: "lb" = sum(j in 2..=M step 2, F[j]);
+            /// Angle.
+            let theta[j in 1..=N]: "rad" = 2 * pi * (j - 1) / N;
+            contact face[j in 1..=M] {
+                faces = (x[j], phi[j]), (x[j + 1], phi[j + 1]);
+                annulus = r_i..r_o;
+                stress = k[j] * x + k[j] * x^3;
+                friction = 0.3;
+                normal = F_n;
+                moment = M_b;
+                torque = T;
+            }
+            /// Total torque.
+            let T_tot: "lb*in" = sum(j in 1..=M, face[j].T);
+            eq x[i in 1..=N] {
+                mass m;
+                spring k[i] to x[i + 1] if i < N;
+                force F_even if i == 1;
+                force face[i - 1].F_n if i > 1;
+                force -face[i].F_n if i < N && i % 1 == 0;
+            }
+            eq phi[i in 1..=N] { mass m; }
+            for l in 1..=M if l != 2 {
+                beam (x[l], phi[l]) -- (x[l + 1], phi[l + 1]) EI = 1.0e6, L = 10.0 + l;
+            }
+            analysis {
+                signal = face[1].F_n;
+                columns = x[N], F[1];
+                sweep = (k[1], 1, 3, 3);
+            }
+        }
+    }
+}
+
+#[test]
+fn families_unroll_into_flat_declarations_with_public_names() {
+    let m = lower_unrolled(chain(4)).unwrap_or_else(|e| panic!("{e:?}"));
+    let pubs = |v: Vec<String>| v;
+    let dofs: Vec<String> = m
+        .dofs
+        .iter()
+        .map(|d| ast::public_name(&d.name.to_string()))
+        .collect();
+    assert_eq!(
+        pubs(dofs),
+        ["x[1]", "x[2]", "x[3]", "x[4]", "phi[1]", "phi[2]", "phi[3]", "phi[4]"]
+    );
+    let params: Vec<String> = m
+        .params
+        .iter()
+        .map(|p| ast::public_name(&p.name.to_string()))
+        .collect();
+    assert_eq!(
+        params,
+        ["k[1]", "k[2]", "k[3]", "c[1]", "c[2]", "m", "r_i", "r_o"]
+    );
+    assert_eq!((m.params[3].default, m.params[4].default), (0.5, 0.25));
+    let outs: Vec<&str> = m.outputs.iter().map(|o| o.name.as_str()).collect();
+    assert_eq!(
+        outs,
+        [
+            "F[1]",
+            "F[2]",
+            "F[3]",
+            "F_even",
+            "theta[1]",
+            "theta[2]",
+            "theta[3]",
+            "theta[4]",
+            "face[1].F_n",
+            "face[1].M_b",
+            "face[1].T",
+            "face[2].F_n",
+            "face[2].M_b",
+            "face[2].T",
+            "face[3].F_n",
+            "face[3].M_b",
+            "face[3].T",
+            "T_tot"
+        ]
+    );
+    // spring k[i] to x[i+1] for i < N: 3 springs (4 entries each) on the x block; beams for
+    // links 1 and 3 (link 2 excluded by the `for` condition) on (x, phi)
+    assert!(m.stiffness.entries.contains_key(&(0, 1)));
+    assert!(m.stiffness.entries.contains_key(&(2, 3)));
+    assert!(!m.stiffness.entries.contains_key(&(0, 2)));
+    assert!(
+        m.stiffness.entries.contains_key(&(0, 4)),
+        "beam x[1]–phi[1]"
+    );
+    assert!(
+        !m.stiffness.entries.contains_key(&(1, 6)),
+        "no beam on link 2"
+    );
+    assert!(
+        m.stiffness.entries.contains_key(&(2, 7)),
+        "beam x[3]–phi[4]"
+    );
+    // the forces: x[1] has F_even and -face[1].F_n, x[4] only face[3].F_n
+    assert_eq!(m.forces[0].len(), 2);
+    assert_eq!(m.forces[3].len(), 1);
+    assert_eq!(m.forces[1].len(), 2);
+    // init = 0.1 * i as numbers; theta[j] = 2 pi (j - 1) / N
+    let init = m.dofs[2].init.as_ref().expect("init");
+    assert!(matches!(init.kind, ir::TKind::Bin(..)));
+    assert_eq!(m.analysis.signal.as_deref(), Some("face[1].F_n"));
+    assert_eq!(m.analysis.columns, ["x[4]", "F[1]"]);
+    assert_eq!(
+        m.analysis.sweep.as_ref().map(|a| a.name.as_str()),
+        Some("k[1]")
+    );
+    let text = expand_in(chain(4), None).unwrap().to_string();
+    assert!(
+        text.contains("rename = \"k[2]\""),
+        "serde name of a family element"
+    );
+    assert!(text.contains("\"face[2].T\""));
+    syn::parse_file(&text).expect("valid Rust");
+    // the same text with another size
+    let m = lower_unrolled(chain(11)).unwrap();
+    assert_eq!((m.n2(), m.contacts.len(), m.params.len()), (22, 10, 15));
+}
+
+/// Unroll and lower a plain model text.
+fn lower_unrolled(ts: TokenStream) -> Result<ir::Model, Vec<String>> {
+    let decl: ast::ModelDecl = syn::parse2(ts).map_err(|e| vec![e.to_string()])?;
+    let cx = Ctxt::new();
+    let consts = crate::unroll::constants(&decl, &[], &cx);
+    let (flat, _) = crate::unroll::unroll(&decl, consts, &Default::default(), &cx);
+    let m = if cx.has_errors() {
+        None
+    } else {
+        check::lower(&flat, &cx)
+    };
+    cx.check()
+        .map_err(|e| e.into_iter().map(|e| e.to_string()).collect::<Vec<_>>())?;
+    Ok(m.expect("no errors"))
+}
+
+#[test]
+fn family_errors_name_the_token() {
+    let case = |extra: TokenStream| {
+        errors(quote! {
+            /// Test model.
+            pub model T {
+                name = "t";
+                const N = 3;
+                params { k[i in 1..=N]: "lb/in" = 2.0, m: "lb*s^2/in" = 1.0, c: "-" = 1.0 }
+                dofs { x[i in 1..=N]: translation, q: translation }
+                eq q { mass m; }
+                #extra
+            }
+        })
+    };
+    let has = |errs: &[String], s: &str| errs.iter().any(|e| e.contains(s));
+    for (extra, msg) in [
+        (
+            quote!(eq x[i in 1..=N] { mass m; spring k[i] to x[i + 1]; }),
+            "index 4 is out of range for `x[1..=3]`",
+        ),
+        (
+            quote!(eq x[i in 1..=N] { mass m; force k[i] * x; }),
+            "`x` is a DOF family (x[1..=3]), not a single value",
+        ),
+        (
+            quote!(eq x[i in 1..=N] { mass m; force m[i]; }),
+            "`m` is a parameter, not a family",
+        ),
+        (
+            quote!(eq x[i in 1..=c] { mass m; }),
+            "a range bound must be a compile-time integer: `c` is a parameter",
+        ),
+        (
+            quote!(eq x[i in 1..=N] { mass m; } for j in 3..=2 { beam ground -- (x[j], q) EI = 1, L = 1; }),
+            "empty range `3..=2`",
+        ),
+        (
+            quote!(eq x[i in 1..=N] { mass m; } for j in 1..=2 { beam ground -- (x[1], q) EI = 1, L = 1; }),
+            "index variable `j` is not used in the `for` block",
+        ),
+        (
+            quote!(eq x[i in 1..=N] { mass m; force sum(i in 1..=N, k[i]); }),
+            "index variable `i` shadows an enclosing index variable `i`",
+        ),
+        (
+            quote!(eq x[i in 1..=N] { mass m; force sum(j in 1..=N, k[1]); }),
+            "index variable `j` is not used in the summand",
+        ),
+        (
+            quote!(eq x[i in 1..=N] { mass m; } const M = N / 2 + 0.5;),
+            "must be an integer, found `0.5`",
+        ),
+        (
+            quote!(eq x[i in 1..=N] { mass m; force 1.0 if i % 0 == 1; }),
+            "division by zero",
+        ),
+        (
+            quote!(eq x[i in 0..=N] { mass m; }),
+            "index 0 is out of range for `x[1..=3]`",
+        ),
+        (
+            quote!(eq x[i in 1..=N] { mass m; } eq x[2] { mass m; }),
+            "second `eq x[2]`",
+        ),
+        (
+            quote!(eq x { mass m; }),
+            "`x` is a DOF family (x[1..=3]), not a single value",
+        ),
+    ] {
+        let errs = case(extra);
+        assert!(has(&errs, msg), "{msg}: {errs:?}");
+    }
+    // a declaration named like a family, a constant named like a parameter
+    let errs = errors(quote! {
+        pub model T {
+            name = "t";
+            const m = 2;
+            params { m: "lb*s^2/in" = 1.0 }
+            dofs { x[i in 1..=2]: translation, x: rotation }
+            eq x[i in 1..=2] { mass m; }
+        }
+    });
+    assert!(
+        has(&errs, "`m` is declared as a constant and as a parameter"),
+        "{errs:?}"
+    );
+    assert!(has(&errs, "duplicate name `x`"), "{errs:?}");
+}
+
+/// A stack component of `N` masses and a pair of it with a constant override.
+fn stack_pair(defaults: Option<&str>, extra: TokenStream) -> TokenStream {
+    let defaults = defaults.map(|d| {
+        let lit = syn::LitStr::new(d, proc_macro2::Span::call_site());
+        quote!(defaults = #lit;)
+    });
+    quote! {
+        component
+        /// Stack.
+        pub model Stack {
+            name = "stack";
+            const N = 3;
+            params {
+                /// Link stiffness.
+                K[i in 1..=N - 1]: "lb/in" = 10.0 (positive),
+                /// Mass.
+                m: "lb*s^2/in" = 1.0 (positive),
+            }
+            dofs { x[i in 1..=N]: translation }
+            /// Link load.
+            let F[j in 1..=N - 1]: "lb" = K[j] * (x[j] - x[j + 1]);
+            eq x[i in 1..=N] {
+                mass m;
+                force -F[i] if i < N;
+                force F[i - 1] if i > 1;
+            }
+        }
+        /// Two stacks, the first one shorter.
+        pub model Pair {
+            name = "pair";
+            #defaults
+            const N_a = 2;
+            instance a = Stack(N = N_a);
+            instance b = Stack;
+            own K;
+            #extra
+        }
+    }
+}
+
+#[test]
+fn composition_of_families_with_constant_overrides() {
+    let input: ast::Input = syn::parse2(stack_pair(
+        None,
+        quote!(analysis { signal = a.F[1]; columns = b.x[3]; }),
+    ))
+    .unwrap();
+    let cx = Ctxt::new();
+    let flat = crate::compose::flatten(&input, &cx);
+    cx.check().unwrap();
+    let flat = flat.unwrap();
+    let names = |v: Vec<&proc_macro2::Ident>| {
+        v.iter()
+            .map(|i| ast::public_name(&i.to_string()))
+            .collect::<Vec<_>>()
+    };
+    assert_eq!(
+        names(flat.dofs.iter().map(|d| &d.name).collect()),
+        ["a.x[1]", "a.x[2]", "b.x[1]", "b.x[2]", "b.x[3]"]
+    );
+    assert_eq!(
+        names(flat.params.iter().map(|d| &d.name).collect()),
+        ["m", "a.K[1]", "b.K[1]", "b.K[2]"]
+    );
+    let cx = Ctxt::new();
+    let m = check::lower(&flat, &cx);
+    cx.check().unwrap();
+    let m = m.unwrap();
+    assert_eq!(m.analysis.signal.as_deref(), Some("a.F[1]"));
+    assert_eq!(m.params[3].default, 10.0);
+    for (extra, msg) in [
+        (
+            quote!(analysis { signal = a.F[2]; }),
+            "index 2 is out of range for `a.F[1]`",
+        ),
+        (
+            quote!(analysis { signal = b.x; }),
+            "`b.x` is a DOF family (b.x[1..=3])",
+        ),
+    ] {
+        let errs = errors(stack_pair(None, extra));
+        assert!(errs.iter().any(|e| e.contains(msg)), "{msg}: {errs:?}");
+    }
+    let errs = errors(quote! {
+        component pub model S { name = "s"; const N = 2; params { m: "-" = 1.0 } dofs { x[i in 1..=N]: translation } eq x[i in 1..=N] { mass m; } }
+        pub model P { name = "p"; instance a = S(M = 1, N = 0); }
+    });
+    assert!(
+        errs.iter()
+            .any(|e| e.contains("component `S` has no constant `M` to override; its constants: N")),
+        "{errs:?}"
+    );
+    assert!(
+        errs.iter().any(|e| e.contains("empty range `1..=0`")),
+        "{errs:?}"
+    );
+}
+
+#[test]
+fn defaults_files_set_families_whole_by_element_and_per_instance() {
+    let dir = std::env::temp_dir().join(format!("squeal-codegen-fam-{}", std::process::id()));
+    std::fs::create_dir_all(dir.join("params")).unwrap();
+    let w = |f: &str, t: &str| std::fs::write(dir.join("params").join(f), t).unwrap();
+    w("pair.toml", "m = 2.0\nK = 7.0\n[b]\nK = [1.0, 2.0]\n");
+    w("elem.toml", "\"K[1]\" = 3.0\n[b]\n\"K[2]\" = 4.0\n");
+    w("short.toml", "[b]\nK = [1.0]\n");
+    let out = expand_in(stack_pair(Some("params/pair.toml"), quote!()), Some(&dir))
+        .unwrap()
+        .to_string();
+    for needle in [
+        "a__K__1 : 7f64",
+        "b__K__1 : 1f64",
+        "b__K__2 : 2f64",
+        "m : 2f64",
+    ] {
+        assert!(out.contains(needle), "{needle}: {out}");
+    }
+    assert!(
+        out.contains("\\\"K[2]\\\" = 2.0"),
+        "quoted element key in the resolved text"
+    );
+    let out = expand_in(stack_pair(Some("params/elem.toml"), quote!()), Some(&dir))
+        .unwrap()
+        .to_string();
+    for needle in ["a__K__1 : 3f64", "b__K__1 : 3f64", "b__K__2 : 4f64"] {
+        assert!(out.contains(needle), "{needle}: {out}");
+    }
+    let err = expand_in(stack_pair(Some("params/short.toml"), quote!()), Some(&dir))
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.contains("parameter `K` in `")
+            && err.contains("has 2 elements, but the array has 1 values"),
+        "{err}"
+    );
+    // a plain model's defaults file: whole family, element, array
+    w(
+        "chain.toml",
+        "k = 3.0\n\"k[2]\" = 4.0\nm = 1.5\nr_i = 1\nr_o = 2\n",
+    );
+    w("chain_bad.toml", "k = [1.0, 2.0]\nkk = 1\n");
+    let with_defaults = |file: &str| {
+        let lit = syn::LitStr::new(file, proc_macro2::Span::call_site());
+        let mut ts = chain(4).into_iter().collect::<Vec<_>>();
+        // insert `defaults = "...";` after `name = "chain";`
+        let body = ts.pop().expect("the model body");
+        let proc_macro2::TokenTree::Group(g) = body else {
+            panic!("model body")
+        };
+        let mut inner: TokenStream = quote!(defaults = #lit;);
+        inner.extend(g.stream());
+        ts.push(proc_macro2::TokenTree::Group(proc_macro2::Group::new(
+            g.delimiter(),
+            inner,
+        )));
+        ts.into_iter().collect::<TokenStream>()
+    };
+    expand_in(with_defaults("params/chain.toml"), Some(&dir)).expect("valid family keys");
+    let err = expand_in(with_defaults("params/chain_bad.toml"), Some(&dir))
+        .unwrap_err()
+        .to_string();
+    assert!(err.contains("parameter `k` in `params/chain_bad.toml` line 1 has 3 elements, but the array has 2 values"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}

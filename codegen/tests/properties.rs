@@ -251,6 +251,7 @@ fn eval(e: &TExpr, p: &[f64]) -> f64 {
                 ast::BinOp::Sub => x - y,
                 ast::BinOp::Mul => x * y,
                 ast::BinOp::Div => x / y,
+                ast::BinOp::Rem => panic!("`%` is folded at compile time, never in the IR"),
             }
         }
         TKind::Pow(a, n) => eval(a, p).powi(*n),

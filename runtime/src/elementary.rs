@@ -113,6 +113,31 @@ pub fn exp_d<D: DualNum<Primitive = f64> + Copy>(u: D) -> D {
     lift(u, e, || (e, e, e))
 }
 
+/// The signed power `sgn(u)·|u|^p` of a dual number (`p > 1`: e.g. the turbulent line loss
+/// `Δp ∝ V^1.75` with its sign). First derivative `p|x|^(p−1)`, exactly 0 at `x = 0`; second
+/// `p(p−1)·sgn(x)|x|^(p−2)` and third `p(p−1)(p−2)|x|^(p−3)`, which at exactly `x = 0` are 0
+/// where the power `p − k` is positive and diverge otherwise (then taken as 0: the Jacobians
+/// use the first derivative only). Types of derivative order above 3 go through num-dual's
+/// `powf`, which is not finite at 0.
+#[inline]
+pub fn sgnpow_d<D: DualNum<Primitive = f64> + Copy>(u: D, p: f64) -> D {
+    if D::NDERIV > 3 {
+        return u * (u * u).powf(0.5 * (p - 1.0));
+    }
+    let x = u.re();
+    let ax = x.abs();
+    let sg = if x < 0.0 { -1.0 } else { 1.0 };
+    // |x|^(p − k), 0 at x = 0 (also where it diverges, see above)
+    let pw = |k: f64| if ax == 0.0 { 0.0 } else { ax.powf(p - k) };
+    lift(u, sg * ax.powf(p), || {
+        (
+            p * pw(1.0),
+            p * (p - 1.0) * sg * pw(2.0),
+            p * (p - 1.0) * (p - 2.0) * pw(3.0),
+        )
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -274,6 +274,14 @@ pub enum ParamError {
         line: usize,
         found: String,
     },
+    /// An array value that does not fit the family it sets (`K_sp = [..]`).
+    #[error("{origin}:{line}: parameter `{key}`: {reason}")]
+    BadArray {
+        key: String,
+        origin: String,
+        line: usize,
+        reason: String,
+    },
     /// A value that is NaN or infinite.
     #[error("{origin}:{line}: parameter `{key}` must be finite, found {value}")]
     NonFinite {
@@ -496,17 +504,43 @@ pub fn instance_prefixes<P: ParamSet>() -> Vec<&'static str> {
     out
 }
 
-/// Set parameter `name` to `value`: the parameter itself, or — for a name with per-instance
-/// copies in a composite (`d_e` with `fore.d_e`, `aft.d_e`) — every copy. Returns the number of
-/// values set (0: no such parameter).
+/// The parameters `name` sets, in declaration order: the parameter itself; every element of a
+/// family (`K_sp` → `K_sp[1]`, `K_sp[2]`, …); or, for a name with per-instance copies in a
+/// composite, every copy (`d_e` → `fore.d_e`, `aft.d_e`; `K_sp` → `fore.K_sp[1]`, …). Each
+/// group holds one family (or one parameter); empty: no such parameter.
+pub fn targets<P: ParamSet>(name: &str) -> Vec<Vec<&'static str>> {
+    let info = P::info();
+    let one = |n: &str| -> Vec<&'static str> {
+        if let Some(i) = info.iter().find(|i| i.name == n) {
+            return vec![i.name];
+        }
+        info.iter()
+            .filter(|i| i.name.strip_prefix(n).is_some_and(|r| r.starts_with('[')))
+            .map(|i| i.name)
+            .collect()
+    };
+    let own = one(name);
+    if !own.is_empty() {
+        return vec![own];
+    }
+    instance_prefixes::<P>()
+        .iter()
+        .map(|pre| one(&format!("{pre}.{name}")))
+        .filter(|g| !g.is_empty())
+        .collect()
+}
+
+/// Set parameter `name` to `value`: the parameter itself, every element of a family, or — for
+/// a name with per-instance copies in a composite (`d_e` with `fore.d_e`, `aft.d_e`) — every
+/// copy ([`targets`]). Returns the number of values set (0: no such parameter).
 pub fn set_value<P: ParamSet>(p: &mut P, name: &str, value: f64) -> usize {
     if let Some(slot) = p.get_mut(name) {
         *slot = value;
         return 1;
     }
     let mut n = 0;
-    for pre in instance_prefixes::<P>() {
-        if let Some(slot) = p.get_mut(&format!("{pre}.{name}")) {
+    for t in targets::<P>(name).into_iter().flatten() {
+        if let Some(slot) = p.get_mut(t) {
             *slot = value;
             n += 1;
         }
@@ -635,12 +669,12 @@ fn apply_file<P: ParamSet>(p: &mut P, path: &Path, chain: &Chain) -> Result<(), 
 /// Is `name` a parameter of `P`, or the shared name of per-instance parameters (`d_e` for
 /// `fore.d_e`)?
 fn is_parameter<P: ParamSet>(name: &str) -> bool {
-    P::info().iter().any(|i| {
-        i.name == name
-            || i.name
+    !targets::<P>(name).is_empty()
+        || P::info().iter().any(|i| {
+            i.name
                 .split_once('.')
                 .is_some_and(|(_, member)| member == name)
-    })
+        })
 }
 
 /// The source text of a value (its span in `text`), trimmed.
@@ -866,6 +900,10 @@ fn apply_toml<P: ParamSet>(
             .is_some_and(|(pre, _)| instances.contains(&pre))
     });
     for (k, item, line) in entries {
+        if let Some(array) = item.as_array() {
+            set_array(p, &k, array, text, origin, line)?;
+            continue;
+        }
         let value = match (item.as_integer(), item.as_float()) {
             (Some(i), _) => i as f64,
             (None, Some(f)) => f,
@@ -926,6 +964,64 @@ fn apply_toml<P: ParamSet>(
             origin: origin.to_string(),
             line,
         });
+    }
+    Ok(())
+}
+
+/// `K_sp = [v1, v2, …]`: one value per element of the family `K_sp` (of each instance's copy
+/// of it in a composite); the array has exactly the family's length.
+fn set_array<P: ParamSet>(
+    p: &mut P,
+    key: &str,
+    array: &toml_edit::Array,
+    text: &str,
+    origin: &str,
+    line: usize,
+) -> Result<(), ParamError> {
+    let bad = |reason: String| ParamError::BadArray {
+        key: key.to_string(),
+        origin: origin.to_string(),
+        line,
+        reason,
+    };
+    let groups = targets::<P>(key);
+    if groups.is_empty() || groups.iter().all(|g| g.len() == 1 && g[0] == key) {
+        return Err(bad(
+            "an array sets the elements of a family; this is not a family parameter".into(),
+        ));
+    }
+    let mut values = Vec::with_capacity(array.len());
+    for v in array.iter() {
+        let x = match (v.as_integer(), v.as_float()) {
+            (Some(i), _) => i as f64,
+            (None, Some(f)) => f,
+            _ => return Err(bad(format!("expected numbers, found {}", v.type_name()))),
+        };
+        if let Some(lit) = v.span().and_then(|s| text.get(s)).map(str::trim) {
+            if let Err(problem) = check_float_literal(lit, x) {
+                return Err(bad(format!("`{lit}` {problem}")));
+            }
+        }
+        if !x.is_finite() {
+            return Err(bad(format!("{x} is not finite")));
+        }
+        values.push(x);
+    }
+    for g in &groups {
+        if g.len() != values.len() {
+            return Err(bad(format!(
+                "the family has {} elements ({} … {}), the array {} values",
+                g.len(),
+                g[0],
+                g[g.len() - 1],
+                values.len()
+            )));
+        }
+        for (t, x) in g.iter().zip(&values) {
+            if let Some(slot) = p.get_mut(t) {
+                *slot = *x;
+            }
+        }
     }
     Ok(())
 }

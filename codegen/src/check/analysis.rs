@@ -1,6 +1,7 @@
 //! The `analysis { ... }` block: default axes over parameters inside their constraints,
 //! recorded names (signal, columns), two-instance pair roles and hints.
 
+use super::pn;
 use super::{Lower, Scope, Sym};
 use crate::ast;
 use crate::ir;
@@ -85,7 +86,7 @@ impl Lower<'_> {
             if x.name == y.name {
                 cx.error_spanned_by(
                     &a.map.as_ref()?[1].name,
-                    format!("the map's x and y axes are both `{}`", x.name),
+                    format!("the map's x and y axes are both `{}`", pn(&x.name)),
                 );
                 return None;
             }

@@ -2,11 +2,11 @@
 //! stress that expands to a non-zero polynomial in `x`, `xdot` with parameter-only
 //! coefficients, friction, sliding speed and the three outputs.
 
+use super::pn;
 use super::{Lower, Scope};
-use crate::ast::{self, Sp};
+use crate::ast::{self, Name, Sp};
 use crate::ir;
 use crate::symbolic::stress::{stress_poly, AtomTable};
-use proc_macro2::Ident;
 
 impl Lower<'_> {
     pub(super) fn contact(&self, c: &ast::ContactDecl) -> Option<ir::Contact> {
@@ -16,20 +16,21 @@ impl Lower<'_> {
                 &c.name,
                 format!(
                     "contact `{}` has no `{key}`; add `{key} = {example};`",
-                    c.name
+                    pn(&c.name)
                 ),
             );
         };
-        let pair = |p: &Option<(Ident, Ident)>, side: &str| -> Option<(usize, usize)> {
+        let pair = |p: &Option<(Name, Name)>, side: &str| -> Option<(usize, usize)> {
             let Some((x, y)) = p else {
                 missing(side, "(translation_dof, yaw_dof)");
                 return None;
             };
             let a = self.second_order_dof(
                 x,
-                &format!("the {side} translation of contact `{}`", c.name),
+                &format!("the {side} translation of contact `{}`", pn(&c.name)),
             );
-            let b = self.second_order_dof(y, &format!("the {side} yaw of contact `{}`", c.name));
+            let b =
+                self.second_order_dof(y, &format!("the {side} yaw of contact `{}`", pn(&c.name)));
             Some((a?, b?))
         };
         let stator = pair(&c.stator, "stator");

@@ -1,6 +1,7 @@
 //! Declarations: parameters (units, defaults inside their own constraints), `check` clauses,
 //! DOFs and first-order states (units, parameter-only `init`).
 
+use super::pn;
 use super::Lower;
 use crate::ast::ConstraintKw;
 use crate::ir;
@@ -15,7 +16,7 @@ impl Lower<'_> {
                 if p.unit.value().trim().is_empty() {
                     cx.error_spanned_by(
                         &p.unit,
-                        format!("empty unit for parameter `{}`; write e.g. `\"lb/in\"` or `\"-\"` for a dimensionless one", p.name),
+                        format!("empty unit for parameter `{}`; write e.g. `\"lb/in\"` or `\"-\"` for a dimensionless one", pn(&p.name)),
                     );
                 }
                 let ok = match p.constraint {
@@ -26,7 +27,7 @@ impl Lower<'_> {
                 if !ok || !p.default.is_finite() {
                     cx.push(syn::Error::new(
                         p.default_span,
-                        format!("default value of `{}` violates its own constraint", p.name),
+                        format!("default value of `{}` violates its own constraint", pn(&p.name)),
                     ));
                 }
                 ir::Param {
@@ -87,7 +88,7 @@ impl Lower<'_> {
             .iter()
             .map(|x| {
                 if x.unit.value().trim().is_empty() {
-                    cx.error_spanned_by(&x.unit, format!("empty unit for state `{}`", x.name));
+                    cx.error_spanned_by(&x.unit, format!("empty unit for state `{}`", pn(&x.name)));
                 }
                 ir::State {
                     name: x.name.clone(),

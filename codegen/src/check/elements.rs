@@ -1,6 +1,7 @@
 //! Coupled elements outside the `eq` blocks: explicit `stiffness` / `damping` blocks (n×n,
 //! parameter-only entries) and Euler–Bernoulli `beam` elements, assembled into K and C.
 
+use super::pn;
 use super::Lower;
 use crate::assemble;
 use crate::ir::{Matrix, TKind};
@@ -18,7 +19,10 @@ impl Lower<'_> {
             let n = b.dofs.len();
             for (a, x) in b.dofs.iter().enumerate() {
                 if b.dofs[..a].iter().any(|y| y == x) {
-                    cx.error_spanned_by(x, format!("DOF `{x}` appears twice in the block"));
+                    cx.error_spanned_by(
+                        x,
+                        format!("DOF `{x_p}` appears twice in the block", x_p = pn(&x)),
+                    );
                 }
             }
             if n == 0 {

@@ -2,9 +2,10 @@
 //! dampers (to ground or between DOFs), Coulomb terms and forces; exactly one `eq` per
 //! first-order state with exactly one `rate`. The linear elements are assembled into K and C.
 
+use super::pn;
 use super::{Lower, Scope, Sym};
 use crate::assemble;
-use crate::ast::{EqDecl, EqLine, Sp};
+use crate::ast::{EqDecl, EqLine, Name, Sp};
 use crate::ir::{self, Matrix, Ref, TExpr, Ty};
 use proc_macro2::Ident;
 
@@ -41,7 +42,10 @@ impl Lower<'_> {
                     if seen_dof[i].is_some() {
                         cx.error_spanned_by(
                             &eq.name,
-                            format!("second `eq {}`: each DOF has exactly one equation", eq.name),
+                            format!(
+                                "second `eq {}`: each DOF has exactly one equation",
+                                pn(&eq.name)
+                            ),
                         );
                         continue;
                     }
@@ -55,7 +59,7 @@ impl Lower<'_> {
                             &eq.name,
                             format!(
                                 "second `eq {}`: each state has exactly one equation",
-                                eq.name
+                                pn(&eq.name)
                             ),
                         );
                         continue;
@@ -69,7 +73,7 @@ impl Lower<'_> {
                         &eq.name,
                         format!(
                             "unknown DOF `{}`; expected one of {}",
-                            eq.name,
+                            pn(&eq.name),
                             self.all_dof_state_list()
                         ),
                     );
@@ -82,7 +86,8 @@ impl Lower<'_> {
                     &x.name,
                     format!(
                         "DOF `{}` has no equation; add `eq {} {{ mass EXPR; ... }}`",
-                        x.name, x.name
+                        pn(&x.name),
+                        pn(&x.name)
                     ),
                 );
             }
@@ -93,7 +98,8 @@ impl Lower<'_> {
                     &x.name,
                     format!(
                         "state `{}` has no equation; add `eq {} {{ rate EXPR; }}`",
-                        x.name, x.name
+                        pn(&x.name),
+                        pn(&x.name)
                     ),
                 );
             }
@@ -112,7 +118,7 @@ impl Lower<'_> {
                             kw,
                             format!(
                                 "second `mass` in `eq {}`: a DOF has exactly one mass",
-                                eq.name
+                                pn(&eq.name)
                             ),
                         );
                         continue;
@@ -126,13 +132,14 @@ impl Lower<'_> {
                     let is_spring = matches!(line, EqLine::Spring(..));
                     self.element(i, eq, is_spring, e, to.as_ref(), out);
                 }
-                EqLine::Coulomb {
-                    kw,
-                    force,
-                    rate,
-                    eps,
-                    equiv,
-                } => {
+                EqLine::Coulomb(c) => {
+                    let crate::ast::CoulombLine {
+                        kw,
+                        force,
+                        rate,
+                        eps,
+                        equiv,
+                    } = &**c;
                     let f = self.expr(force, Scope::General);
                     let r = match rate {
                         Some(r) => self.expr(r, Scope::General),
@@ -167,7 +174,7 @@ impl Lower<'_> {
                     }
                 }
                 EqLine::Rate(kw, _) => {
-                    cx.error_spanned_by(kw, format!("`{}` is a second-order DOF: its equation uses mass, damper, spring, coulomb and force lines, not `rate` (declare it under `states` for a first-order state)", eq.name));
+                    cx.error_spanned_by(kw, format!("`{}` is a second-order DOF: its equation uses mass, damper, spring, coulomb and force lines, not `rate` (declare it under `states` for a first-order state)", pn(&eq.name)));
                 }
             }
         }
@@ -176,7 +183,7 @@ impl Lower<'_> {
                 &eq.name,
                 format!(
                     "`eq {}` has no mass; add `mass EXPR;` (lb*s^2/in or lb*in*s^2)",
-                    eq.name
+                    pn(&eq.name)
                 ),
             );
         }
@@ -189,7 +196,7 @@ impl Lower<'_> {
         eq: &EqDecl,
         is_spring: bool,
         e: &crate::ast::Expr,
-        to: Option<&Ident>,
+        to: Option<&Name>,
         out: &mut Equations,
     ) {
         let what = if is_spring {
@@ -212,7 +219,7 @@ impl Lower<'_> {
                     return;
                 };
                 if j == i {
-                    self.cx.error_spanned_by(o, format!("an element from `{}` to itself; leave out `to {}` for an element to ground", eq.name, o));
+                    self.cx.error_spanned_by(o, format!("an element from `{}` to itself; leave out `to {}` for an element to ground", pn(&eq.name), pn(o)));
                     return;
                 }
                 assemble::between(m, i, j, k);
@@ -227,7 +234,7 @@ impl Lower<'_> {
             match line {
                 EqLine::Rate(kw, e) => {
                     if out.rates[k].is_some() {
-                        cx.error_spanned_by(kw, format!("second `rate` in `eq {}`", eq.name));
+                        cx.error_spanned_by(kw, format!("second `rate` in `eq {}`", pn(&eq.name)));
                         continue;
                     }
                     out.rates[k] = self.expr(e, Scope::General);
@@ -235,14 +242,15 @@ impl Lower<'_> {
                         out.rates[k] = Some(TExpr::num(0.0, e.sp));
                     }
                 }
-                EqLine::Mass(kw, _) => cx.error_spanned_by(kw, format!("first-order state `{}` cannot have a mass; its equation is `rate EXPR;` (d{}/dt = EXPR)", eq.name, eq.name)),
-                EqLine::Damper(kw, ..) | EqLine::Spring(kw, ..) | EqLine::Force(kw, _) | EqLine::Coulomb { kw, .. } => cx.error_spanned_by(kw, format!("`{kw}` applies to second-order DOFs; first-order state `{}` takes only `rate EXPR;`", eq.name)),
+                EqLine::Mass(kw, _) => cx.error_spanned_by(kw, format!("first-order state `{}` cannot have a mass; its equation is `rate EXPR;` (d{}/dt = EXPR)", pn(&eq.name), pn(&eq.name))),
+                EqLine::Damper(kw, ..) | EqLine::Spring(kw, ..) | EqLine::Force(kw, _) => cx.error_spanned_by(kw, format!("`{kw}` applies to second-order DOFs; first-order state `{}` takes only `rate EXPR;`", pn(&eq.name))),
+                EqLine::Coulomb(c) => cx.error_spanned_by(&c.kw, format!("`{}` applies to second-order DOFs; first-order state `{}` takes only `rate EXPR;`", c.kw, pn(&eq.name))),
             }
         }
         if out.rates[k].is_none() {
             cx.error_spanned_by(
                 &eq.name,
-                format!("`eq {}` has no rate; add `rate EXPR;`", eq.name),
+                format!("`eq {}` has no rate; add `rate EXPR;`", pn(&eq.name)),
             );
         }
     }

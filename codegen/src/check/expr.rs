@@ -1,9 +1,10 @@
 //! Expressions: name resolution and typing (parameter-only `f64` vs state-dependent `D`),
 //! built-in functions, and the parameter-only requirement of coefficients.
 
+use super::pn;
 use super::{Lower, Scope, Sym};
-use crate::ast::{Expr, ExprKind};
-use crate::ir::{Ref, TExpr, TKind, Ty, FUNCS};
+use crate::ast::{CmpOp, Expr, ExprKind, Sp};
+use crate::ir::{self, Ref, TExpr, TKind, Ty, FUNCS};
 
 impl Lower<'_> {
     /// Lower an expression; `None` after recording an error.
@@ -46,7 +47,7 @@ impl Lower<'_> {
                 Some(Sym::State(_)) => {
                     self.cx.error_spanned_by(
                         id,
-                        format!("`der({id})`: `{id}` is a first-order state; der() takes a second-order DOF (the rate of `{id}` is given by `eq {id} {{ rate ...; }}`)"),
+                        format!("`der({id_p})`: `{id_p}` is a first-order state; der() takes a second-order DOF (the rate of `{id_p}` is given by `eq {id_p} {{ rate ...; }}`)", id_p = pn(&id)),
                     );
                     return None;
                 }
@@ -54,20 +55,22 @@ impl Lower<'_> {
                     self.cx.error_spanned_by(
                         id,
                         format!(
-                            "unknown DOF `{id}` in der(); expected one of {}",
-                            self.dof_list()
+                            "unknown DOF `{id_p}` in der(); expected one of {}",
+                            self.dof_list(),
+                            id_p = pn(&id)
                         ),
                     );
                     return None;
                 }
             },
+            ExprKind::Call(f, args) if *f == "sgnpow" => return self.sgnpow(args, sp, scope),
             ExprKind::Call(f, args) => {
                 let fname = f.to_string();
                 let Some((_, func)) = FUNCS.iter().find(|(n, _)| *n == fname) else {
                     let list = FUNCS.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(", ");
                     self.cx.error_spanned_by(
                         f,
-                        format!("unknown function `{fname}`; expected one of {list}, der"),
+                        format!("unknown function `{fname}`; expected one of {list}, sgnpow, sum, regime, der"),
                     );
                     return None;
                 };
@@ -115,6 +118,58 @@ impl Lower<'_> {
                     sp,
                 }
             }
+            ExprKind::Regime(a, b) => {
+                let (a, b) = (self.expr(a, scope), self.expr(b, scope));
+                TExpr {
+                    kind: TKind::Regime(Box::new(a?), Box::new(b?)),
+                    ty: Ty::Dyn,
+                    sp,
+                }
+            }
+            ExprKind::Sum(_) => unreachable!("sums are unrolled before checking"),
+        })
+    }
+
+    /// `sgnpow(u, p)` = sgn(u)·|u|^p with a parameter-only exponent `p > 1` (checked here for
+    /// a literal, by `validate()` otherwise), so that the derivative `p|u|^(p−1)` is finite and
+    /// 0 at `u = 0`.
+    fn sgnpow(&self, args: &[Expr], sp: Sp, scope: Scope) -> Option<TExpr> {
+        if args.len() != 2 {
+            self.cx.push(sp.error(format!(
+                "`sgnpow` takes two arguments, `sgnpow(EXPR, EXPONENT)`, got {}",
+                args.len()
+            )));
+            return None;
+        }
+        let u = self.expr(&args[0], scope);
+        let p = self.const_expr(&args[1], "the exponent of `sgnpow`");
+        let (u, p) = (u?, p?);
+        match p.kind {
+            TKind::Num(v) if v <= 1.0 => {
+                self.cx.push(p.sp.error(format!(
+                    "the exponent of `sgnpow` must be greater than 1 (got {v}), so that the derivative is finite and 0 at 0"
+                )));
+                return None;
+            }
+            TKind::Num(_) => {}
+            _ => {
+                let mut params = Vec::new();
+                p.params(&mut params);
+                self.implicit_checks.borrow_mut().push(ir::Check {
+                    lhs: p.clone(),
+                    op: CmpOp::Gt,
+                    rhs: TExpr::num(1.0, p.sp),
+                    msg: "the exponent of `sgnpow` must be greater than 1".into(),
+                    text: format!("{} > 1", args[1].text()),
+                    params,
+                });
+            }
+        }
+        let ty = u.ty;
+        Some(TExpr {
+            kind: TKind::SgnPow(Box::new(u), Box::new(p)),
+            ty,
+            sp,
         })
     }
 
@@ -122,6 +177,12 @@ impl Lower<'_> {
     pub(super) fn const_expr(&self, e: &Expr, what: &str) -> Option<TExpr> {
         let t = self.expr(e, Scope::General)?;
         if let Some((r, rsp)) = t.first_dyn_ref() {
+            let Some(r) = r else {
+                self.cx.push(e.sp.error(format!(
+                    "{what} must depend on parameters only, but `regime(...)` depends on the analysis regime"
+                )));
+                return None;
+            };
             let dep = self.describe_ref(r);
             let mut err = e.sp.error(format!(
                 "{what} must depend on parameters only, but it depends on the state through {dep}"
@@ -136,21 +197,21 @@ impl Lower<'_> {
     pub(super) fn describe_ref(&self, r: Ref) -> String {
         let d = self.decl;
         match r {
-            Ref::Q(i) => format!("DOF `{}`", d.dofs[i].name),
-            Ref::V(i) => format!("`der({})`", d.dofs[i].name),
-            Ref::Z(i) => format!("state `{}`", d.states[i].name),
-            Ref::Let(i) => format!("`let {}`", d.lets[i].name),
+            Ref::Q(i) => format!("DOF `{}`", pn(&d.dofs[i].name)),
+            Ref::V(i) => format!("`der({})`", pn(&d.dofs[i].name)),
+            Ref::Z(i) => format!("state `{}`", pn(&d.states[i].name)),
+            Ref::Let(i) => format!("`let {}`", pn(&d.lets[i].name)),
             Ref::Out(c, k) => {
                 let c = &d.contacts[c];
                 let o = [&c.normal, &c.moment, &c.torque][k]
                     .as_ref()
                     .map(|o| o.to_string())
                     .unwrap_or_default();
-                format!("contact output `{o}`")
+                format!("contact output `{o_p}`", o_p = pn(&o))
             }
             Ref::X => "`x`".into(),
             Ref::Xdot => "`xdot`".into(),
-            Ref::Param(i) => format!("parameter `{}`", d.params[i].name),
+            Ref::Param(i) => format!("parameter `{}`", pn(&d.params[i].name)),
         }
     }
 }

@@ -27,6 +27,11 @@ use crate::ctxt::Ctxt;
 use crate::ir::{self, Ty};
 use std::collections::HashMap;
 
+/// The public spelling of an internal name, for messages (`x__3` → `x[3]`).
+fn pn<T: std::fmt::Display + ?Sized>(x: &T) -> String {
+    crate::ast::public_name(&x.to_string())
+}
+
 /// What a declared name is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Sym {
@@ -65,6 +70,8 @@ struct Lower<'a> {
     /// Names declared more than once (reported once; follow-up errors suppressed).
     dups: Vec<String>,
     let_ty: Vec<Option<Ty>>,
+    /// Conditions `validate()` checks beside the `check` clauses (a `sgnpow` exponent > 1).
+    implicit_checks: std::cell::RefCell<Vec<ir::Check>>,
 }
 
 /// Lower the parsed model to the typed IR, recording every error in `cx`.
@@ -76,6 +83,7 @@ pub fn lower(decl: &ModelDecl, cx: &Ctxt) -> Option<ir::Model> {
         syms: HashMap::new(),
         dups: Vec::new(),
         let_ty: vec![None; decl.lets.len()],
+        implicit_checks: Default::default(),
     };
     l.declare_names();
     l.run()
@@ -102,6 +110,8 @@ impl Lower<'_> {
         self.blocks(&mut stiffness, &mut damping);
         self.beams(&mut stiffness);
         let analysis = self.analysis();
+        let mut checks = checks;
+        checks.extend(self.implicit_checks.take());
 
         if cx.has_errors() {
             return None;

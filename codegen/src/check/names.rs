@@ -1,30 +1,26 @@
 //! The symbol table: every declared name (parameter, DOF, state, `let`, contact output) with
 //! duplicate and reserved-name errors, and name resolution with "did you mean" hints.
 
+use super::pn;
 use super::{Lower, Sym};
 use crate::ir::FUNCS;
 use proc_macro2::Ident;
 
 fn join_names<'b>(names: impl Iterator<Item = &'b Ident>) -> String {
-    names.map(|i| i.to_string()).collect::<Vec<_>>().join(", ")
+    names.map(pn).collect::<Vec<_>>().join(", ")
 }
 
 impl Lower<'_> {
     pub(super) fn declare(&mut self, id: &Ident, sym: Sym) {
         let name = id.to_string();
-        if name == "der" || FUNCS.iter().any(|(f, _)| *f == name) {
-            self.cx.error_spanned_by(
-                id,
-                format!("`{name}` is a built-in function and cannot be used as a name"),
-            );
-            return;
-        }
-        if !self.decl.composed && name.contains(crate::ast::QUAL_SEP) {
+        if ["der", "sgnpow", "sum", "regime"].contains(&name.as_str())
+            || FUNCS.iter().any(|(f, _)| *f == name)
+        {
             self.cx.error_spanned_by(
                 id,
                 format!(
-                    "`{}` is reserved for instance prefixes and may not appear in names",
-                    crate::ast::QUAL_SEP
+                    "`{name_p}` is a built-in function and cannot be used as a name",
+                    name_p = pn(&name)
                 ),
             );
             return;
@@ -33,9 +29,9 @@ impl Lower<'_> {
             self.cx.error_spanned_by(
                 id,
                 format!(
-                    "duplicate name `{name}`: already declared as {}; every parameter, DOF, state, let and contact output needs its own name",
+                    "duplicate name `{name_p}`: already declared as {}; every parameter, DOF, state, let and contact output needs its own name",
                     prev.describe()
-                ),
+                , name_p = pn(&name)),
             );
             self.dups.push(name);
             return;
@@ -87,7 +83,7 @@ impl Lower<'_> {
             Some(Sym::State(_)) => {
                 self.cx.error_spanned_by(
                     id,
-                    format!("`{id}` is a first-order state, but {what} needs a second-order DOF; expected one of {}", self.dof_list()),
+                    format!("`{id_p}` is a first-order state, but {what} needs a second-order DOF; expected one of {}", self.dof_list(), id_p = pn(&id)),
                 );
                 None
             }
@@ -95,8 +91,9 @@ impl Lower<'_> {
                 self.cx.error_spanned_by(
                     id,
                     format!(
-                        "unknown DOF `{id}` for {what}; expected one of {}",
-                        self.dof_list()
+                        "unknown DOF `{id_p}` for {what}; expected one of {}",
+                        self.dof_list(),
+                        id_p = pn(&id)
                     ),
                 );
                 None
@@ -112,7 +109,7 @@ impl Lower<'_> {
             .unwrap_or_default();
         self.cx.error_spanned_by(
             id,
-            format!("unknown name `{name}`{hint}; expected a parameter, DOF, state, `let` or contact output of this model"),
+            format!("unknown name `{name_p}`{hint}; expected a parameter, DOF, state, `let` or contact output of this model", name_p = pn(&name)),
         );
     }
 }

@@ -1,14 +1,14 @@
 //! Named quantities: `let`s and contact patches evaluated in dependency order (a cycle is an
 //! error naming both ends), and the model's outputs in declaration order.
 
+use super::pn;
 use super::{Lower, Scope, Sym};
-use crate::ast::Qty;
+use crate::ast::{Name, Qty};
 use crate::ir::{self, Quantity, Ref};
-use proc_macro2::Ident;
 
 impl<'a> Lower<'a> {
     /// Dependencies of a quantity on other quantities (lets / contacts).
-    fn quantity_deps(&self, q: Quantity) -> Vec<(Quantity, &'a Ident)> {
+    fn quantity_deps(&self, q: Quantity) -> Vec<(Quantity, &'a Name)> {
         let d = self.decl;
         let mut names = Vec::new();
         match q {
@@ -42,8 +42,8 @@ impl<'a> Lower<'a> {
 
     fn quantity_name(&self, q: Quantity) -> String {
         match q {
-            Quantity::Let(i) => format!("let `{}`", self.decl.lets[i].name),
-            Quantity::Contact(i) => format!("contact `{}`", self.decl.contacts[i].name),
+            Quantity::Let(i) => format!("let `{}`", pn(&self.decl.lets[i].name)),
+            Quantity::Contact(i) => format!("contact `{}`", pn(&self.decl.contacts[i].name)),
         }
     }
 

@@ -56,7 +56,8 @@ fn has_call(e: &TExpr) -> bool {
         TKind::Num(_) | TKind::Ref(_) => false,
         TKind::Call(f, a) => !matches!(f, Func::Abs) || has_call(a),
         TKind::Neg(a) | TKind::Pow(a, _) => has_call(a),
-        TKind::Bin(_, a, b) => has_call(a) || has_call(b),
+        TKind::Bin(_, a, b) | TKind::Regime(a, b) => has_call(a) || has_call(b),
+        TKind::SgnPow(..) => true,
     }
 }
 
@@ -189,6 +190,24 @@ impl<'a> Emitter<'a> {
                     (Ty::Dyn, _) => quote!(#dual::#mname(&#ea)),
                 }
             }
+            TKind::SgnPow(a, p) => {
+                let (ea, ep) = (self.expr(a), self.expr(p));
+                match a.ty {
+                    Ty::Const => quote!({
+                        let __u: f64 = #ea;
+                        let __p: f64 = #ep;
+                        if __u < 0.0 { -f64::powf(-__u, __p) } else { f64::powf(__u, __p) }
+                    }),
+                    Ty::Dyn => quote!(::squeal_runtime::elementary::sgnpow_d::<D>(#ea, #ep)),
+                }
+            }
+            TKind::Regime(a, b) => {
+                let (ea, eb) = (self.dyn_expr(a), self.dyn_expr(b));
+                quote!(match regime {
+                    ::squeal_runtime::Regime::Nonlinear => #ea,
+                    ::squeal_runtime::Regime::Linearized => #eb,
+                })
+            }
             TKind::Bin(op, a, b) => {
                 let (ea, eb) = (self.expr(a), self.expr(b));
                 let o = match op {
@@ -196,6 +215,7 @@ impl<'a> Emitter<'a> {
                     BinOp::Sub => quote!(-),
                     BinOp::Mul => quote!(*),
                     BinOp::Div => quote!(/),
+                    BinOp::Rem => unreachable!("`%` is evaluated when unrolling"),
                 };
                 // A parameter-only factor that is zero (e.g. the tire curvature factor E = 0 of
                 // Eq. 19) skips the transcendental functions of the other factor.

@@ -55,6 +55,7 @@ pub fn stress_poly(e: &TExpr, atoms: &mut AtomTable) -> Result<Poly<2>, (Sp, Str
                 BinOp::Add => pa.add(&stress_poly(b, atoms)?),
                 BinOp::Sub => pa.add(&stress_poly(b, atoms)?.neg()),
                 BinOp::Mul => pa.mul(&stress_poly(b, atoms)?),
+                BinOp::Rem => unreachable!("`%` is evaluated when unrolling"),
                 BinOp::Div => {
                     if b.ty != Ty::Const {
                         return Err((
@@ -86,6 +87,18 @@ pub fn stress_poly(e: &TExpr, atoms: &mut AtomTable) -> Result<Poly<2>, (Sp, Str
                 return Err((e.sp, "stress polynomial degree above 24 is not supported".into()));
             }
             stress_poly(a, atoms)?.pow(*n as u32)
+        }
+        TKind::SgnPow(..) => {
+            return Err((
+                e.sp,
+                "the stress must be a polynomial in `x` and `xdot`: `sgnpow` of an expression in `x`/`xdot` is not a polynomial".into(),
+            ))
+        }
+        TKind::Regime(..) => {
+            return Err((
+                e.sp,
+                "the stress must be a polynomial in `x` and `xdot`: `regime(...)` is not allowed in a stress".into(),
+            ))
         }
         TKind::Call(f, _) => {
             return Err((

@@ -4,6 +4,7 @@
 
 mod composition;
 mod fallback_stubs;
+mod families;
 mod minimal;
 
 /// Every case file is compiled: a file without its `mod` line would silently not be.
