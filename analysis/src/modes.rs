@@ -156,6 +156,13 @@ fn mode_set<M: Model>(
     // report() left the state matrix at the point in e.a.
     let mut mass = vec![0.0; n2];
     M::mass_diag(e.params(), &mut mass);
+    // a non-diagonal M (consistent-mass beams): DOF i's kinetic share is Re(v̄_i (M v)_i), which
+    // sums to v^H M v; a diagonal M keeps m_i |v_i|².
+    let mut full_mass = Vec::new();
+    if !M::MASS_DIAGONAL {
+        full_mass = vec![0.0; n2 * n2];
+        M::mass_matrix(e.params(), &mut full_mass);
+    }
     let mut modes = Vec::with_capacity(point.eigenvalues.len());
     for ev in &point.eigenvalues {
         let lambda = C64::new(ev.re, ev.im);
@@ -172,8 +179,11 @@ fn mode_set<M: Model>(
             .collect();
         let kinetic: Vec<f64> = (0..n2 + n1)
             .map(|i| {
-                if i < n2 {
+                if i < n2 && M::MASS_DIAGONAL {
                     mass[i] * comps[i].norm_sqr()
+                } else if i < n2 {
+                    let mv: C64 = (0..n2).map(|j| comps[j] * full_mass[i * n2 + j]).sum();
+                    (comps[i].conj() * mv).re
                 } else {
                     0.0
                 }

@@ -338,6 +338,9 @@ pub struct Model {
     pub order: Vec<Quantity>,
     /// Mass / inertia of each second-order DOF.
     pub mass: Vec<TExpr>,
+    /// Consistent mass matrices of `beam ... mass = ρA` elements: M = diag(mass) + beam_mass.
+    /// Empty: M is diagonal (`Model::MASS_DIAGONAL`).
+    pub beam_mass: Matrix,
     pub stiffness: Matrix,
     pub damping: Matrix,
     pub coulombs: Vec<Vec<Coulomb>>,

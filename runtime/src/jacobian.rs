@@ -6,7 +6,9 @@
 //! M q̈ = F(q, q̇, z),   ż = G(q, q̇, z),   M = diag(m)   (m in lb·s²/in or lb·in·s²)
 //! ```
 //!
-//! are written as `ṡ = f(s) = [q̇, M⁻¹ F, G]`. Jacobians are exact: the model's force code is
+//! are written as `ṡ = f(s) = [q̇, M⁻¹ F, G]`. A model whose M is not diagonal
+//! (`Model::MASS_DIAGONAL = false`, consistent-mass beams) has M factored once per parameter
+//! set (Cholesky, `M = L Lᵀ`) and M⁻¹ applied through the factor; a diagonal M keeps `1/m_i`. Jacobians are exact: the model's force code is
 //! evaluated with `num_dual::Dual64` scalars, one directional pass per column (`s + ε e_j`).
 //! [`Workspace`] owns every buffer, so neither [`Workspace::rhs`] nor the Jacobians allocate.
 
@@ -20,6 +22,11 @@ pub enum EvalError {
     /// A mass or inertia (Model::mass_diag) that is not finite and positive.
     #[error("mass of DOF `{dof}` is {value}, expected finite and > 0")]
     BadMass { dof: &'static str, value: f64 },
+    /// A non-diagonal mass matrix (Model::mass_matrix) that is not symmetric positive definite.
+    #[error(
+        "the mass matrix is not positive definite: its Cholesky pivot at DOF `{dof}` is {pivot}"
+    )]
+    MassNotDefinite { dof: &'static str, pivot: f64 },
     /// A state or output slice of the wrong length.
     #[error("{what} has length {got}, expected {expected}")]
     Length {
@@ -37,6 +44,10 @@ pub struct Workspace<M: Model> {
     /// `M::prepare(&params)`, refreshed with the parameters.
     prepared: Vec<f64>,
     inv_mass: Vec<f64>,
+    /// Cholesky factor of M (row-major n2 × n2, lower) when M is not diagonal; empty otherwise.
+    mass_factor: Vec<f64>,
+    /// Scratch column of length n2 for solves with `mass_factor` (empty when M is diagonal).
+    mass_col: Vec<f64>,
     force: Vec<f64>,
     rate: Vec<f64>,
     state_buf: Vec<f64>,
@@ -52,6 +63,8 @@ impl<M: Model> Clone for Workspace<M> {
             params: self.params.clone(),
             prepared: self.prepared.clone(),
             inv_mass: self.inv_mass.clone(),
+            mass_factor: self.mass_factor.clone(),
+            mass_col: self.mass_col.clone(),
             force: self.force.clone(),
             rate: self.rate.clone(),
             state_buf: self.state_buf.clone(),
@@ -80,6 +93,16 @@ impl<M: Model> Workspace<M> {
             prepared: M::prepare(&params),
             params,
             inv_mass: vec![0.0; n2],
+            mass_factor: if M::MASS_DIAGONAL {
+                Vec::new()
+            } else {
+                vec![0.0; n2 * n2]
+            },
+            mass_col: if M::MASS_DIAGONAL {
+                Vec::new()
+            } else {
+                vec![0.0; n2]
+            },
             force: vec![0.0; n2],
             rate: vec![0.0; n1],
             state_buf: vec![0.0; n],
@@ -104,7 +127,22 @@ impl<M: Model> Workspace<M> {
             }
             *inv = 1.0 / mi;
         }
+        if !M::MASS_DIAGONAL {
+            M::mass_matrix(&self.params, &mut self.mass_factor);
+            crate::cholesky::cholesky_factor(&mut self.mass_factor, M::N2).map_err(
+                |(i, pivot)| EvalError::MassNotDefinite {
+                    dof: M::dofs().get(i).map(|d| d.name).unwrap_or("?"),
+                    pivot,
+                },
+            )?;
+        }
         Ok(())
+    }
+
+    /// `x ← M⁻¹ x` (length n2) through the Cholesky factor (M not diagonal only).
+    #[inline]
+    fn solve_mass(factor: &[f64], x: &mut [f64]) {
+        crate::cholesky::cholesky_solve(factor, M::N2, x);
     }
 
     /// The parameter set.
@@ -119,7 +157,8 @@ impl<M: Model> Workspace<M> {
         self.refresh_mass()
     }
 
-    /// Inverse masses 1/m_i (length n2).
+    /// Inverse masses 1/m_i (length n2): the inverse of M when `M::MASS_DIAGONAL`, else the
+    /// inverse of its diagonal only (M⁻¹ is applied through its factor).
     pub fn inv_mass(&self) -> &[f64] {
         &self.inv_mass
     }
@@ -137,8 +176,12 @@ impl<M: Model> Workspace<M> {
         let (dv, dz) = rest.split_at_mut(n2);
         M::forces_prepared(&self.params, &self.prepared, regime, state, dv, dz);
         dq.copy_from_slice(&state[n2..2 * n2]);
-        for (d, im) in dv.iter_mut().zip(&self.inv_mass[..n2]) {
-            *d *= im;
+        if M::MASS_DIAGONAL {
+            for (d, im) in dv.iter_mut().zip(&self.inv_mass[..n2]) {
+                *d *= im;
+            }
+        } else {
+            Self::solve_mass(&self.mass_factor, dv);
         }
     }
 
@@ -203,11 +246,22 @@ impl<M: Model> Workspace<M> {
     }
 
     /// Column `j` of the state Jacobian from the last directional pass (`dforce`, `drate`).
-    fn store_column(&self, j: usize, jac: &mut [f64]) {
+    fn store_column(&mut self, j: usize, jac: &mut [f64]) {
         let (n2, n) = (M::N2, M::N_STATE);
-        for i in 0..n2 {
-            jac[i * n + j] = if j == n2 + i { 1.0 } else { 0.0 };
-            jac[(n2 + i) * n + j] = self.dforce[i].eps * self.inv_mass[i];
+        if M::MASS_DIAGONAL {
+            for i in 0..n2 {
+                jac[i * n + j] = if j == n2 + i { 1.0 } else { 0.0 };
+                jac[(n2 + i) * n + j] = self.dforce[i].eps * self.inv_mass[i];
+            }
+        } else {
+            for (c, f) in self.mass_col.iter_mut().zip(&self.dforce) {
+                *c = f.eps;
+            }
+            Self::solve_mass(&self.mass_factor, &mut self.mass_col);
+            for i in 0..n2 {
+                jac[i * n + j] = if j == n2 + i { 1.0 } else { 0.0 };
+                jac[(n2 + i) * n + j] = self.mass_col[i];
+            }
         }
         for (k, r) in self.drate.iter().enumerate() {
             jac[(2 * n2 + k) * n + j] = r.eps;
@@ -301,9 +355,20 @@ impl<M: Model> Workspace<M> {
         check_len("residual Jacobian", rjac.len(), m * m)?;
         check_len("jacobian buffer", jac.len(), n * n)?;
         for (c, j) in (0..n2).chain(2 * n2..n).enumerate() {
-            for i in 0..n2 {
-                jac[i * n + j] = 0.0;
-                jac[(n2 + i) * n + j] = rjac[i * m + c] * self.inv_mass[i];
+            if M::MASS_DIAGONAL {
+                for i in 0..n2 {
+                    jac[i * n + j] = 0.0;
+                    jac[(n2 + i) * n + j] = rjac[i * m + c] * self.inv_mass[i];
+                }
+            } else {
+                for (i, x) in self.mass_col.iter_mut().enumerate() {
+                    *x = rjac[i * m + c];
+                }
+                Self::solve_mass(&self.mass_factor, &mut self.mass_col);
+                for i in 0..n2 {
+                    jac[i * n + j] = 0.0;
+                    jac[(n2 + i) * n + j] = self.mass_col[i];
+                }
             }
             for k in 0..n1 {
                 jac[(2 * n2 + k) * n + j] = rjac[(n2 + k) * m + c];

@@ -13,6 +13,7 @@
 //!
 //! All workspaces and results are `Send + Sync`, so sweeps parallelize over grid points.
 
+pub mod cholesky;
 pub mod cut_annulus;
 pub mod eigen;
 pub mod elementary;

@@ -234,6 +234,25 @@ pub trait Model: Send + Sync + 'static {
     /// Diagonal of the mass matrix M (length n2): masses in lb·s²/in, inertias in lb·in·s².
     fn mass_diag(p: &Self::Params, out: &mut [f64]);
 
+    /// Whether M is diagonal. `false` when the model has consistent-mass elements (`beam ...
+    /// mass = ρA`): M is then a constant symmetric matrix, [`Model::mass_matrix`], and the
+    /// runtime applies M⁻¹ through its Cholesky factor instead of `1 / mass_diag`.
+    const MASS_DIAGONAL: bool = true;
+
+    /// The whole constant mass matrix M, row-major n2 × n2 (the `[M]` of Eq. 29); its diagonal
+    /// is [`Model::mass_diag`]. The default is `diag(mass_diag)`, right for every model with
+    /// `MASS_DIAGONAL = true`.
+    fn mass_matrix(p: &Self::Params, out: &mut [f64]) {
+        let n = Self::N2;
+        assert_eq!(out.len(), n * n, "matrix buffer must have n2*n2 entries");
+        let mut d = vec![0.0; n];
+        Self::mass_diag(p, &mut d);
+        out.fill(0.0);
+        for (i, di) in d.into_iter().enumerate() {
+            out[i * n + i] = di;
+        }
+    }
+
     /// Constant linear stiffness matrix K assembled from the model's springs and stiffness
     /// blocks, row-major n2 × n2 (the `[K]` of Eq. 29; contact stiffness is not included).
     fn stiffness_matrix(p: &Self::Params, out: &mut [f64]);

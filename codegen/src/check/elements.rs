@@ -65,11 +65,23 @@ impl Lower<'_> {
         }
     }
 
-    /// Add every Euler–Bernoulli `beam` element (Appendix B torque tube and axle) to K.
-    pub(super) fn beams(&self, stiffness: &mut Matrix) {
+    /// Add every Euler–Bernoulli `beam` element (Appendix B torque tube and axle) to K, its
+    /// `damping = β` as β·K_e to C and its `mass = ρA` as the consistent mass matrix to
+    /// `beam_mass` (the non-diagonal part of M).
+    pub(super) fn beams(
+        &self,
+        stiffness: &mut Matrix,
+        damping: &mut Matrix,
+        beam_mass: &mut Matrix,
+    ) {
         for b in &self.decl.beams {
             let ei = self.const_expr(&b.ei, "a beam `EI`");
             let len = self.const_expr(&b.len, "a beam `L`");
+            let rho_a = b.mass.as_ref().map(|e| self.const_expr(e, "a beam `mass`"));
+            let beta = b
+                .damping
+                .as_ref()
+                .map(|e| self.const_expr(e, "a beam `damping`"));
             let mut idx: Vec<Option<usize>> = Vec::new();
             let mut ok = true;
             for end in &b.ends {
@@ -83,13 +95,24 @@ impl Lower<'_> {
                     }
                 }
             }
-            let (Some(ei), Some(len)) = (ei, len) else {
+            let (Some(ei), Some(len), Some(rho_a), Some(beta)) = (
+                ei,
+                len,
+                rho_a.map_or(Some(None), |e| e.map(Some)),
+                beta.map_or(Some(None), |e| e.map(Some)),
+            ) else {
                 continue;
             };
             if !ok {
                 continue;
             }
             assemble::beam(stiffness, &idx, &ei, &len);
+            if let Some(beta) = beta {
+                assemble::beam(damping, &idx, &assemble::beam_ei_times(&beta, &ei), &len);
+            }
+            if let Some(rho_a) = rho_a {
+                assemble::beam_mass(beam_mass, &idx, &rho_a, &len);
+            }
         }
     }
 }

@@ -108,7 +108,8 @@ impl Lower<'_> {
             rates,
         } = self.equations();
         self.blocks(&mut stiffness, &mut damping);
-        self.beams(&mut stiffness);
+        let mut beam_mass = ir::Matrix::default();
+        self.beams(&mut stiffness, &mut damping, &mut beam_mass);
         let analysis = self.analysis();
         let mut checks = checks;
         checks.extend(self.implicit_checks.take());
@@ -136,6 +137,7 @@ impl Lower<'_> {
             mass: mass.into_iter().collect::<Option<_>>()?,
             stiffness,
             damping,
+            beam_mass,
             coulombs,
             forces,
             rates: rates.into_iter().collect::<Option<_>>()?,

@@ -1,6 +1,7 @@
 //! The constant matrices of paper Eq. 29 and the nominal state: `fn initial_state` (the `init`
 //! clauses), `fn mass_diag` (M), `fn stiffness_matrix` (K) and `fn damping_matrix` (C), the
-//! last two written sparsely (only structurally non-zero entries).
+//! last two written sparsely (only structurally non-zero entries); with consistent-mass beams
+//! also `fn mass_matrix` (the whole M) and `MASS_DIAGONAL = false`.
 
 use super::expr::{signed_sum, Emitter};
 use crate::ir::{Matrix, TExpr};
@@ -55,12 +56,35 @@ impl Emitter<'_> {
                 quote!(state[#i] = #e;)
             })
             .collect::<Vec<_>>();
+        // M = diag(mass lines) + the beams' consistent mass matrices
         let masses = m.mass.iter().enumerate().map(|(i, e)| {
-            let e = self.expr(e);
+            let e = match m.beam_mass.entries.get(&(i, i)) {
+                None => self.expr(e),
+                Some(t) => {
+                    let (e, t) = (self.expr(e), self.matrix_entry(t));
+                    quote!(#e + #t)
+                }
+            };
             quote!(out[#i] = #e;)
         });
         let kfn = self.matrix_fn(&m.stiffness);
         let cfn = self.matrix_fn(&m.damping);
+        let full_mass = (!m.beam_mass.entries.is_empty()).then(|| {
+            let mut full = m.beam_mass.clone();
+            for (i, e) in m.mass.iter().enumerate() {
+                full.entries
+                    .entry((i, i))
+                    .or_default()
+                    .insert(0, (false, e.clone()));
+            }
+            let mfn = self.matrix_fn(&full);
+            quote! {
+                const MASS_DIAGONAL: bool = false;
+                fn mass_matrix(p: &Self::Params, out: &mut [f64]) {
+                    #mfn
+                }
+            }
+        });
         quote! {
             fn initial_state(p: &Self::Params, state: &mut [f64]) {
                 assert_eq!(state.len(), #ns, "state buffer must have N_STATE entries");
@@ -79,6 +103,7 @@ impl Emitter<'_> {
             fn damping_matrix(p: &Self::Params, out: &mut [f64]) {
                 #cfn
             }
+            #full_mass
         }
     }
 }

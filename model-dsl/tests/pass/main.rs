@@ -2,6 +2,7 @@
 //! compiled by rustc with the workspace's dependencies, holding the model and `#[test]`s that
 //! use it. A new case is a file here plus its `mod NAME;` line below.
 
+mod beams;
 mod composition;
 mod fallback_stubs;
 mod families;
