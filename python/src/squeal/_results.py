@@ -645,6 +645,8 @@ class SimSummary:
     linearly_unstable: bool | None
     #: Post-processing steps that could not be done, and why.
     notes: list[str] = field(default_factory=list)
+    #: Why :attr:`growth_rate` is undefined (nan), e.g. too few cycles to fit; None when defined.
+    growth_rate_reason: str | None = None
 
     @classmethod
     def _from_json(cls, j: Mapping[str, Any]) -> "SimSummary":
@@ -677,6 +679,7 @@ class SimSummary:
             max_natural_freq_hz=_num(j["max_natural_freq_hz"]),
             linearly_unstable=j["linearly_unstable"],
             notes=list(j["notes"]),
+            growth_rate_reason=j.get("growth_rate_reason"),
         )
 
 
