@@ -692,3 +692,30 @@ fn point_json_carries_each_modes_family() {
     let j: Value = serde_json::from_str(&json).unwrap();
     assert!(j["operating_points"][0]["eigenvalues"][0]["family"].is_null());
 }
+
+/// issue 9: `simulate --set K_rod=1e12` failed with "cannot draw plot `./.o.tmp-…`: F_n[3] is
+/// not finite"; the error names the divergence: time, step, state and the likely cause.
+#[test]
+fn divergence_is_named_not_the_plot_or_a_temporary() {
+    let root = scratch("diverge");
+    let out = root.join("o");
+    let (code, e) = error(&[
+        "simulate",
+        "--set",
+        "K_rod=1e12",
+        "--t-end",
+        "0.05",
+        "-q",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{e}");
+    assert!(
+        e.starts_with("integration stopped: state became non-finite at t = ")
+            && e.contains("(step ")
+            && e.contains("likely cause: the time step exceeds RK4's stability limit"),
+        "{e}"
+    );
+    assert!(!e.contains(".tmp-") && !e.contains("plot"), "{e}");
+    std::fs::remove_dir_all(&root).ok();
+}

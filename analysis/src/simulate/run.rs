@@ -121,7 +121,9 @@ pub fn simulate<M: Model>(
     let cols = parse_columns::<M>(&names)?;
     let (mut state, lin) = initial_state::<M>(p, &req.start, &mut warnings)?;
     let s0 = state.clone();
+    let before = warnings.len();
     step_warnings::<M>(p, req, lin.as_ref(), &state, &mut warnings);
+    let step_too_long = warnings.len() > before;
     let cad = Cadence::new(req, lin.as_ref().map(|l| l.rho));
     let (sig, sig_name, sig_unit) = signal::<M>()?;
     let sig_dt = req.dt * cad.signal as f64;
@@ -277,7 +279,13 @@ pub fn simulate<M: Model>(
         Err(e @ IntegrateError::NonFinite { step, .. }) => (
             step,
             Some(format!(
-                "integration stopped: {e}; the record ends at the last finite state"
+                "integration stopped: {e}; the record ends at the last finite state{}",
+                if step_too_long {
+                    "; likely cause: the time step exceeds RK4's stability limit for the \
+                     stiffest mode (see the step-size warnings)"
+                } else {
+                    ""
+                }
             )),
         ),
         Err(e) => return Err(Error::analysis(format!("{}: {e}", M::NAME))),
