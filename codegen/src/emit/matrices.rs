@@ -58,11 +58,13 @@ impl Emitter<'_> {
             .collect::<Vec<_>>();
         // M = diag(mass lines) + the beams' consistent mass matrices
         let masses = m.mass.iter().enumerate().map(|(i, e)| {
+            // the same sum, in the same order, as the diagonal of `mass_matrix` below
             let e = match m.beam_mass.entries.get(&(i, i)) {
                 None => self.expr(e),
                 Some(t) => {
-                    let (e, t) = (self.expr(e), self.matrix_entry(t));
-                    quote!(#e + #t)
+                    let mut terms = vec![(false, e.clone())];
+                    terms.extend(t.iter().cloned());
+                    self.matrix_entry(&terms)
                 }
             };
             quote!(out[#i] = #e;)
