@@ -1,9 +1,11 @@
 //! Brake configurations of squeal, written in the model DSL, and the registry the CLI uses to
 //! pick one by name.
+pub mod multi_stage;
 pub mod negative_damping;
 pub mod single_wheel;
 pub mod wheel_pair;
 
+pub use multi_stage::MultiStage;
 pub use negative_damping::NegativeDamping;
 pub use single_wheel::SingleWheel;
 pub use wheel_pair::WheelPair;
@@ -39,7 +41,7 @@ macro_rules! registry {
 
 // Adding a model to squeal (the CLI, the benchmarks' and tests' loops over every model) is
 // adding its type here.
-registry!(SingleWheel, NegativeDamping, WheelPair);
+registry!(SingleWheel, NegativeDamping, WheelPair, MultiStage);
 
 /// The model used when none is named.
 pub const DEFAULT_MODEL: &str = "single_wheel";
