@@ -31,6 +31,8 @@ Examples:
   squeal map --x P_net=100:3000:30 --y mu_brk=0.1:0.7:25 --out fig4
   squeal sweep --param K3=1e5:2e6:40 --set mu_brk=0.5
   squeal simulate --set P_net=800 --t-end 1 --dt 1e-5 --json
+  squeal simulate --set contact_mode=partial --t-end 0.5 --mode-amplitude 1e-2
+                                           compression-only contact (docs/contact.md)
 
 Bounds (every input that scales work, memory or disk): --jobs 1 to 256; map grids and --ensemble
 at most 1000000 values; a time history at most 1e8 steps; simulations and ensembles at most
@@ -73,7 +75,9 @@ pub struct GlobalArgs {
     pub params: Option<PathBuf>,
 
     /// Override one parameter, in its own unit (see `squeal params`), e.g. `--set P_net=1500`
-    /// (psi); repeatable, applied after --params, later ones win
+    /// (psi); repeatable, applied after --params, later ones win. A contact-law parameter
+    /// (single_wheel: `contact_mode`) takes `full` (0, the paper's: the whole annulus) or
+    /// `partial` (1, compression only: the part of the annulus still in contact)
     #[arg(long = "set", value_name = "NAME=VALUE")]
     pub set: Vec<String>,
 
@@ -297,7 +301,7 @@ pub struct SimulateArgs {
     /// Print the summary as JSON: growth_rate (1/s), dominant_freq_hz (Hz),
     /// rod_load_amplitude (of the signal the model declares, in its unit: the rod load in lb
     /// for the paper's models), limit_cycle (null or {amplitude, freq_hz, mean, t_settled}),
-    /// rim_separation (s or null), stopped
+    /// rim_separation (s or null), full_separation (s or null), stopped
     #[arg(long)]
     pub json: bool,
     /// Output directory: time_history.csv, spectrum.csv, simulate.json, time_history.png/.svg,

@@ -47,7 +47,13 @@ fn random_params<P: ParamSet>(rng: &mut Rng) -> P {
         for info in P::info() {
             let ParamInfo { name, default, .. } = *info;
             let v = p.get_mut(name).expect("every info entry is gettable");
-            *v = if default == 0.0 {
+            // a parameter with named values (a contact law) keeps its default, the full law:
+            // at random states the compression-only law's boundary may lie within a
+            // difference step, where its second derivative is unbounded; its Jacobian is
+            // checked away from the boundary in tests/contact_modes.rs
+            *v = if !P::named_values(name).is_empty() {
+                default
+            } else if default == 0.0 {
                 match info.constraint {
                     squeal_runtime::Constraint::Finite => rng.range(-0.1, 0.1),
                     _ => rng.range(0.0, 1.0),

@@ -75,6 +75,19 @@ pub struct OperatingPoint {
     pub min_contact_compression: Option<f64>,
     /// The primary operating point ([`primary_index`]).
     pub primary: bool,
+    /// The compression-only contact law is selected (`Model::compression_only`): where the
+    /// contact is not compressive everywhere the point is in *partial* contact, its forces come
+    /// from the part of the annulus in contact and its linearization moves that boundary with
+    /// the state (docs/contact.md).
+    pub compression_only: bool,
+}
+
+impl OperatingPoint {
+    /// In partial contact: the compression-only law is selected and part of an annulus has
+    /// separated at the point (docs/contact.md).
+    pub fn partial_contact(&self) -> bool {
+        self.compression_only && !self.compressive
+    }
 }
 
 /// Operating-point search and linearization for one model and a changing parameter set.
@@ -350,6 +363,7 @@ impl<M: Model> Engine<M> {
             compressive: p.compressive,
             min_contact_compression: p.min_contact_compression,
             primary,
+            compression_only: M::compression_only(self.solver.ws.params()),
         })
     }
 

@@ -425,6 +425,10 @@ pub struct ContactDecl {
     pub normal: Option<Ident>,
     pub moment: Option<Ident>,
     pub torque: Option<Ident>,
+    /// `mode = PARAM;`: the parameter that selects the contact law (0 full, 1 compression-only).
+    pub mode: Option<Ident>,
+    /// `fraction = NAME;`: output name of the fraction of the annulus in compression.
+    pub fraction: Option<Ident>,
 }
 
 /// One line of an `eq` block.

@@ -138,6 +138,18 @@ impl TExpr {
         }
     }
 
+    /// Whether the expression refers to `r` anywhere.
+    pub fn refers_to(&self, r: Ref) -> bool {
+        match &self.kind {
+            TKind::Num(_) => false,
+            TKind::Ref(x) => *x == r,
+            TKind::Call(_, a) | TKind::Neg(a) | TKind::Pow(a, _) => a.refers_to(r),
+            TKind::Bin(_, a, b) | TKind::Regime(a, b) | TKind::SgnPow(a, b) => {
+                a.refers_to(r) || b.refers_to(r)
+            }
+        }
+    }
+
     /// Every parameter the expression refers to (directly).
     pub fn params(&self, out: &mut Vec<usize>) {
         match &self.kind {
@@ -289,6 +301,11 @@ pub struct Contact {
     pub sliding: Option<(TExpr, TExpr)>,
     /// Output names: normal force, yaw moment, torque.
     pub outs: [Ident; 3],
+    /// The parameter selecting the contact law at run time (0 full contact, the paper's;
+    /// 1 compression-only, docs/contact.md); `None` = always full contact.
+    pub mode: Option<usize>,
+    /// Output name of the fraction of the annulus in compression (`Ref::Out(c, 3)`).
+    pub fraction: Option<Ident>,
 }
 
 /// A quantity evaluated in dependency order.

@@ -476,7 +476,7 @@ fn wheel_pair_is_two_single_wheels_and_a_lug() {
     let m = check::lower(&flat, &cx).unwrap();
     cx.check().unwrap();
     assert_eq!((m.n2(), m.n1()), (15, 2));
-    assert_eq!(m.params.len(), 58);
+    assert_eq!(m.params.len(), 59);
     let out = expand_in(ts, Some(&models_dir())).expect("expands with its defaults file");
     if let Some(dir) = std::env::var_os("SQUEAL_DUMP_EXPANSION") {
         std::fs::write(

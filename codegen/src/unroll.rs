@@ -751,7 +751,7 @@ impl<'a> Unroller<'a> {
             decl_one(self, &p.name, &p.fam, FamKind::Let, Vec::new());
         }
         for c in &decl.contacts {
-            let outs: Vec<&Ident> = [&c.normal, &c.moment, &c.torque]
+            let outs: Vec<&Ident> = [&c.normal, &c.moment, &c.torque, &c.fraction]
                 .into_iter()
                 .flatten()
                 .collect();
@@ -928,6 +928,9 @@ impl<'a> Unroller<'a> {
                 normal: out(&c.normal),
                 moment: out(&c.moment),
                 torque: out(&c.torque),
+                // the contact law is one (scalar) parameter for every member of a family
+                mode: c.mode.clone(),
+                fraction: out(&c.fraction),
             })
         })
     }

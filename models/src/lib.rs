@@ -79,10 +79,10 @@ mod tests {
 
     #[test]
     fn registry_finds_every_model_by_name() {
-        assert_eq!(with_model("single_wheel", Describe), Some((8, 1, 55)));
+        assert_eq!(with_model("single_wheel", Describe), Some((8, 1, 56)));
         assert_eq!(with_model("negative_damping", Describe), Some((1, 0, 12)));
-        // 2 × 7 wheel DOFs + the shared y_lug; 2 wheel speeds; 55 − 3 shared + 2 × 3 own
-        assert_eq!(with_model("wheel_pair", Describe), Some((15, 2, 58)));
+        // 2 × 7 wheel DOFs + the shared y_lug; 2 wheel speeds; 56 − 3 shared + 2 × 3 own
+        assert_eq!(with_model("wheel_pair", Describe), Some((15, 2, 59)));
         assert_eq!(with_model("no_such_model", Describe), None);
         let catalog = instance_catalog();
         assert_eq!(catalog.len(), MODELS.len());
@@ -287,7 +287,18 @@ mod tests {
         );
         assert_eq!(a.sweep, Some(ax("P_net", 100.0, 3000.0, 59)));
         assert_eq!(a.signal, Some("F_rod"));
-        assert_eq!(a.columns, ["F_rod", "F_n", "T", "M_b", "F_drag", "S"]);
+        assert_eq!(
+            a.columns,
+            [
+                "F_rod",
+                "F_n",
+                "T",
+                "M_b",
+                "F_drag",
+                "S",
+                "contact_fraction"
+            ]
+        );
         assert!(a.pair.is_none());
         assert_eq!(
             (a.hints[0].lhs, a.hints[0].op, a.hints[0].rhs),

@@ -1,5 +1,5 @@
 //! The single-wheel primary-squeal model of Liu, Gordon & Özbek (1998), Eqs. 20–28 with 11–19,
-//! in the squeal DSL. Corrections from `ERRATA.md` are applied where noted.
+//! in the squeal DSL. Corrections from docs/errata.md are applied where noted.
 //!
 //! DOF order of Eq. 30: x_s, φ_s, θ_s, x_r, φ_r, y_axle, φ_axle, Ω_w, y_lug.
 
@@ -36,6 +36,12 @@ squeal_model_dsl::model! {
             K2: "psi/in^2" = 1200.0,
             /// Cubic contact-stress coefficient.
             K3: "psi/in^3" = 9.0e5,
+            /// Contact law of the heat stack: 0 = full (the paper's: the stress polynomial over
+            /// the whole annulus, Eqs. 11–13, tension where the rim would separate), 1 = partial
+            /// (compression only: the stress acts where the faces are pressed together, over the
+            /// part of the annulus still in contact; docs/contact.md). `--set contact_mode=full`
+            /// or `contact_mode=partial` also work.
+            contact_mode: "-" = 0.0,
             /// Brake-material friction coefficient (constant during squeal).
             mu_brk: "-" = 0.4 (nonneg),
             /// Net brake hydraulic pressure.
@@ -142,7 +148,7 @@ squeal_model_dsl::model! {
             map = (P_net, 100, 3000, 59), (mu_brk, 0.1, 0.7, 49);  // Fig. 4: P_net x mu_brk
             sweep = (P_net, 100, 3000, 59);
             signal = F_rod;                                         // the rod load of Fig. 2
-            columns = F_rod, F_n, T, M_b, F_drag, S;
+            columns = F_rod, F_n, T, M_b, F_drag, S, contact_fraction;
             // Eq. 27 at rest: no operating point when the brake torque exceeds what the tire
             // can react (T = F_drag R_r has no root on the rising branch of mu_grd)
             hint T > F_drag * R_r, "the brake torque exceeds the largest drag torque the tire can react: the wheel skids";
@@ -194,6 +200,8 @@ squeal_model_dsl::model! {
             normal = F_n;                                                       // Eq. 7  -> Eq. 11
             moment = M_b;                                                       // Eq. 10 -> Eq. 12
             torque = T;                                                         // Eq. 9  -> Eq. 13
+            mode = contact_mode;                                                // full / compression-only
+            fraction = contact_fraction;                                        // share of the annulus with x > 0
         }
 
         // Eq. 20: m_s x_s'' + C_xs x_s' + mu_s |F_rod| sgn(x_s') = F_hyd - F_n

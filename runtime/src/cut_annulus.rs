@@ -229,14 +229,18 @@ fn disk_cap<D: DualNum<Primitive = f64> + Copy, const N: usize>(
     (w, t, cy)
 }
 
+/// The chord `h = a/|b|` as a dual number whose real part is exactly the f64 quotient that
+/// [`Annulus::state`] classifies (a dual division may round the real part differently).
+#[inline(always)]
+fn chord<D: DualNum<Primitive = f64> + Copy>(a: D, b: D) -> D {
+    let q = a / if b.re() < 0.0 { -b } else { b };
+    q - q.re() + a.re() / b.re().abs()
+}
+
 impl Annulus {
-    /// The annulus `r_in ≤ r ≤ r_out`; requires `0 ≤ r_in < r_out` (finite), which the models'
-    /// parameter checks guarantee.
+    /// The annulus `r_in ≤ r ≤ r_out`. The moments assume `0 ≤ r_in < r_out` (finite), which
+    /// the models' parameter checks guarantee (`check R_i < R_o`).
     pub fn new(r_in: f64, r_out: f64) -> Annulus {
-        debug_assert!(
-            r_in >= 0.0 && r_in < r_out && r_out.is_finite(),
-            "annulus needs 0 <= r_in < r_out"
-        );
         Annulus { r_in, r_out }
     }
 
@@ -329,7 +333,7 @@ impl Annulus {
         b: D,
     ) -> ([D; N], [D; N]) {
         let neg_b = b.re() < 0.0;
-        let h = a / if neg_b { -b } else { b };
+        let h = chord(a, b);
         // the cap {y' > c} is the smaller side; `lower`: the compressed region is the cap itself
         let lower = h.re() < 0.0;
         let c = if lower { -h } else { h };
@@ -398,6 +402,36 @@ impl Annulus {
             ce *= c;
         }
         (cy, cz)
+    }
+}
+
+impl Annulus {
+    /// Fraction of the annulus area in compression (x > 0), in [0, 1], in every state: 1 in
+    /// full contact, 0 in separation, the cut region's share in partial contact (only the cap
+    /// areas are computed).
+    #[inline]
+    pub fn compressed_fraction<D: DualNum<Primitive = f64> + Copy>(&self, a: D, b: D) -> D {
+        match self.state(a.re(), b.re()) {
+            ContactState::Full => D::from(1.0),
+            ContactState::Separated => D::from(0.0),
+            ContactState::Partial => {
+                let h = chord(a, b);
+                let lower = h.re() < 0.0;
+                let c = if lower { -h } else { h };
+                let inv_c = if c.re() > 0.0 { c.recip() } else { c };
+                let (_, _, [mut cap]) = disk_cap::<D, 1>(self.r_out, c, inv_c);
+                if c.re() < self.r_in {
+                    let (_, _, [inner]) = disk_cap::<D, 1>(self.r_in, c, inv_c);
+                    cap -= inner;
+                }
+                let total = self.area();
+                if lower {
+                    cap / total
+                } else {
+                    (-cap + total) / total
+                }
+            }
+        }
     }
 }
 

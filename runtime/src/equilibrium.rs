@@ -235,6 +235,20 @@ impl<M: Model> EquilibriumSolver<M> {
         let run = self.newton(guess, opts, &[], 0)?;
         if run.converged {
             Ok(self.point(run, 0, false))
+        } else if let Some(g) = self.full_contact_point(guess, opts) {
+            // compression-only contact: from the full-contact law's root near the guess
+            let run = self.newton(&g, opts, &[], 0)?;
+            if run.converged {
+                return Ok(self.point(run, 0, false));
+            }
+            Err(EquilibriumError::NoConvergence {
+                starts: 2,
+                iterations: run.iterations,
+                last_residual: run.rel,
+                best_residual: run.rel,
+                tol: opts.tol,
+                reason: run.reason,
+            })
         } else {
             Err(EquilibriumError::NoConvergence {
                 starts: 1,
@@ -245,6 +259,21 @@ impl<M: Model> EquilibriumSolver<M> {
                 reason: run.reason,
             })
         }
+    }
+
+    /// Under the compression-only contact law ([`Model::compression_only`]): the operating
+    /// point of the full-contact law ([`Model::full_contact`]) reached from `guess`, `None`
+    /// otherwise or if there is none. From a guess where the contact is separated the
+    /// compression-only forces and their derivatives vanish and Newton has nothing to work
+    /// with; a full-contact point is a root of both laws where the contact is compressive
+    /// everywhere, and a nearby start where it is not (docs/contact.md).
+    fn full_contact_point(&self, guess: &[f64], opts: &NewtonOptions) -> Option<Vec<f64>> {
+        if !M::compression_only(self.ws.params()) {
+            return None;
+        }
+        let mut full =
+            EquilibriumSolver::<M>::from_params(M::full_contact(self.ws.params())).ok()?;
+        full.solve_from(guess, opts).ok().map(|p| p.state)
     }
 
     /// Newton from the nominal state ([`Model::initial_state`]).
@@ -506,6 +535,26 @@ impl<M: Model> EquilibriumSolver<M> {
                 )));
             }
         }
+        // Compression-only contact: the full-contact law's points first (see
+        // `full_contact_point`), then the given starts.
+        let mut law_starts: Vec<Vec<f64>> = Vec::new();
+        if M::compression_only(self.ws.params()) {
+            if let Ok(mut full) =
+                EquilibriumSolver::<M>::from_params(M::full_contact(self.ws.params()))
+            {
+                if let Ok(points) = full.find_all(starts, opts) {
+                    law_starts.extend(points.into_iter().map(|p| p.state));
+                }
+            }
+        }
+        let all_starts: Vec<Vec<f64>>;
+        let starts: &[Vec<f64>] = if law_starts.is_empty() {
+            starts
+        } else {
+            law_starts.extend(starts.iter().cloned());
+            all_starts = law_starts;
+            &all_starts
+        };
         let mut found: Vec<OperatingPoint> = Vec::new();
         let mut roots: Vec<Vec<f64>> = Vec::new();
         let (mut total_it, mut last, mut best) = (0usize, f64::NAN, f64::INFINITY);

@@ -188,6 +188,13 @@ pub trait ParamSet:
     fn instances() -> &'static [&'static str] {
         &[]
     }
+    /// Named values a parameter accepts besides numbers (`--set contact=partial`, or
+    /// `contact = "partial"` in a parameter file): `(name, value)` pairs, empty for most
+    /// parameters. A contact patch's `mode` parameter has `full` = 0 and `partial` = 1.
+    fn named_values(name: &str) -> &'static [(&'static str, f64)] {
+        let _ = name;
+        &[]
+    }
     /// All parameters in declaration order.
     fn info() -> &'static [ParamInfo];
     /// Value of the parameter called `name`, or `None` if the model has no such parameter.
@@ -320,4 +327,28 @@ pub trait Model: Send + Sync + 'static {
     /// separate (docs/conventions.md, "The contact law is applied as written"). `None` for a model
     /// without contacts.
     fn min_contact_compression(p: &Self::Params, state: &[f64]) -> Option<f64>;
+
+    /// Minimum over the model's contact patches of the largest local compression on the
+    /// annulus, `a + R_o·|b|` (in): zero or negative means a patch has separated completely — no
+    /// point of it is compressed (docs/contact.md). `None` for a model without contacts.
+    fn min_peak_contact_compression(p: &Self::Params, state: &[f64]) -> Option<f64> {
+        let _ = (p, state);
+        None
+    }
+
+    /// Whether any contact patch applies the compression-only law with these parameters (its
+    /// `mode` parameter is 1, docs/contact.md): the stress acts only where the faces are
+    /// pressed together, and where the rim separates the forces come from the part of the
+    /// annulus still in contact. `false` for the full-contact law (the paper's, the default).
+    fn compression_only(p: &Self::Params) -> bool {
+        let _ = p;
+        false
+    }
+
+    /// `p` with every contact patch on the full-contact law (its `mode` parameter 0); `p`
+    /// itself for a model without a `mode`. Operating-point searches under the compression-only
+    /// law start from this law's points ([`crate::equilibrium::EquilibriumSolver::find_all`]).
+    fn full_contact(p: &Self::Params) -> Self::Params {
+        p.clone()
+    }
 }

@@ -282,6 +282,17 @@ pub enum ParamError {
         line: usize,
         reason: String,
     },
+    /// A string value that is not one of the parameter's named values.
+    #[error(
+        "{origin}:{line}: parameter `{key}` = \"{value}\": expected a number or one of {choices}"
+    )]
+    NotANamedValue {
+        key: String,
+        origin: String,
+        line: usize,
+        value: String,
+        choices: String,
+    },
     /// A value that is NaN or infinite.
     #[error("{origin}:{line}: parameter `{key}` must be finite, found {value}")]
     NonFinite {
@@ -389,6 +400,16 @@ pub enum ParamError {
         arg: String,
         name: String,
         value: String,
+    },
+    /// `name=value` whose value is neither a number nor one of the parameter's named values.
+    #[error(
+        "--set `{arg}`: value `{value}` of parameter `{name}` is not a number or one of {choices}"
+    )]
+    SetNotANamedValue {
+        arg: String,
+        name: String,
+        value: String,
+        choices: String,
     },
     /// `name=value` whose value is NaN or infinite.
     #[error("--set `{arg}`: parameter `{name}` must be finite")]
@@ -546,6 +567,26 @@ pub fn set_value<P: ParamSet>(p: &mut P, name: &str, value: f64) -> usize {
         }
     }
     n
+}
+
+/// The named values parameter `name` accepts ([`ParamSet::named_values`]; for a shared name of
+/// per-instance copies, those of its first copy).
+fn named_values_of<P: ParamSet>(name: &str) -> &'static [(&'static str, f64)] {
+    let v = P::named_values(name);
+    if !v.is_empty() {
+        return v;
+    }
+    instance_prefixes::<P>()
+        .into_iter()
+        .map(|pre| P::named_values(&format!("{pre}.{name}")))
+        .find(|v| !v.is_empty())
+        .unwrap_or(&[])
+}
+
+/// `full, partial` — the names of a named-value list, for messages.
+fn choice_list(values: &[(&str, f64)]) -> String {
+    let names: Vec<String> = values.iter().map(|(n, v)| format!("{n} (= {v})")).collect();
+    names.join(", ")
 }
 
 fn suggestion<P: ParamSet>(name: &str) -> String {
@@ -904,9 +945,24 @@ fn apply_toml<P: ParamSet>(
             set_array(p, &k, array, text, origin, line)?;
             continue;
         }
-        let value = match (item.as_integer(), item.as_float()) {
-            (Some(i), _) => i as f64,
-            (None, Some(f)) => f,
+        let named = named_values_of::<P>(&k);
+        let value = match (item.as_integer(), item.as_float(), item.as_str()) {
+            (Some(i), _, _) => i as f64,
+            (None, Some(f), _) => f,
+            (None, None, Some(name)) if !named.is_empty() => {
+                match named.iter().find(|(n, _)| *n == name) {
+                    Some(&(_, v)) => v,
+                    None => {
+                        return Err(ParamError::NotANamedValue {
+                            key: k,
+                            origin: origin.to_string(),
+                            line,
+                            value: name.to_string(),
+                            choices: choice_list(named),
+                        })
+                    }
+                }
+            }
             _ => {
                 return Err(ParamError::NotANumber {
                     key: k,
@@ -916,7 +972,7 @@ fn apply_toml<P: ParamSet>(
                 })
             }
         };
-        if let Some(lit) = literal(text, item) {
+        if let Some(lit) = literal(text, item).filter(|_| item.as_str().is_none()) {
             if let Err(problem) = check_float_literal(lit, value) {
                 return Err(ParamError::OutOfRange {
                     key: k,
@@ -1042,10 +1098,27 @@ pub fn apply_set<P: ParamSet>(p: &mut P, arg: &str) -> Result<(), ParamError> {
             arg: arg.to_string(),
         });
     }
-    let parsed: f64 = value.parse().map_err(|_| ParamError::SetNotANumber {
-        arg: arg.to_string(),
-        name: name.to_string(),
-        value: value.to_string(),
+    let named = named_values_of::<P>(name);
+    if let Some(&(_, v)) = named.iter().find(|(n, _)| *n == value) {
+        if set_value(p, name, v) > 0 {
+            return Ok(());
+        }
+    }
+    let parsed: f64 = value.parse().map_err(|_| {
+        if named.is_empty() {
+            ParamError::SetNotANumber {
+                arg: arg.to_string(),
+                name: name.to_string(),
+                value: value.to_string(),
+            }
+        } else {
+            ParamError::SetNotANamedValue {
+                arg: arg.to_string(),
+                name: name.to_string(),
+                value: value.to_string(),
+                choices: choice_list(named),
+            }
+        }
     })?;
     check_float_literal(value, parsed).map_err(|problem| ParamError::SetOutOfRange {
         arg: arg.to_string(),

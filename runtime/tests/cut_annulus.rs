@@ -4,16 +4,13 @@
 //! stress; dual-number derivatives against central differences; continuity across the contact
 //! boundaries; the contact fraction; full separation.
 //!
-//! The reference quadrature works in polar coordinates and knows nothing of caps, mirrors or
-//! chords: for each θ the radial integral runs over the part of [R_i, R_o] where
-//! x = a − b r sinθ > 0 (an interval, found from the sign of b sinθ), with Gauss–Legendre exact for
-//! the polynomial integrand; the θ integral is adaptive Gauss–Legendre (16 nodes, interval against
-//! its halves, bisection), split where the line x = 0 meets the circles r = R_i, R_o (where the
-//! θ-integrand has a kink), in the variable u with sinθ = ±sin u so that nodes near sinθ = 0 keep
-//! full relative precision. Its own accuracy is checked against the paper's closed forms.
+//! The reference is the testkit's adaptive quadrature in polar coordinates
+//! (testkit/src/quadrature.rs), which knows nothing of caps, mirrors or chords; its own accuracy
+//! is checked here against the paper's closed forms.
 
 use squeal_runtime::cut_annulus::{Annulus, ContactState};
 use squeal_runtime::num_dual::{Dual2_64, Dual64, DualNum};
+use squeal_testkit::quadrature::{gauss_legendre, CutAnnulusQuadrature};
 use squeal_testkit::Rng;
 use std::f64::consts::PI;
 
@@ -151,130 +148,14 @@ fn scales(ann: &Annulus, st: &Stress, [a, b, ad, bd]: [f64; 4]) -> [f64; 3] {
 // ---------------------------------------------------------------------------------------------
 // the independent reference: adaptive quadrature of the compression-only stress
 
-/// Gauss–Legendre nodes and weights on [-1, 1] (Newton on P_n).
-fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
-    let mut out = Vec::with_capacity(n);
-    for i in 0..n {
-        let mut x = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
-        let mut dp = 0.0;
-        for _ in 0..100 {
-            let (mut p0, mut p1) = (1.0, x);
-            for k in 2..=n {
-                let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
-                p0 = p1;
-                p1 = p2;
-            }
-            dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
-            let dx = p1 / dp;
-            x -= dx;
-            if dx.abs() < 1e-16 {
-                break;
-            }
-        }
-        out.push((x, 2.0 / ((1.0 - x * x) * dp * dp)));
-    }
-    out
-}
-
-struct Reference {
-    /// θ rule (adaptive).
-    theta: Vec<(f64, f64)>,
-    /// radial rule: exact for polynomials of degree ≤ 2·12 − 1 in r.
-    radial: Vec<(f64, f64)>,
-}
+/// The testkit's independent adaptive quadrature (testkit/src/quadrature.rs) on an [`Annulus`].
+struct Reference(CutAnnulusQuadrature);
 
 impl Reference {
     fn new() -> Reference {
-        Reference {
-            theta: gauss_legendre(16),
-            radial: gauss_legendre(12),
-        }
+        Reference(CutAnnulusQuadrature::new())
     }
 
-    /// ∫ g(r, sinθ) dr over {R_i ≤ r ≤ R_o, a − b r sinθ > 0}, g a vector of polynomials in r.
-    fn ray<const K: usize>(
-        &self,
-        ann: &Annulus,
-        a: f64,
-        b: f64,
-        s: f64,
-        g: &dyn Fn(f64, f64) -> [f64; K],
-    ) -> [f64; K] {
-        let bs = b * s;
-        let (mut lo, mut hi) = (ann.r_in, ann.r_out);
-        if bs > 0.0 {
-            hi = hi.min(a / bs);
-        } else if bs < 0.0 {
-            lo = lo.max(a / bs);
-        } else if a <= 0.0 {
-            hi = lo;
-        }
-        let mut out = [0.0; K];
-        if hi <= lo {
-            return out;
-        }
-        let (hw, mid) = (0.5 * (hi - lo), 0.5 * (hi + lo));
-        for &(x, w) in &self.radial {
-            let v = g(mid + hw * x, s);
-            for k in 0..K {
-                out[k] += w * hw * v[k];
-            }
-        }
-        out
-    }
-
-    fn rule<const K: usize>(&self, f: &dyn Fn(f64) -> [f64; K], lo: f64, hi: f64) -> [f64; K] {
-        let (hw, mid) = (0.5 * (hi - lo), 0.5 * (hi + lo));
-        let mut out = [0.0; K];
-        for &(x, w) in &self.theta {
-            let v = f(mid + hw * x);
-            for k in 0..K {
-                out[k] += w * hw * v[k];
-            }
-        }
-        out
-    }
-
-    #[allow(clippy::too_many_arguments)]
-    fn adapt<const K: usize>(
-        &self,
-        f: &dyn Fn(f64) -> [f64; K],
-        lo: f64,
-        hi: f64,
-        whole: [f64; K],
-        tol: &[f64; K],
-        depth: u32,
-        evals: &mut usize,
-    ) -> [f64; K] {
-        let mid = 0.5 * (lo + hi);
-        let (l, r) = (self.rule(f, lo, mid), self.rule(f, mid, hi));
-        *evals += 2;
-        let mut out = [0.0; K];
-        let mut ok = true;
-        for k in 0..K {
-            out[k] = l[k] + r[k];
-            let floor = 4e-16 * (l[k].abs() + r[k].abs());
-            ok &= (out[k] - whole[k]).abs() <= tol[k].max(floor);
-        }
-        if ok {
-            return out;
-        }
-        assert!(
-            depth < 40 && *evals < 1_000_000,
-            "reference quadrature did not converge on [{lo}, {hi}]: {out:?} vs {whole:?}, tol {tol:?}"
-        );
-        let half = tol.map(|t| 0.5 * t);
-        let l = self.adapt(f, lo, mid, l, &half, depth + 1, evals);
-        let r = self.adapt(f, mid, hi, r, &half, depth + 1, evals);
-        let mut out = [0.0; K];
-        for k in 0..K {
-            out[k] = l[k] + r[k];
-        }
-        out
-    }
-
-    /// ∬_{x>0} g dA (g returns r·(integrand) as polynomials in r at sinθ), with absolute
-    /// tolerances `tol` on the whole integral.
     fn integrate<const K: usize>(
         &self,
         ann: &Annulus,
@@ -283,45 +164,7 @@ impl Reference {
         g: &dyn Fn(f64, f64) -> [f64; K],
         tol: [f64; K],
     ) -> [f64; K] {
-        // The integrand depends on θ only through s = sinθ, so ∫₀^{2π} dθ = ∫₀^{π/2} du over
-        // s = ±sin u, each sign twice (θ = u, π − u and π + u, 2π − u). In u the nodes near s = 0
-        // carry full relative precision (θ near π would not). Split where the line
-        // a − b r s = 0 meets the circles r = R_i, R_o: s = a/(b r), u = asin|s|.
-        let mut cuts = vec![0.0, 0.5 * PI];
-        for r in [ann.r_in, ann.r_out] {
-            if r > 0.0 && b != 0.0 {
-                let q = a / (b * r);
-                if q.abs() < 1.0 {
-                    cuts.push(q.abs().asin());
-                }
-            }
-        }
-        cuts.sort_by(f64::total_cmp);
-        cuts.dedup();
-        let f = |u: f64| {
-            let s = u.sin();
-            let (p, m) = (self.ray(ann, a, b, s, g), self.ray(ann, a, b, -s, g));
-            let mut v = [0.0; K];
-            for k in 0..K {
-                v[k] = 2.0 * (p[k] + m[k]);
-            }
-            v
-        };
-        let mut total = [0.0; K];
-        let mut evals = 0;
-        for w in cuts.windows(2) {
-            if w[1] <= w[0] {
-                continue;
-            }
-            let frac = (w[1] - w[0]) / (0.5 * PI);
-            let piece_tol = tol.map(|t| t * frac);
-            let whole = self.rule(&f, w[0], w[1]);
-            let v = self.adapt(&f, w[0], w[1], whole, &piece_tol, 0, &mut evals);
-            for k in 0..K {
-                total[k] += v[k];
-            }
-        }
-        total
+        self.0.integrate((ann.r_in, ann.r_out), a, b, g, tol)
     }
 
     /// F_n, M_b, T/μ of the compression-only stress.
@@ -976,5 +819,34 @@ fn order_of_continuity_at_the_rim() {
             jump_0 < 3.0 * d.sqrt(),
             "d = {d:e}: relative jump {jump_0:e}"
         );
+    }
+}
+
+#[test]
+fn compressed_fraction_equals_the_table_s() {
+    // Annulus::compressed_fraction (cap areas only) is the table's Y_0 / area, with derivatives
+    let mut rng = Rng(0xf4ac_0002);
+    for i in 0..300 {
+        let kind = [
+            Kind::Full,
+            Kind::Separated,
+            Kind::BothCut,
+            Kind::OuterOnly,
+            Kind::NearOuter,
+            Kind::NearInner,
+            Kind::Special,
+        ][i % 7];
+        let c = random_case(&mut rng, kind, i);
+        let (a, b) = (Dual64::new(c.v[0], 1.0), Dual64::new(c.v[1], 0.3));
+        let f = c.ann.compressed_fraction(a, b);
+        let t = c.ann.moments::<Dual64, N>(a, b).fraction(&c.ann);
+        assert!((f.re - t.re).abs() <= 1e-15, "{:?}: {f:?} vs {t:?}", c.v);
+        let scale = t.eps.abs().max(1.0 / c.v[1].abs() / c.ann.r_out);
+        assert!(
+            (f.eps - t.eps).abs() <= 1e-12 * scale,
+            "{:?}: {f:?} vs {t:?}",
+            c.v
+        );
+        assert!((0.0..=1.0).contains(&f.re));
     }
 }

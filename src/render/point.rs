@@ -50,7 +50,7 @@ pub fn verdict(p: &OperatingPoint) -> Verdict {
 /// JSON body of one operating point: `state` (name → value), `residual`, `stable` (`null` with
 /// the reason in `stability_undetermined` when the eigenvalues cannot be classified),
 /// `max_real`, `eigenvalues` (re, im, freq_hz, damping_ratio), `outputs`, `primary`,
-/// `compressive`, `min_contact_compression`.
+/// `compressive`, `min_contact_compression`, `compression_only`, `partial_contact`.
 pub fn operating_point_json(p: &OperatingPoint) -> Value {
     json!({
         "state": named_values(&p.state),
@@ -63,6 +63,8 @@ pub fn operating_point_json(p: &OperatingPoint) -> Value {
         "primary": p.primary,
         "compressive": p.compressive,
         "min_contact_compression": p.min_contact_compression.map_or(Value::Null, finite_or_null),
+        "compression_only": p.compression_only,
+        "partial_contact": p.partial_contact(),
     })
 }
 
@@ -88,6 +90,7 @@ pub fn operating_points_text(model: &str, points: &[OperatingPoint]) -> String {
             match p.min_contact_compression {
                 None => "none".to_string(),
                 Some(c) if p.compressive => format!("compressive everywhere, min a − R_o|b| = {c:.4e} in"),
+                Some(c) if p.compression_only => format!("PARTIAL (compression-only law): min a − R_o|b| = {c:.4e} in, the rim has separated; forces from the part in contact, linearized with the moving contact boundary"),
                 Some(c) => format!("NOT compressive everywhere: min a − R_o|b| = {c:.4e} in (the rim would separate)"),
             }
         ));

@@ -155,7 +155,9 @@ pub fn summary_text(model: &str, sim: &Simulation, dt: f64) -> String {
          dominant frequency   {freq} (linearized: {:.3} Hz)\n  \
          {:<20} {amplitude}\n  \
          limit cycle          {lc}\n  \
-         rim separation       {}{}",
+         contact law          {}\n  \
+         rim separation       {}\n  \
+         full separation      {}{}",
         sm.t_reached,
         method_text(sim.method),
         sm.steps,
@@ -163,8 +165,16 @@ pub fn summary_text(model: &str, sim: &Simulation, dt: f64) -> String {
         sm.linear_growth_rate,
         sm.linear_freq_hz,
         format!("{} amplitude", sim.spectrum.signal),
+        if sm.compression_only {
+            "compression only (the stress acts where the faces are pressed together)"
+        } else {
+            "full contact (the paper's: the whole annulus, tension where the rim separates)"
+        },
         sm.rim_separation
             .map_or("none".to_string(), |t| format!("at t = {t:.6} s")),
+        sm.full_separation.map_or("none".to_string(), |t| format!(
+            "at t = {t:.6} s (no contact left)"
+        )),
         sm.stopped
             .as_ref()
             .map_or(String::new(), |m| format!("\n  STOPPED: {m}")),

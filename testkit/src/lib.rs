@@ -5,6 +5,8 @@
 //!   extrapolation) to check the exact dual-number Jacobians against;
 //! * [`cli`] — running the `squeal` binary in end-to-end tests ([`squeal!`]), scratch
 //!   directories and CSV rows;
+//! * [`quadrature`] — the independent 2-D adaptive quadrature over the compressed part of an
+//!   annulus that the compression-only contact is checked against;
 //! * `models` (feature `models`) — small fixture models with known analytic results, written in
 //!   the model DSL, for the runtime's tests and benchmarks.
 
@@ -12,6 +14,7 @@ pub mod cli;
 pub mod fd;
 #[cfg(feature = "models")]
 pub mod models;
+pub mod quadrature;
 mod rng;
 
 pub use rng::Rng;

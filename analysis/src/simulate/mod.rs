@@ -20,9 +20,11 @@
 //!    few plotted series.
 //! 5. Post-processes the signal ([`analyse_signal`]): Hann-windowed spectrum and dominant
 //!    frequency, growth rate fitted to the envelope, limit-cycle detection over the last half of
-//!    the record, the amplitude at the end, and the first time the contact would become tensile
-//!    somewhere on the annulus (`Model::min_contact_compression < 0`, checked after every step,
-//!    "rim separation").
+//!    the record, the amplitude at the end, the first time part of a contact annulus leaves
+//!    contact (`Model::min_contact_compression < 0`, checked after every step, "rim
+//!    separation": under the full-contact law the stress would be tensile there) and the first
+//!    time a patch separates completely (`Model::min_peak_contact_compression ≤ 0`, "full
+//!    separation").
 //!
 //! Units: time s, frequency Hz, growth rate 1/s, the signal in its own unit.
 //!

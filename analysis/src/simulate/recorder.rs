@@ -110,6 +110,8 @@ pub(crate) struct Recorder<'a, M: Model> {
     pub plot_t: Vec<f64>,
     pub plot_vals: Vec<Vec<f64>>,
     pub rim: Option<f64>,
+    /// First time a contact patch separated completely.
+    pub separated: Option<f64>,
     pub rows: u64,
     pub error: Option<Error>,
     pub progress: &'a dyn Progress,
@@ -140,6 +142,13 @@ impl<M: Model> Recorder<'_, M> {
         if let Some(c) = M::min_contact_compression(&self.params, s) {
             if c < 0.0 && self.rim.is_none() {
                 self.rim = Some(t);
+            }
+        }
+        if self.separated.is_none() {
+            if let Some(c) = M::min_peak_contact_compression(&self.params, s) {
+                if c <= 0.0 {
+                    self.separated = Some(t);
+                }
             }
         }
         self.last_t = t;

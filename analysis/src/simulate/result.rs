@@ -92,9 +92,16 @@ pub struct SimSummary {
     pub signal_amplitude: f64,
     /// The settled limit cycle, or `null`.
     pub limit_cycle: Option<LimitCycleInfo>,
-    /// First time (s) at which the contact stress became tensile somewhere on the annulus
-    /// (`min_contact_compression < 0`), or `null`.
+    /// First time (s) at which part of a contact annulus left contact, the rim separating
+    /// (`min_contact_compression < 0`), or `null`. Under the full-contact law the stress is
+    /// tensile there; under the compression-only law that part carries no stress.
     pub rim_separation: Option<f64>,
+    /// First time (s) at which a contact patch separated completely — no point of it compressed
+    /// (`min_peak_contact_compression ≤ 0`) — or `null`.
+    pub full_separation: Option<f64>,
+    /// Whether the run used the compression-only contact law (`Model::compression_only`:
+    /// a contact `mode` parameter set to `partial`, docs/contact.md).
+    pub compression_only: bool,
     /// Why the integration stopped early (non-finite state: time and DOF), or `null`.
     pub stopped: Option<String>,
     /// Time reached (s).
@@ -156,6 +163,8 @@ impl SimSummary {
             signal_amplitude: f64::NAN,
             limit_cycle: None,
             rim_separation: None,
+            full_separation: None,
+            compression_only: false,
             stopped: None,
             t_reached: f64::NAN,
             steps: 0,

@@ -190,6 +190,7 @@ pub fn simulate<M: Model>(
         plot_t: Vec::new(),
         plot_vals: vec![Vec::new(); plot_cols.len()],
         rim: None,
+        separated: None,
         rows: 0,
         error: None,
         progress,
@@ -304,6 +305,8 @@ pub fn simulate<M: Model>(
     spec.signal = sig_name;
     spec.unit = sig_unit;
     summary.rim_separation = rec.rim;
+    summary.full_separation = rec.separated;
+    summary.compression_only = M::compression_only(p);
     summary.stopped = stopped;
     summary.t_reached = rec.last_t;
     summary.steps = steps;

@@ -1,6 +1,7 @@
 //! Contact patches: the two (translation, yaw) DOF pairs, parameter-only annulus radii, a
 //! stress that expands to a non-zero polynomial in `x`, `xdot` with parameter-only
-//! coefficients, friction, sliding speed and the three outputs.
+//! coefficients, friction, sliding speed, the three outputs, and the optional contact-law `mode`
+//! parameter and contact-fraction output.
 
 use super::pn;
 use super::{Lower, Scope};
@@ -103,6 +104,12 @@ impl Lower<'_> {
             }
             Ok(_) => {}
         }
+        let mode = match &c.mode {
+            None => Some(None),
+            Some(id) => self
+                .parameter(id, &format!("the `mode` of contact `{}`", c.name))
+                .map(Some),
+        };
         let (r_in, r_out) = annulus?;
         Some(ir::Contact {
             name: c.name.clone(),
@@ -115,6 +122,8 @@ impl Lower<'_> {
             friction: friction?,
             sliding: sliding?,
             outs: outs.try_into().ok()?,
+            mode: mode?,
+            fraction: c.fraction.clone(),
         })
     }
 }

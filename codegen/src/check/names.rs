@@ -54,7 +54,10 @@ impl Lower<'_> {
             self.declare(&p.name, Sym::Let(i));
         }
         for (ci, c) in d.contacts.iter().enumerate() {
-            for (k, o) in [&c.normal, &c.moment, &c.torque].into_iter().enumerate() {
+            for (k, o) in [&c.normal, &c.moment, &c.torque, &c.fraction]
+                .into_iter()
+                .enumerate()
+            {
                 if let Some(o) = o {
                     self.declare(o, Sym::Out(ci, k));
                 }
@@ -96,6 +99,28 @@ impl Lower<'_> {
                         id_p = pn(&id)
                     ),
                 );
+                None
+            }
+        }
+    }
+
+    /// The parameter `id` (for a contact's `mode`), with an error naming `what` otherwise.
+    pub(super) fn parameter(&self, id: &Ident, what: &str) -> Option<usize> {
+        match self.syms.get(&id.to_string()) {
+            Some(Sym::Param(i)) => Some(*i),
+            Some(other) => {
+                self.cx.error_spanned_by(
+                    id,
+                    format!(
+                        "`{}` is {}, but {what} must be a parameter (0 = full contact, 1 = compression-only)",
+                        crate::ast::public_name(&id.to_string()),
+                        other.describe()
+                    ),
+                );
+                None
+            }
+            None => {
+                self.unknown_name(id);
                 None
             }
         }

@@ -157,6 +157,18 @@ impl<'a> Lower<'a> {
                             src: Ref::Out(i, k),
                         });
                     }
+                    if let Some(o) = &c.fraction {
+                        outputs.push(ir::Output {
+                            name: crate::ast::public_name(&o.to_string()),
+                            unit: "-".into(),
+                            doc: format!(
+                                "{doc0} fraction of the annulus in compression, x = a − b r sinθ > 0 (docs/contact.md)"
+                            )
+                            .trim()
+                            .to_string(),
+                            src: Ref::Out(i, 3),
+                        });
+                    }
                 }
                 Qty::Let(i) => {
                     let l = &lets[i];

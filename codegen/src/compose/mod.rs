@@ -301,7 +301,7 @@ fn check_instances(m: &ModelDecl, parts: &[Part], cx: &Ctxt) {
             || is(&mut c.states.iter().map(|d| &d.name))
             || is(&mut c.lets.iter().map(|d| &d.name))
             || c.contacts.iter().any(|k| {
-                [&k.normal, &k.moment, &k.torque]
+                [&k.normal, &k.moment, &k.torque, &k.fraction]
                     .into_iter()
                     .flatten()
                     .any(|x| x == member)
@@ -338,7 +338,7 @@ fn check_includes(m: &ModelDecl, parts: &[Part], cx: &Ctxt) {
         for c in &d.contacts {
             v.push(c.name.to_string());
             v.extend(
-                [&c.normal, &c.moment, &c.torque]
+                [&c.normal, &c.moment, &c.torque, &c.fraction]
                     .into_iter()
                     .flatten()
                     .map(|o| o.to_string()),
@@ -565,7 +565,10 @@ fn assemble(
                 }
                 for k in &c.contacts {
                     map.insert(k.name.to_string(), q(&k.name));
-                    for o in [&k.normal, &k.moment, &k.torque].into_iter().flatten() {
+                    for o in [&k.normal, &k.moment, &k.torque, &k.fraction]
+                        .into_iter()
+                        .flatten()
+                    {
                         map.insert(o.to_string(), q(o));
                     }
                 }

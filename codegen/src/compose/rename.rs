@@ -135,6 +135,8 @@ impl Renamer {
             normal: c.normal.as_ref().map(|i| self.id(i)),
             moment: c.moment.as_ref().map(|i| self.id(i)),
             torque: c.torque.as_ref().map(|i| self.id(i)),
+            mode: c.mode.as_ref().map(|i| self.id(i)),
+            fraction: c.fraction.as_ref().map(|i| self.id(i)),
         }
     }
 

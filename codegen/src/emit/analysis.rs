@@ -61,7 +61,7 @@ impl Emitter<'_> {
         let ns = 2 * m.n2() + m.n1();
         let params_ident = format_ident!("{}Params", m.ident);
         let analysis = self.analysis_info();
-        let dpre = self.dyn_prelude();
+        let dpre = self.dyn_prelude(true);
         let n_hint_sides = 2 * m.analysis.hints.len();
         let hint_sides = m.analysis.hints.iter().enumerate().map(|(k, h)| {
             let side = |e: &TExpr| {

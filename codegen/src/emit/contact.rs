@@ -4,7 +4,9 @@
 //! `min_contact_compression`. Everything a contact mode emits lives here.
 
 use super::expr::{dual_path, lit, safe_tanh, signed_sum, Emitter};
+use crate::ir::Ref;
 use crate::symbolic::annulus::{self, Integrals};
+use crate::symbolic::cut;
 use crate::symbolic::poly::{Atom, Coef, Poly, Rational};
 use crate::symbolic::stress::{stress_poly, AtomTable};
 use proc_macro2::{Literal, TokenStream};
@@ -70,8 +72,32 @@ impl Emitter<'_> {
         out
     }
 
-    /// The closed-form contact integrals of contact `ci` (Eqs. 7–13, any degree).
-    pub(crate) fn contact(&self, ci: usize) -> TokenStream {
+    /// Whether anything but the outputs refers to the fraction output of contact `ci` (then
+    /// the force code computes it too).
+    pub(crate) fn fraction_referenced(&self, ci: usize) -> bool {
+        let m = self.m;
+        let r = Ref::Out(ci, 3);
+        m.contacts[ci].fraction.is_some()
+            && (m.lets.iter().any(|l| l.expr.refers_to(r))
+                || m.forces.iter().flatten().any(|e| e.refers_to(r))
+                || m.rates.iter().any(|e| e.refers_to(r))
+                || m.coulombs.iter().flatten().any(|c| {
+                    [&c.force, &c.rate, &c.eps, &c.equiv]
+                        .iter()
+                        .any(|e| e.refers_to(r))
+                })
+                || m.contacts.iter().any(|c| {
+                    c.friction.refers_to(r)
+                        || c.sliding
+                            .as_ref()
+                            .is_some_and(|(s, e)| s.refers_to(r) || e.refers_to(r))
+                }))
+    }
+
+    /// The contact integrals of contact `ci`: the closed forms over the whole annulus (Eqs.
+    /// 7–13, any degree) and, with a `mode` parameter, the compression-only law over the part of
+    /// the annulus in compression (docs/contact.md); `with_fraction`: also the fraction output.
+    pub(crate) fn contact(&self, ci: usize, with_fraction: bool) -> TokenStream {
         let c = &self.m.contacts[ci];
         let dual = dual_path();
         let (atoms, integ) = self.contact_integrals(ci);
@@ -194,16 +220,172 @@ impl Emitter<'_> {
             }
         };
         let mu = self.dyn_expr(&c.friction);
+        let with_fraction = with_fraction && c.fraction.is_some();
+        if c.mode.is_none() && !with_fraction {
+            out.extend(quote!(
+                // Eq. 7 (-> Eq. 11 for the cubic)
+                let #on: D = #pn;
+                // Eq. 10 with the sign of Eq. 12 (docs/errata.md)
+                let #om: D = #pm;
+                // Eq. 9 (-> Eq. 13, corrected 1/5 A5 term)
+                let #sgn: D = #sgn_e;
+                let #ot: D = #sgn * #mu * #pt;
+            ));
+            return out;
+        }
+        // The contact law chosen at run time (docs/contact.md): the full-contact closed forms
+        // above, exactly as without a `mode`, or the compression-only law — the stress only
+        // where x > 0, F_n = Σ p_k Y_k, M_b = Σ p_k Y_{k+1}, T/(sgn μ) = Σ p_k Z_k over the
+        // cut-annulus moments Y_k, Z_k, with F̂n = Σ p_k y^k (y = r sinθ).
+        let rt = quote!(::squeal_runtime);
+        let ann = format_ident!("__ann_{}", id);
+        let st = format_ident!("__st_{}", id);
+        let tq = format_ident!("__tq_{}", id);
+        let ri = format_ident!("__ri_{}", id);
+        let ro = format_ident!("__ro_{}", id);
+        let (ys, zs) = (format_ident!("__y_{}", id), format_ident!("__z_{}", id));
+        let compression_only = match c.mode {
+            Some(pi) => {
+                let n = &self.m.params[pi].name;
+                quote!((p.#n != 0.0))
+            }
+            None => quote!(false),
+        };
+        let partial = {
+            let mut atoms2 = AtomTable::default();
+            let poly = stress_poly(&c.stress, &mut atoms2).expect("checked in lowering");
+            let pk = cut::y_expansion(&poly);
+            let nt = pk.len() + 1; // Y_0 ..= Y_{deg+1}
+            let names: Vec<_> = (0..pk.len())
+                .map(|k| format_ident!("__p{}_{}", k, id))
+                .collect();
+            let defs = pk.iter().zip(&names).map(|(p, n)| {
+                let e = poly_d(p);
+                quote!(let #n: D = #e;)
+            });
+            let sum = |off: usize, tab: &proc_macro2::Ident| {
+                let terms: Vec<(bool, TokenStream)> = names
+                    .iter()
+                    .enumerate()
+                    .map(|(k, n)| {
+                        let j = k + off;
+                        (false, quote!(#n * #tab[#j]))
+                    })
+                    .collect();
+                signed_sum(terms, quote!(D::from(0.0f64)))
+            };
+            let (sf, sm, st_) = (sum(0, &ys), sum(1, &ys), sum(0, &zs));
+            let frac = if with_fraction {
+                quote!(, #ys[0] / #ann.area())
+            } else {
+                quote!()
+            };
+            quote!({
+                let (#ys, #zs) = #ann.partial_moments::<D, #nt>(#a, #b);
+                #(#defs)*
+                (#sf, #sm, #st_ #frac)
+            })
+        };
+        let (zero_frac, full_frac) = if with_fraction {
+            (
+                quote!(, D::from(0.0f64)),
+                quote!(, #ann.compressed_fraction(#a, #b)),
+            )
+        } else {
+            (quote!(), quote!())
+        };
+        let frac_bind = match (&c.fraction, with_fraction) {
+            (Some(f), true) => {
+                let f = format_ident!("__l_{}", f);
+                quote!(, #f)
+            }
+            _ => quote!(),
+        };
         out.extend(quote!(
-            // Eq. 7 (-> Eq. 11 for the cubic)
-            let #on: D = #pn;
-            // Eq. 10 with the sign of Eq. 12 (ERRATA.md)
-            let #om: D = #pm;
-            // Eq. 9 (-> Eq. 13, corrected 1/5 A5 term)
+            let #ann = #rt::cut_annulus::Annulus::new(#ri, #ro);
+            let #st = #ann.state(#a.re(), #b.re());
+            let (#on, #om, #tq #frac_bind) = match (#compression_only, #st) {
+                (true, #rt::cut_annulus::ContactState::Separated) => {
+                    (D::from(0.0f64), D::from(0.0f64), D::from(0.0f64) #zero_frac)
+                }
+                (true, #rt::cut_annulus::ContactState::Partial) => #partial,
+                // Eqs. 7, 10/12, 9 over the whole annulus (-> Eqs. 11–13 for the cubic)
+                _ => (#pn, #pm, #pt #full_frac),
+            };
             let #sgn: D = #sgn_e;
-            let #ot: D = #sgn * #mu * #pt;
+            let #ot: D = #sgn * #mu * #tq;
         ));
         out
+    }
+
+    /// `fn min_peak_contact_compression` (the minimum over the patches of `a + R_o |b|`, ≤ 0
+    /// for a patch separated completely), `fn compression_only` (whether a patch's `mode`
+    /// parameter selects the compression-only law) and `fn full_contact` (the parameters with
+    /// every `mode` on the full law).
+    pub(crate) fn contact_state_fns(&self) -> TokenStream {
+        let m = self.m;
+        let peak = if m.contacts.is_empty() {
+            quote!()
+        } else {
+            let body = self.min_over_patches(quote!(+));
+            quote!(
+                fn min_peak_contact_compression(p: &Self::Params, state: &[f64]) -> ::core::option::Option<f64> {
+                    #body
+                }
+            )
+        };
+        let modes: Vec<TokenStream> = m
+            .contacts
+            .iter()
+            .filter_map(|c| c.mode)
+            .map(|i| {
+                let n = &m.params[i].name;
+                quote!(p.#n != 0.0)
+            })
+            .collect();
+        let mut mode_params: Vec<usize> = m.contacts.iter().filter_map(|c| c.mode).collect();
+        mode_params.sort();
+        mode_params.dedup();
+        let resets = mode_params.iter().map(|&i| {
+            let n = &m.params[i].name;
+            quote!(q.#n = 0.0;)
+        });
+        let co = if modes.is_empty() {
+            quote!()
+        } else {
+            quote!(
+                fn compression_only(p: &Self::Params) -> bool {
+                    false #(|| #modes)*
+                }
+                fn full_contact(p: &Self::Params) -> Self::Params {
+                    let mut q = ::core::clone::Clone::clone(p);
+                    #(#resets)*
+                    q
+                }
+            )
+        };
+        quote!(#peak #co)
+    }
+
+    /// `Some(min over the patches of a ± R_o |b|)` (`op`: `+` or `-`), with the constant prelude.
+    fn min_over_patches(&self, op: TokenStream) -> TokenStream {
+        let cpre = self.const_prelude();
+        let parts = self.m.contacts.iter().map(|c| {
+            let ro = self.expr(&c.r_out);
+            let (sx, sy) = c.stator;
+            let (rx, ry) = c.rotor;
+            quote!({
+                let a: f64 = state[#sx] - state[#rx];
+                let b: f64 = state[#sy] - state[#ry];
+                a #op (#ro) * b.abs()
+            })
+        });
+        quote!(
+            #cpre
+            let mut min = f64::INFINITY;
+            #( min = min.min(#parts); )*
+            ::core::option::Option::Some(min)
+        )
     }
 
     /// `fn min_contact_compression`: the minimum over the patches of `a − R_o |b|`.
@@ -212,23 +394,7 @@ impl Emitter<'_> {
         let mcc = if m.contacts.is_empty() {
             quote!(::core::option::Option::None)
         } else {
-            let cpre = self.const_prelude();
-            let parts = m.contacts.iter().map(|c| {
-                let ro = self.expr(&c.r_out);
-                let (sx, sy) = c.stator;
-                let (rx, ry) = c.rotor;
-                quote!({
-                    let a: f64 = state[#sx] - state[#rx];
-                    let b: f64 = state[#sy] - state[#ry];
-                    a - (#ro) * b.abs()
-                })
-            });
-            quote!(
-                #cpre
-                let mut min = f64::INFINITY;
-                #( min = min.min(#parts); )*
-                ::core::option::Option::Some(min)
-            )
+            self.min_over_patches(quote!(-))
         };
         quote!(
             fn min_contact_compression(p: &Self::Params, state: &[f64]) -> ::core::option::Option<f64> {

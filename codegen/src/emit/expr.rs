@@ -139,6 +139,15 @@ impl<'a> Emitter<'a> {
                 let n = format_ident!("__l_{}", m.lets[i].name);
                 quote!(#n)
             }
+            Ref::Out(c, 3) => match &m.contacts[c].fraction {
+                Some(f) => {
+                    let n = format_ident!("__l_{}", f);
+                    quote!(#n)
+                }
+                None => quote!(::core::compile_error!(
+                    "internal: contact without a fraction output"
+                )),
+            },
             Ref::Out(c, k) => {
                 let n = format_ident!("__l_{}", m.contacts[c].outs[k]);
                 quote!(#n)
@@ -294,7 +303,9 @@ impl<'a> Emitter<'a> {
     }
 
     /// State bindings and every let / contact in dependency order (inside a generic fn over D).
-    pub fn dyn_prelude(&self) -> TokenStream {
+    /// `fractions`: compute every contact's fraction output (`outputs`, hints); otherwise only
+    /// those the other quantities refer to (the force code).
+    pub fn dyn_prelude(&self, fractions: bool) -> TokenStream {
         let m = self.m;
         let n2 = m.n2();
         let mut out = TokenStream::new();
@@ -320,7 +331,10 @@ impl<'a> Emitter<'a> {
                         Ty::Dyn => quote!(let #n: D = #e;),
                     });
                 }
-                Quantity::Contact(c) => out.extend(self.contact(*c)),
+                Quantity::Contact(c) => {
+                    let with = fractions || self.fraction_referenced(*c);
+                    out.extend(self.contact(*c, with))
+                }
             }
         }
         out

@@ -9,7 +9,7 @@ use quote::{format_ident, quote};
 impl Emitter<'_> {
     fn forces_body(&self) -> TokenStream {
         let m = self.m;
-        let pre = self.dyn_prelude();
+        let pre = self.dyn_prelude(false);
         let mut body = TokenStream::new();
         for (name, mat) in [("K", &m.stiffness), ("C", &m.damping)] {
             for ((i, j), t) in &mat.entries {

@@ -65,6 +65,7 @@ impl Emitter<'_> {
         let forces = self.force_fns();
         let outputs = self.outputs_fn();
         let mcc = self.min_contact_compression_fn();
+        let contact_state = self.contact_state_fns();
         let analysis = self.analysis_fns();
         let lints = lints();
         quote! {
@@ -81,6 +82,7 @@ impl Emitter<'_> {
                 #forces
                 #outputs
                 #mcc
+                #contact_state
                 #analysis
             }
         }

@@ -12,7 +12,7 @@ impl Emitter<'_> {
         let rt = quote!(::squeal_runtime);
         let dual = dual_path();
         let ns = 2 * m.n2() + m.n1();
-        let dpre = self.dyn_prelude();
+        let dpre = self.dyn_prelude(true);
         let outs = m.outputs.iter().enumerate().map(|(k, o)| {
             let t = self.ref_tokens(o.src);
             let ty = match o.src {

@@ -1,6 +1,7 @@
 //! The parameter set: `struct <Model>Params` (serde, one `pub f64` per parameter, docs with
 //! units), its `Default` (the model text's defaults) and `impl ParamSet` (`info`, `get`,
-//! `get_mut`, `validate` with the sign constraints and the `check` clauses).
+//! `get_mut`, `named_values` of contact-law parameters, `validate` with the sign constraints,
+//! the contact-law values and the `check` clauses).
 
 use super::expr::{lit, Emitter};
 use crate::ast::{public_name, CmpOp, ConstraintKw};
@@ -76,6 +77,14 @@ impl Emitter<'_> {
             quote!(#s => ::core::option::Option::Some(&mut self.#n),)
         });
         let validate = self.validate_body();
+        // contact-law parameters (`mode` of a contact): named values full = 0, partial = 1
+        let mut mode_params: Vec<usize> = m.contacts.iter().filter_map(|c| c.mode).collect();
+        mode_params.sort();
+        mode_params.dedup();
+        let named = mode_params.iter().map(|&i| {
+            let s = public_name(&m.params[i].name.to_string());
+            quote!(#s => &[("full", 0.0), ("partial", 1.0)],)
+        });
         let instance_names = &m.instances;
         let model_name = &m.name;
         let lints = super::lints();
@@ -85,6 +94,9 @@ impl Emitter<'_> {
                 const MODEL: &'static str = #model_name;
                 fn instances() -> &'static [&'static str] {
                     &[#(#instance_names),*]
+                }
+                fn named_values(name: &str) -> &'static [(&'static str, f64)] {
+                    match name { #(#named)* _ => &[] }
                 }
                 fn info() -> &'static [#rt::ParamInfo] {
                     const INFO: &[#rt::ParamInfo] = &[#(#infos)*];
@@ -127,6 +139,31 @@ impl Emitter<'_> {
                 } #cons
             })
         });
+        // a contact's `mode` parameter is 0 (full contact) or 1 (compression-only)
+        let mut mode_checks = Vec::new();
+        for (i, p) in m.params.iter().enumerate() {
+            let users: Vec<String> = m
+                .contacts
+                .iter()
+                .filter(|c| c.mode == Some(i))
+                .map(|c| format!("`{}`", public_name(&c.name.to_string())))
+                .collect();
+            if users.is_empty() {
+                continue;
+            }
+            let n = &p.name;
+            let s = public_name(&n.to_string());
+            let users = users.join(", ");
+            mode_checks.push(quote!({
+                let v: f64 = self.#n;
+                if v.is_finite() && v != 0.0 && v != 1.0 {
+                    errs.push(::std::format!(
+                        "parameter `{}` = {} selects the contact law of contact {}: it must be 0 (full, the whole annulus) or 1 (partial, compression only); `--set {}=full` / `partial` also work",
+                        #s, v, #users, #s
+                    ));
+                }
+            }));
+        }
         let cpre = self.const_prelude();
         let checks = m.checks.iter().map(|c| {
             let l = self.expr(&c.lhs);
@@ -155,6 +192,7 @@ impl Emitter<'_> {
         quote! {
             let mut errs: ::std::vec::Vec<::std::string::String> = ::std::vec::Vec::new();
             #(#sign_checks)*
+            #(#mode_checks)*
             let p = self;
             #cpre
             #(#checks)*

@@ -22,7 +22,7 @@ fn parse_dof_pair(input: ParseStream, key: &Ident) -> syn::Result<(Name, Name)> 
 }
 
 const CONTACT_KEYS: &str =
-    "faces, stator, rotor, annulus, stress, friction, sliding, normal, moment, torque";
+    "faces, stator, rotor, annulus, stress, friction, sliding, normal, moment, torque, mode, fraction";
 
 pub(super) fn parse_contact(input: ParseStream, docs: Vec<String>) -> syn::Result<ContactDecl> {
     let name: Ident = input.parse()?;
@@ -42,6 +42,8 @@ pub(super) fn parse_contact(input: ParseStream, docs: Vec<String>) -> syn::Resul
         normal: None,
         moment: None,
         torque: None,
+        mode: None,
+        fraction: None,
     };
     let input = &body;
     while !input.is_empty() {
@@ -130,7 +132,19 @@ pub(super) fn parse_contact(input: ParseStream, docs: Vec<String>) -> syn::Resul
                 }
                 c.sliding = Some((e, eps));
             }
-            "normal" | "moment" | "torque" => {
+            "mode" => {
+                let id: Ident = input.parse().map_err(|e| {
+                    syn::Error::new(
+                        e.span(),
+                        "expected the parameter that selects the contact law, e.g. `mode = contact;` (0 = full contact, 1 = compression-only)",
+                    )
+                })?;
+                if c.mode.is_some() {
+                    return Err(dup());
+                }
+                c.mode = Some(id);
+            }
+            "normal" | "moment" | "torque" | "fraction" => {
                 let id: Ident = input.parse().map_err(|e| {
                     syn::Error::new(
                         e.span(),
@@ -140,6 +154,7 @@ pub(super) fn parse_contact(input: ParseStream, docs: Vec<String>) -> syn::Resul
                 let slot = match key.to_string().as_str() {
                     "normal" => &mut c.normal,
                     "moment" => &mut c.moment,
+                    "fraction" => &mut c.fraction,
                     _ => &mut c.torque,
                 };
                 if slot.is_some() {

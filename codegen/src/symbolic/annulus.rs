@@ -13,7 +13,7 @@
 //! ```text
 //! F_n = ∬ F̂n r dr dθ                     (Eq. 7)
 //! T   = sgn · μ ∬ F̂n r² dr dθ            (Eq. 9; this module returns the integral without sgn·μ)
-//! M_b = + ∬ F̂n r² sinθ dr dθ              (Eq. 10 with the sign of Eq. 12, ERRATA.md)
+//! M_b = + ∬ F̂n r² sinθ dr dθ              (Eq. 10 with the sign of Eq. 12, docs/errata.md)
 //! ```
 //!
 //! with ∫₀^{2π} sin^k θ dθ = 2π (k−1)!!/k!! for even k (0 for odd k) and
@@ -60,7 +60,7 @@ impl Integrals {
     }
 }
 
-fn binomial(n: u32, k: u32) -> Rational {
+pub(crate) fn binomial(n: u32, k: u32) -> Rational {
     let mut r = Rational::one();
     for i in 0..k {
         r = r.mul(Rational::new((n - i) as i128, (i + 1) as i128));
