@@ -816,3 +816,64 @@ fn rk4_order_and_dopri_step_control_across_the_contact_boundary() {
         }
     }
 }
+
+// ---------------------------------------------------------------------------------------------
+// The command line
+
+#[test]
+fn cli_selects_the_contact_law_by_name() {
+    use squeal_testkit::cli::{data_rows, read, scratch, text};
+    use squeal_testkit::squeal;
+    let out = scratch("contact_partial").join("sim");
+    let o = squeal!(&[
+        "simulate",
+        "--set",
+        "contact_mode=partial",
+        "--t-end",
+        "0.12",
+        "--mode-amplitude",
+        "1e-2",
+        "--json",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(j["compression_only"], true);
+    let ts = j["full_separation"].as_f64().expect("full separation time");
+    assert!(
+        ts > j["rim_separation"].as_f64().unwrap() && ts < 0.12,
+        "{j}"
+    );
+    let csv = read(&out.join("time_history.csv"));
+    let rows = data_rows(&csv);
+    let k = rows[0]
+        .iter()
+        .position(|c| c == "contact_fraction")
+        .unwrap();
+    let phi: Vec<f64> = rows[1..].iter().map(|r| r[k].parse().unwrap()).collect();
+    assert!(phi.iter().all(|v| (0.0..=1.0).contains(v)) && phi.contains(&0.0));
+    // an unknown law: a usage error naming the parameter and the choices
+    let o = squeal!(&[
+        "simulate",
+        "--set",
+        "contact_mode=sometimes",
+        "--t-end",
+        "0.01"
+    ]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = text(&o.stderr);
+    assert!(
+        e.contains("contact_mode") && e.contains("full (= 0)") && e.contains("partial (= 1)"),
+        "{e}"
+    );
+    // the operating point under the partial law: the same point (full contact there), flagged
+    let o = squeal!(&["point", "--set", "contact_mode=partial", "--json"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    let s = j.to_string();
+    assert!(
+        s.contains("\"compression_only\":true") && s.contains("\"partial_contact\":false"),
+        "{s}"
+    );
+}

@@ -583,6 +583,31 @@ fn named_values_of<P: ParamSet>(name: &str) -> &'static [(&'static str, f64)] {
         .unwrap_or(&[])
 }
 
+/// `NAME=VALUE` with VALUE one of the named values of parameter NAME
+/// ([`ParamSet::named_values`]) as `NAME=<number>`; any other argument unchanged (numbers and
+/// syntax are checked by whoever parses it). `Err` when NAME has named values and VALUE is
+/// neither one of them nor a number.
+pub fn resolve_named_set<P: ParamSet>(arg: &str) -> Result<String, ParamError> {
+    let Some((name, value)) = arg.split_once('=') else {
+        return Ok(arg.to_string());
+    };
+    let (name, value) = (name.trim(), value.trim());
+    let named = named_values_of::<P>(name);
+    if named.is_empty() {
+        return Ok(arg.to_string());
+    }
+    match named.iter().find(|(n, _)| *n == value) {
+        Some(&(_, v)) => Ok(format!("{name}={v:?}")),
+        None if value.parse::<f64>().is_ok() => Ok(arg.to_string()),
+        None => Err(ParamError::SetNotANamedValue {
+            arg: arg.to_string(),
+            name: name.to_string(),
+            value: value.to_string(),
+            choices: choice_list(named),
+        }),
+    }
+}
+
 /// `full, partial` — the names of a named-value list, for messages.
 fn choice_list(values: &[(&str, f64)]) -> String {
     let names: Vec<String> = values.iter().map(|(n, v)| format!("{n} (= {v})")).collect();

@@ -46,7 +46,14 @@ pub fn run<M: Model>(cli: &Cli, global: &GlobalArgs, out: &mut dyn Write) -> Res
 
 /// The study of `--params` and `--set` on top of the model's embedded defaults.
 pub(crate) fn open<M: Model>(global: &GlobalArgs) -> Result<Study<M>, CliError> {
-    let sets: Vec<(String, f64)> = parse_assignments("--set", &global.set)?
+    // named values of a parameter (a contact law: `--set contact_mode=partial`) as numbers
+    let texts = global
+        .set
+        .iter()
+        .map(|t| squeal_runtime::params::resolve_named_set::<M::Params>(t))
+        .collect::<Result<Vec<String>, _>>()
+        .map_err(|e| CliError::usage(e.to_string()))?;
+    let sets: Vec<(String, f64)> = parse_assignments("--set", &texts)?
         .into_iter()
         .map(|a| (a.name, a.value))
         .collect();
