@@ -287,7 +287,7 @@ fn input_and_usage_errors() {
         (
             &["simulate", "--t-end", "100", "--dt", "1e-6", "--every", "1"],
             2,
-            "simulate: time_history.csv would be about 32.0 GB (100000001 rows × 16 columns; fewer with a larger --every or fewer --output columns), more than the limit of 2000 MB; raise it with --max-output-mb",
+            "simulate: time_history.csv would be about 34.0 GB (100000001 rows × 17 columns; fewer with a larger --every or fewer --output columns), more than the limit of 2000 MB; raise it with --max-output-mb",
         ),
         (
             &["simulate", "--ensemble", "P_net=100:3000:1000000"],

@@ -146,7 +146,8 @@ pub fn simulate<M: Model>(
         .iter()
         .map(|(_, n, u)| (n.clone(), u.clone()))
         .collect();
-    // Plot: the analysed signal first, then up to five more columns (outputs before DOFs).
+    // Plot: the analysed signal first, then up to six more columns (outputs before DOFs).
+    // single_wheel declares seven: F_rod, five more outputs, then the contact fraction.
     let mut plot_cols: Vec<usize> = Vec::new();
     if let Some(i) = cols.iter().position(|c| c.0 == sig) {
         plot_cols.push(i);
@@ -154,7 +155,7 @@ pub fn simulate<M: Model>(
     for pass in 0..2 {
         for (i, c) in cols.iter().enumerate() {
             let is_out = matches!(c.0, Col::Output(_));
-            if (pass == 0) == is_out && !plot_cols.contains(&i) && plot_cols.len() < 6 {
+            if (pass == 0) == is_out && !plot_cols.contains(&i) && plot_cols.len() < 7 {
                 plot_cols.push(i);
             }
         }
