@@ -18,12 +18,13 @@
 //! |-----------------|--------------|------------|---------------|-------------|----------|
 //! | 11 (44)         | 261 ns       | 659 ns     | 661 ns        | 760 ns      | 55 µs    |
 //! | 41 (164)        | 1.09 µs      | 1.94 µs    | 2.95 µs       | 2.33 µs     | 1.32 ms  |
+//! | 11 (44), rerun on main 562c779 | 103 ns | 211 ns | 188 ns  | 262 ns      | 23.8 µs  |
 //!
 //! (N = 41: `const N` of both versions set to 41.) Expansion size grows linearly, ≈ 20 KB per
 //! element (218 KB at N = 11, 1.6 MB at N = 81); release build of a crate instantiating the
 //! f64 and dual force code: 3.3 s at N = 11, 12.6 s at N = 41, 36 s at N = 81. So the
 //! generated code stays unrolled: at the stack sizes of a real brake (≤ 11 elements) it is
-//! 2.5× (f64) and 1.15× (dual) faster than loops; loops would pay on the Jacobian path only
+//! 2.0–2.5× (f64) and 1.15–1.4× (dual) faster than loops; loops would pay on the Jacobian path only
 //! from a few tens of elements per family, which no model here has.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
