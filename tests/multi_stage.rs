@@ -92,3 +92,56 @@ fn mass_matrix_is_symmetric_positive_definite_and_not_diagonal() {
     assert!(off > 0);
     squeal_runtime::jacobian::Workspace::<MultiStage>::new(p).expect("M is positive definite");
 }
+
+/// The paper's primary squeal (Sec. IV.A, Fig. 4) at the embedded defaults
+/// (models/params/multi_stage.toml): at low pressure and high friction the primary operating
+/// point has an unstable mode at 140–250 Hz dominated by the piston-housing torsion θ_s, and at
+/// high pressure the same friction level is stable. Fails if the defaults, the stack coupling or
+/// the mass matrix move the squeal mode out of the band or make it another DOF's.
+#[test]
+fn defaults_show_primary_squeal_at_low_pressure_and_stability_at_high_pressure() {
+    use squeal_analysis::Study;
+    let at = |p_net: f64, mu: f64| {
+        Study::<MultiStage>::resolve(
+            None,
+            &[("P_net".to_string(), p_net), ("mu_brk".to_string(), mu)],
+        )
+        .unwrap()
+    };
+    for (p_net, mu) in [(200.0, 0.4), (150.0, 0.3), (300.0, 0.6)] {
+        let sets = at(p_net, mu).modes().unwrap();
+        let primary = sets
+            .iter()
+            .find(|s| s.point.primary)
+            .expect("a primary point");
+        let unstable: Vec<_> = primary.modes.iter().filter(|m| m.eigen.re > 0.0).collect();
+        assert_eq!(
+            unstable.len(),
+            1,
+            "P_net={p_net} mu={mu}: {} unstable",
+            unstable.len()
+        );
+        let m = unstable[0];
+        assert!(
+            (140.0..=250.0).contains(&m.eigen.freq_hz),
+            "P_net={p_net} mu={mu}: {} Hz",
+            m.eigen.freq_hz
+        );
+        assert_eq!(
+            m.dominant_dofs(&primary.dofs).first().map(String::as_str),
+            Some("theta_s"),
+            "P_net={p_net} mu={mu}"
+        );
+    }
+    for (p_net, mu) in [(800.0, 0.3), (600.0, 0.2)] {
+        let sets = at(p_net, mu).modes().unwrap();
+        let primary = sets
+            .iter()
+            .find(|s| s.point.primary)
+            .expect("a primary point");
+        assert!(
+            primary.modes.iter().all(|m| m.eigen.re < 0.0),
+            "P_net={p_net} mu={mu} should be stable"
+        );
+    }
+}
