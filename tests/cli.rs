@@ -174,6 +174,18 @@ fn bad_input_is_one_line_nonzero_and_leaves_nothing() {
     std::fs::remove_dir_all(&d).unwrap();
 }
 
+/// Issue 9: `--set P_net=0` gave only the generic Newton failure; the model's hint says why.
+#[test]
+fn zero_brake_pressure_says_why_there_is_no_operating_point() {
+    let d = scratch("no-pressure");
+    let o = squeal!(&["point", "--set", "P_net=0"], &d);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(1), "{err}");
+    assert_eq!(err.lines().count(), 1, "{err}");
+    assert!(err.contains("no brake pressure"), "{err}");
+    assert!(!err.contains("the wheel skids"), "{err}");
+}
+
 #[test]
 fn skidding_wheel_is_an_analysis_error_with_a_reason() {
     let d = scratch("skid");

@@ -28,6 +28,10 @@ pub fn no_operating_point<M: Model>(p: &M::Params) -> String {
     M::initial_state(p, &mut nominal);
     let hints = M::analysis().hints;
     let mut reasons = Vec::new();
+    // hints that held at every balanced state of every scan: the model's explanation even
+    // where the rates change sign (e.g. `hint F_hyd <= 0` at P_net = 0)
+    let mut everywhere: Vec<HintTally> = hints.iter().map(HintTally::new).collect();
+    let mut balanced_anywhere = false;
     for k in 0..n1 {
         let z0 = nominal[2 * n2 + k];
         let name = M::dofs()[n2 + k].name;
@@ -67,6 +71,10 @@ pub fn no_operating_point<M: Model>(p: &M::Params) -> String {
             for (t, s) in tally.iter_mut().zip(sides.chunks(2)) {
                 t.add(s[0], s[1]);
             }
+            for (t, s) in everywhere.iter_mut().zip(sides.chunks(2)) {
+                t.add(s[0], s[1]);
+            }
+            balanced_anywhere = true;
         }
         if balanced == 0 {
             reasons.push(format!(
@@ -94,7 +102,17 @@ pub fn no_operating_point<M: Model>(p: &M::Params) -> String {
             });
         }
     }
-    if reasons.is_empty() {
+    let held: Vec<String> = everywhere
+        .iter()
+        .filter(|t| balanced_anywhere && t.held_throughout())
+        .map(HintTally::describe)
+        .collect();
+    if reasons.is_empty() && !held.is_empty() {
+        format!(
+            "{}; Newton found no root in the physical range from any start",
+            held.join("; ")
+        )
+    } else if reasons.is_empty() {
         "Newton found no root in the physical range from any start (the rates change sign, so a root may lie outside the start set)".to_string()
     } else {
         reasons.join("; ")

@@ -321,9 +321,14 @@ mod tests {
                 .position(|x| x.name == n)
                 .unwrap()]
         };
-        let mut sides = [0.0; 2];
+        assert_eq!(
+            (a.hints[1].lhs, a.hints[1].op, a.hints[1].rhs),
+            ("F_hyd", "<=", "0")
+        );
+        let mut sides = [0.0; 4];
         SingleWheel::hint_sides(&p, Regime::Linearized, &s, &mut sides);
-        assert_eq!(sides, [o("T"), o("F_drag") * p.R_r]);
+        assert_eq!((sides[2], sides[3]), (p.P_net * p.A_p, 0.0));
+        assert_eq!(sides[..2], [o("T"), o("F_drag") * p.R_r]);
         assert_eq!(a.hints[0].holds(sides[0], sides[1]), sides[0] > sides[1]);
 
         let w = WheelPair::analysis();

@@ -152,6 +152,9 @@ squeal_model_dsl::model! {
             // Eq. 27 at rest: no operating point when the brake torque exceeds what the tire
             // can react (T = F_drag R_r has no root on the rising branch of mu_grd)
             hint T > F_drag * R_r, "the brake torque exceeds the largest drag torque the tire can react: the wheel skids";
+            // Eq. 15 with P_net <= 0: nothing presses the discs together, and the contact law
+            // (Eq. 3) has no compressed equilibrium to balance
+            hint F_hyd <= 0, "no brake pressure (F_hyd = P_net A_p <= 0): nothing presses the discs together, so the brake has no operating point";
         }
 
         dofs {
