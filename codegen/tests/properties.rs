@@ -32,30 +32,7 @@ fn config(cases: u32) -> Config {
 // Annulus integrals against quadrature
 // ---------------------------------------------------------------------------------------------
 
-/// Gauss–Legendre nodes and weights on [-1, 1] (Newton on P_n; exact for degree ≤ 2n − 1).
-fn gauss_legendre(n: usize) -> Vec<(f64, f64)> {
-    (0..n)
-        .map(|i| {
-            let mut x = (PI * (i as f64 + 0.75) / (n as f64 + 0.5)).cos();
-            let mut dp = 1.0;
-            for _ in 0..100 {
-                let (mut p0, mut p1) = (1.0, x);
-                for k in 2..=n {
-                    let p2 = ((2 * k - 1) as f64 * x * p1 - (k - 1) as f64 * p0) / k as f64;
-                    p0 = p1;
-                    p1 = p2;
-                }
-                dp = n as f64 * (x * p1 - p0) / (x * x - 1.0);
-                let dx = p1 / dp;
-                x -= dx;
-                if dx.abs() < 1e-16 {
-                    break;
-                }
-            }
-            (x, 2.0 / ((1.0 - x * x) * dp * dp))
-        })
-        .collect()
-}
+use squeal_testkit::quadrature::gauss_legendre;
 
 /// `∫_{ri}^{ro} ∫_0^{2π} f(r, θ) dθ dr`: Gauss–Legendre with 16 nodes in r (exact for the
 /// polynomials in r here, degree ≤ 9) and the trapezoidal rule with 32 nodes in θ (exact for
