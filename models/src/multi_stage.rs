@@ -351,3 +351,265 @@ squeal_model_dsl::model! {
         }
     }
 }
+
+/// The reduction of docs/multi_stage.md §8: the multi-stage text compiled with one stage
+/// (`MultiStage(N_rot = 1)`: pressure plate, one rotor, backing plate; two faces), with the
+/// second face, the splines, the tube, the PH bushing and the axle made stiff and the other
+/// bushings removed, has every `single_wheel` eigenvalue of the squeal band in its spectrum —
+/// `single_wheel` with the rigid axle of the same EI (K11 = 12 EI/L³, K12 = −6 EI/L²,
+/// K22 = 4 EI/L; its two axle modes then lie above 200 kHz). The reduced model's own extra
+/// modes (its stiff elements) lie far above 1 kHz.
+///
+/// Here, not in tests/multi_stage.rs, because the component macro `multi_stage_component!` is
+/// crate-private; the runtime is all the test needs.
+#[cfg(test)]
+mod reduction {
+    use crate::SingleWheel;
+    use squeal_runtime::eigen::{eigenvalues, C64};
+    use squeal_runtime::equilibrium::{EquilibriumSolver, NewtonOptions};
+    use squeal_runtime::jacobian::Workspace;
+    use squeal_runtime::linearize::state_matrix;
+    use squeal_runtime::{Model, ParamSet};
+
+    super::multi_stage_component! {
+        /// The multi-stage brake with one stage (test model of the §8 reduction).
+        pub model OneStage {
+            name = "multi_stage_one_stage";
+            /// The one stage.
+            instance s = MultiStage(N_rot = 1);
+        }
+    }
+
+    type OneParams = <OneStage as Model>::Params;
+    type SingleParams = <SingleWheel as Model>::Params;
+
+    /// Every stiff element's own mode sits near this circular frequency (docs/multi_stage.md §8:
+    /// stiffer values lose digits in the state matrix, softer ones leave the modes in reach of the
+    /// squeal band).
+    const OMEGA_S: f64 = 2.0 * std::f64::consts::PI * 3.0e5;
+
+    /// The §8 parameter map: the one-stage set equivalent to the single-wheel set `sw` (whose axle
+    /// block is then replaced by [`rigid_axle`] of the returned set's `EI_ax`).
+    fn one_stage_of(sw: &SingleParams) -> OneParams {
+        let mut p = OneParams::default();
+        let set = |p: &mut OneParams, name: &str, v: f64| {
+            *p.get_mut(name)
+                .unwrap_or_else(|| panic!("one-stage model has no parameter {name}")) = v;
+        };
+        // everything that keeps its name and value
+        for name in [
+            "R_o",
+            "R_i",
+            "R_e",
+            "R_b",
+            "R_r",
+            "R_w",
+            "mu_brk",
+            "P_net",
+            "A_p",
+            "C_xs",
+            "C_xr",
+            "I_theta",
+            "C_theta",
+            "mu_s",
+            "mu_r",
+            "mu_ph",
+            "K_rod",
+            "C_y_axle",
+            "m_lug",
+            "C_lug",
+            "K_lug",
+            "I_w",
+            "W",
+            "v",
+            "tire_B",
+            "tire_C",
+            "tire_D",
+            "tire_E",
+            "v_eps",
+            "w_eps",
+            "C_eq_xs",
+            "C_eq_xr",
+            "C_eq_theta",
+        ] {
+            set(&mut p, name, sw.get(name).unwrap());
+        }
+        set(&mut p, "C_phi_ax", sw.C_phi_ax);
+        let w2 = OMEGA_S * OMEGA_S;
+        let a2 = std::f64::consts::PI * (sw.R_o.powi(2) - sw.R_i.powi(2));
+        // face 1: the single-wheel interface; face 2: stiff, linear, frictionless
+        for (k, v) in [("K0", sw.K0), ("K1", sw.K1), ("K2", sw.K2), ("K3", sw.K3)] {
+            set(&mut p, &format!("{k}[1]"), v);
+            set(&mut p, &format!("{k}[2]"), 0.0);
+        }
+        set(&mut p, "mu_scale[1]", 1.0);
+        set(&mut p, "mu_scale[2]", 0.0);
+        set(&mut p, "K1[2]", w2 * (sw.m_r / 4.0) / a2);
+        // the pressure plate is the stator; rotor + backing plate, joined by face 2, the rotor
+        set(&mut p, "m_pp", sw.m_s);
+        set(&mut p, "m_rot", sw.m_r / 2.0);
+        set(&mut p, "m_bp", sw.m_r / 2.0);
+        set(&mut p, "I_rot", sw.I_phi_r / 2.0);
+        set(&mut p, "I_bp", sw.I_phi_r / 2.0);
+        set(&mut p, "C_xb", 0.0);
+        set(&mut p, "K_bx", sw.K_rr);
+        set(&mut p, "K_bk", sw.K_wk + sw.K_phi_r);
+        set(&mut p, "C_bk", sw.C_wk + sw.C_phi_r);
+        set(&mut p, "K_bp", 0.0);
+        set(&mut p, "C_bt", 0.0);
+        // the rod-end pin is the stator's yaw spring; the tube, pinned at node 2, its yaw lever
+        set(&mut p, "K_pin", sw.K_phi_s);
+        set(&mut p, "C_pin", sw.C_phi_s);
+        let l_tt = [sw.d_e, 2.0, 2.0, 2.0];
+        for (k, l) in l_tt.iter().enumerate() {
+            set(&mut p, &format!("L_tt[{}]", k + 1), *l);
+        }
+        let (m_node, i_node, rho_a) = (0.01, 0.5, 1e-3);
+        for k in 1..=5 {
+            set(&mut p, &format!("m_tt[{k}]"), m_node);
+            set(&mut p, &format!("I_tt[{k}]"), i_node);
+        }
+        set(&mut p, "rhoA_tt", rho_a);
+        // J: the tube's rigid yaw inertia about node 2 (exact for the consistent mass)
+        let z: Vec<f64> = (0..5).map(|k| l_tt[..k].iter().sum()).collect();
+        let (z_lo, z_hi) = (z[0] - z[1], z[4] - z[1]);
+        let j = z.iter().map(|zk| m_node * (zk - z[1]).powi(2)).sum::<f64>()
+            + 5.0 * i_node
+            + rho_a * (z_hi.powi(3) - z_lo.powi(3)) / 3.0;
+        let i_pp = sw.I_phi_s - j;
+        assert!(i_pp > 0.0, "the tube's yaw inertia J = {j} exceeds I_phi_s");
+        set(&mut p, "I_pp", i_pp);
+        set(&mut p, "K_sp", w2 * i_pp);
+        set(&mut p, "C_sp", 0.0);
+        let tube_mass = 5.0 * m_node + rho_a * z[4];
+        set(&mut p, "K_FPH", w2 * tube_mass);
+        for name in ["K_MPH", "K_FTP", "K_MTP"] {
+            set(&mut p, name, 0.0);
+        }
+        set(
+            &mut p,
+            "EI_tt",
+            w2 * (m_node + rho_a * l_tt[0] / 2.0) * l_tt[0].powi(3) / 3.0,
+        );
+        let l_ax: f64 = (1..=3).map(|k| p.get(&format!("L_ax[{k}]")).unwrap()).sum();
+        set(
+            &mut p,
+            "EI_ax",
+            w2 * (sw.I_axle * l_ax / 4.0).max(sw.m_axle * l_ax.powi(3) / 3.0),
+        );
+        for (k, (m, i)) in [(1.0, 10.0), (1.0, 10.0), (sw.m_axle, sw.I_axle)]
+            .into_iter()
+            .enumerate()
+        {
+            set(&mut p, &format!("m_ax[{}]", k + 1), m);
+            set(&mut p, &format!("I_ax[{}]", k + 1), i);
+        }
+        for name in ["beta_tt", "beta_ax", "beta_b"] {
+            set(&mut p, name, 0.0);
+        }
+        p.validate().unwrap_or_else(|e| panic!("{e:?}"));
+        p
+    }
+
+    /// `sw` with the rigid axle of the one-stage set `p`: the cantilever block of EI_ax over
+    /// L = Σ L_ax (the single-wheel K11, K12, K22 are exactly this block for a flexible axle).
+    fn rigid_axle(sw: &SingleParams, p: &OneParams) -> SingleParams {
+        let ei = p.get("EI_ax").unwrap();
+        let l: f64 = (1..=3).map(|k| p.get(&format!("L_ax[{k}]")).unwrap()).sum();
+        SingleParams {
+            K11: 12.0 * ei / l.powi(3),
+            K12: -6.0 * ei / l.powi(2),
+            K22: 4.0 * ei / l,
+            ..sw.clone()
+        }
+    }
+
+    /// Eigenvalues (im ≥ 0) of the state matrix at the nominal-start operating point. The Newton
+    /// tolerance is 10⁻⁸: with the stiff elements (10¹¹–10¹³ in K) the relative residual of the
+    /// one-stage model stalls at ≈ 10⁻⁹ in rounding, above the default 10⁻¹⁰.
+    fn spectrum<M: Model>(p: &M::Params) -> Vec<C64> {
+        let mut solver = EquilibriumSolver::<M>::from_params(p.clone()).unwrap();
+        let opts = NewtonOptions {
+            tol: 1e-8,
+            ..NewtonOptions::default()
+        };
+        let op = solver
+            .solve_nominal(&opts)
+            .unwrap_or_else(|e| panic!("{}: {e}", M::NAME));
+        let mut ws = Workspace::<M>::new(p.clone()).unwrap();
+        let a = state_matrix(&mut ws, &op.state).unwrap();
+        let mut e = eigenvalues(&a, M::N_STATE).unwrap();
+        e.retain(|l| l.im >= 0.0);
+        e
+    }
+
+    const BAND_HZ: f64 = 5.0e3;
+
+    fn hz(l: &C64) -> f64 {
+        l.norm() / (2.0 * std::f64::consts::PI)
+    }
+
+    /// Worst relative distance from each single-wheel eigenvalue below `BAND_HZ` to the reduced
+    /// spectrum, the lowest frequency (Hz) among the reduced model's unmatched eigenvalues, and
+    /// the number matched.
+    fn compare(sw: &SingleParams) -> (f64, f64, usize) {
+        let p = one_stage_of(sw);
+        let swr = rigid_axle(sw, &p);
+        let s = spectrum::<SingleWheel>(&swr);
+        let mut r = spectrum::<OneStage>(&p);
+        let in_band: Vec<C64> = s.iter().copied().filter(|l| hz(l) < BAND_HZ).collect();
+        // the rigid axle's two modes are the only single-wheel ones outside the band
+        assert_eq!(s.len() - in_band.len(), 2, "single_wheel spectrum {s:?}");
+        let mut worst = 0.0f64;
+        for l in &in_band {
+            let (i, d) = r
+                .iter()
+                .enumerate()
+                .map(|(i, m)| (i, (m - l).norm() / l.norm()))
+                .min_by(|a, b| a.1.total_cmp(&b.1))
+                .unwrap();
+            worst = worst.max(d);
+            assert_eq!(
+                r[i].re > 0.0,
+                l.re > 0.0,
+                "stability of {l} vs its match {}",
+                r[i]
+            );
+            r.swap_remove(i);
+        }
+        let lowest_extra = r.iter().map(hz).fold(f64::INFINITY, f64::min);
+        (worst, lowest_extra, in_band.len())
+    }
+
+    #[test]
+    fn one_stage_with_stiff_structure_reduces_to_single_wheel() {
+        assert_eq!((OneStage::N2, OneStage::N1), (24, 1));
+        let base = SingleParams::default();
+        // stable and unstable points, across the map's pressure and friction range
+        for (p_net, mu) in [
+            (100.0, 0.2),
+            (300.0, 0.4),
+            (800.0, 0.5),
+            (1500.0, 0.3),
+            (3000.0, 0.6),
+            (200.0, 0.7),
+        ] {
+            let sw = SingleParams {
+                P_net: p_net,
+                mu_brk: mu,
+                ..base.clone()
+            };
+            let (worst, lowest_extra, matched) = compare(&sw);
+            eprintln!(
+                "P_net = {p_net}, mu_brk = {mu}: {matched} single-wheel eigenvalues matched to \
+             {worst:.2e} relative; the reduced model's other modes from {:.1} kHz",
+                lowest_extra / 1e3
+            );
+            assert!(worst <= 1e-4, "P_net = {p_net}, mu = {mu}: {worst:e}");
+            assert!(
+                lowest_extra > 1e5,
+                "P_net = {p_net}, mu = {mu}: an extra mode at {lowest_extra} Hz"
+            );
+        }
+    }
+}
