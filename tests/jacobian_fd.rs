@@ -68,10 +68,14 @@ fn random_params<P: ParamSet>(rng: &mut Rng) -> P {
     }
 }
 
-/// A random state around the model's nominal state.
+/// A random state around the model's nominal state. A first-order state that rests at 0 (a
+/// fluid velocity of the hydraulics) is, in every other state drawn, as large as in a limit
+/// cycle (±100 in its unit), where its nonlinear losses dominate the row, and small (±0.1)
+/// otherwise, near the kink of V|V| at 0.
 fn random_state<M: Model>(p: &M::Params, rng: &mut Rng) -> Vec<f64> {
     let mut s = vec![0.0; M::N_STATE];
     M::initial_state(p, &mut s);
+    let wide = rng.uniform() < 0.5;
     for (i, d) in M::dofs().iter().enumerate() {
         match d.kind {
             DofKind::Translation => {
@@ -84,7 +88,8 @@ fn random_state<M: Model>(p: &M::Params, rng: &mut Rng) -> Vec<f64> {
             }
             DofKind::FirstOrder => {
                 let k = 2 * M::N2 + (i - M::N2);
-                s[k] += rng.range(-0.1, 0.1) * (s[k].abs() + 1.0);
+                let scale = if wide && s[k] == 0.0 { 1e3 } else { 1.0 };
+                s[k] += rng.range(-0.1, 0.1) * scale * (s[k].abs() + 1.0);
             }
         }
     }

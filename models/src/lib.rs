@@ -3,11 +3,13 @@
 pub mod multi_stage;
 pub mod negative_damping;
 pub mod single_wheel;
+pub mod single_wheel_hydraulic;
 pub mod wheel_pair;
 
 pub use multi_stage::MultiStage;
 pub use negative_damping::NegativeDamping;
 pub use single_wheel::SingleWheel;
+pub use single_wheel_hydraulic::SingleWheelHydraulic;
 pub use wheel_pair::WheelPair;
 
 /// A computation generic over the model type, run by [`with_model`] for a model chosen at run
@@ -41,7 +43,13 @@ macro_rules! registry {
 
 // Adding a model to squeal (the CLI, the benchmarks' and tests' loops over every model) is
 // adding its type here.
-registry!(SingleWheel, NegativeDamping, WheelPair, MultiStage);
+registry!(
+    SingleWheel,
+    NegativeDamping,
+    WheelPair,
+    MultiStage,
+    SingleWheelHydraulic
+);
 
 /// The model used when none is named.
 pub const DEFAULT_MODEL: &str = "single_wheel";
