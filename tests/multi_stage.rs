@@ -145,3 +145,306 @@ fn defaults_show_primary_squeal_at_low_pressure_and_stability_at_high_pressure()
         );
     }
 }
+
+/// Index of the DOF called `name` in the model's state order.
+fn dof(name: &str) -> usize {
+    MultiStage::dofs()
+        .iter()
+        .position(|d| d.name == name)
+        .unwrap_or_else(|| panic!("no DOF {name}"))
+}
+
+/// Solve `K u = f` on the DOFs `free` of the row-major n2 × n2 `k` (every other DOF held at 0).
+fn static_solve(k: &[f64], free: &[usize], loads: &[(usize, f64)]) -> Vec<f64> {
+    let n = MultiStage::N2;
+    let kf = nalgebra::DMatrix::from_fn(free.len(), free.len(), |i, j| k[free[i] * n + free[j]]);
+    let mut f = nalgebra::DVector::zeros(free.len());
+    for &(d, v) in loads {
+        f[free
+            .iter()
+            .position(|&x| x == d)
+            .expect("load on a free DOF")] = v;
+    }
+    let u = kf
+        .lu()
+        .solve(&f)
+        .expect("the supported beam is not singular");
+    let mut out = vec![0.0; n];
+    for (i, &d) in free.iter().enumerate() {
+        out[d] = u[i];
+    }
+    out
+}
+
+/// One beam of the model: its nodes' (deflection, slope) DOFs, positions z and bending stiffness.
+struct Beam {
+    name: &'static str,
+    nodes: Vec<(usize, usize)>,
+    z: Vec<f64>,
+    ei: f64,
+}
+
+/// Cantilever and propped-cantilever deflections of the beam `b` under the model's stiffness
+/// matrix `k`, against the closed forms (Euler–Bernoulli; Hermite elements are exact at the nodes
+/// under nodal loads). `clamped` is the node index held in y and s (None: the beam's own ground
+/// end, at z = 0), the prop is the last node (y = 0).
+fn check_beam_statics(k: &[f64], b: &Beam, clamped: Option<usize>) {
+    let (p, m) = (1.0e3, 2.0e4);
+    let last = b.nodes.len() - 1;
+    let l = b.z[last];
+    let ei = b.ei;
+    let free: Vec<usize> = (0..b.nodes.len())
+        .filter(|&i| Some(i) != clamped)
+        .flat_map(|i| [b.nodes[i].0, b.nodes[i].1])
+        .collect();
+    let propped: Vec<usize> = free
+        .iter()
+        .copied()
+        .filter(|&d| d != b.nodes[last].0)
+        .collect();
+    // point load p at z = a on a cantilever: deflection and slope at z
+    let y_p = |a: f64, z: f64| {
+        if z <= a {
+            p * z * z * (3.0 * a - z) / (6.0 * ei)
+        } else {
+            p * a * a * (3.0 * z - a) / (6.0 * ei)
+        }
+    };
+    let s_p = |a: f64, z: f64| {
+        if z <= a {
+            p * (2.0 * a * z - z * z) / (2.0 * ei)
+        } else {
+            p * a * a / (2.0 * ei)
+        }
+    };
+    let a_mid = b.z[last / 2 + usize::from(clamped.is_some())];
+    let i_mid = b.z.iter().position(|&z| z == a_mid).unwrap();
+    // the prop's reaction to a load at a_mid (compatibility at z = L)
+    let r_prop = p * a_mid * a_mid * (3.0 * l - a_mid) / (2.0 * l.powi(3));
+    // (case, free DOFs, nodal loads, closed-form (y, s) at z)
+    type Closed<'a> = Box<dyn Fn(f64) -> (f64, f64) + 'a>;
+    type Case<'a> = (&'a str, &'a [usize], Vec<(usize, f64)>, Closed<'a>);
+    let cases: [Case; 4] = [
+        (
+            "cantilever, end load",
+            &free,
+            vec![(b.nodes[last].0, p)],
+            Box::new(|z| (y_p(l, z), s_p(l, z))),
+        ),
+        (
+            "cantilever, end moment",
+            &free,
+            vec![(b.nodes[last].1, m)],
+            Box::new(|z| (m * z * z / (2.0 * ei), m * z / ei)),
+        ),
+        (
+            "propped, end moment",
+            &propped,
+            vec![(b.nodes[last].1, m)],
+            Box::new(|z| {
+                (
+                    m * z * z * (z - l) / (4.0 * ei * l),
+                    m * (3.0 * z * z - 2.0 * l * z) / (4.0 * ei * l),
+                )
+            }),
+        ),
+        (
+            "propped, load at an inner node",
+            &propped,
+            vec![(b.nodes[i_mid].0, p)],
+            Box::new(|z| {
+                (
+                    y_p(a_mid, z) - r_prop * z * z * (3.0 * l - z) / (6.0 * ei),
+                    s_p(a_mid, z) - r_prop * z * (2.0 * l - z) / (2.0 * ei),
+                )
+            }),
+        ),
+    ];
+    for (what, free, loads, closed) in cases {
+        let u = static_solve(k, free, &loads);
+        let scale =
+            b.z.iter()
+                .map(|&z| closed(z).0.abs().max(closed(z).1.abs() * l))
+                .fold(0.0, f64::max);
+        for (i, &(iy, is)) in b.nodes.iter().enumerate() {
+            let (y, s) = closed(b.z[i]);
+            assert!(
+                (u[iy] - y).abs() <= 1e-10 * scale && (u[is] - s).abs() * l <= 1e-10 * scale,
+                "{} {what}, node {i}: y = {} vs {y}, s = {} vs {s}",
+                b.name,
+                u[iy],
+                u[is]
+            );
+        }
+    }
+}
+
+/// Statics of the torque tube (Eqs. B1–B2) and the axle (Eqs. B4–B5) from the model's own
+/// stiffness matrix, with every coupling to the rest of the model off (bushings, splines, keys,
+/// backing plate, rod pin): cantilever and propped cantilever under end loads, end moments and
+/// an inner load reproduce the closed-form Euler–Bernoulli deflections and slopes at every node.
+/// Fails if an element is assembled over the wrong DOFs or length, a slope sign is flipped, or
+/// a coupling leaks into the beams.
+#[test]
+fn torque_tube_and_axle_stiffness_reproduce_closed_form_beam_statics() {
+    let mut p = <MultiStage as Model>::Params::default();
+    for name in [
+        "K_FPH", "K_MPH", "K_FTP", "K_MTP", "K_sp", "K_bk", "K_bp", "K_pin",
+    ] {
+        *p.get_mut(name).unwrap() = 0.0;
+    }
+    // unequal elements, so that a length assigned to the wrong element shows
+    for (k, l) in [3.0, 2.5, 4.0, 6.5].into_iter().enumerate() {
+        *p.get_mut(&format!("L_tt[{}]", k + 1)).unwrap() = l;
+    }
+    let n = MultiStage::N2;
+    let mut k = vec![0.0; n * n];
+    MultiStage::stiffness_matrix(&p, &mut k);
+    let nodes = |y: &str, s: &str, count: usize| -> Vec<(usize, usize)> {
+        (1..=count)
+            .map(|i| (dof(&format!("{y}[{i}]")), dof(&format!("{s}[{i}]"))))
+            .collect()
+    };
+    let cumulative = |ls: &[f64], start: f64| -> Vec<f64> {
+        let mut z = vec![start];
+        for l in ls {
+            z.push(z.last().unwrap() + l);
+        }
+        z
+    };
+    let l_tt: Vec<f64> = (1..=4)
+        .map(|k| p.get(&format!("L_tt[{k}]")).unwrap())
+        .collect();
+    let l_ax: Vec<f64> = (1..=3)
+        .map(|k| p.get(&format!("L_ax[{k}]")).unwrap())
+        .collect();
+    let tube = Beam {
+        name: "torque tube",
+        nodes: nodes("y_tt", "s_tt", 5),
+        z: cumulative(&l_tt, 0.0),
+        ei: p.EI_tt,
+    };
+    let axle = Beam {
+        name: "axle",
+        nodes: nodes("y_ax", "s_ax", 3),
+        z: cumulative(&l_ax, 0.0)[1..].to_vec(),
+        ei: p.EI_ax,
+    };
+    for b in [&tube, &axle] {
+        let own: Vec<usize> = b.nodes.iter().flat_map(|&(y, s)| [y, s]).collect();
+        for &i in &own {
+            for j in (0..n).filter(|j| !own.contains(j)) {
+                assert_eq!(k[i * n + j], 0.0, "{}: K couples {i} to {j}", b.name);
+            }
+        }
+    }
+    // the tube clamped at its rod node (node 1) and propped at the backing plate (node 5); the
+    // axle clamped at the truck beam (its ground end) and propped at the wheel centre (node 3)
+    check_beam_statics(&k, &tube, Some(0));
+    check_beam_statics(&k, &axle, None);
+}
+
+/// Mechanical energy of the model at `s` with friction, damping and drag off:
+/// ½ q̇ᵀ M q̇ + ½ qᵀ K q + V_nl(q), M and K the model's matrices and V_nl the potential of the
+/// remaining (contact, rod, hydraulic) forces, −∫₀¹ F_nl(t q)·q dt with F_nl = F + K q at rest
+/// (Gauss–Legendre, exact: F_nl is a cubic polynomial in q). Path-independent only if those
+/// forces are conservative, which the test below relies on.
+fn mechanical_energy(p: &<MultiStage as Model>::Params, m: &[f64], k: &[f64], s: &[f64]) -> f64 {
+    let n = MultiStage::N2;
+    let (q, qd) = (&s[..n], &s[n..2 * n]);
+    let quad = |a: &[f64], x: &[f64]| -> f64 {
+        (0..n)
+            .map(|i| x[i] * (0..n).map(|j| a[i * n + j] * x[j]).sum::<f64>())
+            .sum()
+    };
+    let mut v_nl = 0.0;
+    for (x, w) in squeal_testkit::quadrature::gauss_legendre(4) {
+        let t = 0.5 * (x + 1.0);
+        let mut st = s.to_vec();
+        for i in 0..n {
+            st[i] = t * q[i];
+            st[n + i] = 0.0;
+        }
+        let (mut f, mut r) = (vec![0.0; n], vec![0.0; MultiStage::N1]);
+        MultiStage::forces(p, Regime::Nonlinear, &st, &mut f, &mut r);
+        let work: f64 = (0..n)
+            .map(|i| (f[i] + (0..n).map(|j| k[i * n + j] * st[j]).sum::<f64>()) * q[i])
+            .sum();
+        v_nl -= 0.5 * w * work;
+    }
+    0.5 * quad(m, qd) + 0.5 * quad(k, q) + v_nl
+}
+
+/// With friction (μ_brk, the spline, key and bushing Coulomb terms), every damper and the tire
+/// drag off, the model is conservative: RK4 (the runtime's integrator, M⁻¹ through the
+/// Cholesky factor) conserves ½ q̇ᵀ M q̇ + V to O(dt⁴): the energy error after a fixed time
+/// falls at least 16-fold per halving of dt. (Measured: 32-fold, order 5.0 — RK4's order for the
+/// energy of a near-linear oscillator, whose amplification factor per step is
+/// |R(iωh)|² = 1 − (ωh)⁶/72 + …, so (ωh)⁵ over a fixed time; the bound O(dt⁴) is what holds
+/// for any smooth system.) Fails if M in the right-hand side differs from the model's mass
+/// matrix (the error then stays O(1) as dt falls), or if any structural coupling (bushings,
+/// splines, keys, rod, contact) is not symmetric (the potential is then path-dependent).
+#[test]
+fn rk4_conserves_mechanical_energy_to_fourth_order_without_friction_damping_and_drag() {
+    use squeal_runtime::integrate::Rk4Buffers;
+    use squeal_runtime::jacobian::Workspace;
+    let mut p = <MultiStage as Model>::Params::default();
+    for info in <MultiStage as Model>::Params::info() {
+        let name = info.name;
+        if name.starts_with("C_") || name.starts_with("beta_") || name.starts_with("mu_") {
+            *p.get_mut(name).unwrap() = 0.0;
+        }
+    }
+    // drag off: W must be positive, so a weight that makes F_drag negligible (≤ 1e-12 lb)
+    p.W = 1e-12;
+    let n = MultiStage::N2;
+    let (mut m, mut k, mut c) = (vec![0.0; n * n], vec![0.0; n * n], vec![0.0; n * n]);
+    MultiStage::mass_matrix(&p, &mut m);
+    MultiStage::stiffness_matrix(&p, &mut k);
+    MultiStage::damping_matrix(&p, &mut c);
+    assert!(c.iter().all(|&x| x == 0.0), "every damper is off");
+    // a compressed, yawed, moving state (deterministic): faces closed by 1–3 mil, so the
+    // cubic contact law is active
+    let mut rng = Rng(0x656e_6572_6779);
+    let mut s0 = vec![0.0; MultiStage::N_STATE];
+    MultiStage::initial_state(&p, &mut s0);
+    for i in 0..n {
+        let rotation = MultiStage::dofs()[i].kind == squeal_runtime::DofKind::Rotation;
+        let scale = if rotation { 1e-5 } else { 1e-4 };
+        s0[i] = scale * rng.range(-1.0, 1.0);
+        s0[n + i] = 1e3 * scale * rng.range(-1.0, 1.0);
+    }
+    let n_el = (1..)
+        .take_while(|i| {
+            MultiStage::dofs()
+                .iter()
+                .any(|d| d.name == format!("x[{i}]"))
+        })
+        .count();
+    for i in 1..=n_el {
+        s0[dof(&format!("x[{i}]"))] += -2e-3 * (i as f64 - 1.0);
+    }
+    let e0 = mechanical_energy(&p, &m, &k, &s0);
+    let duration = 2e-3;
+    let mut ws = Workspace::<MultiStage>::new(p.clone()).unwrap();
+    let mut errors = Vec::new();
+    for steps in [4000u32, 8000, 16000] {
+        let h = duration / f64::from(steps);
+        let mut s = s0.clone();
+        let mut buf = Rk4Buffers::new(s.len());
+        for _ in 0..steps {
+            buf.step(&mut ws, Regime::Nonlinear, &mut s, h);
+        }
+        let e = mechanical_energy(&p, &m, &k, &s);
+        errors.push(((e - e0) / e0).abs());
+    }
+    let orders: Vec<f64> = errors.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+    eprintln!("E0 = {e0:e} lb in; relative energy errors {:.3e} {:.3e} {:.3e} at dt = T/4000, T/8000, T/16000; observed orders {orders:.2?}", errors[0], errors[1], errors[2]);
+    for o in &orders {
+        assert!(
+            (3.8..=5.5).contains(o),
+            "energy error order {o} (errors {errors:?})"
+        );
+    }
+    assert!(errors[2] < 1e-6, "{errors:?}");
+}
