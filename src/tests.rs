@@ -579,6 +579,40 @@ fn no_verdict_beside_eigenvalues_it_cannot_classify() {
     assert!(j["operating_points"][0]["stable"].is_boolean());
 }
 
+/// issue 9: a sweep or map point whose eigenvalues cannot be classified is counted as
+/// undetermined, and its `unstable` cell is empty, not 0.
+#[test]
+fn maps_and_sweeps_count_undetermined_points() {
+    let d = scratch("unclassified");
+    let out = d.join("sw");
+    let out = out.to_str().unwrap();
+    let (code, text) = run(&["sweep", "--param", "m_s=1e-300:2e-300:2", "--out", out]);
+    assert_eq!(code, 0, "{text}");
+    assert!(text.contains("0 unstable, 2 undetermined"), "{text}");
+    let csv = std::fs::read_to_string(d.join("sw/sweep.csv")).unwrap();
+    let rows: Vec<Vec<&str>> = csv.lines().map(|l| l.split(',').collect()).collect();
+    let col = rows[0].iter().position(|c| *c == "unstable").unwrap();
+    assert!(rows[1..].iter().all(|r| r[col].is_empty()), "{csv}");
+    let m = d.join("m");
+    let (code, json) = run(&[
+        "map",
+        "--x",
+        "m_s=1e-300:2e-300:2",
+        "--y",
+        "mu_brk=0.3:0.4:2",
+        "--out",
+        m.to_str().unwrap(),
+        "--json",
+    ]);
+    assert_eq!(code, 0, "{json}");
+    let j: Value = serde_json::from_str(&json).unwrap();
+    assert_eq!(j["n_undetermined"], 4, "{j}");
+    // a sensible sweep has none, and says nothing of them
+    let (_, text) = run(&["sweep", "--param", "P_net=200:300:2", "--out", out]);
+    assert!(!text.contains("undetermined"), "{text}");
+    std::fs::remove_dir_all(&d).ok();
+}
+
 /// issue 9: the bounds are documented in `--help`.
 #[test]
 fn help_documents_the_bounds() {

@@ -184,6 +184,11 @@ fn zero_brake_pressure_says_why_there_is_no_operating_point() {
     assert_eq!(err.lines().count(), 1, "{err}");
     assert!(err.contains("no brake pressure"), "{err}");
     assert!(!err.contains("the wheel skids"), "{err}");
+    // the hint with a constant side reads as an inequality, not as a bound on `0`
+    assert!(
+        err.contains("(F_hyd <= 0 at every balanced state: F_hyd ≤ 0.0000e0)"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -205,6 +210,10 @@ fn skidding_wheel_is_an_analysis_error_with_a_reason() {
     assert_eq!(o.status.code(), Some(1), "{err}");
     assert_eq!(err.lines().count(), 1);
     assert!(err.contains("the wheel skids"), "{err}");
+    assert!(
+        err.contains("(T > F_drag * R_r at every balanced state: T ≥ "),
+        "{err}"
+    );
     // issue 9: the skid message was one line of ~600 characters
     assert!(
         err.chars().count() < 400,

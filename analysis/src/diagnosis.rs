@@ -166,7 +166,8 @@ impl<'a> HintTally<'a> {
         self.seen && self.held
     }
 
-    /// `message (lhs ≥ 1.2e5 > rhs ≤ 1.1e5 at every balanced state)`.
+    /// `message (lhs > rhs at every balanced state: lhs ≥ 1.2e5, rhs ≤ 1.1e5)`; a side that is
+    /// a number in the model text gets no bound (`F_hyd <= 0 …: F_hyd ≤ 0.0000e0`).
     fn describe(&self) -> String {
         let h = self.hint;
         let (lb, rb) = if h.op.starts_with('>') {
@@ -174,9 +175,18 @@ impl<'a> HintTally<'a> {
         } else {
             ("≤", "≥")
         };
+        let bounds: Vec<String> = [(h.lhs, lb, self.lhs), (h.rhs, rb, self.rhs)]
+            .into_iter()
+            .filter(|(text, _, _)| text.trim().parse::<f64>().is_err())
+            .map(|(text, bound, v)| format!("{text} {bound} {v:.4e}"))
+            .collect();
         format!(
-            "{} ({} {lb} {:.4e} {} {} {rb} {:.4e} at every balanced state)",
-            h.message, h.lhs, self.lhs, h.op, h.rhs, self.rhs
+            "{} ({} {} {} at every balanced state: {})",
+            h.message,
+            h.lhs,
+            h.op,
+            h.rhs,
+            bounds.join(", ")
         )
     }
 }

@@ -4,7 +4,7 @@
 use serde::Serialize;
 
 use crate::ser::ser_f64;
-use crate::stability::{is_unstable, least_stable, Eigen};
+use crate::stability::{least_stable, verdict, Eigen, Verdict};
 
 /// All operating points found at one grid point (empty: none).
 #[derive(Debug, Clone, PartialEq, Default, Serialize)]
@@ -43,8 +43,11 @@ pub struct GridSummary {
     #[serde(serialize_with = "ser_f64")]
     pub damping_ratio: f64,
     /// Whether the primary operating point (any point when none is marked) is unstable
-    /// ([`crate::stability::is_unstable`]).
+    /// ([`crate::stability::verdict`]).
     pub unstable: bool,
+    /// Whether, without an unstable point, some point's eigenvalues cannot be classified
+    /// ([`Verdict::Undetermined`]): neither "stable" nor "unstable" may be reported.
+    pub undetermined: bool,
     /// Largest Eq. 35 residual among the operating points.
     #[serde(serialize_with = "ser_f64")]
     pub max_residual: f64,
@@ -56,6 +59,7 @@ impl GridPoint {
     pub fn summary(&self) -> GridSummary {
         let mut best: Option<Eigen> = None;
         let mut unstable = false;
+        let mut undetermined = false;
         let mut max_residual = f64::NAN;
         let mut family = None;
         let any_primary = self.points.iter().any(|p| p.primary);
@@ -75,7 +79,11 @@ impl GridPoint {
                     family = p.family;
                 }
             }
-            unstable |= is_unstable(&p.eigenvalues);
+            match verdict(&p.eigenvalues) {
+                Verdict::Unstable => unstable = true,
+                Verdict::Undetermined(_) => undetermined = true,
+                Verdict::Stable => {}
+            }
         }
         GridSummary {
             n_operating_points: self.points.len(),
@@ -83,6 +91,7 @@ impl GridPoint {
             freq_hz: best.map_or(f64::NAN, |e| e.freq_hz),
             damping_ratio: best.map_or(f64::NAN, |e| e.damping_ratio),
             unstable,
+            undetermined: undetermined && !unstable,
             max_residual,
             family: if unstable { family } else { None },
         }
@@ -133,6 +142,23 @@ mod tests {
         assert_eq!(s.max_residual, 1e-10);
         let empty = GridPoint::default().summary();
         assert_eq!(empty.n_operating_points, 0);
-        assert!(empty.max_real.is_nan() && !empty.unstable);
+        assert!(empty.max_real.is_nan() && !empty.unstable && !empty.undetermined);
+    }
+
+    #[test]
+    fn unclassifiable_eigenvalues_leave_a_grid_point_undetermined() {
+        // issue 9: λ = +264.8 beside ρ = 8e300 is neither stable nor unstable
+        let hidden = gp(&[(264.8, 0.0), (-8e300, 0.0)], 1e-12);
+        let s = GridPoint {
+            points: vec![hidden.clone()],
+        }
+        .summary();
+        assert!(s.undetermined && !s.unstable);
+        // an unstable point decides the grid point
+        let s = GridPoint {
+            points: vec![hidden, gp(&[(2.0, 1200.0)], 1e-10)],
+        }
+        .summary();
+        assert!(s.unstable && !s.undetermined);
     }
 }

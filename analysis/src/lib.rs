@@ -86,7 +86,7 @@ pub use simulate::{
     Ensemble, EnsembleMember, Method, NullSink, RowSink, SimRequest, SimSummary, Simulation, Start,
     MIN_OSCILLATION_CYCLES,
 };
-pub use stability::{Eigen, STABILITY_TOL};
+pub use stability::{Eigen, Verdict, STABILITY_TOL};
 pub use sweep::Sweep;
 
 /// A model `M` with a resolved, validated parameter set: the entry point of every analysis.

@@ -48,6 +48,14 @@ impl Map {
             s.iter().filter(|s| s.unstable).count(),
         )
     }
+
+    /// Grid points whose stability cannot be decided ([`GridSummary::undetermined`]).
+    pub fn n_undetermined(&self) -> usize {
+        self.points
+            .iter()
+            .filter(|p| p.summary().undetermined)
+            .count()
+    }
 }
 
 /// Check two map axes for parameter set `P` (known, distinct parameters, a bounded grid).

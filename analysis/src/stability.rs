@@ -88,6 +88,67 @@ pub fn unresolved(eigs: &[Eigen]) -> Vec<Eigen> {
         .collect()
 }
 
+/// The stability verdict of a set of eigenvalues: the one decision every analysis reports.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Verdict {
+    Stable,
+    /// Some eigenvalue grows ([`is_unstable`]); certain even beside unresolved ones.
+    Unstable,
+    /// No eigenvalue is growth, but some cannot be classified ([`unresolved`]): the reason.
+    Undetermined(String),
+}
+
+impl Verdict {
+    /// `Some(true)` stable, `Some(false)` unstable, `None` undetermined (JSON `stable`).
+    pub fn stable(&self) -> Option<bool> {
+        match self {
+            Verdict::Stable => Some(true),
+            Verdict::Unstable => Some(false),
+            Verdict::Undetermined(_) => None,
+        }
+    }
+
+    /// The reason of an undetermined verdict (JSON `stability_undetermined`).
+    pub fn reason(&self) -> Option<&str> {
+        match self {
+            Verdict::Undetermined(why) => Some(why),
+            _ => None,
+        }
+    }
+
+    /// `stable`, `unstable` or `undetermined` (CSV `stability`).
+    pub fn word(&self) -> &'static str {
+        match self {
+            Verdict::Stable => "stable",
+            Verdict::Unstable => "unstable",
+            Verdict::Undetermined(_) => "undetermined",
+        }
+    }
+}
+
+/// The verdict of `eigs`: never "stable" beside eigenvalues it cannot classify. A growing
+/// eigenvalue above the tolerance makes the set unstable whatever else it holds; without one,
+/// an unresolved eigenvalue leaves the verdict undetermined, with the reason.
+pub fn verdict(eigs: &[Eigen]) -> Verdict {
+    if is_unstable(eigs) {
+        return Verdict::Unstable;
+    }
+    let small = unresolved(eigs);
+    match small.first() {
+        None => Verdict::Stable,
+        Some(e) => Verdict::Undetermined(format!(
+            "{} eigenvalue(s) such as λ = {:.4e} {:+.4e}i 1/s are below the resolution \
+             {:.1e}·ρ of the spectral radius ρ = {:.4e} 1/s: growth and decay cannot be told \
+             apart (extreme parameter scales?)",
+            small.len(),
+            e.re,
+            e.im,
+            STABILITY_TOL,
+            spectral_radius(eigs)
+        )),
+    }
+}
+
 /// Index of the least stable eigenvalue (largest real part; among equal real parts the one
 /// with im ≥ 0). `None` for an empty or all-NaN set.
 pub fn least_stable(eigs: &[Eigen]) -> Option<usize> {
@@ -144,6 +205,21 @@ mod tests {
             unresolved(&[Eigen::new(0.0, 0.0), Eigen::new(-1.0, 1.0)]).len(),
             1
         );
+    }
+
+    #[test]
+    fn the_verdict_is_never_stable_beside_unresolved_eigenvalues() {
+        let hidden = [Eigen::new(264.8, 0.0), Eigen::new(-8e300, 0.0)];
+        let v = verdict(&hidden);
+        assert_eq!((v.stable(), v.word()), (None, "undetermined"));
+        assert!(v
+            .reason()
+            .unwrap()
+            .contains("1 eigenvalue(s) such as λ = 2.6480e2"));
+        // a growing resolved eigenvalue decides, whatever else the set holds
+        let grows = [Eigen::new(5.0, 100.0), Eigen::new(0.0, 0.0)];
+        assert_eq!(verdict(&grows), Verdict::Unstable);
+        assert_eq!(verdict(&[Eigen::new(-1.0, 10.0)]).stable(), Some(true));
     }
 
     #[test]

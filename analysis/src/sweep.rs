@@ -26,6 +26,14 @@ impl Sweep {
         let unstable = self.points.iter().filter(|p| p.summary().unstable).count();
         (self.points.len(), found, unstable)
     }
+
+    /// Values whose stability cannot be decided ([`crate::GridSummary::undetermined`]).
+    pub fn n_undetermined(&self) -> usize {
+        self.points
+            .iter()
+            .filter(|p| p.summary().undetermined)
+            .count()
+    }
 }
 
 /// Sweep of model `M` over `param` on top of `base`, in order, with continuation.

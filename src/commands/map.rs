@@ -9,7 +9,9 @@ use squeal_analysis::{Ref, MAP_METHOD};
 use squeal_runtime::{AxisDefault, Model};
 
 use crate::cli::{GlobalArgs, MapArgs};
-use crate::commands::{finish, json_summary, open, out_dir, plot_both, stamp, unit_of};
+use crate::commands::{
+    finish, json_summary, open, out_dir, plot_both, stamp, undetermined_note, unit_of,
+};
 use crate::error::{CliError, Names};
 use crate::output_dir::OutputDir;
 use crate::plot::stability_map::stability_map;
@@ -56,6 +58,7 @@ pub fn run<M: Model>(
     let map = map.map_err(|e| names.error(e))?;
     let counts = map.counts();
     let (total, found, unstable) = counts;
+    let undetermined = map.n_undetermined();
     if found == 0 {
         return Err(CliError::analysis(format!(
             "{}: no operating point found at any of the {total} grid points",
@@ -74,11 +77,13 @@ pub fn run<M: Model>(
         out,
         &stamp,
         &dir,
-        json!({ "n_points": total, "n_with_operating_point": found, "n_unstable": unstable, }),
+        json!({ "n_points": total, "n_with_operating_point": found, "n_unstable": unstable,
+                "n_undetermined": undetermined, }),
     )?;
     let summary = format!(
-        "{}: map of {x} × {y}: {total} grid points, {found} with an operating point, {unstable} unstable",
-        M::NAME
+        "{}: map of {x} × {y}: {total} grid points, {found} with an operating point, {unstable} unstable{}",
+        M::NAME,
+        undetermined_note(undetermined)
     );
     finish(global, args.json, out, dir, &summary)
 }

@@ -96,6 +96,17 @@ pub(crate) fn note(global: &GlobalArgs, text: &str) {
     }
 }
 
+/// The summary line's note on grid points whose stability cannot be decided (none: empty).
+pub(crate) fn undetermined_note(n: usize) -> String {
+    match n {
+        0 => String::new(),
+        n => format!(
+            ", {n} undetermined (eigenvalues too small beside the spectral radius to classify: \
+             extreme parameter scales?)"
+        ),
+    }
+}
+
 pub(crate) fn out_dir(arg: &Option<PathBuf>, command: &str) -> PathBuf {
     arg.clone().unwrap_or_else(|| default_out(command))
 }

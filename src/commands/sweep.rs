@@ -10,7 +10,9 @@ use squeal_runtime::Model;
 
 use crate::cli::{GlobalArgs, SweepArgs};
 use crate::commands::map::axis_or_default;
-use crate::commands::{finish, json_summary, open, out_dir, plot_both, stamp, unit_of};
+use crate::commands::{
+    finish, json_summary, open, out_dir, plot_both, stamp, undetermined_note, unit_of,
+};
 use crate::error::{CliError, Names};
 use crate::limits;
 use crate::output_dir::OutputDir;
@@ -54,6 +56,7 @@ pub fn run<M: Model>(
     bar.finish();
     let sweep = sweep.map_err(|e| names.error(e))?;
     let (n, found, unstable) = sweep.counts();
+    let undetermined = sweep.n_undetermined();
     if found == 0 {
         return Err(CliError::analysis(format!(
             "{}: no operating point found at any of the {n} sweep values",
@@ -72,11 +75,13 @@ pub fn run<M: Model>(
         out,
         &stamp,
         &dir,
-        json!({ "n_values": n, "n_with_operating_point": found, "n_unstable": unstable, }),
+        json!({ "n_values": n, "n_with_operating_point": found, "n_unstable": unstable,
+                "n_undetermined": undetermined, }),
     )?;
     let summary = format!(
-        "{}: sweep of {param}: {n} values, {found} with an operating point, {unstable} unstable",
-        M::NAME
+        "{}: sweep of {param}: {n} values, {found} with an operating point, {unstable} unstable{}",
+        M::NAME,
+        undetermined_note(undetermined)
     );
     finish(global, args.json, out, dir, &summary)
 }

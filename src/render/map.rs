@@ -27,7 +27,12 @@ pub fn summary_cells(s: &GridSummary) -> Vec<Cell> {
         s.max_real.into(),
         s.freq_hz.into(),
         s.damping_ratio.into(),
-        s.unstable.into(),
+        // empty where the eigenvalues cannot be classified (neither 0 nor 1 would be true)
+        if s.undetermined {
+            Cell::Empty
+        } else {
+            s.unstable.into()
+        },
         s.max_residual.into(),
         s.family.unwrap_or("").into(),
     ]

@@ -1,7 +1,7 @@
 //! Operating points (`squeal point`, and the point of each `squeal modes` set) as text and JSON.
 
 use serde_json::{json, Value};
-use squeal_analysis::stability::{is_unstable, least_stable, spectral_radius, unresolved};
+use squeal_analysis::stability::{least_stable, spectral_radius, verdict, Verdict};
 use squeal_analysis::OperatingPoint;
 
 use crate::stamp::finite_or_null;
@@ -15,38 +15,6 @@ pub fn named_values(v: &[(String, f64)]) -> Value {
     )
 }
 
-/// The stability verdict of an operating point, as printed.
-#[derive(Debug, Clone, PartialEq)]
-pub enum Verdict {
-    Stable,
-    Unstable,
-    /// Some eigenvalue is too small beside the spectral radius to classify
-    /// ([`unresolved`]): the reason.
-    Undetermined(String),
-}
-
-/// The verdict of `p`: never "stable" or "unstable" beside eigenvalues it cannot classify.
-pub fn verdict(p: &OperatingPoint) -> Verdict {
-    let small = unresolved(&p.eigenvalues);
-    if let Some(e) = small.first() {
-        return Verdict::Undetermined(format!(
-            "{} eigenvalue(s) such as λ = {:.4e} {:+.4e}i 1/s are below the resolution \
-             {:.1e}·ρ of the spectral radius ρ = {:.4e} 1/s: growth and decay cannot be told \
-             apart (extreme parameter scales?)",
-            small.len(),
-            e.re,
-            e.im,
-            squeal_analysis::STABILITY_TOL,
-            spectral_radius(&p.eigenvalues)
-        ));
-    }
-    if is_unstable(&p.eigenvalues) {
-        Verdict::Unstable
-    } else {
-        Verdict::Stable
-    }
-}
-
 /// JSON body of one operating point: `state` (name → value), `residual`, `stable` (`null` with
 /// the reason in `stability_undetermined` when the eigenvalues cannot be classified),
 /// `max_real`, `eigenvalues` (re, im, freq_hz, damping_ratio), `outputs`, `primary`,
@@ -55,8 +23,8 @@ pub fn operating_point_json(p: &OperatingPoint) -> Value {
     json!({
         "state": named_values(&p.state),
         "residual": finite_or_null(p.residual),
-        "stable": match verdict(p) { Verdict::Undetermined(_) => Value::Null, v => json!(v == Verdict::Stable) },
-        "stability_undetermined": match verdict(p) { Verdict::Undetermined(why) => json!(why), _ => Value::Null },
+        "stable": verdict(&p.eigenvalues).stable(),
+        "stability_undetermined": verdict(&p.eigenvalues).reason(),
         "max_real": finite_or_null(least_stable(&p.eigenvalues).map_or(f64::NAN, |i| p.eigenvalues[i].re)),
         "eigenvalues": serde_json::to_value(&p.eigenvalues).expect("eigenvalues serialize"),
         "outputs": named_values(&p.outputs),
@@ -81,7 +49,7 @@ pub fn operating_points_text(model: &str, points: &[OperatingPoint]) -> String {
             "\noperating point {}{} — {} (relative residual {:.3e}; contact {})\n  state:\n",
             k + 1,
             if p.primary { " (primary)" } else { "" },
-            match verdict(p) {
+            match verdict(&p.eigenvalues) {
                 Verdict::Stable => "stable".to_string(),
                 Verdict::Unstable => "UNSTABLE".to_string(),
                 Verdict::Undetermined(why) => format!("stability undetermined: {why}"),
