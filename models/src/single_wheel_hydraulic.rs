@@ -210,8 +210,11 @@ crate::single_wheel::single_wheel_component! {
             map = (P_net, 100, 3000, 59), (mu_brk, 0.1, 0.7, 49);
             sweep = (P_net, 100, 3000, 59);
             signal = F_rod;
-            columns = F_rod, F_n, T, M_b, F_drag, S, F_hyd, M_hyd, Q_0;
-            hint T > F_drag * R_r, "the brake torque exceeds what the tire can transmit: the wheel skids";
+            // the pressures first: a time history plots the signal and the six pressures
+            columns = F_rod, p[1], p[2], p[3], p[4], p[5], p[6], F_n, T, M_b, F_drag, S, contact_fraction, F_hyd, M_hyd, Q_0;
+            // single_wheel's diagnostics (a composite's block replaces its components')
+            hint T > F_drag * R_r, "the brake torque exceeds the largest drag torque the tire can react: the wheel skids";
+            hint F_hyd <= 0, "no brake pressure (F_hyd = sum of p_i A_p / N_p <= 0): nothing presses the discs together, so the brake has no operating point";
         }
     }
 }

@@ -146,16 +146,18 @@ pub fn simulate<M: Model>(
         .iter()
         .map(|(_, n, u)| (n.clone(), u.clone()))
         .collect();
-    // Plot: the analysed signal first, then up to six more columns (outputs before DOFs).
-    // single_wheel declares seven: F_rod, five more outputs, then the contact fraction.
+    // Plot: the analysed signal first, then up to six more columns (outputs and the DOFs or
+    // states the model's `columns` name before the other DOFs). single_wheel declares seven
+    // outputs: F_rod, five more, then the contact fraction.
+    let declared = M::analysis().columns;
     let mut plot_cols: Vec<usize> = Vec::new();
     if let Some(i) = cols.iter().position(|c| c.0 == sig) {
         plot_cols.push(i);
     }
     for pass in 0..2 {
         for (i, c) in cols.iter().enumerate() {
-            let is_out = matches!(c.0, Col::Output(_));
-            if (pass == 0) == is_out && !plot_cols.contains(&i) && plot_cols.len() < 7 {
+            let first = matches!(c.0, Col::Output(_)) || declared.contains(&c.1.as_str());
+            if (pass == 0) == first && !plot_cols.contains(&i) && plot_cols.len() < 7 {
                 plot_cols.push(i);
             }
         }
