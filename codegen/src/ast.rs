@@ -675,6 +675,10 @@ pub struct Input {
     pub model: ModelDecl,
     /// The tokens of the model item itself (what `export` re-emits).
     pub model_tokens: TokenStream,
+    /// The model is a component only: written `component model Name { .. }` with no model
+    /// after it, or a model with `ports` and `export`. It is checked and exported as its
+    /// component macro, never emitted as a model of its own.
+    pub component_only: bool,
 }
 
 #[cfg(test)]

@@ -78,7 +78,22 @@ fn compile(
     manifest_dir: Option<&Path>,
     cx: &ctxt::Ctxt,
 ) -> Option<TokenStream> {
+    if input.component_only {
+        return compile_component(input, cx);
+    }
     if !compose::is_composite(input) {
+        if let Some(port) = input.model.ports.first() {
+            cx.error_spanned_by(
+                &port.name,
+                format!(
+                    "port `{port}` is not connected: a model with ports is a component; export it (`export {mac};`) and include it in a composite (`include {m}; connect {port} = DOF;`)",
+                    port = crate::ast::public_name(&port.name.to_string()),
+                    mac = component_macro_name(&input.model.ident),
+                    m = input.model.ident,
+                ),
+            );
+            return None;
+        }
         let consts = unroll::constants(&input.model, &[], cx);
         let (decl, _) = unroll::unroll(&input.model, consts, &Default::default(), cx);
         if cx.has_errors() {
@@ -119,13 +134,84 @@ fn compile(
     Some(emit::Emitter::new(&model).items())
 }
 
-/// The input after a leading [`FAILED_COMPONENT`] marker, if it has one.
-fn after_failed_component(input: &TokenStream) -> Option<TokenStream> {
-    let mut it = input.clone().into_iter();
-    match it.next() {
-        Some(proc_macro2::TokenTree::Ident(i)) if i == FAILED_COMPONENT => Some(it.collect()),
-        _ => None,
+/// A component-only model ([`ast::Input::component_only`]): checked as it would be included
+/// (its ports standing for DOFs), then emitted as its component macro only.
+fn compile_component(input: &ast::Input, cx: &ctxt::Ctxt) -> Option<TokenStream> {
+    let m = &input.model;
+    if compose::is_composite(input) {
+        let at = m
+            .includes
+            .first()
+            .map(|i| &i.component)
+            .or(m.instances.first().map(|i| &i.name))
+            .unwrap_or(&m.ident);
+        cx.error_spanned_by(
+            at,
+            format!(
+                "component `{}` includes or instances another component; nested composition is not supported",
+                m.ident
+            ),
+        );
+        return None;
     }
+    let Some(mac) = &m.export else {
+        cx.error_spanned_by(
+            &m.ident,
+            format!(
+                "component `{}` is only a component (it is not compiled as a model of its own) but has no component macro to be used through; add `export {};`",
+                m.ident,
+                component_macro_name(&m.ident)
+            ),
+        );
+        return None;
+    };
+    compose::check_component(m, cx);
+    if cx.has_errors() {
+        return None;
+    }
+    Some(component_macro(mac, &input.model_tokens))
+}
+
+/// The conventional component macro name of a model (`SingleWheel` → `single_wheel_component`),
+/// for messages.
+fn component_macro_name(model: &syn::Ident) -> String {
+    let mut out = String::new();
+    for (k, c) in model.to_string().chars().enumerate() {
+        if c.is_ascii_uppercase() {
+            if k > 0 {
+                out.push('_');
+            }
+            out.push(c.to_ascii_lowercase());
+        } else {
+            out.push(c);
+        }
+    }
+    out + "_component"
+}
+
+/// The input after a leading [`FAILED_COMPONENT`] marker, if it has one, without what a
+/// component macro forwards besides components (`@ [..]`, `use path;` lines): its stubs are
+/// made of the rest.
+fn after_failed_component(input: &TokenStream) -> Option<TokenStream> {
+    use proc_macro2::TokenTree;
+    let toks: Vec<TokenTree> = input.clone().into_iter().collect();
+    match toks.first() {
+        Some(TokenTree::Ident(i)) if i == FAILED_COMPONENT => {}
+        _ => return None,
+    }
+    let mut k = 1;
+    if matches!(toks.get(k), Some(TokenTree::Punct(p)) if p.as_char() == '@')
+        && matches!(toks.get(k + 1), Some(TokenTree::Group(_)))
+    {
+        k += 2;
+    }
+    while matches!(toks.get(k), Some(TokenTree::Ident(i)) if i == "use") {
+        while k < toks.len() && !matches!(&toks[k], TokenTree::Punct(p) if p.as_char() == ';') {
+            k += 1;
+        }
+        k += 1;
+    }
+    Some(toks.into_iter().skip(k).collect())
 }
 
 /// The stub items' description of whatever of the input parses (see [`emit::fallback`]).
@@ -137,6 +223,7 @@ fn stub(input: &TokenStream) -> Option<emit::fallback::Stub> {
     let mut s = emit::fallback::Stub::new(m.vis.clone(), m.ident.clone());
     s.name = m.name.as_ref().map(|n| n.value()).unwrap_or_default();
     s.export = m.export.clone();
+    s.component_only = input.component_only;
     let params = compose::param_names(&input);
     Some(s.with_params(params.iter()))
 }
@@ -144,11 +231,26 @@ fn stub(input: &TokenStream) -> Option<emit::fallback::Stub> {
 /// `export MACRO;`: a `macro_rules!` component macro carrying the model text, so that another
 /// module of the crate can compose it: `crate::path::MACRO! { pub model Pair { instance a = X; ... } }`
 /// expands to `model! { component <this model's text> pub model Pair { ... } }`.
+///
+/// Leading `use path::other_component;` lines bring more components: each macro appends its
+/// text to the list carried in `@ [ .. ]` and forwards to the next `use`d macro; the last one
+/// calls `model!` with all of them, in `use` order after the first:
+/// `a_component! { use b; use c; pub model M { .. } }` → `b! { @ [component A] use c; .. }` →
+/// `c! { @ [component A component B] .. }` → `model! { component A component B component C .. }`.
 fn component_macro(mac: &syn::Ident, model_tokens: &TokenStream) -> TokenStream {
     quote::quote! {
         #[doc(hidden)]
         #[allow(unused_macros)]
         macro_rules! #mac {
+            (@ [$($done:tt)*] use $($next:ident)::+ ; $($rest:tt)*) => {
+                $($next)::+ ! { @ [$($done)* component #model_tokens] $($rest)* }
+            };
+            (@ [$($done:tt)*] $($composite:tt)*) => {
+                ::squeal_model_dsl::model! { $($done)* component #model_tokens $($composite)* }
+            };
+            (use $($next:ident)::+ ; $($rest:tt)*) => {
+                $($next)::+ ! { @ [component #model_tokens] $($rest)* }
+            };
             ($($composite:tt)*) => {
                 ::squeal_model_dsl::model! { component #model_tokens $($composite)* }
             };

@@ -1094,3 +1094,64 @@ fn defaults_files_set_families_whole_by_element_and_per_instance() {
     assert!(err.contains("parameter `k` in `params/chain_bad.toml` line 1 has 3 elements, but the array has 2 values"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn component_only_model_emits_its_macro_and_no_model() {
+    let text = quote! {
+        /// A component with a port.
+        component pub model Push {
+            export push_component;
+            ports { x_p: translation }
+            params { /** Gain. */ g: "lb*s/in" = 2.0 (positive), }
+            states { /** Level. */ q: "lb" }
+            /// Force.
+            let F: "lb" = q;
+            eq q { rate g * der(x_p) - q; }
+        }
+    };
+    let out = expand_in(text.clone(), None)
+        .expect("a valid component")
+        .to_string();
+    assert!(out.contains("macro_rules ! push_component"), "{out}");
+    assert!(
+        !out.contains("impl :: squeal_runtime :: Model"),
+        "no model items: {out}"
+    );
+    assert!(!out.contains("struct Push"), "no model struct: {out}");
+    // the macro forwards `use` lines: it takes them first, and `@ [..]` from the macro before
+    assert!(out.contains("(@ [$ ($ done : tt) *] use"), "{out}");
+    // the text the macro carries is the model item without the `component` keyword
+    assert!(
+        out.contains("component # [doc = r\" A component with a port.\"] pub model Push"),
+        "{out}"
+    );
+    assert!(!out.contains("component component"), "{out}");
+    // the same text with ports and `export` but no `component` keyword is a component, too
+    let plain: TokenStream = text
+        .to_string()
+        .replacen("component pub", "pub", 1)
+        .parse()
+        .unwrap();
+    let out = expand_in(plain, None).expect("valid").to_string();
+    assert!(!out.contains("impl :: squeal_runtime :: Model"), "{out}");
+    // its errors are reported where it is written (the port stands for a DOF)
+    let bad: TokenStream = text
+        .to_string()
+        .replacen("der (x_p)", "der (x_q)", 1)
+        .parse()
+        .unwrap();
+    let errs = errors(bad);
+    assert!(errs.iter().any(|e| e.contains("x_q")), "{errs:?}");
+    // the stubs of a failed component-only text are its macro only
+    let out = crate::expand(
+        text.to_string()
+            .replacen("der (x_p)", "der (x_q)", 1)
+            .parse()
+            .unwrap(),
+    )
+    .to_string();
+    assert!(
+        out.contains("__failed_component") && !out.contains("struct Push"),
+        "{out}"
+    );
+}

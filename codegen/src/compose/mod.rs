@@ -76,6 +76,15 @@ impl Part<'_> {
 
 /// The component `name` of the input, or an error (unknown, or itself a composite).
 fn component<'a>(input: &'a Input, name: &Ident, what: &str, cx: &Ctxt) -> Option<&'a ModelDecl> {
+    if input.components.iter().filter(|c| c.ident == *name).count() > 1 {
+        cx.error_spanned_by(
+            name,
+            format!(
+                "component `{name}` is supplied twice (a `use` line names a component macro already in the chain, or an inline component has its name)"
+            ),
+        );
+        return None;
+    }
     match input.components.iter().find(|c| c.ident == *name) {
         Some(c) if !c.instances.is_empty() || !c.includes.is_empty() => {
             cx.error_spanned_by(
@@ -92,7 +101,7 @@ fn component<'a>(input: &'a Input, name: &Ident, what: &str, cx: &Ctxt) -> Optio
             cx.error_spanned_by(
                 name,
                 format!(
-                    "unknown component `{name}` for {what}; components available here: {} (a component is supplied by its component macro, e.g. `crate::single_wheel::single_wheel_component! {{ pub model ... }}`, or inline as `component model Name {{ ... }}` before the model)",
+                    "unknown component `{name}` for {what}; components available here: {} (a component is supplied by its component macro, e.g. `crate::single_wheel::single_wheel_component! {{ pub model ... }}`, more of them by `use` lines at its start, e.g. `{{ use crate::hydraulics::hydraulics_component; pub model ... }}`, or inline as `component model Name {{ ... }}` before the model)",
                     list(input.components.iter().map(|c| c.ident.to_string()))
                 ),
             );
@@ -127,11 +136,26 @@ pub fn flatten(input: &Input, cx: &Ctxt) -> Option<ModelDecl> {
     let unrolled = |c: &ModelDecl, overrides, cx: &Ctxt| {
         let ovr = unroll::overrides(overrides, &consts, cx);
         let cc = unroll::constants(c, &ovr, cx);
-        unroll::unroll(c, cc, &Families::default(), cx)
+        let (decl, fams) = unroll::unroll(c, cc.clone(), &Families::default(), cx);
+        (decl, fams, cc)
     };
+    // the composite's text also sees the constants of its includes (with their overrides),
+    // unless it declares the name itself; one that two includes give different values is
+    // not visible
+    let mut scope = consts.clone();
+    let mut ambiguous: Vec<String> = Vec::new();
     for inc in &m.includes {
         if let Some(c) = component(input, &inc.component, "`include`", cx) {
-            let (decl, fams) = unrolled(c, &inc.overrides, cx);
+            let (decl, fams, cc) = unrolled(c, &inc.overrides, cx);
+            for (n, v) in cc {
+                match scope.iter().find(|(x, _)| *x == n) {
+                    None => scope.push((n, v)),
+                    Some(&(_, w)) if w != v && !consts.iter().any(|(x, _)| *x == n) => {
+                        ambiguous.push(n)
+                    }
+                    Some(_) => {}
+                }
+            }
             outer.map.extend(fams.map);
             parts.push(Part {
                 inst: None,
@@ -162,7 +186,7 @@ pub fn flatten(input: &Input, cx: &Ctxt) -> Option<ModelDecl> {
         }
         let what = format!("instance `{}`", inst.name);
         if let Some(c) = component(input, &inst.component, &what, cx) {
-            let (decl, fams) = unrolled(c, &inst.overrides, cx);
+            let (decl, fams, _) = unrolled(c, &inst.overrides, cx);
             outer.map.extend(fams.prefixed(&inst.name.to_string()).map);
             parts.push(Part {
                 inst: Some(inst),
@@ -171,7 +195,8 @@ pub fn flatten(input: &Input, cx: &Ctxt) -> Option<ModelDecl> {
             });
         }
     }
-    let (m_flat, _) = unroll::unroll(m, consts, &outer, cx);
+    scope.retain(|(n, _)| !ambiguous.contains(n));
+    let (m_flat, _) = unroll::unroll(m, scope, &outer, cx);
     if cx.has_errors() {
         return None;
     }
@@ -190,6 +215,35 @@ pub fn flatten(input: &Input, cx: &Ctxt) -> Option<ModelDecl> {
         return None;
     }
     Some(out)
+}
+
+/// Check a component-only model's text on its own, as a composite including it would see it:
+/// its ports stand for DOFs of unit mass, and it gets a command-line name if it has none (a
+/// component's `name` is not used by the composites that include it).
+pub fn check_component(c: &ModelDecl, cx: &Ctxt) {
+    let consts = unroll::constants(c, &[], cx);
+    let (mut d, _) = unroll::unroll(c, consts, &Families::default(), cx);
+    if cx.has_errors() {
+        return;
+    }
+    for port in std::mem::take(&mut d.ports) {
+        let at = port.name.span();
+        let one = crate::ast::Expr {
+            kind: crate::ast::ExprKind::Num(1.0),
+            sp: crate::ast::Sp::one(at),
+        };
+        d.eqs.push(EqDecl {
+            name: Name::plain(port.name.clone()),
+            fam: None,
+            lines: vec![crate::ast::EqLine::Mass(Ident::new("mass", at), one)],
+            conds: vec![None],
+        });
+        d.dofs.push(port);
+    }
+    if d.name.is_none() {
+        d.name = Some(syn::LitStr::new("component", d.ident.span()));
+    }
+    let _ = crate::check::lower(&d, cx);
 }
 
 /// The instances' `shared` DOFs and `own` parameters must exist, and every qualified name of
@@ -501,8 +555,9 @@ fn check_connected_dofs(
                 None => cx.error_spanned_by(
                     at,
                     format!(
-                        "`{}` is not a second-order DOF of this model; a port connects to a DOF",
-                        public_name(target)
+                        "`{}` is not a second-order DOF of this model; a port connects to a DOF: {}",
+                        public_name(target),
+                        list(out.dofs.iter().map(|d| public_name(&d.name.to_string())))
                     ),
                 ),
             }
@@ -794,32 +849,38 @@ fn flat_params(parts: &[Part], m: &ModelDecl, cx: Option<&Ctxt>) -> Vec<ParamDec
     let is_own = |n: &Ident| m.own.iter().any(|o| *o == family_of(&n.to_string()));
     let re = |name: String, span: Span| Ident::new(&name, span.resolved_at(Span::call_site()));
     let mut out: Vec<ParamDecl> = Vec::new();
+    // the component each shared parameter of `out` is taken from
+    let mut origin: Vec<&Ident> = Vec::new();
     for part in parts {
         let c = &part.decl;
         for p in &c.params {
             if part.inst.is_some() && is_own(&p.name) {
                 continue;
             }
-            match out.iter().find(|x| x.name == p.name) {
-                Some(prev) if prev.unit.value() != p.unit.value() => {
+            match out.iter().position(|x| x.name == p.name) {
+                Some(k) if out[k].unit.value() != p.unit.value() => {
                     if let Some(cx) = cx {
                         cx.error_spanned_by(
                             part.component,
                             format!(
-                                "shared parameter `{}` has unit \"{}\" in one component and \"{}\" in `{}`",
+                                "parameter `{}` has unit \"{}\" in `{}` but \"{}\" in `{}`: a parameter of several components is one parameter of the composite and needs one unit",
                                 public_name(&p.name.to_string()),
-                                prev.unit.value(),
                                 p.unit.value(),
-                                c.ident
+                                part.component,
+                                out[k].unit.value(),
+                                origin[k]
                             ),
                         )
                     }
                 }
                 Some(_) => {}
-                None => out.push(ParamDecl {
-                    name: re(p.name.to_string(), p.name.span()),
-                    ..p.clone()
-                }),
+                None => {
+                    out.push(ParamDecl {
+                        name: re(p.name.to_string(), p.name.span()),
+                        ..p.clone()
+                    });
+                    origin.push(part.component);
+                }
             }
         }
     }

@@ -19,6 +19,8 @@ pub struct Stub {
     pub params: Vec<Ident>,
     /// `export MACRO;`: a component macro expanding to the composite's stubs.
     pub export: Option<Ident>,
+    /// A component-only model: only its component macro is emitted (no model items).
+    pub component_only: bool,
 }
 
 impl Stub {
@@ -30,6 +32,7 @@ impl Stub {
             name: String::new(),
             params: Vec::new(),
             export: None,
+            component_only: false,
         }
     }
 
@@ -67,6 +70,9 @@ impl Stub {
                 pub(crate) use #mac;
             }
         });
+        if self.component_only {
+            return export.unwrap_or_default();
+        }
         quote! {
             #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
             #vis struct #ident;
@@ -123,7 +129,8 @@ impl Stub {
 }
 
 /// The `[pub] model IDENT` of the last top-level model item of unparsable model text (after
-/// any `component` items), so that even a syntax error gets its stubs.
+/// any `component` items), so that even a syntax error gets its stubs (none if that item is a
+/// `component`: a component-only model has no model items).
 pub fn scan(input: &TokenStream) -> Option<Stub> {
     use proc_macro2::TokenTree;
     let toks: Vec<TokenTree> = input.clone().into_iter().collect();
@@ -142,7 +149,23 @@ pub fn scan(input: &TokenStream) -> Option<Stub> {
         } else {
             syn::Visibility::Inherited
         };
-        found = Some(Stub::new(vis, ident.clone()));
+        // back over `pub` and doc attributes (`# [doc = ..]`) to a `component` keyword
+        let mut j = i;
+        while j > 0 {
+            match &toks[j - 1] {
+                TokenTree::Ident(p) if p == "pub" => j -= 1,
+                TokenTree::Group(_)
+                    if j >= 2
+                        && matches!(&toks[j - 2], TokenTree::Punct(h) if h.as_char() == '#') =>
+                {
+                    j -= 2
+                }
+                _ => break,
+            }
+        }
+        let mut s = Stub::new(vis, ident.clone());
+        s.component_only = matches!(j.checked_sub(1).map(|k| &toks[k]), Some(TokenTree::Ident(c)) if c == "component");
+        found = Some(s);
     }
     found
 }

@@ -35,22 +35,77 @@ const MODEL_ITEMS: &str = "name, defaults, const, params, check, dofs, states, p
 impl Parse for Input {
     fn parse(input: ParseStream) -> syn::Result<Self> {
         let mut components = Vec::new();
-        while input.peek(kw::component) {
+        let mut last_tokens = TokenStream::new();
+        loop {
+            if input.peek(Token![use]) {
+                return Err(input.error(USE_OUTSIDE_COMPONENT_MACRO));
+            }
+            // doc comments may come before `component` (they are the model item's)
+            let ahead = input.fork();
+            Attribute::parse_outer(&ahead)?;
+            if !ahead.peek(kw::component) {
+                break;
+            }
+            let start = input.cursor();
+            let docs = parse_docs(input)?;
+            let after_docs = input.cursor();
             let _: kw::component = input.parse()?;
-            components.push(parse_model_item(input)?);
+            let after_kw = input.cursor();
+            let mut m = parse_model_item(input)?;
+            if !docs.is_empty() {
+                m.docs.splice(0..0, docs);
+            }
+            components.push(m);
+            // the item's tokens without the `component` keyword (the component macro adds it)
+            last_tokens = tokens_between(start, after_docs);
+            last_tokens.extend(tokens_between(after_kw, input.cursor()));
+        }
+        if input.is_empty() {
+            // `component model Name { .. }` and nothing after it: a component-only model
+            if let Some(model) = components.pop() {
+                return Ok(Input {
+                    components,
+                    model,
+                    model_tokens: last_tokens,
+                    component_only: true,
+                });
+            }
         }
         let fork = input.fork();
         let model = parse_model_item(input)?;
+        if input.peek(Token![use]) {
+            return Err(input.error(USE_OUTSIDE_COMPONENT_MACRO));
+        }
         if !input.is_empty() {
             return Err(input.error("expected one `model` item only"));
         }
         let model_tokens: TokenStream = fork.parse()?;
+        // a model with ports reads DOFs it does not own: with `export`, it is a component
+        let component_only = !model.ports.is_empty() && model.export.is_some();
         Ok(Input {
             components,
             model,
             model_tokens,
+            component_only,
         })
     }
+}
+
+/// The message for a `use` line where no component macro forwards it.
+const USE_OUTSIDE_COMPONENT_MACRO: &str = "`use path::other_component;` belongs at the start of a component macro's input, which forwards the components to `model!`: `crate::single_wheel::single_wheel_component! { use crate::hydraulics::hydraulics_component; pub model ... }`";
+
+/// The token trees from cursor `start` up to (not including) `end` at the same level.
+fn tokens_between(start: syn::buffer::Cursor, end: syn::buffer::Cursor) -> TokenStream {
+    let mut out = TokenStream::new();
+    let mut c = start;
+    while c != end {
+        let Some((tt, next)) = c.token_tree() else {
+            break;
+        };
+        out.extend([tt]);
+        c = next;
+    }
+    out
 }
 
 impl Parse for ModelDecl {

@@ -3,6 +3,7 @@
 //! use it. A new case is a file here plus its `mod NAME;` line below.
 
 mod beams;
+mod components;
 mod composition;
 mod fallback_stubs;
 mod families;
