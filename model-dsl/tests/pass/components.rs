@@ -1,9 +1,10 @@
-//! Composition across modules: a model exported as a component (`plant`), a component-only
-//! model with ports (`actuator`: `component model`, never a model of its own), and a composite
-//! in a third module taking both through one component macro and a `use` line. The composite
-//! includes the two (their shared parameters `P`, `A` merged), connects the actuator's ports,
-//! replaces a `let` of the plant and extends one of its equations; its mass, stiffness and
-//! damping matrices, forces and rates equal those of the same model written out by hand.
+//! Composition across modules: a model exported as a component (`plant`), component-only
+//! models with ports (`actuator`, `damper`: `component model`, never models of their own), a
+//! composite in another module taking two of them through one component macro and a `use`
+//! line, and one taking all three through two `use` lines. The composite includes the parts
+//! (their shared parameters `P`, `A` merged), connects the ports, replaces a `let` of the plant
+//! and extends its equations; its mass, stiffness and damping matrices, initial state, forces
+//! and rates equal those of the same model written out by hand.
 use squeal_runtime::{Model, ParamSet, Regime};
 
 mod plant {
@@ -93,6 +94,25 @@ mod actuator {
     }
 }
 
+mod damper {
+    squeal_model_dsl::model! {
+        /// A dashpot on the DOF it reads (a component with one port and no states).
+        component pub model Damper {
+            export damper_component;
+            ports {
+                /// The DOF damped.
+                x_d: translation,
+            }
+            params {
+                /// Dashpot rate.
+                c2: "lb*s/in" = 7.0 (nonneg),
+            }
+            /// Dashpot force.
+            let F_d: "lb" = -c2 * der(x_d);
+        }
+    }
+}
+
 mod composite {
     crate::components::plant::plant_component! {
         use crate::components::actuator::actuator_component;
@@ -106,6 +126,26 @@ mod composite {
             replace let F_act = F_pist;
             extend eq th { force M_act; }
             check A / N < 1.0, "each piston is smaller than 1 in^2";
+        }
+    }
+}
+
+mod three {
+    // two `use` lines: the macro of the first forwards through both others
+    crate::components::actuator::actuator_component! {
+        use crate::components::damper::damper_component;
+        use crate::components::plant::plant_component;
+
+        /// `Driven` with a dashpot on the plate.
+        pub model Damped {
+            name = "damped";
+            include Plant;
+            include Actuator;
+            include Damper;
+            connect x_p = x, th_p = th, x_d = x;
+            replace let F_act = F_pist;
+            extend eq th { force M_act; }
+            extend eq x { force F_d; }
         }
     }
 }
@@ -182,6 +222,7 @@ mod by_hand {
 
 use by_hand::DrivenByHand;
 use composite::Driven;
+use three::Damped;
 
 fn close(a: &[f64], b: &[f64], what: &str) {
     assert_eq!(a.len(), b.len(), "{what}");
@@ -278,4 +319,20 @@ fn composite_equals_the_model_written_by_hand() {
     Driven::forces(&pc, Regime::Nonlinear, s, &mut f, &mut rn);
     Driven::forces(&pc, Regime::Linearized, s, &mut f, &mut rl);
     assert!((rn[1] - rl[1]).abs() > 1.0, "{rn:?} {rl:?}");
+}
+
+#[test]
+fn three_components_through_two_use_lines() {
+    let dofs: Vec<&str> = Damped::dofs().iter().map(|d| d.name).collect();
+    assert_eq!(dofs, ["x", "th", "p[1]", "p[2]", "p[3]"]);
+    let pd = <Damped as Model>::Params::default();
+    let pc = <Driven as Model>::Params::default();
+    assert_eq!(pd.get("c2"), Some(7.0));
+    let s = [1e-3, -2e-4, 0.3, -1.5, 305.0, 290.0, 310.0];
+    let (mut fd, mut rd, mut fc, mut rc) = ([0.0; 2], [0.0; 3], [0.0; 2], [0.0; 3]);
+    Damped::forces(&pd, Regime::Nonlinear, &s, &mut fd, &mut rd);
+    Driven::forces(&pc, Regime::Nonlinear, &s, &mut fc, &mut rc);
+    // the dashpot adds -c2 * der(x) to the plate's equation, nothing else changes
+    close(&[fd[0], fd[1]], &[fc[0] - 7.0 * 0.3, fc[1]], "forces");
+    close(&rd, &rc, "rates");
 }
