@@ -7,7 +7,7 @@
 use pyo3::prelude::*;
 use pyo3::types::{PyByteArray, PyDict};
 use serde_json::{json, Value};
-use squeal_analysis::stability::{is_unstable, least_stable};
+use squeal_analysis::stability::{least_stable, verdict};
 use squeal_analysis::{GridPoint, GridSummary, ModeSet, OperatingPoint};
 
 /// A Python `dict` of named arrays.
@@ -109,10 +109,15 @@ pub fn grid_points(
     a.f64("eig_damping_ratio", eigs().map(|(_, e)| e.damping_ratio))
 }
 
-/// One operating point with its stability decision (as `squeal point --json` reports it).
+/// One operating point with its stability decision (as `squeal point --json` reports it:
+/// `stable` null with the reason in `stability_undetermined` when the eigenvalues cannot be
+/// classified; `partial_contact` under the compression-only law).
 pub fn operating_point(p: &OperatingPoint) -> Value {
     let mut j = serde_json::to_value(p).expect("operating points serialize");
-    j["stable"] = json!(!is_unstable(&p.eigenvalues));
+    let v = verdict(&p.eigenvalues);
+    j["stable"] = json!(v.stable());
+    j["stability_undetermined"] = json!(v.reason());
+    j["partial_contact"] = json!(p.partial_contact());
     j["max_real"] = json!(least_stable(&p.eigenvalues).map(|i| p.eigenvalues[i].re));
     j
 }

@@ -105,6 +105,25 @@ def test_simulate_returns_time_and_outputs():
     assert m.simulate(t_end=0.002, dt=1e-5).columns == m.default_columns
 
 
+def test_contact_laws_are_reported():
+    # the paper's full-contact law (default): the rim separates, the stack never opens
+    full = squeal.Model("single_wheel").simulate(t_end=0.1, dt=1e-5, mode_amplitude=1e-2)
+    assert full.summary.compression_only is False
+    assert full.summary.rim_separation is not None and full.summary.full_separation is None
+    # compression only (contact_mode = 1, "partial" on the command line): the stack opens
+    # completely ≈ 0.092 s into the default limit cycle (docs/contact.md)
+    m = squeal.Model("single_wheel", params={"contact_mode": 1})
+    s = m.simulate(t_end=0.1, dt=1e-5, mode_amplitude=1e-2, outputs=["contact_fraction"]).summary
+    assert s.compression_only is True
+    assert 0.0 < s.rim_separation < s.full_separation < 0.1
+    # the default operating point is in full contact under either law
+    p = m.operating_points()[0]
+    assert p.compression_only is True and p.partial_contact is False and p.compressive
+    assert p.stable is False and p.stability_undetermined is None
+    q = squeal.Model("single_wheel").operating_points()[0]
+    assert q.compression_only is False and q.partial_contact is False
+
+
 def test_ensemble():
     e = squeal.Model("single_wheel", params={"P_net": 100}).ensemble(
         ("mu_brk", [0.3, 0.7]), t_end=0.01, dt=1e-5, threads=2

@@ -231,10 +231,20 @@ class OperatingPoint:
     min_contact_compression: float | None
     #: Whether this is the primary operating point (docs/conventions.md, "Operating points").
     primary: bool
-    #: Whether no eigenvalue is growth (the analyses' stability tolerance).
-    stable: bool
+    #: Whether no eigenvalue is growth (the analyses' stability tolerance); None when some
+    #: eigenvalue is too small beside the spectral radius to classify (the reason in
+    #: :attr:`stability_undetermined`).
+    stable: bool | None
     #: The largest real part (1/s).
     max_real: float
+    #: Why :attr:`stable` is None; None when the verdict is determined.
+    stability_undetermined: str | None = None
+    #: Whether the compression-only contact law is selected (a contact ``mode`` parameter
+    #: such as single_wheel's ``contact_mode`` set to ``"partial"``, docs/contact.md).
+    compression_only: bool = False
+    #: In partial contact: the compression-only law and part of an annulus separated at the
+    #: point; its linearization moves the contact boundary with the state.
+    partial_contact: bool = False
 
     @classmethod
     def _from_json(cls, j: Mapping[str, Any]) -> "OperatingPoint":
@@ -246,8 +256,11 @@ class OperatingPoint:
             compressive=bool(j["compressive"]),
             min_contact_compression=_opt(j["min_contact_compression"]),
             primary=bool(j["primary"]),
-            stable=bool(j["stable"]),
+            stable=None if j["stable"] is None else bool(j["stable"]),
             max_real=_num(j["max_real"]),
+            stability_undetermined=j["stability_undetermined"],
+            compression_only=bool(j["compression_only"]),
+            partial_contact=bool(j["partial_contact"]),
         )
 
 
@@ -621,7 +634,9 @@ class SimSummary:
     #: Half the peak-to-peak range of the signal over the final part of the run.
     signal_amplitude: float
     limit_cycle: LimitCycle | None
-    #: First time (s) the contact became tensile somewhere on the annulus, or None.
+    #: First time (s) part of a contact annulus left contact (the rim separated), or None.
+    #: Under the full-contact law the stress is tensile there; under the compression-only law
+    #: that part carries no stress.
     rim_separation: float | None
     #: Why the integration stopped early (a non-finite state), or None.
     stopped: str | None
@@ -647,6 +662,11 @@ class SimSummary:
     notes: list[str] = field(default_factory=list)
     #: Why :attr:`growth_rate` is undefined (nan), e.g. too few cycles to fit; None when defined.
     growth_rate_reason: str | None = None
+    #: First time (s) a contact patch separated completely (no point compressed, the forces
+    #: exactly zero), or None.
+    full_separation: float | None = None
+    #: Whether the run used the compression-only contact law (docs/contact.md).
+    compression_only: bool = False
 
     @classmethod
     def _from_json(cls, j: Mapping[str, Any]) -> "SimSummary":
@@ -680,6 +700,8 @@ class SimSummary:
             linearly_unstable=j["linearly_unstable"],
             notes=list(j["notes"]),
             growth_rate_reason=j.get("growth_rate_reason"),
+            full_separation=_opt(j["full_separation"]),
+            compression_only=bool(j["compression_only"]),
         )
 
 
