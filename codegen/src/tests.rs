@@ -1155,3 +1155,61 @@ fn component_only_model_emits_its_macro_and_no_model() {
         "{out}"
     );
 }
+
+#[test]
+fn included_constants_are_visible_unless_two_includes_differ() {
+    let comps = |nb: i64| {
+        let nb = proc_macro2::Literal::i64_unsuffixed(nb);
+        quote! {
+            component pub model A {
+                const N = 2;
+                params { /** Mass. */ m: "lb*s^2/in" = 1.0 (positive), }
+                dofs { /** Axial. */ x: translation }
+                eq x { mass m; }
+            }
+            component pub model B {
+                const N = #nb;
+                params { /** Mass. */ m: "lb*s^2/in" = 1.0 (positive), }
+                dofs { /** Axial. */ y: translation }
+                eq y { mass m; }
+            }
+        }
+    };
+    let composite = quote! {
+        pub model C {
+            name = "c";
+            include A;
+            include B;
+            check m * N < 10.0, "small";
+        }
+    };
+    let mut same = comps(2);
+    same.extend(composite.clone());
+    assert_eq!(errors(same), Vec::<String>::new());
+    let mut differ = comps(3);
+    differ.extend(composite);
+    let errs = errors(differ);
+    assert!(
+        errs.len() == 1
+            && errs[0]
+                .contains("`N` of the included components is ambiguous (`A` gives 2, `B` gives 3)"),
+        "{errs:?}"
+    );
+}
+
+#[test]
+fn a_failed_component_in_a_use_chain_expands_to_the_composite_stubs() {
+    // what `model!` gets from a failed component's macro in the middle or at the start of a
+    // chain: the `@ [..]` list of the macros before it and `use` lines it did not forward
+    for input in [
+        quote!(__failed_component @ [component pub model A { name = "a"; }] pub model C { name = "c"; }),
+        quote!(__failed_component use crate::b::b_component; use x::y; pub model C { name = "c"; }),
+    ] {
+        let out = crate::expand(input).to_string();
+        assert!(out.contains("struct C"), "{out}");
+        assert!(
+            !out.contains("compile_error"),
+            "reported where the component is: {out}"
+        );
+    }
+}

@@ -143,11 +143,14 @@ pub fn flatten(input: &Input, cx: &Ctxt) -> Option<ModelDecl> {
     // unless it declares the name itself; one that two includes give different values is
     // not visible
     let mut scope = consts.clone();
+    // (constant, which include gives it which value) of every visible one
+    let mut given: Vec<(String, String)> = Vec::new();
     let mut ambiguous: Vec<String> = Vec::new();
     for inc in &m.includes {
         if let Some(c) = component(input, &inc.component, "`include`", cx) {
             let (decl, fams, cc) = unrolled(c, &inc.overrides, cx);
             for (n, v) in cc {
+                given.push((n.clone(), format!("`{}` gives {v}", inc.component)));
                 match scope.iter().find(|(x, _)| *x == n) {
                     None => scope.push((n, v)),
                     Some(&(_, w)) if w != v && !consts.iter().any(|(x, _)| *x == n) => {
@@ -197,6 +200,23 @@ pub fn flatten(input: &Input, cx: &Ctxt) -> Option<ModelDecl> {
     }
     scope.retain(|(n, _)| !ambiguous.contains(n));
     let (m_flat, _) = unroll::unroll(m, scope, &outer, cx);
+    for r in referenced_names(&m_flat) {
+        let n = r.to_string();
+        if ambiguous.contains(&n) {
+            let by: Vec<&str> = given
+                .iter()
+                .filter(|(x, _)| *x == n)
+                .map(|(_, d)| d.as_str())
+                .collect();
+            cx.error_spanned_by(
+                r,
+                format!(
+                    "constant `{n}` of the included components is ambiguous ({}); declare `const {n} = ..;` in this model",
+                    by.join(", ")
+                ),
+            );
+        }
+    }
     if cx.has_errors() {
         return None;
     }
