@@ -1213,3 +1213,60 @@ fn a_failed_component_in_a_use_chain_expands_to_the_composite_stubs() {
         );
     }
 }
+
+#[test]
+fn ports_of_instances_connect_with_their_prefix() {
+    let ts = quote! {
+        component pub model Plate {
+            params { /** Mass. */ m: "lb*s^2/in" = 1.0 (positive), }
+            dofs { /** Axial. */ x: translation }
+            /// Load.
+            let F: "lb" = 0.0;
+            eq x { mass m; force F; }
+        }
+        component pub model Push {
+            ports { /** Axial. */ x_p: translation }
+            params { /** Gain. */ g: "lb/in" = 2.0 (positive), }
+            states { /** Level. */ q: "lb" }
+            /// Force.
+            let F_q: "lb" = q;
+            eq q { rate g * der(x_p) - q; }
+        }
+        pub model C {
+            name = "c";
+            include Plate;
+            instance a = Push;
+            instance b = Push;
+            own g;
+            connect a.x_p = x, b.x_p = x;
+            replace let F = a.F_q + b.F_q;
+        }
+    };
+    let input: ast::Input = syn::parse2(ts.clone()).unwrap();
+    let cx = Ctxt::new();
+    let flat = crate::compose::flatten(&input, &cx).unwrap();
+    let m = check::lower(&flat, &cx).unwrap();
+    cx.check().unwrap();
+    let states: Vec<String> = flat
+        .states
+        .iter()
+        .map(|s| ast::public_name(&s.name.to_string()))
+        .collect();
+    assert_eq!(states, ["a.q", "b.q"]);
+    assert_eq!((m.n2(), m.n1()), (1, 2));
+    let lets: Vec<String> = flat
+        .lets
+        .iter()
+        .map(|l| format!("{} = {}", l.name, l.expr.text()))
+        .collect();
+    assert!(lets.contains(&"F = a.F_q + b.F_q".to_string()), "{lets:?}");
+    // an unconnected port of an instance is named with its prefix
+    let text = ts.to_string().replacen(", b . x_p = x", "", 1);
+    let errs = errors(text.parse().unwrap());
+    assert!(
+        errs.len() == 1
+            && errs[0]
+                .contains("port `b.x_p` of `Push` is not connected; add `connect b.x_p = DOF;`"),
+        "{errs:?}"
+    );
+}
