@@ -346,7 +346,8 @@ fn skidding_wheel_has_no_operating_point_and_says_why() {
     // The model's declared hint, with the values of both sides over the scanned states.
     assert!(e.contains("the wheel skids"), "{e}");
     assert!(
-        e.contains("(T ≥ ") && e.contains(" > F_drag * R_r ≤ "),
+        e.contains("(T > F_drag * R_r at every balanced state: T ≥ ")
+            && e.contains(", F_drag * R_r ≤ "),
         "{e}"
     );
     assert!(!e.contains('\n'));
