@@ -28,7 +28,9 @@
 //! [`Engine::continue_from`]: Newton from a neighbouring grid point's state, accepted when it
 //! converges, the contact is compressive and no first-order state moved by more than
 //! [`CONTINUATION_JUMP`] × its nominal value (a larger jump means Newton left the branch, e.g.
-//! across a fold). [`Engine::others_near`] counts further roots cheaply (the map's rate scan).
+//! across a fold) unless it ended within that distance of its nominal value (the model's
+//! `init` at these parameters, e.g. a cavity pressure equal to P_net); states of nominal value 0
+//! are not checked. [`Engine::others_near`] counts further roots cheaply (the map's rate scan).
 
 use serde::Serialize;
 use squeal_runtime::eigen::{EigenWorkspace, C64};
@@ -226,8 +228,14 @@ impl<M: Model> Engine<M> {
         let n2 = M::N2;
         for k in 0..M::N1 {
             let i = 2 * n2 + k;
-            let z0 = self.nominal[i].abs().max(f64::MIN_POSITIVE);
-            if (p.state[i] - prev[i]).abs() > CONTINUATION_JUMP * z0 {
+            // A state whose nominal value is 0 (a fluid velocity) has no scale to measure a
+            // jump by, as it has no physical range (`z_range`). A root within the jump of the
+            // nominal value at these parameters is the branch the model declares (a cavity
+            // pressure `init = P_net` that follows P_net from one grid point to the next).
+            let z0 = self.nominal[i].abs();
+            let jumped = (p.state[i] - prev[i]).abs() > CONTINUATION_JUMP * z0;
+            let at_nominal = (p.state[i] - self.nominal[i]).abs() <= CONTINUATION_JUMP * z0;
+            if z0 > 0.0 && jumped && !at_nominal {
                 return None;
             }
             let (lo, hi) = z_range(self.nominal[i]);
