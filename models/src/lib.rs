@@ -1,5 +1,6 @@
 //! Brake configurations of squeal, written in the model DSL, and the registry the CLI uses to
 //! pick one by name.
+pub mod hydraulics;
 pub mod multi_stage;
 pub mod negative_damping;
 pub mod single_wheel;
