@@ -511,3 +511,112 @@ fn fluid_clamps_the_stator_and_stabilises_the_squeal_band_at_the_defaults() {
         }
     }
 }
+
+/// The passage losses from first principles (docs/hydraulics.md §2): the orifice equation
+/// Q = C_D A_0 √(2Δp/ρ) (A4), Darcy–Weisbach with the Blasius factor f = C_f / N_R^0.25 and
+/// N_R = V D/ν (A11–A13, the ν^0.25 of A14 restored), and Hagen–Poiseuille 32 ρν L V / D²
+/// (the laminar branch) — against the model's `dp_ring` at several velocities of either sign.
+#[test]
+fn passage_losses_are_orifice_darcy_blasius_and_poiseuille() {
+    let mut p = P::default();
+    set(&mut p, "d_or", 0.1);
+    let (rho, nu, d, l) = (p.rho_f, p.nu_f, p.D_L, p.L_L);
+    let a_l = std::f64::consts::PI * d * d / 4.0;
+    let a_0 = std::f64::consts::PI * p.d_or * p.d_or / 4.0;
+    let mut s = vec![0.0; Swh::N_STATE];
+    Swh::initial_state(&p, &mut s);
+    let iv = si::<Swh>("V[3]");
+    for v in [-120.0, -7.5, 0.3, 2.0, 45.0, 300.0] {
+        s[iv] = v;
+        let q = a_l * v;
+        let orifice = rho * q * q.abs() / (2.0 * (p.C_D * a_0).powi(2));
+        let n_r = v.abs() * d / nu;
+        let darcy = p.C_f / n_r.powf(0.25) * (l / d) * rho / 2.0 * v * v.abs();
+        let poiseuille = 32.0 * rho * nu * l * v / (d * d);
+        let model = output(&p, Regime::Nonlinear, &s, "dp_ring[3]");
+        let expected = orifice + darcy + poiseuille;
+        assert!(
+            (model - expected).abs() <= 1e-12 * expected.abs(),
+            "V = {v}: {model} vs {expected}"
+        );
+    }
+}
+
+/// Energy balance of the fluid (docs/hydraulics.md §5): with E = Σ ½ C_cav (p_i − P_net)² +
+/// Σ ½ ρ L_j A_j V_j², the rates of A1–A7 give dE/dt = −Σ (p_i − P_net) A_pist Ṡ'_i −
+/// Σ A_j V_j Δp_loss,j — the network terms cancel because the inlet is held at P_net — and the
+/// pistons' power Σ p_i A_pist Ṡ'_i is F_hyd ẋ_s + M_hyd φ̇_s (A8, A9, A10 in Eq. 5's frame),
+/// at random states (pressures, flows, plate velocities), random hydraulic parameters and uneven
+/// piston angles, in both regimes.
+#[test]
+fn fluid_energy_balance_holds_at_random_states() {
+    let mut rng = Rng(0x656e_6572_6779);
+    let n2 = Swh::N2;
+    let z = |name: &str| si::<Swh>(name) - 2 * n2; // index among the first-order rates
+    for case in 0..40 {
+        let p = random_hydraulics(&mut rng, case % 2 == 1);
+        let mut s = vec![0.0; Swh::N_STATE];
+        Swh::initial_state(&p, &mut s);
+        for x in s.iter_mut().take(2 * n2) {
+            *x = rng.range(-1e-3, 1e-3);
+        }
+        s[si::<Swh>("x_s_dot")] = rng.range(-3.0, 3.0);
+        s[si::<Swh>("phi_s_dot")] = rng.range(-0.3, 0.3);
+        for i in 1..=N_P {
+            s[si::<Swh>(&format!("p[{i}]"))] += rng.range(-50.0, 50.0);
+        }
+        let flows = ["V_01", "V[1]", "V[2]", "V[3]", "V[4]", "V[5]", "V_N0"];
+        for v in flows {
+            s[si::<Swh>(v)] = rng.range(-80.0, 80.0);
+        }
+        for regime in [Regime::Linearized, Regime::Nonlinear] {
+            let (mut f, mut r) = (vec![0.0; n2], vec![0.0; Swh::N1]);
+            Swh::forces(&p, regime, &s, &mut f, &mut r);
+            let o = |n: &str| output(&p, regime, &s, n);
+            let (c_cav, a_pist, p_net) = (o("C_cav"), o("A_pist"), p.P_net);
+            let (mut de, mut work, mut scale) = (0.0, 0.0, 0.0);
+            for i in 1..=N_P {
+                let name = format!("p[{i}]");
+                let dp = s[si::<Swh>(&name)] - p_net;
+                let t = dp * a_pist * o(&format!("Sdot_rel[{i}]"));
+                de += c_cav * dp * r[z(&name)];
+                work -= t;
+                scale += t.abs();
+            }
+            for (k, v) in flows.iter().enumerate() {
+                let inlet = k == 0 || k == flows.len() - 1;
+                let (a, l) = if inlet {
+                    (o("A_L0"), p.L_L0)
+                } else {
+                    (o("A_L"), p.L_L)
+                };
+                let loss = if k == 0 {
+                    o("dp_01")
+                } else if k == flows.len() - 1 {
+                    o("dp_N0")
+                } else {
+                    o(&format!("dp_ring[{k}]"))
+                };
+                let vel = s[si::<Swh>(v)];
+                de += p.rho_f * l * a * vel * r[z(v)];
+                work -= a * vel * loss;
+                scale += (a * vel * loss).abs() + (p.rho_f * l * a * vel * r[z(v)]).abs();
+            }
+            // the power the pistons deliver to the plate is F_hyd ẋ_s + M_hyd φ̇_s (A8 and A10
+            // in the same frame, the virtual work of Eq. 21's M_b)
+            let piston_power: f64 = (1..=N_P)
+                .map(|i| s[si::<Swh>(&format!("p[{i}]"))] * a_pist * o(&format!("Sdot_rel[{i}]")))
+                .sum();
+            let plate_power =
+                o("F_hyd") * s[si::<Swh>("x_s_dot")] + o("M_hyd") * s[si::<Swh>("phi_s_dot")];
+            assert!(
+                (piston_power - plate_power).abs() <= 1e-12 * o("F_hyd").abs() * 3.0,
+                "case {case}: {piston_power} vs {plate_power}"
+            );
+            assert!(
+                (de - work).abs() <= 1e-9 * scale,
+                "case {case} {regime:?}: dE/dt {de:e} vs {work:e} (scale {scale:e})"
+            );
+        }
+    }
+}
