@@ -106,14 +106,13 @@ pub struct CutMoments<D, const N: usize> {
     pub radial: [D; N],
 }
 
-/// The f64 table of [`Annulus::partial_table`]: the moments and their derivatives in the chord
-/// `h = a/|b|`.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct PartialTable<const N: usize> {
-    pub area: [f64; N],
-    pub radial: [f64; N],
-    pub d_area: [f64; N],
-    pub d_radial: [f64; N],
+/// The moments of the cut region ([`Annulus::cut_table`]) and, if asked for, their derivatives
+/// in the chord `h = a/|b|`.
+struct CutTable<D, const N: usize> {
+    area: [D; N],
+    radial: [D; N],
+    d_area: [D; N],
+    d_radial: [D; N],
 }
 
 /// Per-k constants of a table of length `N`.
@@ -337,10 +336,10 @@ impl Annulus {
     /// The moments of the cut region; requires [`Annulus::state`]`(a.re(), b.re()) == Partial`
     /// (elsewhere the result is meaningless: use [`Annulus::moments`]).
     ///
-    /// `f64` and first-order dual numbers (`Dual64`, gradients) take the fast path: the table in
-    /// f64 ([`Annulus::partial_table`]) and, for a dual, its derivative in the chord `h` in
-    /// closed form, lifted as `Y_k(h₀) + Y_k'(h₀)·(h − h₀)` — exact for first derivatives.
-    /// Types of higher derivative order run the same formulas in their own arithmetic.
+    /// `f64` and first-order dual numbers (`Dual64`, gradients) evaluate the table in f64 and,
+    /// for a dual, its derivative in the chord `h` in closed form ([`Annulus::cut_table`]),
+    /// lifted as `Y_k(h₀) + Y_k'(h₀)·(h − h₀)` — exact for first derivatives. Types of higher
+    /// derivative order run the same formulas in their own arithmetic.
     #[inline]
     pub fn partial_moments<D: DualNum<Primitive = f64> + Copy, const N: usize>(
         &self,
@@ -348,11 +347,11 @@ impl Annulus {
         b: D,
     ) -> ([D; N], [D; N]) {
         if D::NDERIV == 0 {
-            let t = self.partial_table::<N>(a.re(), b.re(), false);
+            let t = self.cut_table::<f64, N>(a.re(), b.re(), false);
             return (t.area.map(D::from), t.radial.map(D::from));
         }
         if D::NDERIV == 1 {
-            let t = self.partial_table::<N>(a.re(), b.re(), true);
+            let t = self.cut_table::<f64, N>(a.re(), b.re(), true);
             // the infinitesimal part of h = a/|b|
             let q = a / if b.re() < 0.0 { -b } else { b };
             let dh = q - D::from(q.re());
@@ -360,187 +359,141 @@ impl Annulus {
                 |v: [f64; N], d: [f64; N]| -> [D; N] { std::array::from_fn(|k| dh * d[k] + v[k]) };
             return (lift(t.area, t.d_area), lift(t.radial, t.d_radial));
         }
-        self.partial_moments_generic::<D, N>(a, b)
+        let t = self.cut_table::<D, N>(a, b, false);
+        (t.area, t.radial)
     }
 
-    /// The moments of the cut region in `D` arithmetic throughout (any derivative order).
-    #[inline]
-    fn partial_moments_generic<D: DualNum<Primitive = f64> + Copy, const N: usize>(
+    /// The moments of the cut region in `D` arithmetic (any derivative order) and, with `deriv`,
+    /// their derivatives in the chord `h = a/|b|` (zeros without). `h ≥ 0` subtracts the cap
+    /// (`c = h`), `h < 0` is the mirrored cap (`c = −h`).
+    #[inline(always)]
+    fn cut_table<D: DualNum<Primitive = f64> + Copy, const N: usize>(
         &self,
         a: D,
         b: D,
-    ) -> ([D; N], [D; N]) {
+        deriv: bool,
+    ) -> CutTable<D, N> {
         let neg_b = b.re() < 0.0;
         let h = chord(a, b);
         // the cap {y' > c} is the smaller side; `lower`: the compressed region is the cap itself
         let lower = h.re() < 0.0;
         let c = if lower { -h } else { h };
-        let (mut area, mut radial) = self.cap_moments::<D, N>(c);
+        let CutTable {
+            mut area,
+            mut radial,
+            d_area: mut da,
+            d_radial: mut dr,
+        } = self.cap_moments::<D, N>(c, deriv);
         // y = s·y' (s = sign b); on the cap side y' = −y'' for h < 0
         let odd_sign = if neg_b != lower { -1.0 } else { 1.0 };
         if lower {
-            for k in (1..N).step_by(2) {
-                area[k] *= odd_sign;
-                radial[k] *= odd_sign;
+            // Y_k = (−s)^k C_k(−h): dY_k/dh = −(−s)^k C_k'
+            for k in 0..N {
+                let sg = if k % 2 == 1 { odd_sign } else { 1.0 };
+                if k % 2 == 1 {
+                    area[k] *= sg;
+                    radial[k] *= sg;
+                }
+                da[k] *= -sg;
+                dr[k] *= -sg;
             }
         } else {
+            // Y_k = s^k (Y_k^full − C_k(h)): dY_k/dh = −s^k C_k'
             let (fy, fz) = self.full_moments::<N>();
             for k in 0..N {
                 if k % 2 == 0 {
                     area[k] = -area[k] + fy[k];
                     radial[k] = -radial[k] + fz[k];
+                    da[k] = -da[k];
+                    dr[k] = -dr[k];
                 } else {
                     // full odd moments vanish
                     area[k] *= -odd_sign;
                     radial[k] *= -odd_sign;
+                    da[k] *= -odd_sign;
+                    dr[k] *= -odd_sign;
                 }
             }
         }
-        (area, radial)
+        CutTable {
+            area,
+            radial,
+            d_area: da,
+            d_radial: dr,
+        }
     }
 
-    /// The table of the cut region in f64 at a partial-contact `(a, b)` — the same operations
-    /// as [`Annulus::partial_moments`] in `f64` arithmetic — and, with `deriv`, its derivative
-    /// in the chord `h = a/|b|` (zeros without).
+    /// Moments of the annulus cap `{y > c}`, `0 ≤ c < R_o`: the outer disk's cap minus, for
+    /// `c < R_i`, the inner disk's; with `deriv` also their derivatives in `c`.
     ///
-    /// The derivative of a cap moment in its distance `c` is minus the integral along the chord
+    /// The derivative of a cap moment in `c` is minus its integrand integrated along the chord
     /// (`|x| < w` at `y = c`, inside the annulus): `dCy_k/dc = −2 c^k (w_o − w_i)` and
-    /// `dCz_k/dc = −c^k ∫ √(x² + c²) dx = −c^k (R_o w_o − R_i w_i + c² L)` with
-    /// `L = ln((R_o + w_o)/(R_i + w_i))` when both circles are cut (`w_i = 0`, `R_i + w_i → c`
-    /// for the outer circle only). `h ≥ 0` subtracts the cap (`c = h`), `h < 0` is the mirrored
-    /// cap (`c = −h`).
+    /// `dCz_k/dc = −c^k ∫ √(x² + c²) dx = −c^k (R_o w_o − R_i w_i + c² L)`, with the logarithm of
+    /// E, `L = ln((R_o + w_o)/(R_i + w_i))` (`w_i = 0`, `R_i + w_i → c` for the outer circle
+    /// alone).
     #[inline(always)]
-    pub fn partial_table<const N: usize>(&self, a: f64, b: f64, deriv: bool) -> PartialTable<N> {
+    fn cap_moments<D: DualNum<Primitive = f64> + Copy, const N: usize>(
+        &self,
+        c: D,
+        deriv: bool,
+    ) -> CutTable<D, N> {
         let k = const { &consts::<N>() };
         let (ro, ri) = (self.r_out, self.r_in);
-        let neg_b = b < 0.0;
-        let h = a / b.abs();
-        let lower = h < 0.0;
-        let c = if lower { -h } else { h };
-        let inv_c = if c > 0.0 { 1.0 / c } else { c };
-        let (wo, to, mut cy) = disk_cap::<f64, N>(ro, c, inv_c);
+        let zero = D::from(0.0);
+        // 1/c, shared by t = w/c of both disks and the logarithm (unused when c = 0)
+        let inv_c = if c.re() > 0.0 { c.recip() } else { c };
+        let (wo, to, mut cy) = disk_cap::<D, N>(ro, c, inv_c);
+        // R_o Cy_k^o − R_i Cy_k^i
         let mut weighted = cy.map(|v| v * ro);
-        // E of the r-weighted moments, and for the derivative the chord integral of r:
-        // R_o w_o − R_i w_i + c² L (w_i = 0 when the inner circle is not cut)
-        let (e, chord_r, wi) = if c < ri {
-            let (wi, _, cyi) = disk_cap::<f64, N>(ri, c, inv_c);
+        // E, and for the derivative w_i and the chord integral R_o w_o − R_i w_i + c² L
+        let (e, wi, chord_r) = if c.re() < ri {
+            let (wi, _, cyi) = disk_cap::<D, N>(ri, c, inv_c);
             for j in 0..N {
                 cy[j] -= cyi[j];
                 weighted[j] -= cyi[j] * ri;
             }
-            let c2l = c * c * ((wo + ro) / (wi + ri)).ln();
             let rw = wo * ro - wi * ri;
-            (rw - c2l, rw + c2l, wi)
-        } else if c == 0.0 {
-            // only with r_in = 0: c² ln(·/c) → 0
-            (wo * ro, wo * ro, 0.0)
+            let c2l = c * c * ((wo + ro) / (wi + ri)).ln();
+            (rw - c2l, wi, rw + c2l)
+        } else if c.re() == 0.0 {
+            // only with r_in = 0: c² ln(·/c) → 0 (value and two derivatives)
+            (wo * ro, zero, wo * ro)
         } else {
-            let log = || c * c * ((wo + ro) * inv_c).ln();
+            let c2l = || c * c * ((wo + ro) * inv_c).ln();
             match to {
-                Some(t) if t < SMALL_CAP => {
+                Some(t) if t.re() < SMALL_CAP => {
                     let t2 = t * t;
                     let e = c * c * t2 * t * horner(&E_SERIES, t2);
-                    (e, if deriv { wo * ro + log() } else { 0.0 }, 0.0)
+                    (e, zero, if deriv { wo * ro + c2l() } else { zero })
                 }
                 _ => {
-                    let c2l = log();
-                    (wo * ro - c2l, wo * ro + c2l, 0.0)
+                    let c2l = c2l();
+                    (wo * ro - c2l, zero, wo * ro + c2l)
                 }
             }
         };
-        let mut cz = [0.0; N];
+        // Cz_k = [(k+2)(R_o Cy_k^o − R_i Cy_k^i) + c^{k+1} E]/(k+3)
+        let mut cz = [zero; N];
         let mut ce = c * e;
         for j in 0..N {
             cz[j] = weighted[j] * k.cz_cy[j] + ce * k.cz_e[j];
             ce *= c;
         }
-        // dC_k/dc, k < N
-        let (mut dcy, mut dcz) = ([0.0; N], [0.0; N]);
+        let (mut dcy, mut dcz) = ([zero; N], [zero; N]);
         if deriv {
-            let (mut ck, chord_y) = (1.0, -2.0 * (wo - wi));
+            let (chord_y, mut ck) = ((wo - wi) * -2.0, D::from(1.0));
             for j in 0..N {
                 dcy[j] = chord_y * ck;
                 dcz[j] = -chord_r * ck;
                 ck *= c;
             }
         }
-        // y = s·y' (s = sign b); on the cap side y' = −y'' for h < 0
-        let odd_sign = if neg_b != lower { -1.0 } else { 1.0 };
-        if lower {
-            // Y_k = (−s)^k C_k(−h): dY_k/dh = −(−s)^k C_k'
-            for j in 0..N {
-                let sg = if j % 2 == 1 { odd_sign } else { 1.0 };
-                cy[j] *= sg;
-                cz[j] *= sg;
-                dcy[j] *= -sg;
-                dcz[j] *= -sg;
-            }
-        } else {
-            // Y_k = s^k (Y_k^full − C_k(h)): dY_k/dh = −s^k C_k'
-            let (fy, fz) = self.full_moments::<N>();
-            for j in 0..N {
-                if j % 2 == 0 {
-                    cy[j] = -cy[j] + fy[j];
-                    cz[j] = -cz[j] + fz[j];
-                    dcy[j] = -dcy[j];
-                    dcz[j] = -dcz[j];
-                } else {
-                    cy[j] *= -odd_sign;
-                    cz[j] *= -odd_sign;
-                    dcy[j] *= -odd_sign;
-                    dcz[j] *= -odd_sign;
-                }
-            }
-        }
-        PartialTable {
+        CutTable {
             area: cy,
             radial: cz,
             d_area: dcy,
             d_radial: dcz,
         }
-    }
-
-    /// Moments of the annulus cap `{y > c}`, `0 ≤ c < R_o`: the outer disk's cap minus, for
-    /// `c < R_i`, the inner disk's.
-    #[inline(always)]
-    fn cap_moments<D: DualNum<Primitive = f64> + Copy, const N: usize>(
-        &self,
-        c: D,
-    ) -> ([D; N], [D; N]) {
-        let k = const { &consts::<N>() };
-        let (ro, ri) = (self.r_out, self.r_in);
-        // 1/c, shared by t = w/c of both disks and the logarithm (unused when c = 0)
-        let inv_c = if c.re() > 0.0 { c.recip() } else { c };
-        let (wo, to, mut cy) = disk_cap::<D, N>(ro, c, inv_c);
-        // R_o Cy_k^o − R_i Cy_k^i
-        let mut weighted = cy.map(|v| v * ro);
-        let e = if c.re() < ri {
-            let (wi, _, cyi) = disk_cap::<D, N>(ri, c, inv_c);
-            for j in 0..N {
-                cy[j] -= cyi[j];
-                weighted[j] -= cyi[j] * ri;
-            }
-            wo * ro - wi * ri - c * c * ((wo + ro) / (wi + ri)).ln()
-        } else if c.re() == 0.0 {
-            // only with r_in = 0: c² ln(·/c) → 0 (value and two derivatives)
-            wo * ro
-        } else {
-            match to {
-                Some(t) if t.re() < SMALL_CAP => {
-                    let t2 = t * t;
-                    c * c * t2 * t * horner(&E_SERIES, t2)
-                }
-                _ => wo * ro - c * c * ((wo + ro) * inv_c).ln(),
-            }
-        };
-        // Cz_k = [(k+2)(R_o Cy_k^o − R_i Cy_k^i) + c^{k+1} E]/(k+3)
-        let mut cz = [D::from(0.0); N];
-        let mut ce = c * e;
-        for j in 0..N {
-            cz[j] = weighted[j] * k.cz_cy[j] + ce * k.cz_e[j];
-            ce *= c;
-        }
-        (cy, cz)
     }
 }
 
@@ -619,12 +572,12 @@ mod tests {
         }
     }
 
-    /// The fast path (f64 table, lifted for first-order duals) against the same formulas in
-    /// `D` arithmetic: bit for bit in f64, values and derivatives to rounding with Dual64, over chords
-    /// cutting both circles, the outer one only, either side of the centre, both signs of b,
-    /// small caps (series) and an annulus reaching the centre.
+    /// The first-order fast path — the f64 table lifted with the closed-form chord derivatives
+    /// — against the same formulas in Dual64 arithmetic, over chords cutting both circles, the
+    /// outer one only, either side of the centre, both signs of b, small caps (series) and an
+    /// annulus reaching the centre.
     #[test]
-    fn fast_path_equals_the_generic_formulas() {
+    fn lifted_chord_derivatives_equal_the_dual_arithmetic() {
         use num_dual::Dual64;
         for ann in [Annulus::new(5.5, 9.5), Annulus::new(0.0, 2.0)] {
             for i in 0..400 {
@@ -633,12 +586,10 @@ mod tests {
                 let b: f64 = if i % 2 == 0 { 3e-4 } else { -3e-4 };
                 let a = eta * b.abs() * ann.r_out;
                 assert_eq!(ann.state(a, b), ContactState::Partial);
-                let (y, z) = ann.partial_moments::<f64, 7>(a, b);
-                let (yg, zg) = ann.partial_moments_generic::<f64, 7>(a, b);
-                assert_eq!((y, z), (yg, zg), "f64 at eta = {eta}");
                 let (ad, bd) = (Dual64::new(a, 0.7), Dual64::new(b, -1.3));
                 let (y, z) = ann.partial_moments::<Dual64, 7>(ad, bd);
-                let (yg, zg) = ann.partial_moments_generic::<Dual64, 7>(ad, bd);
+                let g = ann.cut_table::<Dual64, 7>(ad, bd, false);
+                let (yg, zg) = (g.area, g.radial);
                 for k in 0..7 {
                     for (u, v) in [(y[k], yg[k]), (z[k], zg[k])] {
                         // num-dual rounds some real parts differently (e.g. a division as a
