@@ -620,3 +620,74 @@ fn fluid_energy_balance_holds_at_random_states() {
         }
     }
 }
+
+/// The same hydraulics text on the multi-stage brake (models/src/multi_stage_hydraulic.rs): its
+/// operating point is multi_stage's with every cavity at P_net and no flow, and at any state the
+/// composite's forces are multi_stage's plus A9 − Eq. 15 on the pressure plate x[1] and A10 on
+/// phi[1], every other row unchanged.
+#[test]
+fn multi_stage_takes_the_same_hydraulics_on_its_pressure_plate() {
+    use squeal_models::{MultiStage, MultiStageHydraulic as Msh};
+    let mut rng = Rng(0x6d73_6879);
+    let n2 = MultiStage::N2;
+    assert_eq!((Msh::N2, Msh::N1), (n2, MultiStage::N1 + 13));
+    let mut p = <Msh as Model>::Params::default();
+    *p.get_mut("P_net").unwrap() = 250.0;
+    let mut sp = <MultiStage as Model>::Params::default();
+    for info in <MultiStage as Model>::Params::info() {
+        *sp.get_mut(info.name).unwrap() = p.get(info.name).unwrap();
+    }
+    let op = EquilibriumSolver::<Msh>::from_params(p.clone())
+        .unwrap()
+        .solve_nominal(&NewtonOptions::default())
+        .unwrap()
+        .state;
+    let op_ms = EquilibriumSolver::<MultiStage>::from_params(sp.clone())
+        .unwrap()
+        .solve_nominal(&NewtonOptions::default())
+        .unwrap()
+        .state;
+    for (k, x) in op_ms.iter().enumerate() {
+        assert!((op[k] - x).abs() <= 1e-8 * x.abs().max(1e-6), "state {k}");
+    }
+    for i in 1..=N_P {
+        assert!((op[si::<Msh>(&format!("p[{i}]"))] - 250.0).abs() <= 1e-9);
+    }
+    let mut out = vec![0.0; Msh::output_info().len()];
+    let o =
+        |out: &[f64], n: &str| out[Msh::output_info().iter().position(|x| x.name == n).unwrap()];
+    for _ in 0..5 {
+        let mut s = op.clone();
+        for i in 1..=N_P {
+            s[si::<Msh>(&format!("p[{i}]"))] += rng.range(-40.0, 40.0);
+        }
+        s[si::<Msh>("phi[1]_dot")] = rng.range(-0.1, 0.1);
+        let s_ms: Vec<f64> = s[..2 * n2 + MultiStage::N1].to_vec();
+        let (mut f, mut r) = (vec![0.0; n2], vec![0.0; Msh::N1]);
+        let (mut fm, mut rm) = (vec![0.0; n2], vec![0.0; MultiStage::N1]);
+        Msh::forces(&p, Regime::Nonlinear, &s, &mut f, &mut r);
+        MultiStage::forces(&sp, Regime::Nonlinear, &s_ms, &mut fm, &mut rm);
+        Msh::outputs(&p, Regime::Nonlinear, &s, &mut out);
+        let (ix, iphi) = (si::<Msh>("x[1]"), si::<Msh>("phi[1]"));
+        for k in 0..n2 {
+            let extra = if k == ix {
+                o(&out, "F_pist") - 250.0 * p.get("A_p").unwrap()
+            } else if k == iphi {
+                o(&out, "M_hyd")
+            } else {
+                0.0
+            };
+            assert!(
+                (f[k] - fm[k] - extra).abs() <= 1e-9 * fm[k].abs().max(1e3),
+                "row {k}: {} vs {} + {extra}",
+                f[k],
+                fm[k]
+            );
+        }
+        assert!(
+            o(&out, "M_hyd").abs() > 1.0,
+            "the perturbed pressures give a moment"
+        );
+        assert_eq!(r[0], rm[0], "omega_w");
+    }
+}

@@ -2,12 +2,14 @@
 //! pick one by name.
 pub mod hydraulics;
 pub mod multi_stage;
+pub mod multi_stage_hydraulic;
 pub mod negative_damping;
 pub mod single_wheel;
 pub mod single_wheel_hydraulic;
 pub mod wheel_pair;
 
 pub use multi_stage::MultiStage;
+pub use multi_stage_hydraulic::MultiStageHydraulic;
 pub use negative_damping::NegativeDamping;
 pub use single_wheel::SingleWheel;
 pub use single_wheel_hydraulic::SingleWheelHydraulic;
@@ -49,7 +51,8 @@ registry!(
     NegativeDamping,
     WheelPair,
     MultiStage,
-    SingleWheelHydraulic
+    SingleWheelHydraulic,
+    MultiStageHydraulic
 );
 
 /// The model used when none is named.
