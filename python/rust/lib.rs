@@ -241,9 +241,14 @@ impl PyStudy {
     fn new(
         py: Python<'_>,
         model: &str,
-        params: Vec<(String, f64)>,
+        params: Vec<(String, Bound<'_, PyAny>)>,
         params_file: Option<PathBuf>,
     ) -> PyResult<Self> {
+        let params = if MODELS.iter().any(|(n, _)| *n == model) {
+            overrides(py, model, params)?
+        } else {
+            Vec::new()
+        };
         match study::open(model, params_file.as_deref(), &params) {
             Some(Ok(inner)) => Ok(PyStudy { inner }),
             Some(Err(e)) => Err(errors::to_py(py, &e, model)),
@@ -307,7 +312,12 @@ impl PyStudy {
     }
 
     /// The same model with the overrides `params` applied on top of this one's parameters.
-    fn with_params(&self, py: Python<'_>, params: Vec<(String, f64)>) -> PyResult<Self> {
+    fn with_params(
+        &self,
+        py: Python<'_>,
+        params: Vec<(String, Bound<'_, PyAny>)>,
+    ) -> PyResult<Self> {
+        let params = overrides(py, self.inner.model(), params)?;
         match self.inner.with(&params) {
             Ok(inner) => Ok(PyStudy { inner }),
             Err(e) => Err(self.err(py, &e)),
@@ -547,6 +557,37 @@ impl PyStudy {
         }
         Ok(json_text(&j))
     }
+}
+
+/// Parameter overrides from Python as numbers: a value that is a number as it is, a string
+/// through the parameter's named values (`{"contact_mode": "partial"}`, as `--set
+/// contact_mode=partial`); anything else an `InputError` naming the parameter.
+fn overrides(
+    py: Python<'_>,
+    model: &str,
+    params: Vec<(String, Bound<'_, PyAny>)>,
+) -> PyResult<Vec<(String, f64)>> {
+    params
+        .into_iter()
+        .map(|(name, v)| {
+            let value = if let Ok(text) = v.extract::<String>() {
+                study::override_value(model, &name, &text).expect("a registered model")
+            } else if let Ok(x) = v.extract::<f64>() {
+                Ok(x)
+            } else {
+                let ty = v
+                    .get_type()
+                    .name()
+                    .map_or_else(|_| "?".to_string(), |n| n.to_string());
+                Err(format!(
+                    "params: `{name}`: expected a number or a named value, got {ty}"
+                ))
+            };
+            value
+                .map(|x| (name, x))
+                .map_err(|msg| errors::raise(py, "InputError", msg))
+        })
+        .collect()
 }
 
 /// Every model: `(name, one-line description)`.

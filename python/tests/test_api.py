@@ -124,6 +124,14 @@ def test_contact_laws_are_reported():
     assert q.compression_only is False and q.partial_contact is False
 
 
+def test_named_values_are_taken_by_name():
+    # as `--set contact_mode=partial` on the command line
+    by_name = squeal.Model("single_wheel", params={"contact_mode": "partial"})
+    assert by_name.params["contact_mode"].value == 1.0
+    assert squeal.Model().with_params(contact_mode="partial").params["contact_mode"].value == 1.0
+    assert squeal.Model(params={"P_net": "1500"}).params["P_net"].value == 1500.0
+
+
 def test_ensemble():
     e = squeal.Model("single_wheel", params={"P_net": 100}).ensemble(
         ("mu_brk", [0.3, 0.7]), t_end=0.01, dt=1e-5, threads=2
@@ -146,6 +154,10 @@ def test_ensemble():
         (lambda: squeal.Model().simulate(t_end=0.1, dt=1e-5, method="euler"), squeal.RequestError, r"euler"),
         (lambda: squeal.Model().simulate(t_end=0.01, dt=1e-5, outputs=["F_rdo"]), squeal.InputError, r"F_rdo.*did you mean `F_rod`"),
         (lambda: squeal.Model().map(x=("P_net", 1, 2, 2), y=("mu_brk", 0.1, 0.7, 2), threads=0), squeal.RequestError, r"threads"),
+        (lambda: squeal.Model(params={"contact_mode": "partal"}), squeal.InputError, r"params: `contact_mode` = \"partal\": .*full \(= 0\), partial \(= 1\)"),
+        (lambda: squeal.Model(params={"P_net": "lots"}), squeal.InputError, r"params: `P_net` = \"lots\": expected a number"),
+        (lambda: squeal.Model(params={"P_net": [1]}), squeal.InputError, r"params: `P_net`: expected a number or a named value, got list"),
+        (lambda: squeal.Model().with_params(contact_mode="half"), squeal.InputError, r"`contact_mode`"),
     ],
 )
 def test_errors_are_exceptions_with_the_cli_messages(call, exc, message):

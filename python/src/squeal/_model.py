@@ -75,12 +75,14 @@ def _axis(arg: Any, what: str) -> tuple:
     )
 
 
-def _pairs(params: Mapping[str, float] | None, what: str) -> list[tuple[str, float]]:
+def _pairs(params: Mapping[str, float | str] | None, what: str) -> list[tuple[str, Any]]:
+    """`params` as `(name, value)` pairs; a value is a number or, for a parameter with named
+    values, its name (``{"contact_mode": "partial"}``), checked by the native layer."""
     if params is None:
         return []
     if not isinstance(params, Mapping):
         raise TypeError(f"{what}: expected a mapping name -> value, got {type(params).__name__}")
-    return [(str(k), float(v)) for k, v in params.items()]
+    return [(str(k), v) for k, v in params.items()]
 
 
 def _count(v: Any, what: str) -> int | None:
@@ -97,7 +99,8 @@ class Model:
     ``Model(name, params=None, params_file=None)``: the model's embedded default parameters,
     then the TOML parameter file ``params_file`` (as ``squeal --params``), then the overrides
     ``params`` in order (as ``squeal --set name=value``), each in the parameter's own unit
-    (:attr:`params` lists them). Raises :class:`~squeal.InputError` for an unknown model or
+    (:attr:`params` lists them) — a number, or for a parameter with named values its name
+    (``params={"contact_mode": "partial"}``). Raises :class:`~squeal.InputError` for an unknown model or
     parameter, an unreadable file or values that violate the model's constraints.
 
     A model is immutable: :meth:`with_params` makes a changed copy. Every analysis runs in
@@ -112,7 +115,7 @@ class Model:
     def __init__(
         self,
         name: str = _squeal.DEFAULT_MODEL,
-        params: Mapping[str, float] | None = None,
+        params: Mapping[str, float | str] | None = None,
         params_file: str | os.PathLike[str] | None = None,
     ) -> None:
         self._study = _squeal.Study(
@@ -191,7 +194,7 @@ class Model:
         return None if a is None else Axis(a[0], np.array(a[1]))
 
     def with_params(
-        self, params: Mapping[str, float] | None = None, /, **overrides: float
+        self, params: Mapping[str, float | str] | None = None, /, **overrides: float | str
     ) -> "Model":
         """A copy with the overrides ``params`` (then ``overrides``) applied on top of this
         model's parameters: ``m.with_params(P_net=1500)``."""

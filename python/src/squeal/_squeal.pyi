@@ -27,7 +27,7 @@ class Study:
     """A model with a resolved, validated parameter set."""
 
     def __init__(
-        self, model: str, params: list[tuple[str, float]], params_file: Optional[str] = None
+        self, model: str, params: list[tuple[str, float | str]], params_file: Optional[str] = None
     ) -> None: ...
     @property
     def model(self) -> str: ...
@@ -35,7 +35,7 @@ class Study:
     def doc(self) -> str: ...
     def params(self) -> list[tuple[str, str, str, float, str, float]]:
         """``(name, unit, doc, default, constraint, value)`` per parameter."""
-    def with_params(self, params: list[tuple[str, float]]) -> Study: ...
+    def with_params(self, params: list[tuple[str, float | str]]) -> Study: ...
     def dofs(self) -> list[tuple[str, str, str, str]]:
         """``(name, unit, kind, doc)`` per DOF and first-order state."""
     def outputs(self) -> list[tuple[str, str, str]]:
