@@ -448,3 +448,168 @@ fn rk4_conserves_mechanical_energy_to_fourth_order_without_friction_damping_and_
     }
     assert!(errors[2] < 1e-6, "{errors:?}");
 }
+
+/// The fore-aft pair of multi-stage brakes sharing the centre lug (models/src/multi_stage_pair.rs).
+/// Its Jacobian is checked against finite differences with every registered model in
+/// tests/jacobian_fd.rs.
+mod pair {
+    use super::*;
+    use squeal_models::MultiStagePair;
+    use squeal_runtime::eigen::{eigenvalues, C64};
+    use squeal_runtime::jacobian::Workspace;
+    use squeal_runtime::linearize::state_matrix;
+
+    type PairParams = <MultiStagePair as Model>::Params;
+    type SingleParams = <MultiStage as Model>::Params;
+
+    const AT: [(&str, f64); 2] = [("P_net", 200.0), ("mu_brk", 0.4)];
+
+    fn pair_params() -> PairParams {
+        let mut p = PairParams::default();
+        for (k, v) in AT {
+            *p.get_mut(k).unwrap() = v;
+        }
+        p
+    }
+
+    /// Instance `inst` of `p` as a single-brake set, with the lug scaled by `lug` (m, C, K).
+    fn single_of(p: &PairParams, inst: &str, lug: f64) -> SingleParams {
+        let mut s = SingleParams::default();
+        for info in SingleParams::info() {
+            let v = p
+                .get(info.name)
+                .or_else(|| p.get(&format!("{inst}.{}", info.name)))
+                .expect("every multi_stage parameter is shared or per-instance");
+            *s.get_mut(info.name).unwrap() = v;
+        }
+        s.m_lug *= lug;
+        s.C_lug *= lug;
+        s.K_lug *= lug;
+        s
+    }
+
+    fn op<M: Model>(p: &M::Params) -> Vec<f64> {
+        EquilibriumSolver::<M>::from_params(p.clone())
+            .unwrap()
+            .solve_nominal(&NewtonOptions::default())
+            .unwrap_or_else(|e| panic!("{}: {e}", M::NAME))
+            .state
+    }
+
+    /// With identical brakes the pair's operating point is each brake's with half the lug (both
+    /// rod loads press on one lug, Eq. 28): every DOF of both instances, the lug and the wheel
+    /// speeds agree.
+    #[test]
+    fn operating_point_is_each_brakes_with_half_the_lug() {
+        let p = pair_params();
+        let pair = op::<MultiStagePair>(&p);
+        let single = op::<MultiStage>(&single_of(&p, "fore", 0.5));
+        let names: Vec<&str> = MultiStagePair::dofs().iter().map(|d| d.name).collect();
+        assert_eq!(
+            (MultiStagePair::N2, MultiStagePair::N1),
+            (2 * MultiStage::N2 - 1, 2)
+        );
+        for (i, d) in MultiStage::dofs().iter().enumerate() {
+            let want = single[if i < MultiStage::N2 {
+                i
+            } else {
+                2 * MultiStage::N2 + i - MultiStage::N2
+            }];
+            for inst in ["fore", "aft"] {
+                let name = if d.name == "y_lug" {
+                    "y_lug".to_string()
+                } else {
+                    format!("{inst}.{}", d.name)
+                };
+                let j = names.iter().position(|n| *n == name).unwrap();
+                let j = if j < MultiStagePair::N2 {
+                    j
+                } else {
+                    2 * MultiStagePair::N2 + j - MultiStagePair::N2
+                };
+                let got = pair[j];
+                assert!(
+                    (got - want).abs() <= 1e-9 * want.abs().max(1e-6),
+                    "{name}: pair {got:e}, single brake {want:e}"
+                );
+            }
+        }
+    }
+
+    /// Eigenvalues (im > 0) of the single brake `s`.
+    fn single_spectrum(s: SingleParams) -> Vec<C64> {
+        let o = op::<MultiStage>(&s);
+        let mut ws = Workspace::<MultiStage>::new(s).unwrap();
+        let a = state_matrix(&mut ws, &o).unwrap();
+        let mut e = eigenvalues(&a, MultiStage::N_STATE).unwrap();
+        e.retain(|z| z.im > 0.0);
+        e
+    }
+
+    fn nearest(z: C64, set: &[C64]) -> f64 {
+        set.iter()
+            .map(|w| (w - z).norm() / z.norm())
+            .fold(f64::INFINITY, f64::min)
+    }
+
+    /// The pair's spectrum splits into the in-phase family — θ_s in phase, rod loads adding on
+    /// the lug: the single brake with half the lug (m_lug/2, C_lug/2, K_lug/2) — and the
+    /// out-of-phase family — θ_s 180° apart, rod loads cancelling, lug at rest: the single brake
+    /// with a rigid lug (K_lug = 10¹², its own lug mode left out). With identical brakes the
+    /// swap symmetry makes this exact: every eigenvalue of the pair is one of the two. At
+    /// 200 psi, μ_brk 0.4 both families squeal: out of phase at ≈ 179 Hz (+60.7 1/s), in phase
+    /// at ≈ 165 Hz (+9.6 1/s; the compliant lug lowers it). (The families are told apart by
+    /// eigenvalue here, not by `squeal modes`' eigenvector labels: see docs/multi_stage.md §12.)
+    #[test]
+    fn spectrum_splits_into_in_phase_and_out_of_phase_families() {
+        let p = pair_params();
+        let half = single_spectrum(single_of(&p, "fore", 0.5));
+        let mut rigid_lug = single_of(&p, "fore", 1.0);
+        rigid_lug.K_lug = 1e12;
+        let lug_rad_s = (rigid_lug.K_lug / rigid_lug.m_lug).sqrt();
+        let rigid: Vec<C64> = single_spectrum(rigid_lug)
+            .into_iter()
+            .filter(|z| z.im < 0.1 * lug_rad_s)
+            .collect();
+        let o = op::<MultiStagePair>(&p);
+        let mut ws = Workspace::<MultiStagePair>::new(p.clone()).unwrap();
+        let a = state_matrix(&mut ws, &o).unwrap();
+        let mut pair = eigenvalues(&a, MultiStagePair::N_STATE).unwrap();
+        pair.retain(|z| z.im > 0.0);
+        assert_eq!(pair.len(), half.len() + rigid.len(), "{pair:?}");
+        let (mut n_in, mut n_out) = (0, 0);
+        let mut unstable = Vec::new();
+        for z in &pair {
+            let (d_in, d_out) = (nearest(*z, &half), nearest(*z, &rigid));
+            assert!(
+                d_in.min(d_out) <= 1e-5,
+                "{z}: {d_in:e} from the half-lug brake, {d_out:e} from the rigid-lug brake"
+            );
+            // a mode of both families at once (a mode without lug motion whose two copies
+            // coincide) counts for neither
+            if d_in.max(d_out) <= 1e-5 {
+                continue;
+            }
+            let in_phase = d_in <= 1e-5;
+            if in_phase {
+                n_in += 1;
+            } else {
+                n_out += 1;
+            }
+            if z.re > 0.0 {
+                unstable.push((z.im / (2.0 * std::f64::consts::PI), in_phase));
+            }
+        }
+        assert!(
+            n_in >= 8 && n_out >= 8,
+            "{n_in} in-phase, {n_out} out-of-phase"
+        );
+        unstable.sort_by(|a, b| a.0.total_cmp(&b.0));
+        assert_eq!(unstable.len(), 2, "{unstable:?}");
+        assert!(unstable[0].1 && !unstable[1].1, "{unstable:?}");
+        assert!(
+            (150.0..175.0).contains(&unstable[0].0) && (175.0..190.0).contains(&unstable[1].0),
+            "{unstable:?}"
+        );
+    }
+}

@@ -3,6 +3,7 @@
 pub mod hydraulics;
 pub mod multi_stage;
 pub mod multi_stage_hydraulic;
+pub mod multi_stage_pair;
 pub mod negative_damping;
 pub mod single_wheel;
 pub mod single_wheel_hydraulic;
@@ -10,6 +11,7 @@ pub mod wheel_pair;
 
 pub use multi_stage::MultiStage;
 pub use multi_stage_hydraulic::MultiStageHydraulic;
+pub use multi_stage_pair::MultiStagePair;
 pub use negative_damping::NegativeDamping;
 pub use single_wheel::SingleWheel;
 pub use single_wheel_hydraulic::SingleWheelHydraulic;
@@ -52,7 +54,8 @@ registry!(
     WheelPair,
     MultiStage,
     SingleWheelHydraulic,
-    MultiStageHydraulic
+    MultiStageHydraulic,
+    MultiStagePair
 );
 
 /// The model used when none is named.
