@@ -414,15 +414,12 @@ fn rk4_conserves_mechanical_energy_to_fourth_order_without_friction_damping_and_
         s0[i] = scale * rng.range(-1.0, 1.0);
         s0[n + i] = 1e3 * scale * rng.range(-1.0, 1.0);
     }
-    let n_el = (1..)
-        .take_while(|i| {
-            MultiStage::dofs()
-                .iter()
-                .any(|d| d.name == format!("x[{i}]"))
-        })
-        .count();
-    for i in 1..=n_el {
-        s0[dof(&format!("x[{i}]"))] += -2e-3 * (i as f64 - 1.0);
+    // the stack's axial DOFs x[1], x[2], … are the first of the state
+    for (i, d) in MultiStage::dofs().iter().enumerate() {
+        if d.name.starts_with("x[") {
+            assert_eq!(d.name, format!("x[{}]", i + 1));
+            s0[i] += -2e-3 * i as f64;
+        }
     }
     let e0 = mechanical_energy(&p, &m, &k, &s0);
     let duration = 2e-3;

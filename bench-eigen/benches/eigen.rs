@@ -33,10 +33,13 @@ fn bench(c: &mut Criterion) {
 
     // the three solvers agree on the least stable eigenvalue
     let mut eig = EigenWorkspace::new(n);
-    let top = |v: &mut dyn Iterator<Item = (f64, f64)>| {
-        v.max_by(|x, y| x.0.total_cmp(&y.0)).unwrap()
-    };
-    let r = top(&mut eig.eigenvalues(&a, n).unwrap().iter().map(|z| (z.re, z.im.abs())));
+    let top =
+        |v: &mut dyn Iterator<Item = (f64, f64)>| v.max_by(|x, y| x.0.total_cmp(&y.0)).unwrap();
+    let r = top(&mut eig
+        .eigenvalues(&a, n)
+        .unwrap()
+        .iter()
+        .map(|z| (z.re, z.im.abs())));
     let na = top(&mut nalgebra::DMatrix::from_row_slice(n, n, &a)
         .complex_eigenvalues()
         .iter()
