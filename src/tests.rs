@@ -745,7 +745,8 @@ fn divergence_is_named_not_the_plot_or_a_temporary() {
     ]);
     assert_eq!(code, 1, "{e}");
     assert!(
-        e.starts_with("integration stopped: state became non-finite at t = ")
+        e.starts_with("integration stopped: ")
+            && e.contains(" became non-finite at t = ")
             && e.contains("(step ")
             && e.contains("likely cause: the time step exceeds RK4's stability limit"),
         "{e}"

@@ -556,7 +556,7 @@ mod pair {
     /// swap symmetry makes this exact: every eigenvalue of the pair is one of the two. At
     /// 200 psi, μ_brk 0.4 both families squeal: out of phase at ≈ 179 Hz (+60.7 1/s), in phase
     /// at ≈ 165 Hz (+9.6 1/s; the compliant lug lowers it). (The families are told apart by
-    /// eigenvalue here, not by `squeal modes`' eigenvector labels: see docs/multi_stage.md §12.)
+    /// eigenvalue here; the eigenvector labels are the next test's.)
     #[test]
     fn spectrum_splits_into_in_phase_and_out_of_phase_families() {
         let p = pair_params();
@@ -608,5 +608,32 @@ mod pair {
             (150.0..175.0).contains(&unstable[0].0) && (175.0..190.0).contains(&unstable[1].0),
             "{unstable:?}"
         );
+    }
+
+    /// The families `squeal modes` prints come from the eigenvectors: at 200 psi, μ_brk 0.4 the
+    /// two unstable modes are labelled as their eigenvalues place them (the ≈ 165 Hz mode in
+    /// phase, the ≈ 179 Hz mode 180° out of phase with equal θ_s amplitudes). With inverse
+    /// iteration shifted by 1e-10·‖A‖∞ (≈ the mode spacing here) both came out "in-phase".
+    #[test]
+    fn mode_shapes_label_the_families_as_the_eigenvalues_do() {
+        use squeal_analysis::{Family, Study};
+        let sets = Study::<MultiStagePair>::new(pair_params())
+            .unwrap()
+            .modes()
+            .unwrap();
+        let mut unstable: Vec<_> = sets[0]
+            .modes
+            .iter()
+            .filter(|m| m.eigen.re > 0.0 && m.eigen.im > 0.0)
+            .collect();
+        unstable.sort_by(|a, b| a.eigen.freq_hz.total_cmp(&b.eigen.freq_hz));
+        assert_eq!(unstable.len(), 2);
+        let fam = |m: &squeal_analysis::Mode| m.family.clone().expect("a pair model's mode family");
+        let (low, high) = (fam(unstable[0]), fam(unstable[1]));
+        assert_eq!(low.family, Family::InPhase, "{low:?}");
+        assert_eq!(high.family, Family::OutOfPhase, "{high:?}");
+        assert!((high.phase_deg.abs() - 180.0).abs() < 1.0, "{high:?}");
+        let [a, b] = high.phase_amplitude;
+        assert!((a - b).abs() <= 1e-3 * a.max(b), "{high:?}");
     }
 }

@@ -36,9 +36,10 @@
 //!
 //! # Non-finite states
 //! When the state blows up (RK4 with a too-long step, or a diverging model), the integration
-//! stops at the first non-finite state component; every row written so far stays valid, the
-//! summary describes the record up to the last finite state and says where it stopped
-//! ([`SimSummary::stopped`]).
+//! stops at the first non-finite state component — or at the first recorded column (an output
+//! such as a contact force) that overflows while the state is still finite; every row written
+//! so far stays valid, the summary describes the record up to the last finite sample and says
+//! where it stopped and which quantity ([`SimSummary::stopped`]).
 
 pub mod columns;
 pub mod ensemble;

@@ -113,6 +113,11 @@ pub(crate) struct Recorder<'a, M: Model> {
     /// First time a contact patch separated completely.
     pub separated: Option<f64>,
     pub rows: u64,
+    /// Column names, for [`Self::overflow`].
+    pub names: Vec<String>,
+    /// A recorded column that became non-finite while the state was still finite (an output
+    /// overflowing one step before the state does): where, as a sentence; the record stops.
+    pub overflow: Option<(u64, String)>,
     pub error: Option<Error>,
     pub progress: &'a dyn Progress,
     pub reported: u64,
@@ -183,6 +188,19 @@ impl<M: Model> Recorder<'_, M> {
                     Col::Output(j) => self.outs[j],
                     Col::Deriv(i) => self.deriv[i],
                 };
+            }
+        }
+        if want_row || want_plot {
+            if let Some(c) = self.row.iter().position(|v| !v.is_finite()) {
+                self.overflow = Some((
+                    k,
+                    format!(
+                        "`{}` became non-finite at t = {t} s (step {k}) while the state was \
+                         finite: {} = {}",
+                        self.names[c], self.names[c], self.row[c]
+                    ),
+                ));
+                return ControlFlow::Break(());
             }
         }
         if want_row {

@@ -195,6 +195,8 @@ pub fn simulate<M: Model>(
         rim: None,
         separated: None,
         rows: 0,
+        names: cols.iter().map(|c| c.1.clone()).collect(),
+        overflow: None,
         error: None,
         progress,
         reported: 0,
@@ -278,21 +280,22 @@ pub fn simulate<M: Model>(
     if let Some(e) = rec.error.take() {
         return Err(e);
     }
-    let (steps, stopped) = match result {
-        Ok((steps, _)) => (steps, None),
-        Err(e @ IntegrateError::NonFinite { step, .. }) => (
-            step,
-            Some(format!(
-                "integration stopped: {e}; the record ends at the last finite state{}",
-                if step_too_long {
-                    "; likely cause: the time step exceeds RK4's stability limit for the \
-                     stiffest mode (see the step-size warnings)"
-                } else {
-                    ""
-                }
-            )),
-        ),
-        Err(e) => return Err(Error::analysis(format!("{}: {e}", M::NAME))),
+    let likely = if step_too_long {
+        "; likely cause: the time step exceeds RK4's stability limit for the stiffest mode \
+         (see the step-size warnings)"
+    } else {
+        ""
+    };
+    let stop = |what: String| {
+        format!("integration stopped: {what}; the record ends at the last finite state{likely}")
+    };
+    let (steps, stopped) = match (result, rec.overflow.take()) {
+        (_, Some((step, what))) => (step, Some(stop(what))),
+        (Ok((steps, _)), None) => (steps, None),
+        (Err(e @ IntegrateError::NonFinite { step, .. }), None) => {
+            (step, Some(stop(e.to_string())))
+        }
+        (Err(e), None) => return Err(Error::analysis(format!("{}: {e}", M::NAME))),
     };
     rec.sink.finish()?;
     let peaks = rec.tracker.take().map(|t| t.into_peaks());

@@ -15,8 +15,11 @@ fn norm_inf(a: &[f64], n: usize) -> f64 {
 pub const VECTOR_TOL: f64 = 1e-8;
 
 /// An eigenvector of the row-major `n × n` matrix `a` for the (computed) eigenvalue `lambda`,
-/// by inverse iteration with complex LU (nalgebra) on `A − σ I`, σ = λ + δ, δ = 1e-10·‖A‖∞
-/// (an exact shift would make the matrix singular). Normalized to unit ∞-norm with the largest
+/// by inverse iteration with complex LU (nalgebra) on `A − σ I`, σ = λ + δ, δ = 1e-14·‖A‖∞
+/// (an exact shift would make the matrix singular), then 1e-10·‖A‖∞ and 1e-7·‖A‖∞ if that fails.
+/// The first offset must be small: in a stiff model (‖A‖∞ ≈ 10¹² for `multi_stage_pair`) an
+/// offset of 1e-10·‖A‖∞ is as large as the distance between neighbouring squeal-band
+/// eigenvalues, and three iterations returned a mixture of two modes. Normalized to unit ∞-norm with the largest
 /// component real positive. Returns the vector and its relative residual
 /// `‖A v − λ v‖∞ / (‖A‖∞ ‖v‖∞)`, an error if the residual exceeds `tol`.
 pub fn eigenvector(
@@ -38,8 +41,8 @@ pub fn eigenvector(
     let anorm = norm_inf(a, n).max(f64::MIN_POSITIVE);
     let am = DMatrix::<C64>::from_fn(n, n, |i, j| C64::new(a[i * n + j], 0.0));
     let mut best: Option<(DVector<C64>, f64)> = None;
-    // Two shift offsets: if the first is (numerically) singular or gives a poor vector, retry.
-    for delta in [1e-10, 1e-7] {
+    // Shift offsets: if one is (numerically) singular or gives a poor vector, retry.
+    for delta in [1e-14, 1e-10, 1e-7] {
         let sigma = lambda + C64::new(delta * anorm, delta * anorm * 0.5);
         let shifted = DMatrix::<C64>::from_fn(n, n, |i, j| {
             if i == j {
