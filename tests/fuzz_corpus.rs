@@ -57,3 +57,23 @@ fn cli_values_corpus_replays() {
     }
     assert!(failed.is_empty(), "fail the cli_values harness: {failed:?}");
 }
+
+/// `.ci/run`'s fuzz smoke run builds fuzz/ with `--locked`: its lock file must follow the
+/// workspace crates' dependencies (fuzz/ is its own workspace, so `cargo test` never updates it).
+/// The fix, when this fails: `cargo fetch --manifest-path fuzz/Cargo.toml`.
+#[test]
+fn fuzz_lock_file_is_current() {
+    let manifest = Path::new(env!("CARGO_MANIFEST_DIR")).join("fuzz/Cargo.toml");
+    let o = std::process::Command::new(env!("CARGO"))
+        .args(["metadata", "--locked", "--format-version", "1"])
+        .arg("--manifest-path")
+        .arg(&manifest)
+        .stdout(std::process::Stdio::null())
+        .output()
+        .expect("run cargo metadata");
+    assert!(
+        o.status.success(),
+        "fuzz/Cargo.lock is out of date (run `cargo fetch --manifest-path fuzz/Cargo.toml`): {}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+}
