@@ -4,6 +4,7 @@ interruption and the GIL."""
 from __future__ import annotations
 
 import _thread
+import signal
 import threading
 import time
 
@@ -209,7 +210,17 @@ def _slow_map(m):
     return m.map(x=("P_net", 100, 3000, 80), y=("mu_brk", 0.1, 0.7, 80), count="full", threads=1)
 
 
-def test_ctrl_c_interrupts_a_running_analysis():
+@pytest.fixture
+def sigint_raises_keyboard_interrupt():
+    """Python's own SIGINT handler for the test's duration. A process started in the background
+    by a non-interactive shell (as CI may start it) inherits SIGINT ignored; Python then installs
+    no handler and `_thread.interrupt_main` does nothing, so the test would not test Ctrl-C."""
+    before = signal.signal(signal.SIGINT, signal.default_int_handler)
+    yield
+    signal.signal(signal.SIGINT, before)
+
+
+def test_ctrl_c_interrupts_a_running_analysis(sigint_raises_keyboard_interrupt):
     m = squeal.Model("single_wheel")
     timer = threading.Timer(0.2, _thread.interrupt_main)
     t0 = time.perf_counter()
