@@ -113,6 +113,32 @@ pub fn exp_d<D: DualNum<Primitive = f64> + Copy>(u: D) -> D {
     lift(u, e, || (e, e, e))
 }
 
+/// `a^e` for `a ≥ 0`. Where `4e` is an integer of magnitude ≤ 64 (the turbulent loss's 1.75 and
+/// its derivatives' 0.75, −0.25, −1.25; every half-integer) it is `a^⌊e⌋` by repeated
+/// multiplication times `√a`, `a^¼ = √√a` or both — two correctly rounded square roots and a
+/// few products, a few units in the last place from `powf` and several times cheaper; any other
+/// `e` goes through `powf`. The exponent is a constant of the model text, so after inlining the
+/// choice is made at compile time.
+#[inline(always)]
+fn abs_pow(a: f64, e: f64) -> f64 {
+    let k4 = 4.0 * e;
+    if k4 != k4.round() || k4.abs() > 64.0 {
+        return a.powf(e);
+    }
+    let k4 = k4 as i32;
+    let (q, rem) = (k4.div_euclid(4), k4.rem_euclid(4));
+    let whole = a.powi(q);
+    match rem {
+        0 => whole,
+        1 => whole * a.sqrt().sqrt(),
+        2 => whole * a.sqrt(),
+        _ => {
+            let s = a.sqrt();
+            whole * (s * s.sqrt())
+        }
+    }
+}
+
 /// The signed power `sgn(u)·|u|^p` of a dual number (`p > 1`: e.g. the turbulent line loss
 /// `Δp ∝ V^1.75` with its sign). First derivative `p|x|^(p−1)`, exactly 0 at `x = 0`; second
 /// `p(p−1)·sgn(x)|x|^(p−2)` and third `p(p−1)(p−2)|x|^(p−3)`, which at exactly `x = 0` are 0
@@ -128,8 +154,8 @@ pub fn sgnpow_d<D: DualNum<Primitive = f64> + Copy>(u: D, p: f64) -> D {
     let ax = x.abs();
     let sg = if x < 0.0 { -1.0 } else { 1.0 };
     // |x|^(p − k), 0 at x = 0 (also where it diverges, see above)
-    let pw = |k: f64| if ax == 0.0 { 0.0 } else { ax.powf(p - k) };
-    lift(u, sg * ax.powf(p), || {
+    let pw = |k: f64| if ax == 0.0 { 0.0 } else { abs_pow(ax, p - k) };
+    lift(u, sg * abs_pow(ax, p), || {
         (
             p * pw(1.0),
             p * (p - 1.0) * sg * pw(2.0),
@@ -251,6 +277,42 @@ mod tests {
                     "{name}'' (dual2) at {x}"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn quarter_integer_powers_match_powf() {
+        // the square-root path (4e integer) and the powf path (others), over 12 decades
+        let quarters = [1.75, 0.75, -0.25, -1.25, 1.5, 2.5, 3.0, 1.25];
+        for &e in quarters.iter().chain(&[2.0 / 3.0, 1.3]) {
+            for &l in &samples(-6.0, 6.0, 500, 11) {
+                let a = 10f64.powf(l);
+                let (got, want) = (abs_pow(a, e), a.powf(e));
+                assert!(
+                    (got - want).abs() <= 4e-15 * want,
+                    "{a}^{e}: {got} against powf's {want}"
+                );
+            }
+            assert_eq!(abs_pow(0.0, e.abs()), 0.0, "0^{e}");
+        }
+    }
+
+    #[test]
+    fn signed_power_value_and_derivatives() {
+        for &p in &[1.75, 1.5, 2.2] {
+            for &x in &samples(-3.0, 3.0, 200, 13) {
+                let d = sgnpow_d(Dual64::new(x, 1.0), p);
+                let h = sgnpow_d(HyperDual64::new(x, 1.0, 1.0, 0.0), p);
+                let (ax, sg) = (x.abs(), x.signum());
+                let close = |a: f64, b: f64| (a - b).abs() <= 1e-14 * (1.0 + b.abs());
+                assert!(close(sgnpow_d(x, p), sg * ax.powf(p)), "sgnpow({x}, {p})");
+                assert!(close(d.eps, p * ax.powf(p - 1.0)), "sgnpow'({x}, {p})");
+                let f2 = p * (p - 1.0) * sg * ax.powf(p - 2.0);
+                assert!(close(h.eps1eps2, f2), "sgnpow''({x}, {p})");
+            }
+            // at 0: value and slope exactly 0 (the linearisation sees no loss there)
+            let d = sgnpow_d(Dual64::new(0.0, 1.0), p);
+            assert_eq!((d.re, d.eps), (0.0, 0.0));
         }
     }
 }
