@@ -740,7 +740,11 @@ fn state_name<M: Model>(i: usize) -> String {
 
 /// Starting guesses for [`EquilibriumSolver::find_all`]: the nominal state first, then for each
 /// first-order state k and each of `count` values evenly spaced in `ranges[k] = (lo, hi)`, the
-/// nominal state with `z_k` replaced by that value.
+/// nominal state with `z_k` replaced by that value. A start equal to the one before it is left
+/// out: [`EquilibriumSolver::find_all`] would repeat the same Newton runs from it against the
+/// same known roots (deflated or not) and find nothing new. A range of width 0 (a first-order
+/// state whose nominal value is 0, as a fluid velocity: `START_RANGE × 0`) so gives one start at
+/// most, not `count` copies of the nominal state.
 pub fn first_order_starts<M: Model>(
     nominal: &[f64],
     ranges: &[(f64, f64)],
@@ -756,7 +760,9 @@ pub fn first_order_starts<M: Model>(
             };
             let mut s = nominal.to_vec();
             s[2 * M::N2 + k] = lo + t * (hi - lo);
-            out.push(s);
+            if out.last() != Some(&s) {
+                out.push(s);
+            }
         }
     }
     out

@@ -88,6 +88,20 @@ fn deflation_finds_the_second_root_from_a_single_start() {
 }
 
 #[test]
+fn repeated_starts_are_left_out() {
+    let s = EquilibriumSolver::<TwoRoot>::from_params(TwoRootParams::default()).unwrap();
+    let nominal = s.nominal_state();
+    // a range of width 0 at the nominal value: the nominal start only
+    let z = nominal[nominal.len() - 1];
+    let starts = first_order_starts::<TwoRoot>(&nominal, &[(z, z)], 7);
+    assert_eq!(starts, vec![nominal.clone()]);
+    // a range of width 0 elsewhere: one start there
+    let starts = first_order_starts::<TwoRoot>(&nominal, &[(z + 1.0, z + 1.0)], 7);
+    assert_eq!(starts.len(), 2);
+    assert_eq!(starts[1][nominal.len() - 1], z + 1.0);
+}
+
+#[test]
 fn multi_start_without_deflation_finds_both_roots() {
     let p = TwoRootParams::default();
     let exact = TwoRoot::exact_points(&p);
