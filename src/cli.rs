@@ -270,7 +270,9 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "DOF=SIZE", conflicts_with_all = ["mode_amplitude", "from_state"])]
     pub perturb: Option<String>,
     /// Start from the operating point plus the most unstable mode shape, scaled so its largest
-    /// displacement component is A (in or rad) [default start: 1e-6]
+    /// displacement component is A (in or rad), or less where that would move a first-order
+    /// state by more than 1 % of its nominal value (a fluid mode; a warning says so)
+    /// [default start: 1e-6]
     #[arg(
         long,
         allow_hyphen_values = true,

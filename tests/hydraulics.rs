@@ -9,7 +9,10 @@ use std::ops::ControlFlow;
 use std::path::Path;
 
 use squeal_analysis::modes::ModeSet;
-use squeal_analysis::simulate::{simulate, NullSink, SimRequest, Start};
+use squeal_analysis::simulate::{
+    initial_state, primary_operating_point, simulate, NullSink, SimRequest, Start,
+    MODE_START_STATE_FRACTION,
+};
 use squeal_analysis::state_names::state_names;
 use squeal_analysis::{Silent, Study};
 use squeal_models::{SingleWheel, SingleWheelHydraulic as Swh};
@@ -690,4 +693,47 @@ fn multi_stage_takes_the_same_hydraulics_on_its_pressure_plate() {
         );
         assert_eq!(r[0], rm[0], "omega_w");
     }
+}
+
+/// At the defaults the least stable mode is a fluid mode of the ring (pressures alternating
+/// from piston to piston) with almost no displacement: scaled by its largest displacement, the
+/// default mode start put 4e13 psi into the cavities and RK4 failed at the second step. The
+/// start is now bounded by the cavities' nominal pressure, says so, and the default run works.
+#[test]
+fn default_mode_start_of_a_fluid_mode_is_bounded_and_runs() {
+    let p = P::default();
+    let op = primary_operating_point::<Swh>(&p).unwrap();
+    let mut warnings = Vec::new();
+    let (s, _) = initial_state::<Swh>(&p, &Start::ModeAmplitude(1e-6), &mut warnings).unwrap();
+    let names = state_names::<Swh>();
+    let p_net = p.get("P_net").unwrap();
+    let mut largest: f64 = 0.0;
+    for (i, n) in names.iter().enumerate() {
+        if n.starts_with("p[") {
+            largest = largest.max((s[i] - op[i]).abs() / p_net);
+        }
+    }
+    assert!(
+        largest > 0.5 * MODE_START_STATE_FRACTION
+            && largest <= MODE_START_STATE_FRACTION * (1.0 + 1e-12),
+        "largest cavity pressure move {largest} of P_net"
+    );
+    let w: Vec<String> = warnings.iter().map(|m| m.to_string()).collect();
+    assert!(
+        w.iter().any(|m| m.contains("mode_amplitude `1e-6`")
+            && m.contains("scaled by")
+            && m.contains("`p[")),
+        "{w:?}"
+    );
+    let req = SimRequest::new(0.05, 1e-5);
+    let sim = simulate::<Swh>(&p, &req, &mut NullSink, &Silent, false).unwrap();
+    assert!(sim.summary.stopped.is_none(), "{:?}", sim.summary.stopped);
+    // a squeal-mode start of single_wheel is not touched (its wheel speed moves 2e-8 of nominal)
+    let mut w1 = Vec::new();
+    let ps = <SingleWheel as Model>::Params::default();
+    initial_state::<SingleWheel>(&ps, &Start::ModeAmplitude(1e-2), &mut w1).unwrap();
+    assert!(
+        w1.iter().all(|m| !m.to_string().contains("scaled by")),
+        "{w1:?}"
+    );
 }

@@ -63,5 +63,6 @@ pub use result::{
 pub use run::{simulate, DT_WARN_FRACTION, RK4_STIFF_LIMIT};
 pub use signal::{analyse_signal, auto_fit_window, SignalSettings};
 pub use start::{
-    linearize, linearize_primary, mode_perturbation, primary_operating_point, Linearization,
+    initial_state, linearize, linearize_primary, mode_perturbation, primary_operating_point,
+    Linearization, MODE_START_STATE_FRACTION,
 };

@@ -9,9 +9,10 @@ use squeal_runtime::{Model, Regime};
 use crate::error::{Error, Message, Ref, Result};
 use crate::msg;
 use crate::operating_point::Engine;
+use crate::ser::number_text;
 use crate::simulate::request::Start;
 use crate::stability::{is_unstable, least_stable, spectral_radius};
-use crate::state_names::state_index;
+use crate::state_names::{state_components, state_index};
 
 /// The operating point and its linearization that a run starts from.
 #[derive(Debug, Clone)]
@@ -103,6 +104,58 @@ pub fn mode_perturbation<M: Model>(a: &[f64], lambda: C64, amplitude: f64) -> Re
     Ok(d)
 }
 
+/// Largest move of a first-order state in a mode start, relative to its nominal value
+/// (`Model::initial_state`; states of nominal value 0, such as fluid velocities, have no scale
+/// and follow the others).
+pub const MODE_START_STATE_FRACTION: f64 = 0.01;
+
+/// Scale the mode start `d` down, keeping its shape, where it would move a first-order state of
+/// nonzero nominal value by more than [`MODE_START_STATE_FRACTION`] of that value. A mode's
+/// scale comes from its largest displacement ([`mode_perturbation`]); a mode of the first-order
+/// states that barely moves the structure (a fluid mode of a hydraulic ring: pressures
+/// alternating from piston to piston) would otherwise start with pressures of 10¹³ psi. Returns
+/// the warning when it scaled.
+fn bound_mode_start<M: Model>(d: &mut [f64], nominal: &[f64], amplitude: f64) -> Option<Message> {
+    let first = 2 * M::N2;
+    let (i, factor) = (first..M::N_STATE)
+        .filter(|&i| nominal[i] != 0.0 && d[i] != 0.0)
+        .map(|i| (i, MODE_START_STATE_FRACTION * nominal[i].abs() / d[i].abs()))
+        .min_by(|a, b| a.1.total_cmp(&b.1))?;
+    if factor >= 1.0 {
+        return None;
+    }
+    let moved = d[i].abs();
+    for x in d.iter_mut() {
+        *x *= factor;
+    }
+    let comps = state_components::<M>();
+    let (name, unit) = &comps[i];
+    let disp = (0..M::N2)
+        .max_by(|&a, &b| d[a].abs().total_cmp(&d[b].abs()))
+        .map(|k| {
+            format!(
+                "; its largest displacement is now `{}` = {:.3e} {}",
+                comps[k].0,
+                d[k].abs(),
+                comps[k].1
+            )
+        })
+        .unwrap_or_default();
+    Some(msg![
+        Ref::ModeAmplitude,
+        format!(
+            " `{}`: the mode would move `{name}` by {:.3e} {unit} from its nominal {} {unit}; \
+             scaled by {:.3e} so that no first-order state moves more than {} % of its nominal \
+             value{disp} (--perturb or --from-state start elsewhere)",
+            number_text(amplitude),
+            moved,
+            number_text(nominal[i]),
+            factor,
+            MODE_START_STATE_FRACTION * 100.0,
+        )
+    ])
+}
+
 /// The origin of a [`Start`]'s state names in messages.
 fn origin(start: &Start) -> Message {
     match start {
@@ -169,7 +222,12 @@ pub fn initial_state<M: Model>(
         }
         Start::ModeAmplitude(a) => {
             let l = lin.as_ref().expect("linearization exists for this start");
-            let d = mode_perturbation::<M>(&l.a, l.lambda, *a)?;
+            let mut d = mode_perturbation::<M>(&l.a, l.lambda, *a)?;
+            let mut nominal = vec![0.0; M::N_STATE];
+            M::initial_state(p, &mut nominal);
+            if let Some(w) = bound_mode_start::<M>(&mut d, &nominal, *a) {
+                warnings.push(w);
+            }
             for (x, dx) in s.iter_mut().zip(&d) {
                 *x += dx;
             }
