@@ -252,9 +252,11 @@ pub struct SimulateArgs {
     #[arg(long, allow_hyphen_values = true, value_name = "SECONDS", default_value_t = DEFAULT_T_END)]
     pub t_end: f64,
     /// Fixed RK4 time step (s); with --method dopri the output sample interval. A warning is
-    /// printed when it exceeds 1/20 of the period of the highest natural frequency
-    #[arg(long, allow_hyphen_values = true, value_name = "SECONDS", default_value_t = DEFAULT_DT)]
-    pub dt: f64,
+    /// printed when it exceeds 1/20 of the period of the highest natural frequency [default:
+    /// 1e-5; for RK4 on a model too stiff for it, the largest step of the 1-2-5 series within
+    /// 0.8 of RK4's stability bound at the initial state, with a note]
+    #[arg(long, allow_hyphen_values = true, value_name = "SECONDS")]
+    pub dt: Option<f64>,
     /// Integrator: rk4 (fixed step, the paper's method) or dopri (adaptive Dormand–Prince 5(4)
     /// reference, tolerances --rtol/--atol)
     #[arg(long, value_name = "METHOD", default_value = "rk4", value_parser = ["rk4", "dopri"])]
@@ -319,7 +321,7 @@ impl Default for SimulateArgs {
         SimulateArgs {
             common: GlobalArgs::default(),
             t_end: DEFAULT_T_END,
-            dt: DEFAULT_DT,
+            dt: None,
             method: "rk4".to_string(),
             rtol: 1e-9,
             atol: 1e-13,
@@ -418,7 +420,7 @@ mod tests {
     fn subcommand_flags() {
         match parse(&["simulate", "--t-end", "2", "--dt", "5e-6", "--json"]).command {
             Some(Command::Simulate(s)) => {
-                assert_eq!((s.t_end, s.dt, s.json), (2.0, 5e-6, true));
+                assert_eq!((s.t_end, s.dt, s.json), (2.0, Some(5e-6), true));
             }
             other => panic!("{other:?}"),
         }

@@ -739,6 +739,9 @@ fn divergence_is_named_not_the_plot_or_a_temporary() {
         "K_rod=1e12",
         "--t-end",
         "0.05",
+        // given: without --dt the run takes a step RK4 is stable with (and does not diverge)
+        "--dt",
+        "1e-5",
         "-q",
         "--out",
         out.to_str().unwrap(),

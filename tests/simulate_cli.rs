@@ -353,3 +353,41 @@ fn ensemble_over_pressure() {
     }
     std::fs::remove_dir_all(&root).unwrap();
 }
+
+/// Without --dt, a model too stiff for the default 1e-5 s (multi_stage's tube modes,
+/// |λ|max ≈ 1.8e6 1/s) runs at the stable 1e-6 s and says so; a --dt given is kept, and the
+/// default single_wheel run keeps 1e-5 s without a note.
+#[test]
+fn default_step_of_a_stiff_model_is_stable_and_named() {
+    let root = scratch("stiff_step");
+    let run = |name: &str, extra: &[&str]| {
+        let out = root.join(name);
+        let mut args = vec!["simulate", "--t-end", "0.002", "--json"];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--out", out.to_str().unwrap()]);
+        squeal!(&args)
+    };
+    let o = run("auto", &["--model", "multi_stage"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let err = text(&o.stderr);
+    assert!(
+        err.contains("note: --dt not given: 0.000001 s instead of the default 0.00001 s"),
+        "{err}"
+    );
+    let j: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(j["grid"]["dt"], 1e-6);
+    assert!(j["stopped"].is_null());
+
+    let o = run("given", &["--model", "multi_stage", "--dt", "5e-7"]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(!text(&o.stderr).contains("--dt not given"));
+    let j: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(j["grid"]["dt"], 5e-7);
+
+    let o = run("plain", &[]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    assert!(!text(&o.stderr).contains("--dt not given"));
+    let j: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(j["grid"]["dt"], 1e-5);
+    std::fs::remove_dir_all(&root).unwrap();
+}

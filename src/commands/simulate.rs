@@ -6,11 +6,13 @@ use std::path::{Path, PathBuf};
 
 use serde_json::{json, Value};
 use squeal_analysis::simulate::columns::signal;
-use squeal_analysis::simulate::default_columns;
+use squeal_analysis::simulate::{
+    default_columns, stable_rk4_step, RK4_STIFF_LIMIT, STABLE_STEP_SAFETY,
+};
 use squeal_analysis::{Method, Ref, SimRequest, Start, MAX_GRID_POINTS};
 use squeal_runtime::Model;
 
-use crate::cli::{GlobalArgs, SimulateArgs};
+use crate::cli::{GlobalArgs, SimulateArgs, DEFAULT_DT};
 use crate::commands::{finish, open, out_dir, plot_both, stamp, unit_of, write_out};
 use crate::csv::CsvSink;
 use crate::error::{CliError, Names};
@@ -79,7 +81,7 @@ pub fn request(args: &SimulateArgs) -> Result<SimRequest, CliError> {
             Some((a, b))
         }
     };
-    let mut req = SimRequest::new(args.t_end, args.dt);
+    let mut req = SimRequest::new(args.t_end, args.dt.unwrap_or(DEFAULT_DT));
     req.method = method;
     req.every = args.every;
     req.fit_window = fit_window;
@@ -87,6 +89,33 @@ pub fn request(args: &SimulateArgs) -> Result<SimRequest, CliError> {
     req.start = start(args)?;
     req.check()?;
     Ok(req)
+}
+
+/// Without `--dt`, an RK4 run of a model too stiff for [`DEFAULT_DT`] at its initial state takes
+/// [`stable_rk4_step`]'s step instead, and says so on stderr: the default must run (multi_stage's
+/// tube modes need 1e-6 s), and a step the user gave is never changed.
+fn stable_default_step<M: Model>(
+    global: &GlobalArgs,
+    args: &SimulateArgs,
+    req: &mut SimRequest,
+) -> Result<(), CliError> {
+    if args.dt.is_some() || req.method != Method::Rk4 {
+        return Ok(());
+    }
+    let study = open::<M>(global)?;
+    if let Some((dt, rho)) = stable_rk4_step::<M>(study.params(), &req.start, req.dt) {
+        if dt < req.dt {
+            eprintln!(
+                "note: --dt not given: {dt} s instead of the default {} s, which RK4 is unstable \
+                 with here (|λ|max = {rho:.4e} 1/s at the initial state; the step is within \
+                 {STABLE_STEP_SAFETY} of RK4's bound {RK4_STIFF_LIMIT}/|λ|max); give --dt to choose",
+                req.dt
+            );
+            req.dt = dt;
+            req.check()?;
+        }
+    }
+    Ok(())
 }
 
 /// The grid stamp of a run: `t_end`, `dt`, `method` (and tolerances of DOPRI).
@@ -106,7 +135,8 @@ pub fn run<M: Model>(
     args: &SimulateArgs,
     out: &mut dyn Write,
 ) -> Result<PathBuf, CliError> {
-    let req = request(args)?;
+    let mut req = request(args)?;
+    stable_default_step::<M>(global, args, &mut req)?;
     if let Some(e) = &args.ensemble {
         let range = parse_range("--ensemble", e)?;
         if range.count > MAX_GRID_POINTS {

@@ -60,7 +60,7 @@ pub use result::{
     Ensemble, EnsembleMember, LimitCycleInfo, Series, SimSummary, Simulation, SpectrumData,
     MIN_OSCILLATION_CYCLES,
 };
-pub use run::{simulate, DT_WARN_FRACTION, RK4_STIFF_LIMIT};
+pub use run::{simulate, stable_rk4_step, DT_WARN_FRACTION, RK4_STIFF_LIMIT, STABLE_STEP_SAFETY};
 pub use signal::{analyse_signal, auto_fit_window, SignalSettings};
 pub use start::{
     initial_state, linearize, linearize_primary, mode_perturbation, primary_operating_point,

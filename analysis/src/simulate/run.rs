@@ -30,6 +30,50 @@ pub const RK4_STIFF_LIMIT: f64 = 2.5;
 /// spectral radius by this factor; otherwise the stiffness is the model's own.
 pub const REGULARIZED_STIFFNESS_RATIO: f64 = 1.5;
 
+/// Fraction of RK4's stability bound [`RK4_STIFF_LIMIT`]`/ρ` that [`stable_rk4_step`] takes.
+pub const STABLE_STEP_SAFETY: f64 = 0.8;
+
+/// A fixed RK4 step for a run from `start` when the caller has none of its own: `dt_max` where
+/// RK4 is stable with it at the initial state, otherwise the largest step of the 1-2-5 series at
+/// or below [`STABLE_STEP_SAFETY`]` × `[`RK4_STIFF_LIMIT`]` / ρ`, ρ the larger spectral radius of
+/// the Jacobians of the nonlinear and the linearized equations at the initial state (a stiff
+/// structure such as multi_stage's 284 kHz tube modes needs 1e-6 s where single_wheel runs at
+/// 1e-5 s). Returns the step and ρ; `None` when the initial state or its Jacobian cannot be
+/// formed (the run itself then reports why).
+pub fn stable_rk4_step<M: Model>(
+    p: &M::Params,
+    start: &crate::simulate::Start,
+    dt_max: f64,
+) -> Option<(f64, f64)> {
+    let mut ignored = Vec::new();
+    let (state, lin) = initial_state::<M>(p, start, &mut ignored).ok()?;
+    let rho_nl = nonlinear_spectral_radius::<M>(p, &state)?;
+    let rho = lin.map_or(rho_nl, |l| rho_nl.max(l.rho));
+    if !(rho.is_finite() && rho > 0.0) || dt_max * rho <= RK4_STIFF_LIMIT {
+        return Some((dt_max, rho));
+    }
+    Some((floor_125(STABLE_STEP_SAFETY * RK4_STIFF_LIMIT / rho), rho))
+}
+
+/// The largest of 1, 2, 5 × 10^k at or below `x` (> 0).
+fn floor_125(x: f64) -> f64 {
+    let e = 10f64.powi(x.log10().floor() as i32);
+    let m = x / e;
+    let n = if m >= 5.0 {
+        5.0
+    } else if m >= 2.0 {
+        2.0
+    } else {
+        1.0
+    };
+    // x just below a power of ten can round its mantissa up to 10
+    if m >= 10.0 {
+        10.0 * e
+    } else {
+        n * e
+    }
+}
+
 /// The step-size warnings of an RK4 run from `state` (module docs of [`crate::simulate`]).
 fn step_warnings<M: Model>(
     p: &M::Params,
@@ -347,4 +391,28 @@ pub fn simulate<M: Model>(
         start: req.start.clone(),
         initial_state: state_names::<M>().into_iter().zip(s0).collect(),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::floor_125;
+
+    #[test]
+    fn steps_of_the_1_2_5_series() {
+        for (x, want) in [
+            (1.12e-6, 1e-6),
+            (2.0e-6, 2e-6),
+            (4.99e-5, 2e-5),
+            (5.0e-5, 5e-5),
+            (9.99e-4, 5e-4),
+            (1.0, 1.0),
+        ] {
+            let got = floor_125(x);
+            assert!(
+                (got - want).abs() <= 1e-12 * want,
+                "{x}: {got} against {want}"
+            );
+            assert!(got <= x * (1.0 + 1e-12));
+        }
+    }
 }
