@@ -389,13 +389,15 @@ impl Annulus {
         if lower {
             // Y_k = (−s)^k C_k(−h): dY_k/dh = −(−s)^k C_k'
             for k in 0..N {
-                let sg = if k % 2 == 1 { odd_sign } else { 1.0 };
                 if k % 2 == 1 {
-                    area[k] *= sg;
-                    radial[k] *= sg;
+                    area[k] *= odd_sign;
+                    radial[k] *= odd_sign;
+                    da[k] *= -odd_sign;
+                    dr[k] *= -odd_sign;
+                } else {
+                    da[k] = -da[k];
+                    dr[k] = -dr[k];
                 }
-                da[k] *= -sg;
-                dr[k] *= -sg;
             }
         } else {
             // Y_k = s^k (Y_k^full − C_k(h)): dY_k/dh = −s^k C_k'

@@ -20,11 +20,12 @@ pub fn named_values(v: &[(String, f64)]) -> Value {
 /// `max_real`, `eigenvalues` (re, im, freq_hz, damping_ratio), `outputs`, `primary`,
 /// `compressive`, `min_contact_compression`, `compression_only`, `partial_contact`.
 pub fn operating_point_json(p: &OperatingPoint) -> Value {
+    let v = verdict(&p.eigenvalues);
     json!({
         "state": named_values(&p.state),
         "residual": finite_or_null(p.residual),
-        "stable": verdict(&p.eigenvalues).stable(),
-        "stability_undetermined": verdict(&p.eigenvalues).reason(),
+        "stable": v.stable(),
+        "stability_undetermined": v.reason(),
         "max_real": finite_or_null(least_stable(&p.eigenvalues).map_or(f64::NAN, |i| p.eigenvalues[i].re)),
         "eigenvalues": serde_json::to_value(&p.eigenvalues).expect("eigenvalues serialize"),
         "outputs": named_values(&p.outputs),

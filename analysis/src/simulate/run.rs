@@ -58,20 +58,18 @@ pub fn stable_rk4_step<M: Model>(
 /// The largest of 1, 2, 5 × 10^k at or below `x` (> 0).
 fn floor_125(x: f64) -> f64 {
     let e = 10f64.powi(x.log10().floor() as i32);
+    // the mantissa; x just below a power of ten can round it up to 10
     let m = x / e;
-    let n = if m >= 5.0 {
+    let n = if m >= 10.0 {
+        10.0
+    } else if m >= 5.0 {
         5.0
     } else if m >= 2.0 {
         2.0
     } else {
         1.0
     };
-    // x just below a power of ten can round its mantissa up to 10
-    if m >= 10.0 {
-        10.0 * e
-    } else {
-        n * e
-    }
+    n * e
 }
 
 /// The step-size warnings of an RK4 run from `state` (module docs of [`crate::simulate`]).

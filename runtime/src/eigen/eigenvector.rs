@@ -19,8 +19,8 @@ pub const VECTOR_TOL: f64 = 1e-8;
 /// (an exact shift would make the matrix singular), then 1e-10·‖A‖∞ and 1e-7·‖A‖∞ if that fails.
 /// The first offset must be small: in a stiff model (‖A‖∞ ≈ 10¹² for `multi_stage_pair`) an
 /// offset of 1e-10·‖A‖∞ is as large as the distance between neighbouring squeal-band
-/// eigenvalues, and three iterations returned a mixture of two modes. Normalized to unit ∞-norm with the largest
-/// component real positive. Returns the vector and its relative residual
+/// eigenvalues, and three iterations returned a mixture of two modes. Normalized to unit ∞-norm
+/// with the largest component real positive. Returns the vector and its relative residual
 /// `‖A v − λ v‖∞ / (‖A‖∞ ‖v‖∞)`, an error if the residual exceeds `tol`.
 pub fn eigenvector(
     a: &[f64],
