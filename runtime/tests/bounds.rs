@@ -24,8 +24,9 @@ fn random_matrix(rng: &mut Rng, n: usize) -> Vec<f64> {
     (0..n * n).map(|_| rng.range(-1.0, 1.0)).collect()
 }
 
-/// Francis QR: with a bound of k iterations without a deflation, a matrix that needs more stops
-/// with NoConvergence naming what it found, the iterations and the bound.
+/// Francis QR: with a bound of k iterations without a deflation (and the fallback off), a matrix
+/// that needs more stops with NoConvergence naming what it found, the iterations and the bound.
+/// The fallback's own bound: runtime/tests/eigen.rs `fallback_takes_over_where_francis_qr_stops`.
 #[test]
 fn francis_qr_stops_at_its_iteration_bound() {
     let mut rng = Rng(11);
@@ -37,7 +38,9 @@ fn francis_qr_stops_at_its_iteration_bound() {
         .expect("converges within the default bound");
     let needed = ws.iterations();
     assert!(needed > n / 2, "{needed} iterations");
-    let mut ws = EigenWorkspace::new(n).with_max_iterations(1);
+    let mut ws = EigenWorkspace::new(n)
+        .with_max_iterations(1)
+        .with_fallback(false);
     let e = ws.eigenvalues(&a, n).unwrap_err();
     match e {
         EigenError::NoConvergence {
@@ -45,9 +48,10 @@ fn francis_qr_stops_at_its_iteration_bound() {
             found,
             iterations,
             limit,
+            fallback,
             ..
         } => {
-            assert_eq!((en, limit), (n, 1));
+            assert_eq!((en, limit, fallback), (n, 1, None));
             assert!(found < n && iterations < needed, "{e:?}");
         }
         ref other => panic!("{other:?}"),
@@ -59,7 +63,8 @@ fn francis_qr_stops_at_its_iteration_bound() {
             && msg.contains("did not deflate within 1 iterations"),
         "{msg}"
     );
-    // A bound of 0 stops at the first block that needs an iteration.
+    // A bound of 0 stops at the first block that needs an iteration; the fallback, whose bound
+    // would be 0 too, does not run.
     let e = EigenWorkspace::new(n)
         .with_max_iterations(0)
         .eigenvalues(&a, n)
@@ -70,6 +75,7 @@ fn francis_qr_stops_at_its_iteration_bound() {
             EigenError::NoConvergence {
                 iterations: 0,
                 limit: 0,
+                fallback: None,
                 ..
             }
         ),

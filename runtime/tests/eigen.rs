@@ -358,3 +358,120 @@ fn cyclic_permutations_need_exceptional_shifts_and_converge() {
         }
     }
 }
+
+/// A row-major matrix stored as `n N` then `row col value` lines (`#` comments) under
+/// runtime/tests/data/.
+fn data_matrix(file: &str) -> (Vec<f64>, usize) {
+    let path = format!("{}/tests/data/{file}", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let (mut a, mut n) = (Vec::new(), 0);
+    for line in text.lines().filter(|l| !l.starts_with('#')) {
+        let f: Vec<&str> = line.split_whitespace().collect();
+        if f[0] == "n" {
+            n = f[1].parse().unwrap();
+            a = vec![0.0; n * n];
+        } else {
+            let (i, j): (usize, usize) = (f[0].parse().unwrap(), f[1].parse().unwrap());
+            a[i * n + j] = f[2].parse().unwrap();
+        }
+    }
+    (a, n)
+}
+
+/// The state matrix of `multi_stage_pair` at the map point where EISPACK's shift strategy did
+/// not converge within 60 iterations on one block: LAPACK `dlahqr`'s converges within 30
+/// without the fallback, to the spectrum nalgebra's Schur decomposition gives for the balanced
+/// matrix (unbalanced, nalgebra's is off by 4e-3 at −85.7 + 19001i), with the trace preserved.
+#[test]
+fn close_pairs_of_a_two_brake_state_matrix_converge() {
+    let (a, n) = data_matrix("multi_stage_pair_318psi.txt");
+    assert_eq!(n, 160);
+    let mut ws = EigenWorkspace::new(n)
+        .with_max_iterations(30)
+        .with_fallback(false);
+    let ev = ws.eigenvalues(&a, n).expect("converges").to_vec();
+    assert_eq!(ev.len(), n);
+    let mut ws = EigenWorkspace::new(n);
+    let ev_default = ws.eigenvalues(&a, n).unwrap().to_vec();
+    assert!(!ws.fell_back());
+    assert_eq!(ev, ev_default, "the bound does not change the result");
+    let rho = ev.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    let mut b = a.clone();
+    balance(&mut b, n, &mut vec![0.0; n]);
+    let d = spectrum_distance(&ev, &nalgebra_eigs(&b, n));
+    assert!(d <= 1e-12 * rho, "distance to nalgebra {d:e}, ρ = {rho:e}");
+    let trace: f64 = (0..n).map(|i| a[i * n + i]).sum();
+    let sum: C64 = ev.iter().sum();
+    assert!(
+        (sum.re - trace).abs() <= 1e-12 * n as f64 * rho && sum.im.abs() <= 1e-12 * rho,
+        "Σλ = {sum}, trace {trace:e}"
+    );
+}
+
+/// Where the Francis iteration stops at its bound, nalgebra's Schur decomposition of the
+/// balanced matrix takes over (the unbalanced solve of the same matrix needs more than 60
+/// iterations on one block); without the fallback, or when it fails too, the error says what
+/// each tried.
+#[test]
+fn fallback_takes_over_where_francis_qr_stops() {
+    let (a, n) = data_matrix("multi_stage_pair_318psi.txt");
+    let reference = EigenWorkspace::new(n).eigenvalues(&a, n).unwrap().to_vec();
+    let rho = reference.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    let mut ws = EigenWorkspace::new(n).with_max_iterations(60);
+    let ev = ws.eigenvalues_unbalanced(&a, n).expect("fallback").to_vec();
+    assert!(ws.fell_back());
+    let d = spectrum_distance(&ev, &reference);
+    assert!(d <= 1e-8 * rho, "fallback vs Francis QR: {d:e}");
+    // conjugate pairs adjacent, the positive imaginary part first, as from the Francis path
+    let mut k = 0;
+    while k < n {
+        if ev[k].im != 0.0 {
+            assert!(
+                ev[k].im > 0.0 && ev[k + 1] == ev[k].conj(),
+                "{k}: {:?}",
+                &ev[k..k + 2]
+            );
+            k += 2;
+        } else {
+            k += 1;
+        }
+    }
+    let e = EigenWorkspace::new(n)
+        .with_max_iterations(60)
+        .with_fallback(false)
+        .eigenvalues_unbalanced(&a, n)
+        .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            EigenError::NoConvergence {
+                limit: 60,
+                fallback: None,
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    assert!(!e.to_string().contains("nalgebra"), "{e}");
+    let e = EigenWorkspace::new(n)
+        .with_max_iterations(1)
+        .eigenvalues(&a, n)
+        .unwrap_err();
+    assert!(
+        matches!(
+            e,
+            EigenError::NoConvergence {
+                limit: 1,
+                fallback: Some(160),
+                ..
+            }
+        ),
+        "{e:?}"
+    );
+    assert!(
+        e.to_string().ends_with(
+            "; nalgebra's real Schur decomposition of the balanced matrix did not converge within 160 iterations either"
+        ),
+        "{e}"
+    );
+}

@@ -38,14 +38,114 @@ fn sign(a: f64, b: f64) -> f64 {
     }
 }
 
+/// Row `l ≤ e` where the active block ending at row `e` starts: the largest `k ≤ e` whose
+/// subdiagonal `h[k][k−1]` is negligible (set to 0), or 0. The test is LAPACK `dlahqr`'s: an
+/// entry at most `smlnum` (`safmin · n / ulp`) is negligible; otherwise it must be at most
+/// `ulp · (|h[k−1][k−1]| + |h[k][k]|)` (with the neighbouring subdiagonals added when both
+/// diagonal entries are 0) and pass the Ahues–Tisseur refinement (LAPACK Working Note 122,
+/// 1997), which compares the product of the two off-diagonal entries of the 2 × 2 block with
+/// the separation of its diagonal — a subdiagonal that is small only beside a large diagonal
+/// but couples two nearly equal diagonal entries is kept.
+#[inline]
+fn block_start(h: &mut [f64], n: usize, e: usize, ulp: f64, smlnum: f64) -> usize {
+    let idx = |i: usize, j: usize| i * n + j;
+    let mut k = e;
+    while k >= 1 {
+        let hk = h[idx(k, k - 1)].abs();
+        if hk <= smlnum {
+            break;
+        }
+        let (a, d) = (h[idx(k - 1, k - 1)], h[idx(k, k)]);
+        let mut tst = a.abs() + d.abs();
+        if tst == 0.0 {
+            if k >= 2 {
+                tst += h[idx(k - 1, k - 2)].abs();
+            }
+            if k < e {
+                tst += h[idx(k + 1, k)].abs();
+            }
+        }
+        if hk <= ulp * tst {
+            let up = h[idx(k - 1, k)].abs();
+            let (ab, ba) = (hk.max(up), hk.min(up));
+            let (aa, bb) = (d.abs().max((a - d).abs()), d.abs().min((a - d).abs()));
+            let s = aa + ab;
+            if ba * (ab / s) <= smlnum.max(ulp * (bb * (aa / s))) {
+                break;
+            }
+        }
+        k -= 1;
+    }
+    if k >= 1 {
+        h[idx(k, k - 1)] = 0.0;
+    }
+    k
+}
+
+/// Iterations since the last deflation after which the shifts are exceptional (LAPACK
+/// `dlahqr`'s `KEXSH`): after every `KEXSH`-th an ad hoc shift from the top of the active
+/// block, after every `2 KEXSH`-th one from its bottom.
+const KEXSH: usize = 10;
+
+/// The two shifts `(σ1, σ2)` of a double-shift step on the active block `l..=e` after `its`
+/// iterations without a deflation, as `(re1, im1, re2, im2)` (LAPACK `dlahqr`).
+///
+/// Ordinarily the eigenvalues of the trailing 2 × 2 block (Francis' double shift); when they are
+/// real, both shifts are the one closer to `h[e][e]` (a repeated real shift converges where two
+/// different real shifts can cycle). After every [`KEXSH`]-th iteration the ad hoc shifts are
+/// the eigenvalues of `[[h + 0.75 s, −0.4375 s], [s, h + 0.75 s]]` with `h`, `s` from the top of
+/// the block (`h[l][l]`, `|h[l+1][l]| + |h[l+2][l+1]|`), after every `2 KEXSH`-th from its
+/// bottom (`h[e][e]`, `|h[e][e−1]| + |h[e−1][e−2]|`): a pair near the block's scale that breaks
+/// the cycles of the ordinary shift (the cyclic permutation matrix is one).
+#[inline]
+fn shifts(h: &[f64], n: usize, l: usize, e: usize, its: usize) -> (f64, f64, f64, f64) {
+    let idx = |i: usize, j: usize| i * n + j;
+    let (h11, h12, h21, h22) = if its.is_multiple_of(2 * KEXSH) {
+        let s = h[idx(e, e - 1)].abs() + h[idx(e - 1, e - 2)].abs();
+        let d = 0.75 * s + h[idx(e, e)];
+        (d, -0.4375 * s, s, d)
+    } else if its.is_multiple_of(KEXSH) {
+        let s = h[idx(l + 1, l)].abs() + h[idx(l + 2, l + 1)].abs();
+        let d = 0.75 * s + h[idx(l, l)];
+        (d, -0.4375 * s, s, d)
+    } else {
+        (
+            h[idx(e - 1, e - 1)],
+            h[idx(e - 1, e)],
+            h[idx(e, e - 1)],
+            h[idx(e, e)],
+        )
+    };
+    let s = h11.abs() + h12.abs() + h21.abs() + h22.abs();
+    if s == 0.0 {
+        return (0.0, 0.0, 0.0, 0.0);
+    }
+    let (h11, h12, h21, h22) = (h11 / s, h12 / s, h21 / s, h22 / s);
+    let tr = 0.5 * (h11 + h22);
+    let det = (h11 - tr) * (h22 - tr) - h12 * h21;
+    let rtdisc = det.abs().sqrt();
+    if det >= 0.0 {
+        (tr * s, rtdisc * s, tr * s, -rtdisc * s)
+    } else {
+        let (r1, r2) = (tr + rtdisc, tr - rtdisc);
+        let r = if (r1 - h22).abs() <= (r2 - h22).abs() {
+            r1
+        } else {
+            r2
+        };
+        (r * s, 0.0, r * s, 0.0)
+    }
+}
+
 /// Eigenvalues of the row-major upper Hessenberg matrix `h` (destroyed) by the Francis
-/// implicit double-shift QR iteration (Golub & Van Loan Alg. 7.5.1–7.5.2, EISPACK `hqr`).
-/// Returns the number of double-shift iterations; after `max_iter` iterations without a
-/// deflation, [`EigenError::NoConvergence`].
+/// implicit double-shift QR iteration (Golub & Van Loan Alg. 7.5.1–7.5.2) with LAPACK
+/// `dlahqr`'s deflation test ([`block_start`]), shifts ([`shifts`]) and choice of the starting
+/// row (two consecutive small subdiagonals). Returns the number of double-shift iterations;
+/// after `max_iter` iterations without a deflation, [`EigenError::NoConvergence`].
 ///
 /// Each bulge-chase step `k` applies one reflector `P_k = I − w uᵀ` (`u = (1, q, r)`,
 /// `w = (x, y, z)`) from the left to rows `k..k+2` (columns `k..=e`) and from the right to
-/// columns `k..k+2` (rows `l..=min(k+3, e)`), as EISPACK does. Differences that only change
+/// columns `k..k+2` (rows `l..=min(k+3, e)`), as EISPACK `hqr` does. Differences that only change
 /// rounding: the bulge column `(p, q, r)` is not divided by `|p| + |q| + |r|` unless that sum
 /// lies outside `[2^−500, 2^500]` (the scaling only guards `p² + q² + r²` against overflow and
 /// underflow), the five reflector coefficients come from the two reciprocals `1/s`, `1/(p+s)`
@@ -56,50 +156,31 @@ pub(crate) fn hqr(
     out: &mut Vec<C64>,
     max_iter: usize,
 ) -> Result<usize, EigenError> {
-    let eps = f64::EPSILON;
+    let ulp = f64::EPSILON;
+    let smlnum = f64::MIN_POSITIVE * (n as f64 / ulp);
     let idx = |i: usize, j: usize| i * n + j;
-    let mut anorm = 0.0;
-    for i in 0..n {
-        for j in i.saturating_sub(1)..n {
-            anorm += h[idx(i, j)].abs();
-        }
-    }
-    let mut t = 0.0; // accumulated exceptional shifts
-    let mut its = 0usize;
+    let mut its = 0usize; // iterations since the last deflation
     let mut total = 0usize;
     let mut nn = n as isize - 1;
     let (mut p, mut q, mut r);
-    let (mut x, mut y, mut z, mut w);
+    let (mut x, mut y, mut z);
     while nn >= 0 {
         let e = nn as usize;
-        // Look for a single small subdiagonal element.
-        let mut l = e;
-        while l >= 1 {
-            let mut s = h[idx(l - 1, l - 1)].abs() + h[idx(l, l)].abs();
-            if s == 0.0 {
-                s = anorm;
-            }
-            if h[idx(l, l - 1)].abs() <= eps * s {
-                h[idx(l, l - 1)] = 0.0;
-                break;
-            }
-            l -= 1;
-        }
+        let l = block_start(h, n, e, ulp, smlnum);
         x = h[idx(e, e)];
         if l == e {
-            out.push(C64::new(x + t, 0.0));
+            out.push(C64::new(x, 0.0));
             nn -= 1;
             its = 0;
             continue;
         }
-        y = h[idx(e - 1, e - 1)];
-        w = h[idx(e, e - 1)] * h[idx(e - 1, e)];
         if l + 1 == e {
             // 2 × 2 block: eigenvalues of [[y, h01], [h10, x]].
+            y = h[idx(e - 1, e - 1)];
+            let w = h[idx(e, e - 1)] * h[idx(e - 1, e)];
             p = 0.5 * (y - x);
             q = p * p + w;
             z = q.abs().sqrt();
-            x += t;
             if q >= 0.0 {
                 z = p + sign(z, p);
                 let l1 = x + z;
@@ -121,31 +202,24 @@ pub(crate) fn hqr(
                 iterations: total,
                 row: e,
                 limit: max_iter,
+                fallback: None,
             });
-        }
-        if its > 0 && its.is_multiple_of(10) {
-            // Exceptional shift (EISPACK hqr).
-            t += x;
-            for i in 0..=e {
-                h[idx(i, i)] -= x;
-            }
-            let s = h[idx(e, e - 1)].abs() + h[idx(e - 1, e - 2)].abs();
-            x = 0.75 * s;
-            y = x;
-            w = -0.4375 * s * s;
         }
         its += 1;
         total += 1;
-        // Look for two consecutive small subdiagonal elements; form the first column of
-        // (H − σ1 I)(H − σ2 I) at row m.
+        let (rt1r, rt1i, rt2r, rt2i) = shifts(h, n, l, e, its);
+        // Look for two consecutive small subdiagonal elements: the first column
+        // (p, q, r) of (H − σ1 I)(H − σ2 I) at row m, scaled, and whether starting the bulge
+        // there leaves h[m][m−1] negligible.
         let mut m = e - 2;
         loop {
-            z = h[idx(m, m)];
-            r = x - z;
-            let s0 = y - z;
-            p = (r * s0 - w) / h[idx(m + 1, m)] + h[idx(m, m + 1)];
-            q = h[idx(m + 1, m + 1)] - z - r - s0;
-            r = h[idx(m + 2, m + 1)];
+            let hmm = h[idx(m, m)];
+            let h21 = h[idx(m + 1, m)];
+            let s = (hmm - rt2r).abs() + rt2i.abs() + h21.abs();
+            let h21s = h21 / s;
+            p = h21s * h[idx(m, m + 1)] + (hmm - rt1r) * ((hmm - rt2r) / s) - rt1i * (rt2i / s);
+            q = h21s * (hmm + h[idx(m + 1, m + 1)] - rt1r - rt2r);
+            r = h21s * h[idx(m + 2, m + 1)];
             let s = p.abs() + q.abs() + r.abs();
             p /= s;
             q /= s;
@@ -154,8 +228,8 @@ pub(crate) fn hqr(
                 break;
             }
             let u = h[idx(m, m - 1)].abs() * (q.abs() + r.abs());
-            let v = p.abs() * (h[idx(m - 1, m - 1)].abs() + z.abs() + h[idx(m + 1, m + 1)].abs());
-            if u <= eps * v {
+            let v = p.abs() * (h[idx(m - 1, m - 1)].abs() + hmm.abs() + h[idx(m + 1, m + 1)].abs());
+            if u <= ulp * v {
                 break;
             }
             m -= 1;
@@ -200,13 +274,6 @@ pub(crate) fn hqr(
                 carry = None;
                 continue;
             }
-            if k == m {
-                if l != m {
-                    h[idx(k, k - 1)] = -h[idx(k, k - 1)];
-                }
-            } else {
-                h[idx(k, k - 1)] = -s * scale;
-            }
             p += s;
             let (inv_s, inv_p) = (1.0 / s, 1.0 / p);
             x = p * inv_s;
@@ -214,6 +281,13 @@ pub(crate) fn hqr(
             z = r * inv_s;
             q *= inv_p;
             r *= inv_p;
+            if k != m {
+                h[idx(k, k - 1)] = -s * scale;
+            } else if l != m {
+                // The reflector applied to the one nonzero entry of column m − 1 (as LAPACK
+                // does, rather than negating it: exact when q and r underflow).
+                h[idx(k, k - 1)] *= 1.0 - x;
+            }
             let (top, rest) = h.split_at_mut((k + 1) * n);
             let r0 = &mut top[k * n + k..k * n + e + 1];
             let len = r0.len();
