@@ -89,7 +89,7 @@ fn map_writes_csv_json_and_plots() {
     let rows = data_lines(&csv);
     assert_eq!(
         rows[0],
-        "P_net,mu_nd,n_operating_points,max_real,freq_hz,damping_ratio,unstable,max_residual,family"
+        "P_net,mu_nd,n_operating_points,max_real,freq_hz,damping_ratio,unstable,max_residual,family,failed"
     );
     assert_eq!(rows.len(), 1 + 108);
     for r in &rows[1..] {

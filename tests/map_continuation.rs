@@ -1,13 +1,15 @@
 //! The map's continuation (first column along y, then every row along x from it) tracks the
 //! primary operating point that the full search picks at each point (the rule of
-//! docs/conventions.md, "Operating points"), and the result does not depend on the number of
-//! threads.
+//! docs/conventions.md, "Operating points"), the result does not depend on the number of
+//! threads, and a point whose analysis fails is marked while the rest are written.
 
 use squeal_analysis::map::map;
 use squeal_analysis::operating_point::{primary_index, Engine};
 use squeal_analysis::{Axis, Count, Eigen, Silent};
 use squeal_models::SingleWheel;
 use squeal_runtime::{Model, ParamSet};
+use squeal_testkit::cli::{data_rows, read, scratch, text};
+use squeal_testkit::squeal;
 
 type Params = <SingleWheel as Model>::Params;
 
@@ -71,4 +73,46 @@ fn map_is_independent_of_the_thread_count() {
             .unwrap()
     };
     assert_eq!(run(1), run(2));
+}
+
+/// `squeal map` over a mass that overflows the state matrix (`K/m_s` beyond f64) at one row:
+/// the command succeeds, map.csv marks those rows `failed` with an empty count and verdict,
+/// map.json gives each reason, the summary line counts them, and the other row is computed.
+#[test]
+fn map_writes_the_failed_points_marked_and_the_rest() {
+    let dir = scratch("failed");
+    let out = squeal!(
+        &[
+            "map",
+            "--x",
+            "P_net=100:3000:2",
+            "--y",
+            "m_s=1e-303:0.2:2",
+            "--out",
+            "m",
+            "--json",
+        ],
+        &dir
+    );
+    assert!(out.status.success(), "{}", text(&out.stderr));
+    let summary: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    assert_eq!(summary["n_failed"], 2, "{summary}");
+    assert_eq!(summary["n_with_operating_point"], 2, "{summary}");
+    let rows = data_rows(&read(&dir.join("m/map.csv")));
+    assert_eq!(rows[0].last().map(String::as_str), Some("failed"));
+    let col = |name: &str| rows[0].iter().position(|c| c == name).unwrap();
+    let (n, unstable, failed) = (col("n_operating_points"), col("unstable"), col("failed"));
+    for r in &rows[1..3] {
+        assert_eq!((&*r[n], &*r[unstable], &*r[failed]), ("", "", "1"), "{r:?}");
+    }
+    for r in &rows[3..] {
+        assert_eq!((&*r[n], &*r[failed]), ("1", "0"), "{r:?}");
+        assert!(r[unstable] == "0" || r[unstable] == "1", "{r:?}");
+    }
+    let j: serde_json::Value = serde_json::from_str(&read(&dir.join("m/map.json"))).unwrap();
+    let failed_points = j["failed_points"].as_array().unwrap();
+    assert_eq!(failed_points.len(), 2);
+    assert_eq!(failed_points[0]["y"], 1e-303);
+    let why = failed_points[0]["reason"].as_str().unwrap();
+    assert!(why.contains("eigenvalues") && why.contains("inf"), "{why}");
 }

@@ -10,13 +10,17 @@
 use squeal_runtime::jacobian::Workspace;
 use squeal_runtime::{Hint, Model, Regime};
 
-use crate::operating_point::Z_RANGE_FACTOR;
-
 /// Samples per first-order state of the scan.
 pub const DIAGNOSIS_SAMPLES: usize = 61;
 
-/// One-line reason why `p` has no operating point (see the module docs).
-pub fn no_operating_point<M: Model>(p: &M::Params) -> String {
+/// Scan range of a first-order state without a physical range (nominal value 0, such as a fluid
+/// velocity): `[−1, 1]` in its unit.
+pub const UNBOUNDED_SCAN: (f64, f64) = (-1.0, 1.0);
+
+/// One-line reason why `p` has no operating point (see the module docs); `ranges` is the
+/// physical range of each first-order state (`crate::operating_point::physical_range`; an
+/// unbounded one is scanned over [`UNBOUNDED_SCAN`]).
+pub fn no_operating_point<M: Model>(p: &M::Params, ranges: &[(f64, f64)]) -> String {
     let (n2, n1) = (M::N2, M::N1);
     if n1 == 0 {
         return "Newton did not converge from the nominal state".to_string();
@@ -35,11 +39,9 @@ pub fn no_operating_point<M: Model>(p: &M::Params) -> String {
     for k in 0..n1 {
         let z0 = nominal[2 * n2 + k];
         let name = M::dofs()[n2 + k].name;
-        let (lo, hi) = if z0 == 0.0 {
-            (-1.0, 1.0)
-        } else {
-            let b = Z_RANGE_FACTOR * z0;
-            (b.min(0.0), b.max(0.0))
+        let (lo, hi) = match ranges.get(k) {
+            Some(&(lo, hi)) if lo.is_finite() && hi.is_finite() => (lo, hi),
+            _ => UNBOUNDED_SCAN,
         };
         let mut x = vec![0.0; n2 + n1];
         x[..n2].copy_from_slice(&nominal[..n2]);

@@ -1,15 +1,20 @@
 //! Result of one point of a map or sweep: the operating points found there with their
-//! eigenvalues, and the summary a map shows of them.
+//! eigenvalues, or why the analysis failed there, and the summary a map shows of them.
 
 use serde::Serialize;
 
 use crate::ser::ser_f64;
 use crate::stability::{least_stable, verdict, Eigen, Verdict};
 
-/// All operating points found at one grid point (empty: none).
+/// All operating points found at one grid point (empty: none), or why the analysis failed
+/// there.
 #[derive(Debug, Clone, PartialEq, Default, Serialize)]
 pub struct GridPoint {
     pub points: Vec<PointSummary>,
+    /// Why the analysis of the point failed (a solver that did not converge, a non-finite
+    /// evaluation), `None` when it ran. A failed point has no `points`, and it is neither
+    /// "no operating point" nor stable: its verdict is unknown.
+    pub failed: Option<String>,
 }
 
 /// Residual and eigenvalues of one operating point of a grid point (the state is not kept).
@@ -53,9 +58,21 @@ pub struct GridSummary {
     pub max_residual: f64,
     /// Family of the most unstable mode (models with an instance pair); `None` when stable.
     pub family: Option<&'static str>,
+    /// The analysis failed at the point ([`GridPoint::failed`] has the reason): no count, no
+    /// eigenvalue and no verdict (`unstable` and `undetermined` false).
+    pub failed: bool,
 }
 
 impl GridPoint {
+    /// A point whose analysis failed for `reason`.
+    pub fn failed(reason: impl Into<String>) -> GridPoint {
+        GridPoint {
+            points: Vec::new(),
+            failed: Some(reason.into()),
+        }
+    }
+
+    /// The per-point summary (the columns of map.csv / sweep.csv).
     pub fn summary(&self) -> GridSummary {
         let mut best: Option<Eigen> = None;
         let mut unstable = false;
@@ -94,6 +111,7 @@ impl GridPoint {
             undetermined: undetermined && !unstable,
             max_residual,
             family: if unstable { family } else { None },
+            failed: self.failed.is_some(),
         }
     }
 }
@@ -117,6 +135,7 @@ mod tests {
         a.primary = true;
         let g = GridPoint {
             points: vec![a, gp(&[(5.0, 0.0)], 1e-11)],
+            failed: None,
         };
         let s = g.summary();
         assert_eq!(
@@ -133,6 +152,7 @@ mod tests {
                 gp(&[(-1.0, 1000.0), (-1.0, -1000.0)], 1e-12),
                 gp(&[(2.0, 1200.0)], 1e-10),
             ],
+            failed: None,
         };
         let s = g.summary();
         assert_eq!(s.n_operating_points, 2);
@@ -143,6 +163,7 @@ mod tests {
         let empty = GridPoint::default().summary();
         assert_eq!(empty.n_operating_points, 0);
         assert!(empty.max_real.is_nan() && !empty.unstable && !empty.undetermined);
+        assert!(!empty.failed);
     }
 
     #[test]
@@ -151,14 +172,28 @@ mod tests {
         let hidden = gp(&[(264.8, 0.0), (-8e300, 0.0)], 1e-12);
         let s = GridPoint {
             points: vec![hidden.clone()],
+            failed: None,
         }
         .summary();
         assert!(s.undetermined && !s.unstable);
         // an unstable point decides the grid point
         let s = GridPoint {
             points: vec![hidden, gp(&[(2.0, 1200.0)], 1e-10)],
+            failed: None,
         }
         .summary();
         assert!(s.unstable && !s.undetermined);
+    }
+
+    #[test]
+    fn a_failed_point_has_no_verdict() {
+        let s = GridPoint::failed("eigenvalues: Francis QR did not converge").summary();
+        assert!(s.failed && !s.unstable && !s.undetermined);
+        assert_eq!(s.n_operating_points, 0);
+        assert!(s.max_real.is_nan() && s.freq_hz.is_nan() && s.max_residual.is_nan());
+        assert!(
+            !GridPoint::default().summary().failed,
+            "no operating point is not a failure"
+        );
     }
 }

@@ -49,11 +49,11 @@
 //! ```
 
 pub mod axis;
-pub mod continuation;
 pub mod diagnosis;
 pub mod dynamic;
 pub mod error;
 pub mod family;
+pub mod grid_continuation;
 pub mod grid_point;
 pub mod map;
 pub mod modes;
@@ -73,10 +73,10 @@ use squeal_runtime::params::Catalog;
 use squeal_runtime::Model;
 
 pub use axis::{Axis, MAX_GRID_POINTS};
-pub use continuation::Count;
 pub use dynamic::AnyStudy;
 pub use error::{Error, Message, Part, Ref, Result};
 pub use family::{Family, FamilyInfo, SharedLoad};
+pub use grid_continuation::Count;
 pub use grid_point::{GridPoint, GridSummary, PointSummary};
 pub use map::{Map, MAP_METHOD};
 pub use modes::{Mode, ModeSet};

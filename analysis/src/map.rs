@@ -1,5 +1,5 @@
 //! Stability maps over two parameters (paper Fig. 4): at every grid point the primary operating
-//! point by continuation ([`crate::continuation`]), its eigenvalues, and the further operating
+//! point by continuation ([`crate::grid_continuation`]), its eigenvalues, and the further operating
 //! points the point counts ([`Count`]).
 //!
 //! The first column is computed first, by continuation along `y` (the full search only at its
@@ -14,8 +14,8 @@ use serde::Serialize;
 use squeal_runtime::Model;
 
 use crate::axis::{Axis, MAX_GRID_POINTS};
-use crate::continuation::{Count, Worker};
 use crate::error::{Error, Ref, Result};
+use crate::grid_continuation::{Count, Worker};
 use crate::grid_point::{GridPoint, GridSummary};
 use crate::msg;
 use crate::params::set_param;
@@ -55,6 +55,19 @@ impl Map {
             .iter()
             .filter(|p| p.summary().undetermined)
             .count()
+    }
+
+    /// The grid points whose analysis failed: `(x, y, reason)`, row-major.
+    pub fn failures(&self) -> Vec<(f64, f64, &str)> {
+        let nx = self.x.values.len();
+        self.points
+            .iter()
+            .enumerate()
+            .filter_map(|(k, p)| {
+                let why = p.failed.as_deref()?;
+                Some((self.x.values[k % nx], self.y.values[k / nx], why))
+            })
+            .collect()
     }
 }
 

@@ -1,5 +1,5 @@
-//! Operating points (paper Eq. 35) of any compiled model, the one rule for the *primary*
-//! operating point, and continuation from a neighbouring solution.
+//! Operating points (paper Eq. 35) of any compiled model and the one rule for the *primary*
+//! operating point.
 //!
 //! # All operating points
 //!
@@ -7,12 +7,13 @@
 //! ([`squeal_runtime::equilibrium`]) from a multi-start set — the nominal state
 //! (`Model::initial_state`, e.g. free rolling Ω_w = v/R_r) and, for every first-order state
 //! z_k, [`STARTS_PER_STATE`] values evenly spaced over [`START_RANGE`] × its nominal value —
-//! combined with deflation of the roots already found. Only points in the *physical range* are
-//! kept: every first-order state between 0 and [`Z_RANGE_FACTOR`] × its nominal value (for the
-//! wheel speed: slip S from −0.5 to 1, the wheel does not spin backwards). Each point carries its
-//! residual, whether the contact is compressive over the whole annulus
-//! (`Model::min_contact_compression ≥ 0`) and its eigenvalues. Where there is none, the error
-//! says why ([`crate::diagnosis`]).
+//! combined with deflation of the roots already found. Only points in the *physical range*
+//! ([`physical_range`]) are kept: every first-order state between 0 and [`Z_RANGE_FACTOR`] × its
+//! nominal value (for the wheel speed: slip S from −0.5 to 1, the wheel does not spin
+//! backwards). Each point carries its residual, whether the contact is compressive over the
+//! whole annulus (`Model::min_contact_compression ≥ 0`) and its eigenvalues. Two points are the
+//! same root by [`squeal_runtime::equilibrium::same_root`]. Where there is none, the error says
+//! why ([`crate::diagnosis`]).
 //!
 //! # The primary operating point
 //!
@@ -21,22 +22,15 @@
 //! relative tolerance of 1e-6 (for the single-wheel model the roots on the rising and falling
 //! branches of μ_grd have identical q, so this ties and the next key decides); then the smallest
 //! relative deviation of the first-order states from nominal (for the single-wheel model the
-//! smallest slip |S|). Maps, sweeps, `modes` and time histories all use this rule.
-//!
-//! # Continuation
-//!
-//! [`Engine::continue_from`]: Newton from a neighbouring grid point's state, accepted when it
-//! converges, the contact is compressive and no first-order state moved by more than
-//! [`CONTINUATION_JUMP`] × its nominal value (a larger jump means Newton left the branch, e.g.
-//! across a fold) unless it ended within that distance of its nominal value (the model's
-//! `init` at these parameters, e.g. a cavity pressure equal to P_net); states of nominal value 0
-//! are not checked. [`Engine::others_near`] counts further roots cheaply (the map's rate scan).
+//! smallest slip |S|). Maps, sweeps, `modes` and time histories all use this rule; maps and
+//! sweeps reach it by continuation from the neighbouring grid point where they can
+//! ([`crate::grid_continuation`]).
 
 use serde::Serialize;
 use squeal_runtime::eigen::{EigenWorkspace, C64};
 use squeal_runtime::equilibrium::{
-    first_order_starts, EquilibriumError, EquilibriumSolver, NewtonOptions, OperatingPoint as Root,
-    SearchOptions,
+    first_order_starts, same_root, EquilibriumError, EquilibriumSolver, NewtonOptions,
+    OperatingPoint as Root, SearchOptions, SAME_ROOT_TOL,
 };
 use squeal_runtime::{DofKind, Model, Regime};
 
@@ -51,12 +45,6 @@ pub const START_RANGE: (f64, f64) = (0.05, 1.05);
 pub const STARTS_PER_STATE: usize = 11;
 /// Physical range of each first-order state: between 0 and this multiple of its nominal value.
 pub const Z_RANGE_FACTOR: f64 = 1.5;
-/// Largest accepted change of a first-order state between neighbouring grid points, as a
-/// fraction of its nominal value.
-pub const CONTINUATION_JUMP: f64 = 0.1;
-/// Samples per first-order state of the rate scan that counts further operating points at map
-/// points ([`Engine::others_near`]).
-pub const SCAN_SAMPLES: usize = 41;
 
 /// One steady-state operating point (Eq. 35) with its linearization's eigenvalues.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -99,13 +87,15 @@ pub struct Engine<M: Model> {
     eig: EigenWorkspace,
     /// The state matrix of the last [`Engine::eigenvalues`] call (row-major).
     pub(crate) a: Vec<f64>,
-    nominal: Vec<f64>,
+    pub(crate) nominal: Vec<f64>,
     starts: Vec<Vec<f64>>,
-    xs: Vec<f64>,
-    rs: Vec<f64>,
-    seed: Vec<f64>,
+    /// Scratch unknowns `[q, z]`, residual and full state of the map's rate scan
+    /// ([`crate::grid_continuation`]).
+    pub(crate) xs: Vec<f64>,
+    pub(crate) rs: Vec<f64>,
+    pub(crate) seed: Vec<f64>,
     search: SearchOptions,
-    newton: NewtonOptions,
+    pub(crate) newton: NewtonOptions,
     /// The start sets and `search.z_range` belong to an older parameter set.
     stale: bool,
 }
@@ -170,7 +160,7 @@ impl<M: Model> Engine<M> {
         self.starts = first_order_starts::<M>(&self.nominal, &ranges, STARTS_PER_STATE);
         self.search.z_range = Some(
             (0..M::N1)
-                .map(|k| z_range(self.nominal[2 * n2 + k]))
+                .map(|k| physical_range(self.nominal[2 * n2 + k]))
                 .collect(),
         );
     }
@@ -185,8 +175,8 @@ impl<M: Model> Engine<M> {
     pub fn find_all(&mut self) -> Result<Vec<Root>> {
         self.ensure_starts();
         match self.solver.find_all(&self.starts, &self.search) {
+            // distinct roots already (`SearchOptions::dedup_tol` is `SAME_ROOT_TOL`)
             Ok(v) => {
-                let v = dedup_states(v);
                 if v.is_empty() {
                     Err(self.no_point_error(None))
                 } else {
@@ -199,7 +189,11 @@ impl<M: Model> Engine<M> {
     }
 
     fn no_point_error(&mut self, e: Option<EquilibriumError>) -> Error {
-        let why = crate::diagnosis::no_operating_point::<M>(self.solver.ws.params());
+        let n2 = M::N2;
+        let ranges: Vec<(f64, f64)> = (0..M::N1)
+            .map(|k| physical_range(self.nominal[2 * n2 + k]))
+            .collect();
+        let why = crate::diagnosis::no_operating_point::<M>(self.solver.ws.params(), &ranges);
         // what was tried, in brief (the full EquilibriumError would double the line's length)
         let detail = match e {
             Some(EquilibriumError::NoConvergence {
@@ -218,113 +212,12 @@ impl<M: Model> Engine<M> {
         Error::NoOperatingPoint(format!("{}: no operating point: {why}{detail}", M::NAME).into())
     }
 
-    /// Newton from `prev` (the neighbouring grid point's state); `Some` only when the result is
-    /// acceptable as the primary operating point (module docs).
-    pub fn continue_from(&mut self, prev: &[f64]) -> Option<Root> {
-        let p = self.solver.solve_from(prev, &self.newton).ok()?;
-        if !p.compressive {
-            return None;
-        }
-        let n2 = M::N2;
-        for k in 0..M::N1 {
-            let i = 2 * n2 + k;
-            // A state whose nominal value is 0 (a fluid velocity) has no scale to measure a
-            // jump by, as it has no physical range (`z_range`). A root within the jump of the
-            // nominal value at these parameters is the branch the model declares (a cavity
-            // pressure `init = P_net` that follows P_net from one grid point to the next).
-            let z0 = self.nominal[i].abs();
-            let jumped = (p.state[i] - prev[i]).abs() > CONTINUATION_JUMP * z0;
-            let at_nominal = (p.state[i] - self.nominal[i]).abs() <= CONTINUATION_JUMP * z0;
-            if z0 > 0.0 && jumped && !at_nominal {
-                return None;
-            }
-            let (lo, hi) = z_range(self.nominal[i]);
-            if p.state[i] < lo || p.state[i] > hi {
-                return None;
-            }
-        }
-        Some(p)
-    }
-
-    /// The primary operating point: by continuation from `prev` when given and acceptable,
-    /// else by the full search. Also returns the full search's points when it ran.
-    pub fn primary(&mut self, prev: Option<&[f64]>) -> Result<(Root, Option<Vec<Root>>)> {
-        self.primary_from(prev.as_slice())
-    }
-
-    /// As [`Self::primary`] with several continuation guesses tried in order (e.g. the secant
-    /// predictor from the last two grid points, then the last point itself).
-    pub fn primary_from(&mut self, guesses: &[&[f64]]) -> Result<(Root, Option<Vec<Root>>)> {
-        for g in guesses {
-            if let Some(p) = self.continue_from(g) {
-                return Ok((p, None));
-            }
-        }
+    /// The primary operating point by the full search ([`Self::find_all`], [`primary_index`]),
+    /// and every point the search found.
+    pub fn primary(&mut self) -> Result<(Root, Vec<Root>)> {
         let all = self.find_all()?;
         let i = primary_index::<M>(&all, &self.nominal).expect("non-empty");
-        Ok((all[i].clone(), Some(all)))
-    }
-
-    /// Further operating points besides `primary` by the map's rate scan: with `q` held at the
-    /// primary's value, the rate `G_k` of each first-order state is sampled at [`SCAN_SAMPLES`]
-    /// values of `z_k` over its physical range; every sign change away from the primary's own
-    /// seeds a Newton run from `(q, z_k at the interpolated zero)`. Converged, in-range,
-    /// distinct roots are returned. No allocation when there is no sign change.
-    ///
-    /// This costs ≈ 41 residual evaluations where there is no further root (a full search with
-    /// multi-start and deflation costs ≈ 10× a map point), and finds the falling-branch root of μ_grd of
-    /// the single-wheel model where one exists (tests/paper_findings.rs checks that it counts
-    /// the same points as the full search over a map with one-, two- and no-root regions). It
-    /// can miss roots whose q differs strongly from the primary's, or pairs closer than one scan
-    /// interval (near a fold).
-    pub fn others_near(&mut self, primary: &Root) -> Vec<Root> {
-        let (n2, n1) = (M::N2, M::N1);
-        let mut found: Vec<Root> = Vec::new();
-        for k in 0..n1 {
-            let i = 2 * n2 + k;
-            let (lo, hi) = z_range(self.nominal[i]);
-            let (lo, hi) = if lo.is_finite() && hi.is_finite() {
-                (lo, hi)
-            } else {
-                let z = primary.state[i].abs().max(1.0);
-                (primary.state[i] - z, primary.state[i] + z)
-            };
-            self.xs[..n2].copy_from_slice(&primary.state[..n2]);
-            self.xs[n2..].copy_from_slice(&primary.state[2 * n2..]);
-            let zp = primary.state[i];
-            let mut prev: Option<(f64, f64)> = None;
-            for s in 0..SCAN_SAMPLES {
-                let z = lo + (hi - lo) * s as f64 / (SCAN_SAMPLES - 1) as f64;
-                self.xs[n2 + k] = z;
-                if self
-                    .solver
-                    .ws
-                    .residual(Regime::Linearized, &self.xs, &mut self.rs)
-                    .is_err()
-                {
-                    break;
-                }
-                let g = self.rs[n2 + k];
-                if let Some((z0, g0)) = prev {
-                    let own = (z0..=z).contains(&zp);
-                    if g.is_finite() && g0.is_finite() && (g0 < 0.0) != (g < 0.0) && !own {
-                        let zr = z0 - g0 * (z - z0) / (g - g0);
-                        self.seed.copy_from_slice(&primary.state);
-                        self.seed[i] = zr;
-                        if let Ok(p) = self.solver.solve_from(&self.seed, &self.newton) {
-                            let zz = p.state[i];
-                            let new = !same_state(&p.state, &primary.state)
-                                && !found.iter().any(|q| same_state(&q.state, &p.state));
-                            if new && zz >= lo && zz <= hi {
-                                found.push(p);
-                            }
-                        }
-                    }
-                }
-                prev = Some((z, g));
-            }
-        }
-        found
+        Ok((all[i].clone(), all))
     }
 
     /// All eigenvalues of the state matrix (Eq. 39) at `state`, one per conjugate pair
@@ -400,8 +293,10 @@ pub fn outputs<M: Model>(p: &M::Params, state: &[f64]) -> Vec<(String, f64)> {
         .collect()
 }
 
-/// Physical range of a first-order state with nominal value `z0` (module docs).
-pub(crate) fn z_range(z0: f64) -> (f64, f64) {
+/// Physical range of a first-order state with nominal value `z0`: between 0 and
+/// [`Z_RANGE_FACTOR`] × `z0`; unbounded for a state of nominal value 0 (a fluid velocity), which
+/// has no scale to bound it by.
+pub fn physical_range(z0: f64) -> (f64, f64) {
     if z0 == 0.0 {
         (f64::NEG_INFINITY, f64::INFINITY)
     } else {
@@ -410,21 +305,9 @@ pub(crate) fn z_range(z0: f64) -> (f64, f64) {
     }
 }
 
-/// Two states are the same root: every component within a relative 1e-6.
+/// Whether two operating-point states are the same root ([`same_root`] at [`SAME_ROOT_TOL`]).
 pub(crate) fn same_state(a: &[f64], b: &[f64]) -> bool {
-    a.iter()
-        .zip(b)
-        .all(|(x, y)| (x - y).abs() <= 1e-6 * x.abs().max(y.abs()).max(1e-9))
-}
-
-fn dedup_states(v: Vec<Root>) -> Vec<Root> {
-    let mut out: Vec<Root> = Vec::with_capacity(v.len());
-    for p in v {
-        if !out.iter().any(|q| same_state(&q.state, &p.state)) {
-            out.push(p);
-        }
-    }
-    out
+    same_root(a, b, SAME_ROOT_TOL)
 }
 
 /// Index of the primary operating point among `points` (module docs; `nominal` is

@@ -8,22 +8,10 @@ use crate::msg;
 use crate::suggest::did_you_mean;
 
 /// Name and unit of every state component: DOFs, `<dof>_dot` rates (unit/s), first-order
-/// states.
+/// states ([`squeal_runtime::state_component`], the one naming the runtime's messages use too).
 pub fn state_components<M: Model>() -> Vec<(String, String)> {
-    let d = M::dofs();
-    let n2 = M::N2;
     (0..M::N_STATE)
-        .map(|i| {
-            if i < n2 {
-                (d[i].name.to_string(), d[i].unit.to_string())
-            } else if i < 2 * n2 {
-                let d = &d[i - n2];
-                (format!("{}_dot", d.name), format!("{}/s", d.unit))
-            } else {
-                let d = &d[i - n2];
-                (d.name.to_string(), d.unit.to_string())
-            }
-        })
+        .map(squeal_runtime::state_component::<M>)
         .collect()
 }
 

@@ -1,12 +1,13 @@
 //! One-parameter sweeps (root loci): at every value the operating points (the full search where
-//! continuation from the previous value is not accepted), each with its eigenvalues.
+//! continuation from the previous value is not accepted, [`crate::grid_continuation`]), each
+//! with its eigenvalues; a value whose analysis fails is marked failed with the reason.
 
 use serde::Serialize;
 use squeal_runtime::Model;
 
 use crate::axis::Axis;
-use crate::continuation::{Count, Worker};
 use crate::error::{Ref, Result};
+use crate::grid_continuation::{Count, Worker};
 use crate::grid_point::GridPoint;
 use crate::msg;
 use crate::params::set_param;
@@ -33,6 +34,16 @@ impl Sweep {
             .iter()
             .filter(|p| p.summary().undetermined)
             .count()
+    }
+
+    /// The values whose analysis failed: `(value, reason)`, in order.
+    pub fn failures(&self) -> Vec<(f64, &str)> {
+        self.param
+            .values
+            .iter()
+            .zip(&self.points)
+            .filter_map(|(v, p)| Some((*v, p.failed.as_deref()?)))
+            .collect()
     }
 }
 

@@ -351,7 +351,7 @@ impl<M: Model> EquilibriumSolver<M> {
             return Err(EquilibriumError::NonFinite {
                 what: format!(
                     "start {start}: guess component {i} ({}) is {}",
-                    state_name::<M>(i),
+                    crate::model::state_name::<M>(i),
                     guess[i]
                 ),
             });
@@ -586,7 +586,7 @@ impl<M: Model> EquilibriumSolver<M> {
                     })
                 });
                 let x: Vec<f64> = self.x.clone();
-                let dup = roots.iter().any(|r| same_point(r, &x, opts.dedup_tol));
+                let dup = roots.iter().any(|r| same_root(r, &x, opts.dedup_tol));
                 if !dup {
                     roots.push(x);
                     if in_range {
@@ -628,7 +628,8 @@ pub struct SearchOptions {
     pub deflation: bool,
     /// Stop after this many distinct points.
     pub max_points: usize,
-    /// Two points are the same when `max_j |Δx_j| / max(|x_j|, 1e-6) ≤ dedup_tol`.
+    /// Two points are the same when [`same_root`] with this tolerance says so
+    /// (default [`SAME_ROOT_TOL`]).
     pub dedup_tol: f64,
     /// Optional range `(lo, hi)` per first-order state; points outside are dropped.
     pub z_range: Option<Vec<(f64, f64)>>,
@@ -640,16 +641,34 @@ impl Default for SearchOptions {
             newton: NewtonOptions::default(),
             deflation: true,
             max_points: 16,
-            dedup_tol: 1e-6,
+            dedup_tol: SAME_ROOT_TOL,
             z_range: None,
         }
     }
 }
 
-fn same_point(a: &[f64], b: &[f64], tol: f64) -> bool {
-    a.iter()
-        .zip(b)
-        .all(|(x, y)| (x - y).abs() <= tol * x.abs().max(y.abs()).max(1e-6))
+/// Relative tolerance of [`same_root`] by default: Newton converges to a relative residual of
+/// `1e-10` ([`NewtonOptions`]), so two runs that reach the same root agree far closer than this,
+/// and distinct roots of the models (the two slip roots of μ_grd, contact branches) differ in
+/// some component by far more.
+pub const SAME_ROOT_TOL: f64 = 1e-6;
+
+/// Smallest component scale of [`same_root`]: a component below it in both roots compares
+/// absolutely, within `tol · SAME_ROOT_FLOOR` (1e-12 in, rad, psi, … at the default tolerance).
+/// A component that is zero at the root (a yaw angle of a symmetric point, a fluid velocity)
+/// comes out of Newton as rounding noise of either sign, which a relative test alone would
+/// take for two different roots.
+pub const SAME_ROOT_FLOOR: f64 = 1e-6;
+
+/// Whether `a` and `b` (operating-point states, or unknown vectors `[q, z]`) are the same root:
+/// every component within `tol · max(|a_j|, |b_j|, SAME_ROOT_FLOOR)`. The one test of "same root"
+/// of the search's deduplication and of the analyses' (the primary among further points, a root
+/// the map's rate scan finds again).
+pub fn same_root(a: &[f64], b: &[f64], tol: f64) -> bool {
+    a.len() == b.len()
+        && a.iter()
+            .zip(b)
+            .all(|(x, y)| (x - y).abs() <= tol * x.abs().max(y.abs()).max(SAME_ROOT_FLOOR))
 }
 
 /// `(μ(x), (∇μ/μ)·δ)` of the deflation operator `μ(x) = Π_i (‖x − x_i‖_w^{−2} + 1)`, or `None`
@@ -722,19 +741,6 @@ pub fn residual_scales<M: Model>(k: &[f64], x: &[f64], r: &[f64], jac: &[f64], s
             .map(|j| (jac[row * m + j] * x[j]).abs())
             .fold(r[row].abs(), f64::max);
         s[row] = sk.max(f64::MIN_POSITIVE);
-    }
-}
-
-fn state_name<M: Model>(i: usize) -> String {
-    let n2 = M::N2;
-    let dofs = M::dofs();
-    let name = |k: usize| dofs.get(k).map(|d| d.name).unwrap_or("?");
-    if i < n2 {
-        name(i).to_string()
-    } else if i < 2 * n2 {
-        format!("der({})", name(i - n2))
-    } else {
-        name(i - n2).to_string()
     }
 }
 

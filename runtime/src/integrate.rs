@@ -85,20 +85,6 @@ pub struct Summary {
     pub stopped: bool,
 }
 
-/// Name of state component `i`: DOF name, `der(name)` for rates, first-order state name.
-pub fn state_component_name<M: Model>(i: usize) -> String {
-    let n2 = M::N2;
-    let dofs = M::dofs();
-    let name = |k: usize| dofs.get(k).map(|d| d.name).unwrap_or("?");
-    if i < n2 {
-        name(i).to_string()
-    } else if i < 2 * n2 {
-        format!("der({})", name(i - n2))
-    } else {
-        name(i - n2).to_string()
-    }
-}
-
 fn check_finite<M: Model>(s: &[f64], time: f64, step: u64) -> Result<(), IntegrateError> {
     // Sum first: one branch per step in the common case.
     if s.iter().sum::<f64>().is_finite() {
@@ -108,7 +94,7 @@ fn check_finite<M: Model>(s: &[f64], time: f64, step: u64) -> Result<(), Integra
         Some(i) => Err(IntegrateError::NonFinite {
             time,
             step,
-            dof: state_component_name::<M>(i),
+            dof: crate::model::state_name::<M>(i),
             value: s[i],
         }),
         // Finite components whose sum overflowed: not an error.

@@ -352,3 +352,27 @@ pub trait Model: Send + Sync + 'static {
         p.clone()
     }
 }
+
+/// Name and unit of state component `i` of model `M` (state layout in the module docs): the DOF
+/// name for `q`, `<dof>_dot` (unit/s) for the rates `q̇`, the state's name for `z`. The one
+/// naming of state components, in the runtime's messages and in every result of the analyses
+/// (`?` for an index past the state).
+pub fn state_component<M: Model>(i: usize) -> (String, String) {
+    let (n2, dofs) = (M::N2, M::dofs());
+    let dof = |k: usize| dofs.get(k).map_or(("?", ""), |d| (d.name, d.unit));
+    if i < n2 {
+        let (name, unit) = dof(i);
+        (name.to_string(), unit.to_string())
+    } else if i < 2 * n2 {
+        let (name, unit) = dof(i - n2);
+        (format!("{name}_dot"), format!("{unit}/s"))
+    } else {
+        let (name, unit) = dof(i - n2);
+        (name.to_string(), unit.to_string())
+    }
+}
+
+/// Name of state component `i` ([`state_component`]).
+pub fn state_name<M: Model>(i: usize) -> String {
+    state_component::<M>(i).0
+}

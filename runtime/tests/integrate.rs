@@ -290,7 +290,7 @@ fn invalid_settings_and_blow_up_are_errors() {
     match &e {
         IntegrateError::NonFinite { time, dof, .. } => {
             assert!(*time > 0.0 && *time <= 100.0);
-            assert!(dof == "q" || dof == "der(q)", "{dof}");
+            assert!(dof == "q" || dof == "q_dot", "{dof}");
         }
         other => panic!("{other:?}"),
     }

@@ -5,6 +5,7 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use serde_json::{json, Value};
+use squeal_analysis::ser::number_text;
 use squeal_analysis::{Ref, MAP_METHOD};
 use squeal_runtime::{AxisDefault, Model};
 
@@ -16,7 +17,7 @@ use crate::error::{CliError, Names};
 use crate::output_dir::OutputDir;
 use crate::plot::stability_map::stability_map;
 use crate::progress::Bar;
-use crate::render::map::{map_csv, map_json, map_plot};
+use crate::render::map::{failed_points, map_csv, map_json, map_plot};
 use crate::spec::{parse_range, RangeSpec};
 
 /// The axis given to `flag`, else the one the model declares (`what` names it in the error).
@@ -59,18 +60,35 @@ pub fn run<M: Model>(
     let counts = map.counts();
     let (total, found, unstable) = counts;
     let undetermined = map.n_undetermined();
+    let failures = map.failures();
     if found == 0 {
-        return Err(CliError::analysis(format!(
-            "{}: no operating point found at any of the {total} grid points",
-            M::NAME
-        )));
+        return Err(CliError::analysis(match failures.first() {
+            None => format!(
+                "{}: no operating point found at any of the {total} grid points",
+                M::NAME
+            ),
+            Some((fx, fy, why)) => format!(
+                "{}: no operating point found at any of the {total} grid points; the analysis \
+                 failed at {} of them (first at {}={}, {}={}: {why})",
+                M::NAME,
+                failures.len(),
+                xa.name,
+                number_text(*fx),
+                ya.name,
+                number_text(*fy)
+            ),
+        }));
     }
     let mut grid = json!({ "x": x.to_json(), "y": y.to_json() });
     grid["method"] = Value::String(MAP_METHOD.to_string());
     let stamp = stamp(&study).with_grid(grid);
     dir.write_csv("map.csv", &map_csv(&map))?;
     let pd = map_plot(M::NAME, &map, &unit_of::<M::Params>);
-    dir.write_json("map.json", &stamp, &map_json(&pd, counts))?;
+    dir.write_json(
+        "map.json",
+        &stamp,
+        &map_json(&pd, counts, failed_points(&map)),
+    )?;
     plot_both(&mut dir, "map", &pd, stability_map)?;
     json_summary(
         args.json,
@@ -78,10 +96,21 @@ pub fn run<M: Model>(
         &stamp,
         &dir,
         json!({ "n_points": total, "n_with_operating_point": found, "n_unstable": unstable,
-                "n_undetermined": undetermined, }),
+                "n_undetermined": undetermined, "n_failed": failures.len(), }),
     )?;
+    let failed_note = match failures.first() {
+        None => String::new(),
+        Some((fx, fy, why)) => format!(
+            ", {} failed (marked in map.csv, reasons in map.json; first at {}={}, {}={}: {why})",
+            failures.len(),
+            xa.name,
+            number_text(*fx),
+            ya.name,
+            number_text(*fy)
+        ),
+    };
     let summary = format!(
-        "{}: map of {x} × {y}: {total} grid points, {found} with an operating point, {unstable} unstable{}",
+        "{}: map of {x} × {y}: {total} grid points, {found} with an operating point, {unstable} unstable{}{failed_note}",
         M::NAME,
         undetermined_note(undetermined)
     );

@@ -5,6 +5,7 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use serde_json::json;
+use squeal_analysis::ser::number_text;
 use squeal_analysis::Ref;
 use squeal_runtime::Model;
 
@@ -57,11 +58,22 @@ pub fn run<M: Model>(
     let sweep = sweep.map_err(|e| names.error(e))?;
     let (n, found, unstable) = sweep.counts();
     let undetermined = sweep.n_undetermined();
+    let failures = sweep.failures();
     if found == 0 {
-        return Err(CliError::analysis(format!(
-            "{}: no operating point found at any of the {n} sweep values",
-            M::NAME
-        )));
+        return Err(CliError::analysis(match failures.first() {
+            None => format!(
+                "{}: no operating point found at any of the {n} sweep values",
+                M::NAME
+            ),
+            Some((v, why)) => format!(
+                "{}: no operating point found at any of the {n} sweep values; the analysis \
+                 failed at {} of them (first at {}={}: {why})",
+                M::NAME,
+                failures.len(),
+                axis.name,
+                number_text(*v)
+            ),
+        }));
     }
     let stamp = stamp(&study).with_grid(json!({ "param": param.to_json() }));
     dir.write_csv("sweep.csv", &sweep_csv(&sweep))?;
@@ -76,10 +88,19 @@ pub fn run<M: Model>(
         &stamp,
         &dir,
         json!({ "n_values": n, "n_with_operating_point": found, "n_unstable": unstable,
-                "n_undetermined": undetermined, }),
+                "n_undetermined": undetermined, "n_failed": failures.len(), }),
     )?;
+    let failed_note = match failures.first() {
+        None => String::new(),
+        Some((v, why)) => format!(
+            ", {} failed (marked in sweep.csv, reasons in sweep.json; first at {}={}: {why})",
+            failures.len(),
+            axis.name,
+            number_text(*v)
+        ),
+    };
     let summary = format!(
-        "{}: sweep of {param}: {n} values, {found} with an operating point, {unstable} unstable{}",
+        "{}: sweep of {param}: {n} values, {found} with an operating point, {unstable} unstable{}{failed_note}",
         M::NAME,
         undetermined_note(undetermined)
     );

@@ -9,8 +9,10 @@ use crate::plot::stability_map::StabilityMap;
 use crate::plot::Axis;
 use crate::stamp::finite_or_null;
 
-/// The per-grid-point columns of map.csv and sweep.csv, after the axis columns.
-pub const SUMMARY_COLUMNS: [&str; 7] = [
+/// The per-grid-point columns of map.csv and sweep.csv, after the axis columns. `failed` is 1
+/// where the analysis of the point failed (the reason is in the JSON file's `failed_points`);
+/// such a row has an empty `n_operating_points` and `unstable`.
+pub const SUMMARY_COLUMNS: [&str; 8] = [
     "n_operating_points",
     "max_real",
     "freq_hz",
@@ -18,24 +20,40 @@ pub const SUMMARY_COLUMNS: [&str; 7] = [
     "unstable",
     "max_residual",
     "family",
+    "failed",
 ];
 
 /// The cells of [`SUMMARY_COLUMNS`] for one grid point.
 pub fn summary_cells(s: &GridSummary) -> Vec<Cell> {
     vec![
-        s.n_operating_points.into(),
+        // unknown where the analysis failed (0 would say "no operating point")
+        if s.failed {
+            Cell::Empty
+        } else {
+            s.n_operating_points.into()
+        },
         s.max_real.into(),
         s.freq_hz.into(),
         s.damping_ratio.into(),
-        // empty where the eigenvalues cannot be classified (neither 0 nor 1 would be true)
-        if s.undetermined {
+        // empty where the eigenvalues cannot be classified (neither 0 nor 1 would be true) or
+        // the analysis failed
+        if s.undetermined || s.failed {
             Cell::Empty
         } else {
             s.unstable.into()
         },
         s.max_residual.into(),
         s.family.unwrap_or("").into(),
+        s.failed.into(),
     ]
+}
+
+/// The `failed_points` entries of map.json: `{x, y, reason}` per failed grid point.
+pub fn failed_points(m: &Map) -> Vec<Value> {
+    m.failures()
+        .into_iter()
+        .map(|(x, y, reason)| json!({ "x": x, "y": y, "reason": reason }))
+        .collect()
 }
 
 /// map.csv: columns `<x name>, <y name>`, then [`SUMMARY_COLUMNS`], one row per grid point, x
@@ -78,9 +96,10 @@ pub fn map_plot(model: &str, m: &Map, unit: &dyn Fn(&str) -> String) -> Stabilit
     }
 }
 
-/// The map.json body: axes with units, counts, max_real and freq_hz as rows (y outer), and the
-/// stability boundary `max Re λ = 0` as segments.
-pub fn map_json(pd: &StabilityMap, counts: (usize, usize, usize)) -> Value {
+/// The map.json body: axes with units, counts, max_real and freq_hz as rows (y outer), the
+/// stability boundary `max Re λ = 0` as segments, and the grid points whose analysis failed
+/// with the reason ([`failed_points`]).
+pub fn map_json(pd: &StabilityMap, counts: (usize, usize, usize), failed: Vec<Value>) -> Value {
     let (total, found, unstable) = counts;
     let boundary = contour_segments(&pd.xs, &pd.ys, &pd.max_real, 0.0);
     let nx = pd.xs.len();
@@ -98,6 +117,8 @@ pub fn map_json(pd: &StabilityMap, counts: (usize, usize, usize)) -> Value {
         "max_real": rows(&pd.max_real),
         "freq_hz": rows(&pd.freq_hz),
         "stability_boundary": boundary.iter().map(|s| json!([[s[0].0, s[0].1], [s[1].0, s[1].1]])).collect::<Vec<_>>(),
+        "n_failed": failed.len(),
+        "failed_points": failed,
     })
 }
 
@@ -114,6 +135,7 @@ mod tests {
                 primary: true,
                 family: None,
             }],
+            failed: None,
         }
     }
 
@@ -122,12 +144,10 @@ mod tests {
         let x = Values::linspace("P_net", 100.0, 300.0, 3);
         let y = Values::linspace("mu_brk", 0.1, 0.2, 2);
         let points = (0..6)
-            .map(|k| {
-                if k == 4 {
-                    GridPoint::default()
-                } else {
-                    gp(k as f64 - 2.0)
-                }
+            .map(|k| match k {
+                4 => GridPoint::default(),
+                5 => GridPoint::failed("eigenvalues: Francis QR did not converge"),
+                _ => gp(k as f64 - 2.0),
             })
             .collect();
         let m = Map { x, y, points };
@@ -143,14 +163,22 @@ mod tests {
                 "damping_ratio",
                 "unstable",
                 "max_residual",
-                "family"
+                "family",
+                "failed"
             ]
         );
         assert_eq!(t.rows.len(), 6);
         assert_eq!(t.rows[4][0], Cell::Num(200.0));
         assert_eq!(t.rows[4][1], Cell::Num(0.2));
         assert_eq!(t.rows[4][2], Cell::Int(0));
-        assert_eq!(m.counts(), (6, 5, 2));
+        assert_eq!(
+            (&t.rows[4][6], &t.rows[4][9]),
+            (&Cell::Int(0), &Cell::Int(0))
+        );
+        // the failed point: no count, no verdict, marked
+        assert_eq!((&t.rows[5][2], &t.rows[5][6]), (&Cell::Empty, &Cell::Empty));
+        assert_eq!(t.rows[5][9], Cell::Int(1));
+        assert_eq!(m.counts(), (6, 4, 1));
         let pd = map_plot("single_wheel", &m, &|n| {
             if n == "P_net" {
                 "psi".into()
@@ -161,8 +189,13 @@ mod tests {
         assert_eq!(pd.max_real.len(), 6);
         assert!(pd.max_real[4].is_nan());
         assert_eq!(pd.x.label(), "P_net (psi)");
-        let j = map_json(&pd, m.counts());
+        let j = map_json(&pd, m.counts(), failed_points(&m));
         assert_eq!(j["max_real"].as_array().unwrap().len(), 2);
         assert!(j["max_real"][1][1].is_null());
+        assert_eq!(j["n_failed"], 1);
+        assert_eq!(
+            j["failed_points"],
+            json!([{"x": 300.0, "y": 0.2, "reason": "eigenvalues: Francis QR did not converge"}])
+        );
     }
 }

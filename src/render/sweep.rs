@@ -50,11 +50,19 @@ pub fn eigen_csv(s: &Sweep) -> CsvTable {
     t
 }
 
-/// The sweep.json body: the parameter with its unit and values, and per value the summary and
-/// every operating point's residual and eigenvalues.
+/// The sweep.json body: the parameter with its unit and values, per value the summary and every
+/// operating point's residual and eigenvalues, and the values whose analysis failed with the
+/// reason (`failed_points`: `{value, reason}`).
 pub fn sweep_json(s: &Sweep, unit: &str) -> Value {
+    let failed: Vec<Value> = s
+        .failures()
+        .into_iter()
+        .map(|(value, reason)| json!({ "value": value, "reason": reason }))
+        .collect();
     json!({
         "param": { "name": s.param.name, "unit": unit, "values": s.param.values },
+        "n_failed": failed.len(),
+        "failed_points": failed,
         "points": s.points.iter().map(|p| json!({
             "summary": p.summary(),
             "operating_points": p.points.iter().map(|op| json!({
@@ -100,20 +108,29 @@ mod tests {
                 primary: true,
                 family: None,
             }],
+            failed: None,
         }
     }
 
     #[test]
     fn sweep_tables_and_locus() {
         let s = Sweep {
-            param: Values::linspace("K3", 1.0, 2.0, 2),
+            param: Values::linspace("K3", 1.0, 3.0, 3),
             points: vec![
                 gp(&[(-1.0, 10.0), (-1.0, -10.0), (-5.0, 0.0)]),
                 gp(&[(1.0, 12.0), (1.0, -12.0)]),
+                GridPoint::failed("no convergence"),
             ],
         };
-        assert_eq!(sweep_csv(&s).rows.len(), 2);
+        let t = sweep_csv(&s);
+        assert_eq!(t.rows.len(), 3);
+        assert_eq!(t.header.last().map(String::as_str), Some("failed"));
+        assert_eq!(t.rows[2].last(), Some(&crate::csv::Cell::Int(1)));
         assert_eq!(eigen_csv(&s).rows.len(), 5);
+        let j = sweep_json(&s, "psi/in^3");
+        assert_eq!(j["n_failed"], 1);
+        assert_eq!(j["failed_points"][0]["reason"], "no convergence");
+        assert_eq!(j["points"][2]["summary"]["failed"], true);
         let l = locus_plot("m", &s, "psi/in^3", None);
         assert_eq!(l.eigenvalues[0].len(), 2, "conjugates with im < 0 dropped");
         assert_eq!(
