@@ -18,7 +18,7 @@ pub const DIAGNOSIS_SAMPLES: usize = 61;
 pub const UNBOUNDED_SCAN: (f64, f64) = (-1.0, 1.0);
 
 /// One-line reason why `p` has no operating point (see the module docs); `ranges` is the
-/// physical range of each first-order state (`crate::operating_point::physical_range`; an
+/// physical range of each first-order state (`crate::operating_point::z_range`; an
 /// unbounded one is scanned over [`UNBOUNDED_SCAN`]).
 pub fn no_operating_point<M: Model>(p: &M::Params, ranges: &[(f64, f64)]) -> String {
     let (n2, n1) = (M::N2, M::N1);

@@ -9,7 +9,7 @@
 //! across a fold) unless it ended within that distance of its nominal value (the model's
 //! `init` at these parameters, e.g. a cavity pressure equal to P_net); states of nominal value 0
 //! are not checked. Otherwise — and at the start of a row — the full search runs
-//! ([`Engine::primary`]). [`Engine::others_near`] counts further roots cheaply (the map's rate
+//! ([`Engine::primary_by_search`]). [`Engine::others_near`] counts further roots cheaply (the map's rate
 //! scan).
 //!
 //! A point whose analysis fails (an eigenvalue solve that does not converge, a non-finite
@@ -21,7 +21,7 @@ use squeal_runtime::{Model, ParamSet, Regime};
 
 use crate::error::{Error, Result};
 use crate::grid_point::{GridPoint, PointSummary};
-use crate::operating_point::{physical_range, same_state, Engine};
+use crate::operating_point::{check_constants, same_state, z_range, Engine};
 use crate::stability::{is_unstable, least_stable};
 
 /// Largest accepted change of a first-order state between neighbouring grid points, as a
@@ -97,6 +97,8 @@ impl<M: Model> Worker<M> {
                 v.join("; ")
             )));
         }
+        // so are grid values whose parameter-only constants overflow
+        check_constants::<M>(&p)?;
         let engine = match &mut self.engine {
             Some(e) => {
                 e.set_params(p)?;
@@ -217,12 +219,18 @@ impl<M: Model> Engine<M> {
             if z0 > 0.0 && jumped && !at_nominal {
                 return None;
             }
-            let (lo, hi) = physical_range(self.nominal[i]);
+            let (lo, hi) = z_range(self.nominal[i]);
             if p.state[i] < lo || p.state[i] > hi {
                 return None;
             }
         }
         Some(p)
+    }
+
+    /// The primary operating point: by continuation from `prev` when given and acceptable, else
+    /// by the full search ([`Self::primary_by_search`]), whose points it also returns.
+    pub fn primary(&mut self, prev: Option<&[f64]>) -> Result<(Root, Option<Vec<Root>>)> {
+        self.primary_from(prev.as_slice())
     }
 
     /// The primary operating point by continuation from the first acceptable of `guesses`
@@ -234,7 +242,7 @@ impl<M: Model> Engine<M> {
                 return Ok((p, None));
             }
         }
-        let (primary, all) = self.primary()?;
+        let (primary, all) = self.primary_by_search()?;
         Ok((primary, Some(all)))
     }
 
@@ -255,7 +263,7 @@ impl<M: Model> Engine<M> {
         let mut found: Vec<Root> = Vec::new();
         for k in 0..n1 {
             let i = 2 * n2 + k;
-            let (lo, hi) = physical_range(self.nominal[i]);
+            let (lo, hi) = z_range(self.nominal[i]);
             let (lo, hi) = if lo.is_finite() && hi.is_finite() {
                 (lo, hi)
             } else {

@@ -96,9 +96,11 @@ pub struct Study<M: Model> {
 }
 
 impl<M: Model> Study<M> {
-    /// A study of the parameter set `params` (checked against the model's constraints).
+    /// A study of the parameter set `params`, checked against the model's constraints and for
+    /// finite parameter-only constants ([`operating_point::check_constants`]).
     pub fn new(params: M::Params) -> Result<Self> {
         params::validate(&params)?;
+        operating_point::check_constants::<M>(&params)?;
         Ok(Study { params })
     }
 
@@ -120,9 +122,7 @@ impl<M: Model> Study<M> {
         sets: &[(String, f64)],
         catalog: &Catalog,
     ) -> Result<Self> {
-        Ok(Study {
-            params: params::resolve_in::<M>(file, sets, catalog)?,
-        })
+        Self::new(params::resolve_in::<M>(file, sets, catalog)?)
     }
 
     /// This study's parameters with the overrides `(name, value)` applied.

@@ -8,7 +8,7 @@
 //! (`Model::initial_state`, e.g. free rolling Ω_w = v/R_r) and, for every first-order state
 //! z_k, [`STARTS_PER_STATE`] values evenly spaced over [`START_RANGE`] × its nominal value —
 //! combined with deflation of the roots already found. Only points in the *physical range*
-//! ([`physical_range`]) are kept: every first-order state between 0 and [`Z_RANGE_FACTOR`] × its
+//! ([`z_range`]) are kept: every first-order state between 0 and [`Z_RANGE_FACTOR`] × its
 //! nominal value (for the wheel speed: slip S from −0.5 to 1, the wheel does not spin
 //! backwards). Each point carries its residual, whether the contact is compressive over the
 //! whole annulus (`Model::min_contact_compression ≥ 0`) and its eigenvalues. Two points are the
@@ -32,6 +32,7 @@ use squeal_runtime::equilibrium::{
     first_order_starts, same_root, EquilibriumError, EquilibriumSolver, NewtonOptions,
     OperatingPoint as Root, SearchOptions, SAME_ROOT_TOL,
 };
+use squeal_runtime::jacobian::{check_prepared, EvalError};
 use squeal_runtime::{DofKind, Model, Regime};
 
 use crate::error::{Error, Result};
@@ -104,10 +105,31 @@ fn eval_err(e: impl std::fmt::Display) -> Error {
     Error::analysis(e.to_string())
 }
 
+/// An evaluation error of a parameter set: the parameters' fault (a mass that is not positive,
+/// a parameter-only constant that overflows) is an input error naming them, anything else an
+/// analysis failure.
+fn param_err<M: Model>(e: EvalError) -> Error {
+    match e {
+        EvalError::BadMass { .. }
+        | EvalError::MassNotDefinite { .. }
+        | EvalError::NonFiniteConstant { .. } => Error::input(format!("{}: {e}", M::NAME)),
+        EvalError::Length { .. } => Error::analysis(e.to_string()),
+    }
+}
+
+/// The model's parameter-only constants at `p` (`Model::prepare`) are finite, else an input
+/// error naming the constant and the parameters it comes from
+/// ([`squeal_runtime::jacobian::check_prepared`]): where parameters combine beyond the 64-bit
+/// range the analyses would otherwise blame what follows from it (an infinite orifice
+/// coefficient reads as "the wheel skids").
+pub fn check_constants<M: Model>(p: &M::Params) -> Result<()> {
+    check_prepared::<M>(&M::prepare(p)).map_err(param_err::<M>)
+}
+
 impl<M: Model> Engine<M> {
     /// Engine for the parameter set `p` (already validated).
     pub fn new(p: M::Params) -> Result<Self> {
-        let solver = EquilibriumSolver::<M>::from_params(p).map_err(eval_err)?;
+        let solver = EquilibriumSolver::<M>::from_params(p).map_err(param_err::<M>)?;
         let n = M::N_STATE;
         let mut e = Engine {
             solver,
@@ -128,7 +150,7 @@ impl<M: Model> Engine<M> {
 
     /// Replace the parameter set, keeping the buffers.
     pub fn set_params(&mut self, p: M::Params) -> Result<()> {
-        self.solver.set_params(p).map_err(eval_err)?;
+        self.solver.set_params(p).map_err(param_err::<M>)?;
         self.refresh();
         Ok(())
     }
@@ -160,7 +182,7 @@ impl<M: Model> Engine<M> {
         self.starts = first_order_starts::<M>(&self.nominal, &ranges, STARTS_PER_STATE);
         self.search.z_range = Some(
             (0..M::N1)
-                .map(|k| physical_range(self.nominal[2 * n2 + k]))
+                .map(|k| z_range(self.nominal[2 * n2 + k]))
                 .collect(),
         );
     }
@@ -191,7 +213,7 @@ impl<M: Model> Engine<M> {
     fn no_point_error(&mut self, e: Option<EquilibriumError>) -> Error {
         let n2 = M::N2;
         let ranges: Vec<(f64, f64)> = (0..M::N1)
-            .map(|k| physical_range(self.nominal[2 * n2 + k]))
+            .map(|k| z_range(self.nominal[2 * n2 + k]))
             .collect();
         let why = crate::diagnosis::no_operating_point::<M>(self.solver.ws.params(), &ranges);
         // what was tried, in brief (the full EquilibriumError would double the line's length)
@@ -213,8 +235,9 @@ impl<M: Model> Engine<M> {
     }
 
     /// The primary operating point by the full search ([`Self::find_all`], [`primary_index`]),
-    /// and every point the search found.
-    pub fn primary(&mut self) -> Result<(Root, Vec<Root>)> {
+    /// and every point the search found. (From a neighbouring grid point's state:
+    /// [`Self::primary`], [`crate::grid_continuation`].)
+    pub fn primary_by_search(&mut self) -> Result<(Root, Vec<Root>)> {
         let all = self.find_all()?;
         let i = primary_index::<M>(&all, &self.nominal).expect("non-empty");
         Ok((all[i].clone(), all))
@@ -296,7 +319,7 @@ pub fn outputs<M: Model>(p: &M::Params, state: &[f64]) -> Vec<(String, f64)> {
 /// Physical range of a first-order state with nominal value `z0`: between 0 and
 /// [`Z_RANGE_FACTOR`] × `z0`; unbounded for a state of nominal value 0 (a fluid velocity), which
 /// has no scale to bound it by.
-pub fn physical_range(z0: f64) -> (f64, f64) {
+pub fn z_range(z0: f64) -> (f64, f64) {
     if z0 == 0.0 {
         (f64::NEG_INFINITY, f64::INFINITY)
     } else {

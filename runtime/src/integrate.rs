@@ -85,6 +85,9 @@ pub struct Summary {
     pub stopped: bool,
 }
 
+/// Name of state component `i` (the one naming of state components, `<dof>_dot` for rates).
+pub use crate::model::state_name as state_component_name;
+
 fn check_finite<M: Model>(s: &[f64], time: f64, step: u64) -> Result<(), IntegrateError> {
     // Sum first: one branch per step in the common case.
     if s.iter().sum::<f64>().is_finite() {

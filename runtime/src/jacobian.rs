@@ -27,6 +27,17 @@ pub enum EvalError {
         "the mass matrix is not positive definite: its Cholesky pivot at DOF `{dof}` is {pivot}"
     )]
     MassNotDefinite { dof: &'static str, pivot: f64 },
+    /// A parameter-only constant of the force code ([`Model::prepare`]) that is not finite:
+    /// parameters whose combination overflows (an orifice diameter of 1e-100 in makes its
+    /// coefficient ∝ 1/d⁴ infinite).
+    #[error("{}", non_finite_constant(*.name, .params, *.value))]
+    NonFiniteConstant {
+        /// The `let` whose value it is, if it is one.
+        name: Option<&'static str>,
+        /// The parameters it is computed from.
+        params: &'static [&'static str],
+        value: f64,
+    },
     /// A state or output slice of the wrong length.
     #[error("{what} has length {got}, expected {expected}")]
     Length {
@@ -34,6 +45,43 @@ pub enum EvalError {
         got: usize,
         expected: usize,
     },
+}
+
+fn non_finite_constant(name: Option<&str>, params: &[&str], value: f64) -> String {
+    let what = name.map_or("a constant".to_string(), |n| format!("`{n}`"));
+    let from: Vec<String> = params.iter().map(|p| format!("`{p}`")).collect();
+    format!(
+        "{what} computed from the parameters {} is {value}: they combine to a value beyond the \
+         64-bit range (is one of them far outside its physical range?)",
+        from.join(", ")
+    )
+}
+
+/// Check that every parameter-only constant `prepared` (= `M::prepare(p)`) is finite, naming
+/// the first that is not by its `let` and the parameters it comes from
+/// ([`Model::prepared_info`]); a named one is preferred, since an unnamed constant is often
+/// computed from it.
+pub fn check_prepared<M: Model>(prepared: &[f64]) -> Result<(), EvalError> {
+    let info = M::prepared_info();
+    let bad = |named: bool| {
+        prepared.iter().enumerate().find(|(k, v)| {
+            !v.is_finite() && (!named || info.get(*k).is_some_and(|i| i.name.is_some()))
+        })
+    };
+    match bad(true).or_else(|| bad(false)) {
+        None => Ok(()),
+        Some((k, &value)) => {
+            let i = info.get(k).copied().unwrap_or(crate::model::PreparedInfo {
+                name: None,
+                params: &[],
+            });
+            Err(EvalError::NonFiniteConstant {
+                name: i.name,
+                params: i.params,
+                value,
+            })
+        }
+    }
 }
 
 /// Evaluation context of one model and one parameter set: the parameters, the inverse masses and
@@ -111,6 +159,7 @@ impl<M: Model> Workspace<M> {
             drate: vec![Dual64::from(0.0); n1],
             _model: PhantomData,
         };
+        check_prepared::<M>(&ws.prepared)?;
         ws.refresh_mass()?;
         Ok(ws)
     }
@@ -150,10 +199,12 @@ impl<M: Model> Workspace<M> {
         &self.params
     }
 
-    /// Replace the parameter set (recomputes the masses).
+    /// Replace the parameter set (recomputes the masses and the prepared constants, checked
+    /// finite by [`check_prepared`]).
     pub fn set_params(&mut self, params: M::Params) -> Result<(), EvalError> {
         self.params = params;
         self.prepared = M::prepare(&self.params);
+        check_prepared::<M>(&self.prepared)?;
         self.refresh_mass()
     }
 

@@ -65,6 +65,17 @@ pub struct OutputInfo {
     pub doc: &'static str,
 }
 
+/// Where one parameter-only constant of the force code ([`Model::prepare`]) comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PreparedInfo {
+    /// The `let` of the model text whose value it is (e.g. an orifice coefficient), `None` for
+    /// an unnamed sub-expression (an entry of K or C, a contact coefficient, a reciprocal).
+    pub name: Option<&'static str>,
+    /// The parameters it is computed from (through parameter-only `let`s), in declaration
+    /// order.
+    pub params: &'static [&'static str],
+}
+
 /// Static description of one model parameter.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ParamInfo {
@@ -285,6 +296,12 @@ pub trait Model: Send + Sync + 'static {
     fn prepare(p: &Self::Params) -> Vec<f64> {
         let _ = p;
         Vec::new()
+    }
+
+    /// Where each value of [`Model::prepare`] comes from, in its order: the `let` of the model
+    /// text whose value it is, if any, and the parameters it is computed from. Empty by default.
+    fn prepared_info() -> &'static [PreparedInfo] {
+        &[]
     }
 
     /// [`Model::forces`] with the parameter-only constants read from `prepared`, which must be

@@ -33,14 +33,14 @@ pub struct Linearization {
 /// linearization.
 pub fn linearize_primary<M: Model>(p: &M::Params) -> Result<Linearization> {
     let mut engine = Engine::<M>::new(p.clone())?;
-    let (point, _) = engine.primary()?;
+    let (point, _) = engine.primary_by_search()?;
     linearize_with(&mut engine, &point.state)
 }
 
 /// The full state of the primary operating point.
 pub fn primary_operating_point<M: Model>(p: &M::Params) -> Result<Vec<f64>> {
     let mut engine = Engine::<M>::new(p.clone())?;
-    let (point, _) = engine.primary()?;
+    let (point, _) = engine.primary_by_search()?;
     Ok(point.state)
 }
 

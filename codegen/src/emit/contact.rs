@@ -4,7 +4,7 @@
 //! `min_contact_compression`. Everything a contact mode emits lives here.
 
 use super::expr::{dual_path, lit, safe_tanh, signed_sum, Emitter};
-use crate::ir::Ref;
+use crate::ir::{Ref, TExpr};
 use crate::symbolic::annulus::{self, Integrals};
 use crate::symbolic::cut;
 use crate::symbolic::poly::{Atom, Coef, Poly, Rational};
@@ -165,7 +165,17 @@ impl Emitter<'_> {
                 })
                 .collect();
             let plain = signed_sum(terms, quote!(0.0f64));
-            self.slot(format!("contact {id}: {plain}"), plain)
+            // computed from the stress coefficients' atoms and the annulus radii it multiplies
+            let mut from: Vec<&TExpr> = Vec::new();
+            for (atoms_k, _) in &cf.terms {
+                for at in atoms_k {
+                    match at {
+                        Atom::Expr(j) => from.push(&atoms.exprs[*j]),
+                        Atom::Area(_) => from.extend([&c.r_in, &c.r_out]),
+                    }
+                }
+            }
+            self.slot(format!("contact {id}: {plain}"), plain, &from)
         };
         let poly_d = |p: &Poly<4>| -> TokenStream {
             let terms: Vec<(bool, TokenStream)> = p

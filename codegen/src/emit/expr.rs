@@ -4,7 +4,7 @@
 //! `D * f64` but not `f64 * D`). Also the preludes that bind the state and evaluate the `let`s
 //! and contacts in dependency order, shared by every generated function that needs them.
 
-use crate::ast::BinOp;
+use crate::ast::{public_name, BinOp};
 use crate::ir::{Func, Model, Quantity, Ref, TExpr, TKind, Ty};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
@@ -75,7 +75,20 @@ pub(crate) fn dual_path() -> TokenStream {
 /// `Model::prepare` computes once per parameter set; the slots are recorded as they are met.
 pub struct Emitter<'a> {
     pub m: &'a Model,
-    slots: Option<RefCell<Vec<(String, TokenStream)>>>,
+    slots: Option<RefCell<Vec<Slot>>>,
+}
+
+/// One prepared constant (prepared mode).
+pub(crate) struct Slot {
+    /// Structural key: equal keys share the slot.
+    key: String,
+    /// Its `f64` code.
+    pub plain: TokenStream,
+    /// The parameters it is computed from (indices into `Model::params`, through
+    /// parameter-only `let`s), in declaration order.
+    pub params: Vec<usize>,
+    /// The public name of the `let` whose value it is, if any.
+    pub name: Option<String>,
 }
 
 impl<'a> Emitter<'a> {
@@ -93,27 +106,66 @@ impl<'a> Emitter<'a> {
     }
 
     /// In prepared mode, the read of the slot holding the f64 value `plain` (structurally equal
-    /// values share a slot); otherwise `plain` itself.
-    pub(crate) fn slot(&self, key: String, plain: TokenStream) -> TokenStream {
+    /// values share a slot), computed from the parameter-only expressions `from`; otherwise
+    /// `plain` itself.
+    pub(crate) fn slot(&self, key: String, plain: TokenStream, from: &[&TExpr]) -> TokenStream {
         let Some(slots) = &self.slots else {
             return plain;
         };
         let mut slots = slots.borrow_mut();
-        let i = match slots.iter().position(|(k, _)| *k == key) {
+        let i = match slots.iter().position(|s| s.key == key) {
             Some(i) => i,
             None => {
-                slots.push((key, plain));
+                let mut params = Vec::new();
+                for e in from {
+                    self.const_params(e, &mut params);
+                }
+                params.sort_unstable();
+                slots.push(Slot {
+                    key,
+                    plain,
+                    params,
+                    name: None,
+                });
                 slots.len() - 1
             }
         };
         quote!(__pc[#i])
     }
 
+    /// The parameters the parameter-only expression `e` is computed from, through
+    /// parameter-only `let`s (indices into `Model::params`, each added to `out` once).
+    pub(crate) fn const_params(&self, e: &TExpr, out: &mut Vec<usize>) {
+        match &e.kind {
+            TKind::Num(_) => {}
+            TKind::Ref(Ref::Param(i)) => {
+                if !out.contains(i) {
+                    out.push(*i);
+                }
+            }
+            TKind::Ref(Ref::Let(i)) => self.const_params(&self.m.lets[*i].expr, out),
+            TKind::Ref(_) => {}
+            TKind::Call(_, a) | TKind::Neg(a) | TKind::Pow(a, _) => self.const_params(a, out),
+            TKind::Bin(_, a, b) | TKind::Regime(a, b) | TKind::SgnPow(a, b) => {
+                self.const_params(a, out);
+                self.const_params(b, out);
+            }
+        }
+    }
+
+    /// In prepared mode, name the slot of key `key` (if there is one) after the `let` `name`
+    /// whose value it is.
+    fn name_slot(&self, key: &str, name: &str) {
+        if let Some(slots) = &self.slots {
+            if let Some(s) = slots.borrow_mut().iter_mut().find(|s| s.key == key) {
+                s.name.get_or_insert_with(|| public_name(name));
+            }
+        }
+    }
+
     /// The recorded slots (prepared mode), in slot order.
-    pub(crate) fn take_slots(self) -> Vec<TokenStream> {
-        self.slots
-            .map(|s| s.into_inner().into_iter().map(|(_, t)| t).collect())
-            .unwrap_or_default()
+    pub(crate) fn take_slots(self) -> Vec<Slot> {
+        self.slots.map(RefCell::into_inner).unwrap_or_default()
     }
 
     pub(crate) fn ref_tokens(&self, r: Ref) -> TokenStream {
@@ -164,7 +216,7 @@ impl<'a> Emitter<'a> {
             && e.ty == Ty::Const
             && !matches!(e.kind, TKind::Num(_) | TKind::Ref(_))
         {
-            return self.slot(e.key(), Emitter::new(self.m).expr(e));
+            return self.slot(e.key(), Emitter::new(self.m).expr(e), &[e]);
         }
         let dual = dual_path();
         match &e.kind {
@@ -326,6 +378,9 @@ impl<'a> Emitter<'a> {
                     let l = &m.lets[*i];
                     let n = format_ident!("__l_{}", l.name);
                     let e = self.expr(&l.expr);
+                    if l.expr.ty == Ty::Const {
+                        self.name_slot(&l.expr.key(), &l.name.to_string());
+                    }
                     out.extend(match l.expr.ty {
                         Ty::Const => quote!(let #n: f64 = #e;),
                         Ty::Dyn => quote!(let #n: D = #e;),

@@ -1,8 +1,10 @@
 //! The force code: `fn forces` (paper Eq. 29's right-hand side `−C q̇ − K q + F_nonlinear` and
 //! the first-order rates), `fn prepare` (the parameter-only constants, once per parameter set)
-//! and `fn forces_prepared` (the same code reading them).
+//! with `fn prepared_info` (the `let` and the parameters each comes from) and
+//! `fn forces_prepared` (the same code reading them).
 
 use super::expr::{dual_path, safe_tanh, signed_sum, Emitter};
+use crate::ast::public_name;
 use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
@@ -15,7 +17,8 @@ impl Emitter<'_> {
             for ((i, j), t) in &mat.entries {
                 let n = format_ident!("__{}_{}_{}", name, i, j);
                 let plain = Emitter::new(self.m).matrix_entry(t);
-                let e = self.slot(format!("{name} {plain}"), plain);
+                let from: Vec<&_> = t.iter().map(|(_, e)| e).collect();
+                let e = self.slot(format!("{name} {plain}"), plain, &from);
                 body.extend(quote!(let #n: f64 = #e;));
             }
         }
@@ -61,7 +64,7 @@ impl Emitter<'_> {
         quote!(#pre #body)
     }
 
-    /// `fn forces`, `fn prepare` and `fn forces_prepared`.
+    /// `fn forces`, `fn prepare`, `fn prepared_info` and `fn forces_prepared`.
     pub(crate) fn force_fns(&self) -> TokenStream {
         let m = self.m;
         let rt = quote!(::squeal_runtime);
@@ -73,8 +76,20 @@ impl Emitter<'_> {
         // forces_prepared: the same code with parameter-only expressions read from `prepare`
         let pe = Emitter::prepared(m);
         let forces_pc = pe.forces_body();
-        let slot_values = pe.take_slots();
-        let n_slots = slot_values.len();
+        let slots = pe.take_slots();
+        let n_slots = slots.len();
+        let slot_values = slots.iter().map(|s| &s.plain);
+        let slot_infos = slots.iter().map(|s| {
+            let name = match &s.name {
+                Some(n) => quote!(::core::option::Option::Some(#n)),
+                None => quote!(::core::option::Option::None),
+            };
+            let params = s
+                .params
+                .iter()
+                .map(|&i| public_name(&m.params[i].name.to_string()));
+            quote!(#rt::PreparedInfo { name: #name, params: &[#(#params),*] },)
+        });
         let contact_consts = (0..m.contacts.len()).map(|ci| {
             let (atoms, integ) = self.contact_integrals(ci);
             self.contact_consts(ci, &atoms, &integ)
@@ -96,6 +111,10 @@ impl Emitter<'_> {
                 #cpre
                 #(#contact_consts)*
                 ::std::vec![#(#slot_values),*]
+            }
+            fn prepared_info() -> &'static [#rt::PreparedInfo] {
+                const INFO: &[#rt::PreparedInfo] = &[#(#slot_infos)*];
+                INFO
             }
             fn forces_prepared<D: #dual<Primitive = f64> + Copy>(
                 p: &Self::Params,
