@@ -17,8 +17,9 @@ pub use squeal_models::DEFAULT_MODEL;
 pub const DEFAULT_OUT_ROOT: &str = "squeal-out";
 /// Default end time of `squeal simulate` (s).
 pub const DEFAULT_T_END: f64 = 0.5;
-/// Default RK4 step of `squeal simulate` (s).
-pub const DEFAULT_DT: f64 = 1e-5;
+/// Default step of `squeal simulate` (s) where it meets RK4's rules (the library's,
+/// [`squeal_analysis::simulate::choose_step`]).
+pub const DEFAULT_DT: f64 = squeal_analysis::simulate::DEFAULT_DT;
 
 const AFTER_HELP: &str = "\
 Units are the paper's: lb, in, s, rad (pressure psi, mass lb·s²/in, inertia lb·in·s²);
@@ -253,8 +254,10 @@ pub struct SimulateArgs {
     pub t_end: f64,
     /// Fixed RK4 time step (s); with --method dopri the output sample interval. A warning is
     /// printed when it exceeds 1/20 of the period of the highest natural frequency [default:
-    /// 1e-5; for RK4 on a model too stiff for it, the largest step of the 1-2-5 series within
-    /// 0.8 of RK4's stability bound at the initial state, with a note]
+    /// 1e-5 where RK4 is stable and accurate with it at the initial state; else the largest
+    /// step of the 1-2-5 series that is (within 0.8 of RK4's stability bound, within 1/20 of
+    /// that period), with a note; where the accuracy step would take more than 1e6 steps, the
+    /// stable one, and the note says which modes it integrates inaccurately]
     #[arg(long, allow_hyphen_values = true, value_name = "SECONDS")]
     pub dt: Option<f64>,
     /// Integrator: rk4 (fixed step, the paper's method) or dopri (adaptive Dormand–Prince 5(4)
@@ -262,10 +265,10 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "METHOD", default_value = "rk4", value_parser = ["rk4", "dopri"])]
     pub method: String,
     /// Relative tolerance of --method dopri (-)
-    #[arg(long, value_name = "TOL", default_value_t = 1e-9)]
+    #[arg(long, value_name = "TOL", default_value_t = squeal_analysis::simulate::DEFAULT_RTOL)]
     pub rtol: f64,
     /// Absolute tolerance of --method dopri (state units: in, rad, in/s, rad/s)
-    #[arg(long, value_name = "TOL", default_value_t = 1e-13)]
+    #[arg(long, value_name = "TOL", default_value_t = squeal_analysis::simulate::DEFAULT_ATOL)]
     pub atol: f64,
     /// Start from the operating point with one state component changed by SIZE: a DOF (in its
     /// unit), a rate <dof>_dot (unit/s) or a first-order state
@@ -323,8 +326,8 @@ impl Default for SimulateArgs {
             t_end: DEFAULT_T_END,
             dt: None,
             method: "rk4".to_string(),
-            rtol: 1e-9,
-            atol: 1e-13,
+            rtol: squeal_analysis::simulate::DEFAULT_RTOL,
+            atol: squeal_analysis::simulate::DEFAULT_ATOL,
             perturb: None,
             mode_amplitude: None,
             from_state: None,

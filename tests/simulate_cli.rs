@@ -30,6 +30,15 @@ fn json_summary_files_and_columns() {
     for k in ["growth_rate", "dominant_freq_hz", "rod_load_amplitude"] {
         assert!(j.get(k).is_some(), "{k}");
     }
+    // the signal by name and unit; rod_load_amplitude is its amplitude (the signal is F_rod)
+    assert_eq!(
+        (j["signal"].as_str(), j["signal_unit"].as_str()),
+        (Some("F_rod"), Some("lb"))
+    );
+    assert_eq!(j["signal_amplitude"], j["rod_load_amplitude"]);
+    assert!(j["signal_amplitude"].as_f64().unwrap() > 0.0);
+    assert!(j["dominant_is_oscillation"].is_boolean());
+    assert!(j["decays_though_linearly_unstable"].is_boolean());
     assert!(j["limit_cycle"].is_null() || j["limit_cycle"].is_object());
     assert!(j["rim_separation"].is_null());
     assert!(j["stopped"].is_null());
@@ -265,6 +274,19 @@ fn blow_up_stops_cleanly_with_valid_partial_output() {
     let j: Value = serde_json::from_str(&read(&out.join("simulate.json"))).unwrap();
     let stopped = j["stopped"].as_str().unwrap();
     assert!(stopped.contains("non-finite"), "{stopped}");
+    // no measures of the blow-up (the amplitude was 1e46 lb), the reason instead
+    for k in [
+        "rod_load_amplitude",
+        "signal_amplitude",
+        "dominant_freq_hz",
+        "growth_rate",
+        "limit_cycle",
+    ] {
+        assert!(j[k].is_null(), "{k}: {}", j[k]);
+    }
+    assert_eq!(j["dominant_is_oscillation"], false);
+    let why = j["signal_measures_reason"].as_str().unwrap();
+    assert!(why.starts_with("the run diverged"), "{why}");
     let t_reached = j["t_reached"].as_f64().unwrap();
     assert!(t_reached > 0.0 && t_reached < 1.0);
     let rows = data_rows(&read(&out.join("time_history.csv")));
@@ -367,20 +389,29 @@ fn default_step_of_a_stiff_model_is_stable_and_named() {
         args.extend_from_slice(&["--out", out.to_str().unwrap()]);
         squeal!(&args)
     };
+    // multi_stage's tube modes: 1e-6 s is stable, 1e-7 s also accurate (2e4 steps here), and no
+    // warning names a --dt nobody gave
     let o = run("auto", &["--model", "multi_stage"]);
     assert!(o.status.success(), "{}", text(&o.stderr));
     let err = text(&o.stderr);
     assert!(
-        err.contains("note: --dt not given: 0.000001 s instead of the default 0.00001 s"),
+        err.contains("note: --dt not given: 0.0000001 s, within 1/20 of the period"),
         "{err}"
     );
+    assert!(!err.contains("warning"), "{err}");
     let j: Value = serde_json::from_slice(&o.stdout).unwrap();
-    assert_eq!(j["grid"]["dt"], 1e-6);
+    assert_eq!(j["grid"]["dt"], 1e-7);
+    assert_eq!(j["dt"], 1e-7);
     assert!(j["stopped"].is_null());
 
     let o = run("given", &["--model", "multi_stage", "--dt", "5e-7"]);
     assert!(o.status.success(), "{}", text(&o.stderr));
-    assert!(!text(&o.stderr).contains("--dt not given"));
+    let err = text(&o.stderr);
+    assert!(!err.contains("--dt not given"), "{err}");
+    assert!(
+        err.contains("warning: --dt 0.0000005 s is more than 1/20"),
+        "{err}"
+    );
     let j: Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(j["grid"]["dt"], 5e-7);
 
@@ -389,5 +420,19 @@ fn default_step_of_a_stiff_model_is_stable_and_named() {
     assert!(!text(&o.stderr).contains("--dt not given"));
     let j: Value = serde_json::from_slice(&o.stdout).unwrap();
     assert_eq!(j["grid"]["dt"], 1e-5);
+
+    // a run shorter than the default step, without --dt: one step, not an error about --dt
+    let short = root.join("short");
+    let o = squeal!(&[
+        "simulate",
+        "--t-end",
+        "4e-6",
+        "--json",
+        "--out",
+        short.to_str().unwrap()
+    ]);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let j: Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(j["grid"]["dt"], 4e-6);
     std::fs::remove_dir_all(&root).unwrap();
 }

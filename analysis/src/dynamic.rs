@@ -46,6 +46,8 @@ pub trait AnyStudy: Send + Sync {
     fn map(&self, x: &Axis, y: &Axis, count: Count, progress: &dyn Progress) -> Result<Map>;
     /// [`Study::sweep`].
     fn sweep(&self, param: &Axis, progress: &dyn Progress) -> Result<Sweep>;
+    /// [`Study::choose_step`].
+    fn choose_step(&self, req: &mut SimRequest) -> Result<()>;
     /// [`Study::simulate`].
     fn simulate(
         &self,
@@ -105,6 +107,9 @@ impl<M: Model> AnyStudy for Study<M> {
     }
     fn sweep(&self, param: &Axis, progress: &dyn Progress) -> Result<Sweep> {
         Study::sweep(self, param, progress)
+    }
+    fn choose_step(&self, req: &mut SimRequest) -> Result<()> {
+        Study::choose_step(self, req)
     }
     fn simulate(
         &self,

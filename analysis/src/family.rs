@@ -23,10 +23,11 @@
 //! (second-order DOFs, each in its own unit, in or rad) has modulus 1.
 
 use serde::Serialize;
-use squeal_runtime::eigen::{eigenvector, C64, VECTOR_TOL};
+use squeal_runtime::eigen::C64;
 use squeal_runtime::num_dual::Dual64;
 use squeal_runtime::{Model, PairRoles, Regime};
 
+use crate::mode_shape::mode_shape;
 use crate::operating_point::Engine;
 use crate::stability::Eigen;
 
@@ -310,14 +311,13 @@ pub(crate) fn grid_family<M: Model>(
 ) -> Option<&'static str> {
     let roles = M::analysis().pair.as_ref()?;
     let names: Vec<&str> = M::dofs().iter().map(|d| d.name).collect();
-    let n = M::N_STATE;
     engine
         .solver
         .ws
         .jacobian(Regime::Linearized, state, &mut engine.a)
         .ok()?;
-    let (v, _) = eigenvector(&engine.a, n, C64::new(e.re, e.im), VECTOR_TOL).ok()?;
-    let info = classify(v.as_slice(), &names, roles, None).ok()?;
+    let v = mode_shape::<M>(&engine.a, C64::new(e.re, e.im)).ok()?;
+    let info = classify(&v, &names, roles, None).ok()?;
     Some(info.family.grid_label())
 }
 

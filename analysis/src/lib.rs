@@ -41,7 +41,7 @@
 //! let mut req = SimRequest::new(0.02, 1e-5);
 //! req.start = Start::ModeAmplitude(1e-3);
 //! let sim = unstable_point.simulate(&req, &mut NullSink, &Silent)?;
-//! assert_eq!(sim.spectrum.signal, "F_rod"); // the signal single_wheel declares
+//! assert_eq!(sim.summary.signal, "F_rod"); // the signal single_wheel declares
 //! assert_eq!(sim.summary.linearly_unstable, Some(true));
 //! assert!(sim.summary.signal_amplitude > 0.0);
 //! # Ok(())
@@ -56,6 +56,7 @@ pub mod family;
 pub mod grid_continuation;
 pub mod grid_point;
 pub mod map;
+pub mod mode_shape;
 pub mod modes;
 pub mod operating_point;
 pub mod params;
@@ -84,7 +85,7 @@ pub use operating_point::OperatingPoint;
 pub use progress::{Progress, Silent};
 pub use simulate::{
     Ensemble, EnsembleMember, Method, NullSink, RowSink, SimRequest, SimSummary, Simulation, Start,
-    MIN_OSCILLATION_CYCLES,
+    StepChoice, MIN_OSCILLATION_CYCLES,
 };
 pub use stability::{Eigen, Verdict, STABILITY_TOL};
 pub use sweep::Sweep;
@@ -183,6 +184,21 @@ impl<M: Model> Study<M> {
     /// One-parameter sweep over `param`.
     pub fn sweep(&self, param: &Axis, progress: &dyn Progress) -> Result<Sweep> {
         sweep::sweep::<M>(&self.params, param, progress)
+    }
+
+    /// Give `req` the time step of a caller without one of its own
+    /// ([`simulate::choose_step`], the rule of every front end): `req.dt` and `req.auto_step`
+    /// are set, the rest of `req` is as the run will use it. Errors are those of
+    /// [`SimRequest::check`].
+    pub fn choose_step(&self, req: &mut SimRequest) -> Result<()> {
+        if req.t_end.is_finite() && req.t_end > 0.0 {
+            req.dt = simulate::DEFAULT_DT.min(req.t_end);
+        }
+        req.check()?;
+        let c = simulate::choose_step::<M>(&self.params, req);
+        req.dt = c.dt;
+        req.auto_step = Some(c);
+        req.check()
     }
 
     /// One time history, its rows streamed into `sink`.

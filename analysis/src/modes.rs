@@ -2,8 +2,7 @@
 //! shapes, the DOFs that dominate each mode, and — for a model with an instance pair — each
 //! mode's family ([`crate::family`]). The one home of mode-shape normalization.
 //!
-//! Mode shapes come from inverse iteration on the state matrix
-//! (`squeal_runtime::eigen::eigenvector`). The raw eigenvector mixes units (in, rad, rad/s);
+//! Mode shapes come from inverse iteration on the state matrix ([`crate::mode_shape`]). The raw eigenvector mixes units (in, rad, rad/s);
 //! shapes are therefore normalized **per DOF kind** ([`normalize_per_kind`]): translations by the
 //! largest translation amplitude, rotations by the largest rotation amplitude, first-order
 //! states by the largest of them. Phases are relative to the largest translation component (or
@@ -13,11 +12,12 @@
 //! [`DOMINANT_FRACTION`] of the largest share.
 
 use serde::Serialize;
-use squeal_runtime::eigen::{eigenvector, C64, VECTOR_TOL};
+use squeal_runtime::eigen::C64;
 use squeal_runtime::{DofKind, Model};
 
-use crate::error::{Error, Result};
+use crate::error::Result;
 use crate::family::{classify_mode, FamilyInfo};
+use crate::mode_shape::mode_shape;
 use crate::operating_point::{primary_index, Engine, OperatingPoint};
 use crate::stability::Eigen;
 
@@ -151,7 +151,6 @@ fn mode_set<M: Model>(
     primary: bool,
 ) -> Result<ModeSet> {
     let point = e.report(root, primary)?;
-    let n = M::N_STATE;
     let (n2, n1) = (M::N2, M::N1);
     // report() left the state matrix at the point in e.a.
     let mut mass = vec![0.0; n2];
@@ -166,14 +165,7 @@ fn mode_set<M: Model>(
     let mut modes = Vec::with_capacity(point.eigenvalues.len());
     for ev in &point.eigenvalues {
         let lambda = C64::new(ev.re, ev.im);
-        let (v, _res) = eigenvector(&e.a, n, lambda, VECTOR_TOL).map_err(|err| {
-            Error::analysis(format!(
-                "{}: mode shape of λ = {:.6e} {:+.6e}i: {err}",
-                M::NAME,
-                ev.re,
-                ev.im
-            ))
-        })?;
+        let v = mode_shape::<M>(&e.a, lambda)?;
         let comps: Vec<C64> = (0..n2 + n1)
             .map(|i| if i < n2 { v[i] } else { v[n2 + i] })
             .collect();
@@ -194,7 +186,7 @@ fn mode_set<M: Model>(
             .iter()
             .map(|v| if total > 0.0 { v / total } else { 0.0 })
             .collect();
-        let family = classify_mode::<M>(e.params(), &root.state, v.as_slice()).and_then(|r| r.ok());
+        let family = classify_mode::<M>(e.params(), &root.state, &v).and_then(|r| r.ok());
         modes.push(Mode {
             eigen: *ev,
             shape: normalize_per_kind::<M>(&comps),

@@ -98,13 +98,14 @@ impl PyStudy {
         }
     }
 
-    /// The simulation request of [`PyStudy::simulate`]'s arguments, checked.
+    /// The simulation request of [`PyStudy::simulate`]'s arguments, checked; without `dt` the
+    /// library's automatic step ([`squeal_analysis::Study::choose_step`], as the command line's).
     #[allow(clippy::too_many_arguments)]
     fn sim_request(
         &self,
         py: Python<'_>,
         t_end: f64,
-        dt: f64,
+        dt: Option<f64>,
         method: &str,
         rtol: f64,
         atol: f64,
@@ -115,17 +116,11 @@ impl PyStudy {
         every: Option<u64>,
         fit_window: Option<(f64, f64)>,
     ) -> PyResult<SimRequest> {
-        let mut req = SimRequest::new(t_end, dt);
-        req.method = match method {
-            "rk4" => Method::Rk4,
-            "dopri" => Method::Dopri { rtol, atol },
-            m => {
-                return Err(self.request(
-                    py,
-                    msg![Ref::Method, format!(" `{m}`: expected rk4 or dopri")],
-                ))
-            }
-        };
+        let mut req = SimRequest::new(t_end, dt.unwrap_or(squeal_analysis::simulate::DEFAULT_DT));
+        req.method = method
+            .parse::<Method>()
+            .map_err(|e| self.err(py, &e))?
+            .with_tolerances(rtol, atol);
         let starts = [
             mode_amplitude.is_some(),
             perturb.is_some(),
@@ -158,6 +153,10 @@ impl PyStudy {
         req.outputs = outputs;
         req.every = every;
         req.fit_window = fit_window;
+        if dt.is_none() {
+            let r = py.detach(|| self.inner.choose_step(&mut req));
+            r.map_err(|e| self.err(py, &e))?;
+        }
         req.check().map_err(|e| self.err(py, &e))?;
         Ok(req)
     }
@@ -449,7 +448,7 @@ impl PyStudy {
         &self,
         py: Python<'py>,
         t_end: f64,
-        dt: f64,
+        dt: Option<f64>,
         method: &str,
         rtol: f64,
         atol: f64,
@@ -482,16 +481,11 @@ impl PyStudy {
         })
         .map_err(|s| self.stop(py, s))?;
         let model = self.inner.model();
-        let mut summary = serde_json::to_value(&sim.summary).expect("summaries serialize");
-        // The library's name of the field (JSON keeps the CLI's `rod_load_amplitude`).
-        if let Some(o) = summary.as_object_mut() {
-            if let Some(v) = o.remove("rod_load_amplitude") {
-                o.insert("signal_amplitude".into(), v);
-            }
-        }
+        let summary = serde_json::to_value(&sim.summary).expect("summaries serialize");
         let meta = json!({
             "columns": sim.columns,
             "summary": summary,
+            "dt": sim.dt,
             "signal": [sim.spectrum.signal, sim.spectrum.unit],
             "method": sim.method,
             "start": sim.start,
@@ -514,7 +508,7 @@ impl PyStudy {
         py: Python<'_>,
         param: &Bound<'_, PyAny>,
         t_end: f64,
-        dt: f64,
+        dt: Option<f64>,
         method: &str,
         rtol: f64,
         atol: f64,
@@ -545,16 +539,7 @@ impl PyStudy {
             self.inner.ensemble(&req, &axis, p)
         })
         .map_err(|s| self.stop(py, s))?;
-        let mut j = serde_json::to_value(&ens).expect("ensembles serialize");
-        if let Some(members) = j["members"].as_array_mut() {
-            for m in members {
-                if let Some(o) = m["summary"].as_object_mut() {
-                    if let Some(v) = o.remove("rod_load_amplitude") {
-                        o.insert("signal_amplitude".into(), v);
-                    }
-                }
-            }
-        }
+        let j = serde_json::to_value(&ens).expect("ensembles serialize");
         Ok(json_text(&j))
     }
 }

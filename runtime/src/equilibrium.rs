@@ -430,52 +430,7 @@ impl<M: Model> EquilibriumSolver<M> {
                     }
                 }
             }
-            let mut alpha = 1.0;
-            let mut accepted = false;
-            if roots.is_empty() {
-                // Backtracking (Armijo) line search on the scaled merit, scales frozen.
-                let phi0 = merit(&self.r, &self.scale);
-                for _ in 0..=opts.max_backtracks {
-                    for i in 0..m {
-                        self.xt[i] = self.x[i] + alpha * self.step[i];
-                    }
-                    if self.xt.iter().all(|v| v.is_finite()) {
-                        self.ws.residual(opts.regime, &self.xt, &mut self.rt)?;
-                        let phi = merit(&self.rt, &self.scale);
-                        if phi.is_finite() && phi <= (1.0 - 1e-4 * alpha) * phi0 {
-                            accepted = true;
-                            break;
-                        }
-                    }
-                    alpha *= 0.5;
-                }
-            } else {
-                // Deflated run: a merit line search on ‖μ r‖ stalls in the valleys deflation
-                // creates, so take the deflated Newton step (optionally capped by
-                // deflated_max_step), halved only until the residual is finite.
-                let big = self
-                    .step
-                    .iter()
-                    .zip(&dscale)
-                    .map(|(s, w)| (s / w).abs())
-                    .fold(0.0, f64::max);
-                if big > opts.deflated_max_step {
-                    alpha = opts.deflated_max_step / big;
-                }
-                for _ in 0..=opts.max_backtracks {
-                    for i in 0..m {
-                        self.xt[i] = self.x[i] + alpha * self.step[i];
-                    }
-                    if self.xt.iter().all(|v| v.is_finite()) {
-                        self.ws.residual(opts.regime, &self.xt, &mut self.rt)?;
-                        if self.rt.iter().all(|v| v.is_finite()) {
-                            accepted = true;
-                            break;
-                        }
-                    }
-                    alpha *= 0.5;
-                }
-            }
+            let accepted = self.line_search(opts, roots, &dscale)?;
             if !accepted {
                 // No decrease along the Newton direction: take the smallest tried step if it
                 // is finite (the merit is only a globalization device), else give up.
@@ -491,6 +446,66 @@ impl<M: Model> EquilibriumSolver<M> {
             self.x.copy_from_slice(&self.xt);
             rel = self.eval(opts.regime)?;
         }
+    }
+
+    /// The step `x + α δ` of a Newton iteration into `self.xt` (its residual into `self.rt`):
+    /// without `roots` a backtracking (Armijo) line search on the scaled merit; with them the
+    /// deflated step, halved only until the residual is finite. True when a step was accepted;
+    /// otherwise `self.xt` holds the smallest step tried.
+    fn line_search(
+        &mut self,
+        opts: &NewtonOptions,
+        roots: &[Vec<f64>],
+        dscale: &[f64],
+    ) -> Result<bool, EquilibriumError> {
+        let m = M::N2 + M::N1;
+        let mut alpha = 1.0;
+        let mut accepted = false;
+        if roots.is_empty() {
+            // Backtracking (Armijo) line search on the scaled merit, scales frozen.
+            let phi0 = merit(&self.r, &self.scale);
+            for _ in 0..=opts.max_backtracks {
+                for i in 0..m {
+                    self.xt[i] = self.x[i] + alpha * self.step[i];
+                }
+                if self.xt.iter().all(|v| v.is_finite()) {
+                    self.ws.residual(opts.regime, &self.xt, &mut self.rt)?;
+                    let phi = merit(&self.rt, &self.scale);
+                    if phi.is_finite() && phi <= (1.0 - 1e-4 * alpha) * phi0 {
+                        accepted = true;
+                        break;
+                    }
+                }
+                alpha *= 0.5;
+            }
+        } else {
+            // Deflated run: a merit line search on ‖μ r‖ stalls in the valleys deflation
+            // creates, so take the deflated Newton step (optionally capped by
+            // deflated_max_step), halved only until the residual is finite.
+            let big = self
+                .step
+                .iter()
+                .zip(dscale)
+                .map(|(s, w)| (s / w).abs())
+                .fold(0.0, f64::max);
+            if big > opts.deflated_max_step {
+                alpha = opts.deflated_max_step / big;
+            }
+            for _ in 0..=opts.max_backtracks {
+                for i in 0..m {
+                    self.xt[i] = self.x[i] + alpha * self.step[i];
+                }
+                if self.xt.iter().all(|v| v.is_finite()) {
+                    self.ws.residual(opts.regime, &self.xt, &mut self.rt)?;
+                    if self.rt.iter().all(|v| v.is_finite()) {
+                        accepted = true;
+                        break;
+                    }
+                }
+                alpha *= 0.5;
+            }
+        }
+        Ok(accepted)
     }
 
     fn point(&mut self, run: Run, start_index: usize, deflated: bool) -> OperatingPoint {

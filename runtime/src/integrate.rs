@@ -379,18 +379,21 @@ const E5: f64 = -17253.0 / 339200.0;
 const E6: f64 = 22.0 / 525.0;
 const E7: f64 = -1.0 / 40.0;
 
-/// Integrate `state` (in place) from `t0` over `opts.duration` with adaptive Dormand–Prince
-/// 5(4). The observer sees `(t0, s0)` and the state after every accepted step.
-pub fn dopri5<M: Model, F>(
-    ws: &mut Workspace<M>,
-    state: &mut [f64],
-    t0: f64,
-    opts: &DopriOptions,
-    mut observer: F,
-) -> Result<Summary, IntegrateError>
-where
-    F: FnMut(f64, &[f64]) -> ControlFlow<()>,
-{
+/// Weighted RMS norm of the error estimate `e` of a step from `y0` to `y1` (Hairer, Nørsett &
+/// Wanner, II.4): component scales `atol + rtol · max(|y0_i|, |y1_i|)`.
+fn err_norm(e: &[f64], y0: &[f64], y1: &[f64], opts: &DopriOptions) -> f64 {
+    let n = e.len();
+    let s: f64 = (0..n)
+        .map(|i| {
+            let sc = opts.atol + opts.rtol * y0[i].abs().max(y1[i].abs());
+            (e[i] / sc).powi(2)
+        })
+        .sum();
+    (s / n.max(1) as f64).sqrt()
+}
+
+/// The settings of [`dopri5`] are usable: positive, finite tolerances and step bounds.
+fn check_dopri_options(opts: &DopriOptions) -> Result<(), IntegrateError> {
     positive("duration", opts.duration)?;
     positive("rtol", opts.rtol)?;
     positive("atol", opts.atol)?;
@@ -405,6 +408,110 @@ where
     if let Some(h0) = opts.h0 {
         positive("h0", h0)?;
     }
+    Ok(())
+}
+
+/// The first step of [`dopri5`] from `state` with slope `k0` (Hairer, Nørsett & Wanner, II.4,
+/// the starting step size algorithm), unless `opts.h0` gives one; at most `h_max` and the
+/// duration. `k1` and `tmp` are scratch.
+fn initial_step<M: Model>(
+    ws: &mut Workspace<M>,
+    state: &[f64],
+    k0: &[f64],
+    k1: &mut [f64],
+    tmp: &mut [f64],
+    opts: &DopriOptions,
+) -> f64 {
+    let n = state.len();
+    let h = match opts.h0 {
+        Some(h0) => h0,
+        None => {
+            let zeros = vec![0.0; n];
+            let d0 = err_norm(state, &zeros, &zeros, opts).max(1e-300);
+            let d1 = err_norm(k0, &zeros, &zeros, opts).max(1e-300);
+            let h0 = if d0 < 1e-5 || d1 < 1e-5 {
+                1e-6
+            } else {
+                0.01 * d0 / d1
+            };
+            let h0 = h0.min(opts.duration);
+            for i in 0..n {
+                tmp[i] = state[i] + h0 * k0[i];
+            }
+            ws.rhs(opts.regime, tmp, k1);
+            let diff: Vec<f64> = (0..n).map(|i| (k1[i] - k0[i]) / h0).collect();
+            let d2 = err_norm(&diff, &zeros, &zeros, opts);
+            let h1 = if d1.max(d2) <= 1e-15 {
+                (h0 * 1e-3).max(1e-6)
+            } else {
+                (0.01 / d1.max(d2)).powf(0.2)
+            };
+            (100.0 * h0).min(h1)
+        }
+    };
+    h.min(opts.h_max).min(opts.duration)
+}
+
+/// One Dormand–Prince 5(4) step of size `h` from `state` (slope `k[0]`): the stages into `k`,
+/// the 5th-order solution into `y1` (its slope into `k[6]`, first-same-as-last) and the error
+/// estimate `y1 − ŷ1` into `err`. `tmp` is scratch.
+#[allow(clippy::too_many_arguments)]
+fn dopri_stages<M: Model>(
+    ws: &mut Workspace<M>,
+    regime: Regime,
+    state: &[f64],
+    h: f64,
+    k: &mut [Vec<f64>],
+    tmp: &mut [f64],
+    y1: &mut [f64],
+    err: &mut [f64],
+) {
+    let n = state.len();
+    let stage = |tmp: &mut [f64], k: &[Vec<f64>], coef: &[(usize, f64)]| {
+        for i in 0..n {
+            let mut s = state[i];
+            for &(j, a) in coef {
+                s += h * a * k[j][i];
+            }
+            tmp[i] = s;
+        }
+    };
+    stage(tmp, k, &[(0, A21)]);
+    ws.rhs(regime, tmp, &mut k[1]);
+    stage(tmp, k, &[(0, A31), (1, A32)]);
+    ws.rhs(regime, tmp, &mut k[2]);
+    stage(tmp, k, &[(0, A41), (1, A42), (2, A43)]);
+    ws.rhs(regime, tmp, &mut k[3]);
+    stage(tmp, k, &[(0, A51), (1, A52), (2, A53), (3, A54)]);
+    ws.rhs(regime, tmp, &mut k[4]);
+    stage(tmp, k, &[(0, A61), (1, A62), (2, A63), (3, A64), (4, A65)]);
+    ws.rhs(regime, tmp, &mut k[5]);
+    stage(y1, k, &[(0, B1), (2, B3), (3, B4), (4, B5), (5, B6)]);
+    ws.rhs(regime, y1, &mut k[6]);
+    for i in 0..n {
+        err[i] = h
+            * (E1 * k[0][i]
+                + E3 * k[2][i]
+                + E4 * k[3][i]
+                + E5 * k[4][i]
+                + E6 * k[5][i]
+                + E7 * k[6][i]);
+    }
+}
+
+/// Integrate `state` (in place) from `t0` over `opts.duration` with adaptive Dormand–Prince
+/// 5(4). The observer sees `(t0, s0)` and the state after every accepted step.
+pub fn dopri5<M: Model, F>(
+    ws: &mut Workspace<M>,
+    state: &mut [f64],
+    t0: f64,
+    opts: &DopriOptions,
+    mut observer: F,
+) -> Result<Summary, IntegrateError>
+where
+    F: FnMut(f64, &[f64]) -> ControlFlow<()>,
+{
+    check_dopri_options(opts)?;
     let n = M::N_STATE;
     if state.len() != n {
         return Err(IntegrateError::Length {
@@ -418,45 +525,11 @@ where
     let mut y1 = vec![0.0; n];
     let mut tmp = vec![0.0; n];
     let t_end = t0 + opts.duration;
-    let errnorm = |e: &[f64], y0: &[f64], y1: &[f64]| -> f64 {
-        let s: f64 = (0..n)
-            .map(|i| {
-                let sc = opts.atol + opts.rtol * y0[i].abs().max(y1[i].abs());
-                (e[i] / sc).powi(2)
-            })
-            .sum();
-        (s / n.max(1) as f64).sqrt()
-    };
     ws.rhs(regime, state, &mut k[0]);
-    // Initial step (Hairer, Nørsett & Wanner, II.4).
-    let mut h = match opts.h0 {
-        Some(h0) => h0,
-        None => {
-            let zeros = vec![0.0; n];
-            let d0 = errnorm(state, &zeros, &zeros).max(1e-300);
-            let d1 = errnorm(&k[0], &zeros, &zeros).max(1e-300);
-            let h0 = if d0 < 1e-5 || d1 < 1e-5 {
-                1e-6
-            } else {
-                0.01 * d0 / d1
-            };
-            let h0 = h0.min(opts.duration);
-            for i in 0..n {
-                tmp[i] = state[i] + h0 * k[0][i];
-            }
-            ws.rhs(regime, &tmp, &mut k[1]);
-            let diff: Vec<f64> = (0..n).map(|i| (k[1][i] - k[0][i]) / h0).collect();
-            let d2 = errnorm(&diff, &zeros, &zeros);
-            let h1 = if d1.max(d2) <= 1e-15 {
-                (h0 * 1e-3).max(1e-6)
-            } else {
-                (0.01 / d1.max(d2)).powf(0.2)
-            };
-            (100.0 * h0).min(h1)
-        }
-    }
-    .min(opts.h_max)
-    .min(opts.duration);
+    let mut h = {
+        let (k0, rest) = k.split_at_mut(1);
+        initial_step(ws, state, &k0[0], &mut rest[0], &mut tmp, opts)
+    };
     if observer(t0, state).is_break() {
         return Ok(Summary {
             steps: 0,
@@ -503,41 +576,17 @@ where
             let resolution = (t.abs() * f64::EPSILON).max(f64::MIN_POSITIVE);
             return Err(too_small(t, h, resolution, steps, rejected));
         }
-        let stage = |tmp: &mut [f64], k: &[Vec<f64>], coef: &[(usize, f64)]| {
-            for i in 0..n {
-                let mut s = state[i];
-                for &(j, a) in coef {
-                    s += h * a * k[j][i];
-                }
-                tmp[i] = s;
-            }
-        };
-        stage(&mut tmp, &k, &[(0, A21)]);
-        ws.rhs(regime, &tmp, &mut k[1]);
-        stage(&mut tmp, &k, &[(0, A31), (1, A32)]);
-        ws.rhs(regime, &tmp, &mut k[2]);
-        stage(&mut tmp, &k, &[(0, A41), (1, A42), (2, A43)]);
-        ws.rhs(regime, &tmp, &mut k[3]);
-        stage(&mut tmp, &k, &[(0, A51), (1, A52), (2, A53), (3, A54)]);
-        ws.rhs(regime, &tmp, &mut k[4]);
-        stage(
+        dopri_stages(
+            ws,
+            regime,
+            state,
+            h,
+            &mut k,
             &mut tmp,
-            &k,
-            &[(0, A61), (1, A62), (2, A63), (3, A64), (4, A65)],
+            &mut y1,
+            &mut err_vec,
         );
-        ws.rhs(regime, &tmp, &mut k[5]);
-        stage(&mut y1, &k, &[(0, B1), (2, B3), (3, B4), (4, B5), (5, B6)]);
-        ws.rhs(regime, &y1, &mut k[6]);
-        for i in 0..n {
-            err_vec[i] = h
-                * (E1 * k[0][i]
-                    + E3 * k[2][i]
-                    + E4 * k[3][i]
-                    + E5 * k[4][i]
-                    + E6 * k[5][i]
-                    + E7 * k[6][i]);
-        }
-        let err = errnorm(&err_vec, state, &y1);
+        let err = err_norm(&err_vec, state, &y1, opts);
         if !err.is_finite() {
             // Possibly a too-large step into a non-finite region: shrink, and fail if we can't.
             rejected += 1;

@@ -6,9 +6,7 @@ use std::path::{Path, PathBuf};
 
 use serde_json::{json, Value};
 use squeal_analysis::simulate::columns::signal;
-use squeal_analysis::simulate::{
-    default_columns, stable_rk4_step, RK4_STIFF_LIMIT, STABLE_STEP_SAFETY,
-};
+use squeal_analysis::simulate::default_columns;
 use squeal_analysis::{Method, Ref, SimRequest, Start, MAX_GRID_POINTS};
 use squeal_runtime::Model;
 
@@ -57,20 +55,14 @@ fn from_state(path: &Path) -> Result<Start, CliError> {
 }
 
 /// The analysis request of `squeal simulate`'s flags (reads `--from-state`), checked. Errors
-/// name the flag (usage/input errors, exit code 2).
+/// name the flag (usage/input errors, exit code 2). Without `--dt` the step is [`DEFAULT_DT`]
+/// until [`automatic_step`] replaces it.
 pub fn request(args: &SimulateArgs) -> Result<SimRequest, CliError> {
-    let method = match args.method.as_str() {
-        "rk4" => Method::Rk4,
-        "dopri" => Method::Dopri {
-            rtol: args.rtol,
-            atol: args.atol,
-        },
-        m => {
-            return Err(CliError::usage(format!(
-                "--method `{m}`: expected rk4 or dopri"
-            )))
-        }
-    };
+    let method = args
+        .method
+        .parse::<Method>()
+        .map_err(|e| Names::default().error(e))?
+        .with_tolerances(args.rtol, args.atol);
     let fit_window = match &args.fit_window {
         None => None,
         Some(w) => {
@@ -81,7 +73,15 @@ pub fn request(args: &SimulateArgs) -> Result<SimRequest, CliError> {
             Some((a, b))
         }
     };
-    let mut req = SimRequest::new(args.t_end, args.dt.unwrap_or(DEFAULT_DT));
+    // without --dt a placeholder that passes the checks until `automatic_step` chooses
+    let dt = args
+        .dt
+        .unwrap_or(if args.t_end.is_finite() && args.t_end > 0.0 {
+            DEFAULT_DT.min(args.t_end)
+        } else {
+            DEFAULT_DT
+        });
+    let mut req = SimRequest::new(args.t_end, dt);
     req.method = method;
     req.every = args.every;
     req.fit_window = fit_window;
@@ -91,28 +91,24 @@ pub fn request(args: &SimulateArgs) -> Result<SimRequest, CliError> {
     Ok(req)
 }
 
-/// Without `--dt`, an RK4 run of a model too stiff for [`DEFAULT_DT`] at its initial state takes
-/// [`stable_rk4_step`]'s step instead, and says so on stderr: the default must run (multi_stage's
-/// tube modes need 1e-6 s), and a step the user gave is never changed.
-fn stable_default_step<M: Model>(
+/// Without `--dt`, the library's automatic step ([`squeal_analysis::Study::choose_step`], the
+/// rule Python's `simulate(dt=None)` follows too): where it is not [`DEFAULT_DT`] its note goes
+/// to stderr — as a note where the step meets RK4's accuracy rule, else the run warns with it.
+/// A step the user gave is never changed.
+fn automatic_step<M: Model>(
     global: &GlobalArgs,
     args: &SimulateArgs,
     req: &mut SimRequest,
 ) -> Result<(), CliError> {
-    if args.dt.is_some() || req.method != Method::Rk4 {
+    if args.dt.is_some() {
         return Ok(());
     }
     let study = open::<M>(global)?;
-    if let Some((dt, rho)) = stable_rk4_step::<M>(study.params(), &req.start, req.dt) {
-        if dt < req.dt {
-            eprintln!(
-                "note: --dt not given: {dt} s instead of the default {} s, which RK4 is unstable \
-                 with here (|λ|max = {rho:.4e} 1/s at the initial state; the step is within \
-                 {STABLE_STEP_SAFETY} of RK4's bound {RK4_STIFF_LIMIT}/|λ|max); give --dt to choose",
-                req.dt
-            );
-            req.dt = dt;
-            req.check()?;
+    let names = Names::default();
+    study.choose_step(req).map_err(|e| names.error(e))?;
+    if let Some(c) = &req.auto_step {
+        if let (true, Some(n)) = (c.accurate, &c.note) {
+            eprintln!("note: {}", names.message(n));
         }
     }
     Ok(())
@@ -136,7 +132,7 @@ pub fn run<M: Model>(
     out: &mut dyn Write,
 ) -> Result<PathBuf, CliError> {
     let mut req = request(args)?;
-    stable_default_step::<M>(global, args, &mut req)?;
+    automatic_step::<M>(global, args, &mut req)?;
     if let Some(e) = &args.ensemble {
         let range = parse_range("--ensemble", e)?;
         if range.count > MAX_GRID_POINTS {

@@ -11,15 +11,15 @@ use crate::plot::time_history::TimeHistory;
 use crate::plot::Axis;
 use crate::render::point::named_values;
 
-/// The simulate.json body (also `simulate --json`): the summary's fields plus
-/// `spectrum_signal`, `method`, `start`, `columns`, `initial_state` and `warnings`.
+/// The simulate.json body (also `simulate --json`): the summary's fields (the library's
+/// `SimSummary`) plus `spectrum_signal`, `method`, `dt`, `start`, `columns`, `initial_state`
+/// and `warnings`.
 pub fn summary_json(sim: &Simulation, names: &Names) -> Result<Value, CliError> {
     let mut j = serde_json::to_value(&sim.summary)
         .map_err(|e| CliError::output(format!("cannot serialize the summary: {e}")))?;
     j["spectrum_signal"] = json!(sim.spectrum.signal);
     j["method"] = json!(sim.method);
-    j["dominant_is_oscillation"] = json!(sim.summary.dominant_is_oscillation());
-    j["decays_though_linearly_unstable"] = json!(sim.summary.decays_though_linearly_unstable());
+    j["dt"] = json!(sim.dt);
     j["start"] = serde_json::to_value(&sim.start)
         .map_err(|e| CliError::output(format!("cannot serialize the start: {e}")))?;
     j["columns"] = json!(sim.columns.iter().map(|c| &c.0).collect::<Vec<_>>());
@@ -124,7 +124,7 @@ pub fn summary_text(model: &str, sim: &Simulation, dt: f64) -> String {
         None => "none".to_string(),
     };
     let growth = match (&sm.growth_rate_reason, sm.growth_rate.is_finite()) {
-        (_, true) if sm.decays_though_linearly_unstable() => format!(
+        (_, true) if sm.decays_though_linearly_unstable => format!(
             "{:+.4} 1/s: the motion decays although the linearization grows — the nonlinear \
              terms hold it (e.g. Coulomb friction sticking at small amplitude)",
             sm.growth_rate
@@ -133,8 +133,10 @@ pub fn summary_text(model: &str, sim: &Simulation, dt: f64) -> String {
         (Some(why), false) => why.clone(),
         (None, false) => "undefined".to_string(),
     };
-    let freq = if sm.dominant_is_oscillation() {
+    let freq = if sm.dominant_is_oscillation {
         format!("{:.3} Hz", sm.dominant_freq_hz)
+    } else if sm.signal_measures_reason.is_some() {
+        "undefined: the run diverged".to_string()
     } else if sm.dominant_freq_hz.is_finite() {
         format!(
             "none: the signal does not oscillate (its spectral peak, {:.3} Hz, is fewer than \
@@ -146,6 +148,8 @@ pub fn summary_text(model: &str, sim: &Simulation, dt: f64) -> String {
     };
     let amplitude = if sm.signal_amplitude.is_finite() {
         format!("{:.4e} {unit}", sm.signal_amplitude)
+    } else if sm.signal_measures_reason.is_some() {
+        "undefined: the run diverged".to_string()
     } else {
         "undefined".to_string()
     };

@@ -13,11 +13,11 @@
 //!    fixed-step RK4 (the paper's method) or the adaptive Dormand–Prince 5(4) reference
 //!    ([`Method`]).
 //! 4. Streams the time history (decimated) to a [`RowSink`] while integrating, and keeps in
-//!    memory only what the summary needs ([`recorder`]): the analysed signal (the one the model
-//!    declares, `analysis { signal = ...; }`, else the first state component) at a sample rate
-//!    of [`SAMPLES_PER_PERIOD`] samples per period of the highest natural frequency (at most
-//!    [`MAX_SIGNAL_SAMPLES`] samples), its envelope and at most [`MAX_PLOT_POINTS`] rows of a
-//!    few plotted series.
+//!    memory only what the summary needs ([`recorder`], at the cadences of [`cadence`]): the
+//!    analysed signal (the one the model declares, `analysis { signal = ...; }`, else the first
+//!    state component) at a sample rate of [`SAMPLES_PER_PERIOD`] samples per period of the
+//!    highest natural frequency (at most [`MAX_SIGNAL_SAMPLES`] samples), its envelope and at
+//!    most [`MAX_PLOT_POINTS`] rows of a few plotted series.
 //! 5. Post-processes the signal ([`analyse_signal`]): Hann-windowed spectrum and dominant
 //!    frequency, growth rate fitted to the envelope, limit-cycle detection over the last half of
 //!    the record, the amplitude at the end, the first time part of a contact annulus leaves
@@ -28,19 +28,24 @@
 //!
 //! Units: time s, frequency Hz, growth rate 1/s, the signal in its own unit.
 //!
-//! # Step-size warnings
-//! RK4 is stable for `dt·|λ| ≲ 2.8` and accurate for a small fraction of that. A warning is
-//! issued when `dt > DT_WARN_FRACTION · 2π/ρ` ([`DT_WARN_FRACTION`] = 1/20), and another when
-//! `dt` times the spectral radius of the regularized equations' Jacobian exceeds
-//! [`RK4_STIFF_LIMIT`].
+//! # The time step
+//! RK4 is stable for `dt·|λ| ≲ 2.8` and accurate for a small fraction of that ([`step`]). A
+//! step the caller gives is warned about when `dt > DT_WARN_FRACTION · 2π/ρ`
+//! ([`DT_WARN_FRACTION`] = 1/20), and when `dt` times the spectral radius of the regularized
+//! equations' Jacobian exceeds [`RK4_STIFF_LIMIT`]. A caller without a step takes
+//! [`choose_step`]'s, which meets both rules, or says plainly why it cannot meet the accuracy
+//! rule within [`AUTO_STEP_BUDGET`] steps.
 //!
 //! # Non-finite states
 //! When the state blows up (RK4 with a too-long step, or a diverging model), the integration
 //! stops at the first non-finite state component — or at the first recorded column (an output
 //! such as a contact force) that overflows while the state is still finite; every row written
-//! so far stays valid, the summary describes the record up to the last finite sample and says
-//! where it stopped and which quantity ([`SimSummary::stopped`]).
+//! so far stays valid, the summary says where it stopped and which quantity
+//! ([`SimSummary::stopped`]), and it reports no signal measures: the record ends in the
+//! blow-up, so its amplitude, spectrum and growth describe that, not the model
+//! ([`SimSummary::signal_measures_reason`]).
 
+pub mod cadence;
 pub mod columns;
 pub mod ensemble;
 pub mod recorder;
@@ -49,20 +54,26 @@ pub mod result;
 pub mod run;
 pub mod signal;
 pub mod start;
+pub mod step;
 
+pub use cadence::{MAX_AUTO_ROWS, MAX_PLOT_POINTS, MAX_SIGNAL_SAMPLES, SAMPLES_PER_PERIOD};
 pub use columns::{default_columns, valid_columns};
 pub use ensemble::ensemble;
-pub use recorder::{
-    NullSink, RowSink, MAX_AUTO_ROWS, MAX_PLOT_POINTS, MAX_SIGNAL_SAMPLES, SAMPLES_PER_PERIOD,
+pub use recorder::{NullSink, RowSink};
+pub use request::{
+    Method, SimRequest, Start, DEFAULT_ATOL, DEFAULT_MODE_AMPLITUDE, DEFAULT_RTOL, MAX_STEPS,
 };
-pub use request::{Method, SimRequest, Start, DEFAULT_MODE_AMPLITUDE, MAX_STEPS};
 pub use result::{
     Ensemble, EnsembleMember, LimitCycleInfo, Series, SimSummary, Simulation, SpectrumData,
-    MIN_OSCILLATION_CYCLES,
+    MIN_OSCILLATION_CYCLES, ROD_LOAD_SIGNAL,
 };
-pub use run::{simulate, stable_rk4_step, DT_WARN_FRACTION, RK4_STIFF_LIMIT, STABLE_STEP_SAFETY};
+pub use run::simulate;
 pub use signal::{analyse_signal, auto_fit_window, SignalSettings};
 pub use start::{
     initial_state, linearize, linearize_primary, mode_perturbation, primary_operating_point,
     Linearization, MODE_START_STATE_FRACTION,
+};
+pub use step::{
+    choose_step, stable_rk4_step, StepChoice, AUTO_STEP_BUDGET, DEFAULT_DT, DT_WARN_FRACTION,
+    RK4_STIFF_LIMIT, STABLE_STEP_SAFETY,
 };

@@ -1,6 +1,6 @@
 //! What a running time history keeps: the decimated rows it streams to a [`RowSink`], the
 //! analysed signal at its own sample rate (with a streaming envelope), the plotted points, and
-//! the first time the contact separates.
+//! the first time the contact separates; at the cadences of [`crate::simulate::cadence`].
 
 use std::ops::ControlFlow;
 
@@ -10,19 +10,9 @@ use squeal_runtime::{Model, Regime};
 
 use crate::error::{Error, Message, Result};
 use crate::progress::Progress;
+use crate::simulate::cadence::Cadence;
 use crate::simulate::columns::Col;
-use crate::simulate::request::SimRequest;
 
-/// Largest number of time-history rows written when no decimation is asked for: the
-/// decimation `every = ⌈steps / MAX_AUTO_ROWS⌉`.
-pub const MAX_AUTO_ROWS: u64 = 20_000;
-/// Largest number of points per plotted series kept in memory.
-pub const MAX_PLOT_POINTS: u64 = 20_000;
-/// Samples of the analysed signal per period of the highest natural frequency ρ/2π (so its
-/// Nyquist frequency is 10·ρ/2π and the envelope of every mode is resolved).
-pub const SAMPLES_PER_PERIOD: f64 = 20.0;
-/// Largest number of analysed-signal samples kept (16 MiB); longer runs sample more coarsely.
-pub const MAX_SIGNAL_SAMPLES: u64 = 1 << 21;
 /// Steps between two progress reports.
 const REPORT_EVERY: u64 = 4096;
 
@@ -52,41 +42,6 @@ impl RowSink for NullSink {
     }
     fn finish(&mut self) -> Result<()> {
         Ok(())
-    }
-}
-
-/// Cadences (in steps) of the rows, the analysed signal and the plotted points.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Cadence {
-    pub steps: u64,
-    pub every: u64,
-    pub signal: u64,
-    pub plot: u64,
-}
-
-impl Cadence {
-    /// For `req`, with the spectral radius `rho` (1/s) of the linearization if known.
-    pub fn new(req: &SimRequest, rho: Option<f64>) -> Cadence {
-        let steps = (req.t_end / req.dt * (1.0 - 1e-12)).ceil().max(1.0) as u64;
-        let every = req
-            .every
-            .unwrap_or_else(|| steps.div_ceil(MAX_AUTO_ROWS))
-            .max(1);
-        let mut signal = match rho {
-            Some(r) if r > 0.0 => {
-                let target = 2.0 * std::f64::consts::PI / r / SAMPLES_PER_PERIOD;
-                ((target / req.dt).floor() as u64).max(1)
-            }
-            _ => 1,
-        };
-        signal = signal.max(steps.div_ceil(MAX_SIGNAL_SAMPLES));
-        let plot = every.max(steps.div_ceil(MAX_PLOT_POINTS));
-        Cadence {
-            steps,
-            every,
-            signal,
-            plot,
-        }
     }
 }
 

@@ -1,16 +1,25 @@
 //! What a time history is asked for: duration and step, integrator, initial state, columns,
 //! decimation and growth-fit window, and the checks of those values.
 
+use std::str::FromStr;
+
 use serde::ser::SerializeMap;
 
 use crate::error::{Error, Ref, Result};
 use crate::msg;
-use crate::simulate::recorder::Cadence;
+use crate::simulate::cadence::Cadence;
+use crate::simulate::step::StepChoice;
 
 /// Largest number of integration steps (`t_end / dt`) one time history accepts.
 pub const MAX_STEPS: f64 = 1e8;
 /// Mode amplitude of the default start (largest displacement component, in or rad).
 pub const DEFAULT_MODE_AMPLITUDE: f64 = 1e-6;
+
+/// Relative tolerance of [`Method::Dopri`] when none is given.
+pub const DEFAULT_RTOL: f64 = 1e-9;
+/// Absolute tolerance of [`Method::Dopri`] when none is given (state units: in, rad, in/s,
+/// rad/s, …).
+pub const DEFAULT_ATOL: f64 = 1e-13;
 
 /// Integration method.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -28,6 +37,35 @@ impl Method {
         match self {
             Method::Rk4 => "rk4",
             Method::Dopri { .. } => "dopri",
+        }
+    }
+
+    /// The same method with the tolerances `rtol`, `atol` (DOPRI; RK4 has none).
+    pub fn with_tolerances(self, rtol: f64, atol: f64) -> Method {
+        match self {
+            Method::Rk4 => Method::Rk4,
+            Method::Dopri { .. } => Method::Dopri { rtol, atol },
+        }
+    }
+}
+
+impl FromStr for Method {
+    type Err = Error;
+
+    /// `rk4`, or `dopri` with [`DEFAULT_RTOL`] and [`DEFAULT_ATOL`] ([`Method::with_tolerances`]
+    /// sets others); anything else is a request error naming [`Ref::Method`]. The one parser of
+    /// the method name of every front end.
+    fn from_str(s: &str) -> Result<Method> {
+        match s {
+            "rk4" => Ok(Method::Rk4),
+            "dopri" => Ok(Method::Dopri {
+                rtol: DEFAULT_RTOL,
+                atol: DEFAULT_ATOL,
+            }),
+            m => Err(Error::request(msg![
+                Ref::Method,
+                format!(" `{m}`: expected rk4 or dopri")
+            ])),
         }
     }
 }
@@ -76,8 +114,14 @@ impl serde::Serialize for Start {
 pub struct SimRequest {
     /// Duration (s), > 0.
     pub t_end: f64,
-    /// RK4 step; output interval of DOPRI (s), > 0.
+    /// RK4 step; output interval of DOPRI (s), > 0. A caller without one of its own takes
+    /// [`crate::Study::choose_step`]'s ([`crate::simulate::choose_step`]), the one rule of
+    /// every front end.
     pub dt: f64,
+    /// How `dt` was chosen when the caller gave none ([`crate::simulate::choose_step`]);
+    /// `None`: the caller's step. An automatic step's accuracy is stated by its note, not by a
+    /// warning that asks for a different `dt`.
+    pub auto_step: Option<StepChoice>,
     pub method: Method,
     pub start: Start,
     /// Time-history columns (state names, `<dof>_dot` rates, `<dof>_ddot` accelerations,
@@ -98,6 +142,7 @@ impl SimRequest {
         SimRequest {
             t_end,
             dt,
+            auto_step: None,
             method: Method::Rk4,
             start: Start::ModeAmplitude(DEFAULT_MODE_AMPLITUDE),
             outputs: None,
@@ -108,13 +153,13 @@ impl SimRequest {
 
     /// Integration steps of the run (RK4; for DOPRI the output samples), known before it runs.
     pub fn steps(&self) -> u64 {
-        Cadence::new(self, None).steps
+        crate::simulate::cadence::steps(self.t_end, self.dt)
     }
 
     /// Rows of its time history (every `every`-th step, the start included), known before it
     /// runs: what a caller bounds the output size by.
     pub fn rows(&self) -> u64 {
-        let c = Cadence::new(self, None);
+        let c = Cadence::new(self.t_end, self.dt, self.every, None);
         c.steps / c.every + 1
     }
 
@@ -198,6 +243,35 @@ impl SimRequest {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_method_is_parsed_once_for_every_front_end() {
+        assert_eq!("rk4".parse::<Method>().unwrap(), Method::Rk4);
+        assert_eq!(
+            "dopri".parse::<Method>().unwrap(),
+            Method::Dopri {
+                rtol: DEFAULT_RTOL,
+                atol: DEFAULT_ATOL
+            }
+        );
+        assert_eq!(
+            "dopri"
+                .parse::<Method>()
+                .unwrap()
+                .with_tolerances(1e-6, 1e-9),
+            Method::Dopri {
+                rtol: 1e-6,
+                atol: 1e-9
+            }
+        );
+        assert_eq!(Method::Rk4.with_tolerances(1e-6, 1e-9), Method::Rk4);
+        let e = "euler".parse::<Method>().unwrap_err();
+        assert!(matches!(e, Error::Request(_)));
+        assert_eq!(
+            e.render(&|r| format!("--{}", r.name())),
+            "--method `euler`: expected rk4 or dopri"
+        );
+    }
 
     #[test]
     fn checks_name_the_input() {

@@ -23,6 +23,9 @@ pub struct Simulation {
     pub summary: SimSummary,
     /// Warnings about the run (e.g. a time step too long for the highest natural frequency).
     pub warnings: Vec<Message>,
+    /// The time step (s) the run took: the request's, or the automatic one
+    /// ([`crate::simulate::choose_step`]).
+    pub dt: f64,
     /// `"rk4"` or `"dopri"`.
     pub method: &'static str,
     /// How the initial state was formed.
@@ -68,9 +71,31 @@ pub struct LimitCycleInfo {
     pub t_settled: f64,
 }
 
+/// The analysed signal whose amplitude keeps the JSON key `rod_load_amplitude` besides
+/// `signal_amplitude` ([`SimSummary::rod_load_amplitude`]): the brake-rod load of the paper's
+/// models (`F_rod`, or an instance's `<instance>.F_rod` in a composite), the signal that key
+/// has always held.
+pub const ROD_LOAD_SIGNAL: &str = "F_rod";
+
+/// Whether the signal `name` is a brake-rod load ([`ROD_LOAD_SIGNAL`], possibly an instance's).
+fn is_rod_load(name: &str) -> bool {
+    name.rsplit('.').next() == Some(ROD_LOAD_SIGNAL)
+}
+
 /// Summary of one time history. Non-finite numbers serialize as `null`.
+///
+/// The signal measures — growth rate, dominant frequency, amplitude, limit cycle — describe the
+/// analysed signal (the one the model declares, [`SimSummary::signal`]). A run that diverged
+/// (the integration stopped at a non-finite state, [`SimSummary::stopped`]) has none: its
+/// record ends in the blow-up, whose size and spectrum say nothing about the model, so they are
+/// undefined (`null`) with [`SimSummary::signal_measures_reason`].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SimSummary {
+    /// Name of the analysed signal (`analysis { signal = ...; }` of the model text, else its
+    /// first state component).
+    pub signal: String,
+    /// Its unit.
+    pub signal_unit: String,
     /// Exponential growth rate σ of the analysed signal's envelope (1/s); < 0 decays.
     #[serde(serialize_with = "ser_f64")]
     pub growth_rate: f64,
@@ -85,13 +110,27 @@ pub struct SimSummary {
     /// Dominant frequency of the analysed signal's spectrum (Hz).
     #[serde(serialize_with = "ser_f64")]
     pub dominant_freq_hz: f64,
-    /// Half the peak-to-peak range of the analysed signal over the final part of the run (its
-    /// unit). Serialized as `rod_load_amplitude`: the paper's models analyse the brake-rod
-    /// load, and the command line's JSON contract keeps that key.
-    #[serde(rename = "rod_load_amplitude", serialize_with = "ser_f64")]
+    /// Whether the dominant frequency is that of an oscillation: at least
+    /// [`MIN_OSCILLATION_CYCLES`] of its cycles fit in the record. A signal that only drifts or
+    /// decays puts its spectral peak into the lowest bins, which is no squeal frequency.
+    pub dominant_is_oscillation: bool,
+    /// Half the peak-to-peak range of the analysed signal over the final part of the run (in
+    /// [`SimSummary::signal_unit`]).
+    #[serde(serialize_with = "ser_f64")]
     pub signal_amplitude: f64,
+    /// `signal_amplitude` again where the signal is a brake-rod load ([`ROD_LOAD_SIGNAL`]: the
+    /// JSON key `rod_load_amplitude` of the paper's models, kept for compatibility); absent
+    /// from the JSON of a model that analyses another signal.
+    #[serde(
+        skip_serializing_if = "Option::is_none",
+        serialize_with = "ser_opt_f64"
+    )]
+    pub rod_load_amplitude: Option<f64>,
     /// The settled limit cycle, or `null`.
     pub limit_cycle: Option<LimitCycleInfo>,
+    /// Why the signal measures (growth rate, dominant frequency, amplitude, limit cycle) are
+    /// undefined, e.g. a run that diverged; `null` when they were measured.
+    pub signal_measures_reason: Option<String>,
     /// First time (s) at which part of a contact annulus left contact, the rim separating
     /// (`min_contact_compression < 0`), or `null`. Under the full-contact law the stress is
     /// tensile there; under the compression-only law that part carries no stress.
@@ -129,39 +168,41 @@ pub struct SimSummary {
     pub max_natural_freq_hz: f64,
     /// Whether the operating point is linearly unstable (`null` without one).
     pub linearly_unstable: Option<bool>,
+    /// Whether the run decays although its operating point is linearly unstable: the nonlinear
+    /// terms the linearization replaces hold the motion (for Coulomb friction: sticking at small
+    /// amplitude, where the equivalent viscous damper of the linearization does not apply).
+    pub decays_though_linearly_unstable: bool,
     /// Post-processing steps that could not be done, and why.
     pub notes: Vec<String>,
+}
+
+/// [`crate::ser::ser_f64`] of an optional number (`Some(NaN)` → `null`).
+fn ser_opt_f64<S: serde::Serializer>(v: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+    match v {
+        Some(x) => ser_f64(x, s),
+        None => s.serialize_none(),
+    }
 }
 
 /// A dominant frequency with fewer of its cycles than this in the record is not an oscillation.
 pub const MIN_OSCILLATION_CYCLES: f64 = 3.0;
 
 impl SimSummary {
-    /// Whether the dominant frequency is that of an oscillation: at least
-    /// [`MIN_OSCILLATION_CYCLES`] of its cycles fit in the record. A signal that only drifts or
-    /// decays puts its spectral peak into the lowest bins, which is no squeal frequency.
-    pub fn dominant_is_oscillation(&self) -> bool {
-        self.dominant_freq_hz.is_finite()
-            && self.dominant_freq_hz * self.t_reached >= MIN_OSCILLATION_CYCLES
-    }
-
-    /// Whether the run decays although its operating point is linearly unstable: the nonlinear
-    /// terms the linearization replaces hold the motion (for Coulomb friction: sticking at small
-    /// amplitude, where the equivalent viscous damper of the linearization does not apply).
-    pub fn decays_though_linearly_unstable(&self) -> bool {
-        self.linearly_unstable == Some(true) && self.growth_rate < 0.0
-    }
-
     /// A summary with every number undefined (NaN → null) and nothing detected.
     pub fn empty() -> SimSummary {
         SimSummary {
+            signal: String::new(),
+            signal_unit: String::new(),
             growth_rate: f64::NAN,
             growth_r_squared: f64::NAN,
             growth_fit_window: None,
             growth_rate_reason: None,
             dominant_freq_hz: f64::NAN,
+            dominant_is_oscillation: false,
             signal_amplitude: f64::NAN,
+            rod_load_amplitude: None,
             limit_cycle: None,
+            signal_measures_reason: None,
             rim_separation: None,
             full_separation: None,
             compression_only: false,
@@ -176,8 +217,38 @@ impl SimSummary {
             linear_freq_hz: f64::NAN,
             max_natural_freq_hz: f64::NAN,
             linearly_unstable: None,
+            decays_though_linearly_unstable: false,
             notes: Vec::new(),
         }
+    }
+
+    /// Complete the summary of a finished run once its measures, `stopped`, `t_reached` and
+    /// the linearization's fields are in: name the signal, drop the signal measures of a run
+    /// that diverged (with the reason), and decide [`Self::dominant_is_oscillation`],
+    /// [`Self::decays_though_linearly_unstable`] and [`Self::rod_load_amplitude`].
+    pub fn conclude(&mut self, signal: &str, unit: &str) {
+        self.signal = signal.to_string();
+        self.signal_unit = unit.to_string();
+        if self.stopped.is_some() {
+            let reason = format!(
+                "the run diverged: the integration stopped at a non-finite value after t = {} s, \
+                 so the record ends in the blow-up and its growth, frequency and amplitude \
+                 describe that, not the model",
+                self.t_reached
+            );
+            self.growth_rate = f64::NAN;
+            self.growth_r_squared = f64::NAN;
+            self.growth_rate_reason = Some(reason.clone());
+            self.dominant_freq_hz = f64::NAN;
+            self.signal_amplitude = f64::NAN;
+            self.limit_cycle = None;
+            self.signal_measures_reason = Some(reason);
+        }
+        self.dominant_is_oscillation = self.dominant_freq_hz.is_finite()
+            && self.dominant_freq_hz * self.t_reached >= MIN_OSCILLATION_CYCLES;
+        self.decays_though_linearly_unstable =
+            self.linearly_unstable == Some(true) && self.growth_rate < 0.0;
+        self.rod_load_amplitude = is_rod_load(signal).then_some(self.signal_amplitude);
     }
 }
 

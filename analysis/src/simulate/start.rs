@@ -2,11 +2,12 @@
 //! unstable mode, the spectral radius that sets the sampling and the step-size warning), and
 //! the initial state built from the request's [`Start`].
 
-use squeal_runtime::eigen::{eigenvector, C64, VECTOR_TOL};
+use squeal_runtime::eigen::C64;
 use squeal_runtime::jacobian::Workspace;
 use squeal_runtime::{Model, Regime};
 
 use crate::error::{Error, Message, Ref, Result};
+use crate::mode_shape::mode_shape;
 use crate::msg;
 use crate::operating_point::Engine;
 use crate::ser::number_text;
@@ -82,8 +83,7 @@ pub fn nonlinear_spectral_radius<M: Model>(p: &M::Params, state: &[f64]) -> Opti
 /// so that component equals `amplitude`. Length N_STATE.
 pub fn mode_perturbation<M: Model>(a: &[f64], lambda: C64, amplitude: f64) -> Result<Vec<f64>> {
     let n = M::N_STATE;
-    let (v, _) = eigenvector(a, n, lambda, VECTOR_TOL)
-        .map_err(|e| Error::analysis(format!("{}: mode shape: {e}", M::NAME)))?;
+    let v = mode_shape::<M>(a, lambda)?;
     let n2 = M::N2;
     // Largest displacement component (second-order DOFs; first-order states if there are none).
     let range = if n2 > 0 { 0..n2 } else { 0..n };

@@ -167,7 +167,7 @@ impl Emitter<'_> {
             let plain = signed_sum(terms, quote!(0.0f64));
             // computed from the stress coefficients' atoms and the annulus radii it multiplies
             let mut from: Vec<&TExpr> = Vec::new();
-            for (atoms_k, _) in &cf.terms {
+            for atoms_k in cf.terms.keys() {
                 for at in atoms_k {
                     match at {
                         Atom::Expr(j) => from.push(&atoms.exprs[*j]),

@@ -290,7 +290,7 @@ class Model:
     def simulate(
         self,
         t_end: float,
-        dt: float,
+        dt: float | None = None,
         *,
         method: str = "rk4",
         rtol: float = _RTOL,
@@ -304,7 +304,8 @@ class Model:
         progress: Progress | None = None,
     ) -> Simulation:
         """Integrate the nonlinear equations from the primary operating point for ``t_end``
-        seconds (as ``squeal simulate``) and analyse the signal the model declares.
+        seconds (as ``squeal simulate``) and analyse the signal the model declares. Without
+        ``dt`` the step is the library's automatic one, as the command line's without ``--dt``.
 
         ``method``: ``"rk4"`` (fixed step ``dt``, the paper's) or ``"dopri"`` (adaptive
         Dormand–Prince 5(4) with ``rtol``/``atol``, sampled every ``dt``). The start is the
@@ -321,7 +322,7 @@ class Model:
             outputs = [outputs]
         meta, a = self._study.simulate(
             float(t_end),
-            float(dt),
+            None if dt is None else float(dt),
             method,
             float(rtol),
             float(atol),
@@ -363,7 +364,7 @@ class Model:
         self,
         param: AxisLike,
         t_end: float,
-        dt: float,
+        dt: float | None = None,
         *,
         method: str = "rk4",
         rtol: float = _RTOL,
@@ -383,7 +384,7 @@ class Model:
             self._study.ensemble(
                 _axis(param, "param"),
                 float(t_end),
-                float(dt),
+                None if dt is None else float(dt),
                 method,
                 float(rtol),
                 float(atol),

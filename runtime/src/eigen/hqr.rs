@@ -140,16 +140,8 @@ fn shifts(h: &[f64], n: usize, l: usize, e: usize, its: usize) -> (f64, f64, f64
 /// Eigenvalues of the row-major upper Hessenberg matrix `h` (destroyed) by the Francis
 /// implicit double-shift QR iteration (Golub & Van Loan Alg. 7.5.1–7.5.2) with LAPACK
 /// `dlahqr`'s deflation test ([`block_start`]), shifts ([`shifts`]) and choice of the starting
-/// row (two consecutive small subdiagonals). Returns the number of double-shift iterations;
-/// after `max_iter` iterations without a deflation, [`EigenError::NoConvergence`].
-///
-/// Each bulge-chase step `k` applies one reflector `P_k = I − w uᵀ` (`u = (1, q, r)`,
-/// `w = (x, y, z)`) from the left to rows `k..k+2` (columns `k..=e`) and from the right to
-/// columns `k..k+2` (rows `l..=min(k+3, e)`), as EISPACK `hqr` does. Differences that only change
-/// rounding: the bulge column `(p, q, r)` is not divided by `|p| + |q| + |r|` unless that sum
-/// lies outside `[2^−500, 2^500]` (the scaling only guards `p² + q² + r²` against overflow and
-/// underflow), the five reflector coefficients come from the two reciprocals `1/s`, `1/(p+s)`
-/// instead of five divisions, and the new bulge column is passed to the next step in registers.
+/// row ([`bulge_start`]), the bulge chased by [`chase`]. Returns the number of double-shift
+/// iterations; after `max_iter` iterations without a deflation, [`EigenError::NoConvergence`].
 pub(crate) fn hqr(
     h: &mut [f64],
     n: usize,
@@ -162,35 +154,19 @@ pub(crate) fn hqr(
     let mut its = 0usize; // iterations since the last deflation
     let mut total = 0usize;
     let mut nn = n as isize - 1;
-    let (mut p, mut q, mut r);
-    let (mut x, mut y, mut z);
     while nn >= 0 {
         let e = nn as usize;
         let l = block_start(h, n, e, ulp, smlnum);
-        x = h[idx(e, e)];
         if l == e {
-            out.push(C64::new(x, 0.0));
+            out.push(C64::new(h[idx(e, e)], 0.0));
             nn -= 1;
             its = 0;
             continue;
         }
         if l + 1 == e {
-            // 2 × 2 block: eigenvalues of [[y, h01], [h10, x]].
-            y = h[idx(e - 1, e - 1)];
-            let w = h[idx(e, e - 1)] * h[idx(e - 1, e)];
-            p = 0.5 * (y - x);
-            q = p * p + w;
-            z = q.abs().sqrt();
-            if q >= 0.0 {
-                z = p + sign(z, p);
-                let l1 = x + z;
-                let l2 = if z != 0.0 { x - w / z } else { l1 };
-                out.push(C64::new(l1, 0.0));
-                out.push(C64::new(l2, 0.0));
-            } else {
-                out.push(C64::new(x + p, z));
-                out.push(C64::new(x + p, -z));
-            }
+            let (l1, l2) = block2(h, n, e);
+            out.push(l1);
+            out.push(l2);
             nn -= 2;
             its = 0;
             continue;
@@ -207,132 +183,184 @@ pub(crate) fn hqr(
         }
         its += 1;
         total += 1;
-        let (rt1r, rt1i, rt2r, rt2i) = shifts(h, n, l, e, its);
-        // Look for two consecutive small subdiagonal elements: the first column
-        // (p, q, r) of (H − σ1 I)(H − σ2 I) at row m, scaled, and whether starting the bulge
-        // there leaves h[m][m−1] negligible.
-        let mut m = e - 2;
-        loop {
-            let hmm = h[idx(m, m)];
-            let h21 = h[idx(m + 1, m)];
-            let s = (hmm - rt2r).abs() + rt2i.abs() + h21.abs();
-            let h21s = h21 / s;
-            p = h21s * h[idx(m, m + 1)] + (hmm - rt1r) * ((hmm - rt2r) / s) - rt1i * (rt2i / s);
-            q = h21s * (hmm + h[idx(m + 1, m + 1)] - rt1r - rt2r);
-            r = h21s * h[idx(m + 2, m + 1)];
-            let s = p.abs() + q.abs() + r.abs();
-            p /= s;
-            q /= s;
-            r /= s;
-            if m == l {
-                break;
-            }
-            let u = h[idx(m, m - 1)].abs() * (q.abs() + r.abs());
-            let v = p.abs() * (h[idx(m - 1, m - 1)].abs() + hmm.abs() + h[idx(m + 1, m + 1)].abs());
-            if u <= ulp * v {
-                break;
-            }
-            m -= 1;
+        let (m, pqr) = bulge_start(h, n, l, e, shifts(h, n, l, e, its), ulp);
+        chase(h, n, l, m, e, pqr);
+    }
+    Ok(total)
+}
+
+/// The eigenvalues of the trailing 2 × 2 block `[[y, h01], [h10, x]]` ending at row `e`
+/// (EISPACK `hqr`'s formulas: the real pair without cancellation, a complex pair with the
+/// positive imaginary part first).
+#[inline(always)]
+fn block2(h: &[f64], n: usize, e: usize) -> (C64, C64) {
+    let idx = |i: usize, j: usize| i * n + j;
+    let (x, y) = (h[idx(e, e)], h[idx(e - 1, e - 1)]);
+    let w = h[idx(e, e - 1)] * h[idx(e - 1, e)];
+    let p = 0.5 * (y - x);
+    let q = p * p + w;
+    let z = q.abs().sqrt();
+    if q >= 0.0 {
+        let z = p + sign(z, p);
+        let l1 = x + z;
+        let l2 = if z != 0.0 { x - w / z } else { l1 };
+        (C64::new(l1, 0.0), C64::new(l2, 0.0))
+    } else {
+        (C64::new(x + p, z), C64::new(x + p, -z))
+    }
+}
+
+/// The row `m` (`l ≤ m ≤ e − 2`) where a double-shift step with shifts `(re1, im1, re2, im2)`
+/// starts, and the first column `(p, q, r)` of `(H − σ1 I)(H − σ2 I)` there, scaled to unit
+/// 1-norm: the lowest row where two consecutive subdiagonals are small enough that starting
+/// the bulge there leaves `h[m][m−1]` negligible (LAPACK `dlahqr`), else `l`. The entries below
+/// the subdiagonal that the last step left in rows `m+2..=e` are zeroed.
+#[inline(always)]
+fn bulge_start(
+    h: &mut [f64],
+    n: usize,
+    l: usize,
+    e: usize,
+    (rt1r, rt1i, rt2r, rt2i): (f64, f64, f64, f64),
+    ulp: f64,
+) -> (usize, (f64, f64, f64)) {
+    let idx = |i: usize, j: usize| i * n + j;
+    let mut m = e - 2;
+    let pqr = loop {
+        let hmm = h[idx(m, m)];
+        let h21 = h[idx(m + 1, m)];
+        let s = (hmm - rt2r).abs() + rt2i.abs() + h21.abs();
+        let h21s = h21 / s;
+        let p = h21s * h[idx(m, m + 1)] + (hmm - rt1r) * ((hmm - rt2r) / s) - rt1i * (rt2i / s);
+        let q = h21s * (hmm + h[idx(m + 1, m + 1)] - rt1r - rt2r);
+        let r = h21s * h[idx(m + 2, m + 1)];
+        let s = p.abs() + q.abs() + r.abs();
+        let (p, q, r) = (p / s, q / s, r / s);
+        if m == l {
+            break (p, q, r);
         }
-        for i in m + 2..=e {
-            h[idx(i, i - 2)] = 0.0;
-            if i != m + 2 {
-                h[idx(i, i - 3)] = 0.0;
-            }
+        let u = h[idx(m, m - 1)].abs() * (q.abs() + r.abs());
+        let v = p.abs() * (h[idx(m - 1, m - 1)].abs() + hmm.abs() + h[idx(m + 1, m + 1)].abs());
+        if u <= ulp * v {
+            break (p, q, r);
         }
-        // Double QR step on rows l..=e and columns m..=e (bulge chase). `carry` holds the
-        // bulge column h[k..k+3, k−1] as the previous step left it (in registers).
-        let mut carry: Option<(f64, f64, f64)> = None;
-        for k in m..e {
-            let last = k == e - 1;
-            // Unscaled Householder vector unless |p| + |q| + |r| is outside the range where
-            // p² + q² + r² is safe from overflow and harmful underflow (EISPACK always divides
-            // by it; skipping the three divisions shortens the step's dependency chain).
-            let mut scale = 1.0;
-            if k != m {
-                (p, q, r) = match carry.take() {
-                    Some(v) => v,
-                    None => (
-                        h[idx(k, k - 1)],
-                        h[idx(k + 1, k - 1)],
-                        if last { 0.0 } else { h[idx(k + 2, k - 1)] },
-                    ),
-                };
-                let a = p.abs() + q.abs() + r.abs();
-                if a == 0.0 {
-                    continue;
-                }
-                if !(SAFE_LO..=SAFE_HI).contains(&a) {
-                    p /= a;
-                    q /= a;
-                    r /= a;
-                    scale = a;
-                }
-            }
-            let s = sign((p * p + q * q + r * r).sqrt(), p);
-            if s == 0.0 {
-                carry = None;
+        m -= 1;
+    };
+    for i in m + 2..=e {
+        h[idx(i, i - 2)] = 0.0;
+        if i != m + 2 {
+            h[idx(i, i - 3)] = 0.0;
+        }
+    }
+    (m, pqr)
+}
+
+/// One double-shift QR step on the active block `l..=e` from row `m` with the first bulge
+/// column `(p, q, r)` ([`bulge_start`]): the bulge chased down to row `e`.
+///
+/// Each bulge-chase step `k` applies one reflector `P_k = I − w uᵀ` (`u = (1, q, r)`,
+/// `w = (x, y, z)`) from the left to rows `k..k+2` (columns `k..=e`) and from the right to
+/// columns `k..k+2` (rows `l..=min(k+3, e)`), as EISPACK `hqr` does. Differences that only change
+/// rounding: the bulge column `(p, q, r)` is not divided by `|p| + |q| + |r|` unless that sum
+/// lies outside `[2^−500, 2^500]` (the scaling only guards `p² + q² + r²` against overflow and
+/// underflow), the five reflector coefficients come from the two reciprocals `1/s`, `1/(p+s)`
+/// instead of five divisions, and the new bulge column is passed to the next step in registers.
+#[inline(always)]
+fn chase(h: &mut [f64], n: usize, l: usize, m: usize, e: usize, (p, q, r): (f64, f64, f64)) {
+    let idx = |i: usize, j: usize| i * n + j;
+    let (mut p, mut q, mut r) = (p, q, r);
+    let (mut x, mut y, mut z);
+    // Double QR step on rows l..=e and columns m..=e (bulge chase). `carry` holds the
+    // bulge column h[k..k+3, k−1] as the previous step left it (in registers).
+    let mut carry: Option<(f64, f64, f64)> = None;
+    for k in m..e {
+        let last = k == e - 1;
+        // Unscaled Householder vector unless |p| + |q| + |r| is outside the range where
+        // p² + q² + r² is safe from overflow and harmful underflow (EISPACK always divides
+        // by it; skipping the three divisions shortens the step's dependency chain).
+        let mut scale = 1.0;
+        if k != m {
+            (p, q, r) = match carry.take() {
+                Some(v) => v,
+                None => (
+                    h[idx(k, k - 1)],
+                    h[idx(k + 1, k - 1)],
+                    if last { 0.0 } else { h[idx(k + 2, k - 1)] },
+                ),
+            };
+            let a = p.abs() + q.abs() + r.abs();
+            if a == 0.0 {
                 continue;
             }
-            p += s;
-            let (inv_s, inv_p) = (1.0 / s, 1.0 / p);
-            x = p * inv_s;
-            y = q * inv_s;
-            z = r * inv_s;
-            q *= inv_p;
-            r *= inv_p;
-            if k != m {
-                h[idx(k, k - 1)] = -s * scale;
-            } else if l != m {
-                // The reflector applied to the one nonzero entry of column m − 1 (as LAPACK
-                // does, rather than negating it: exact when q and r underflow).
-                h[idx(k, k - 1)] *= 1.0 - x;
+            if !(SAFE_LO..=SAFE_HI).contains(&a) {
+                p /= a;
+                q /= a;
+                r /= a;
+                scale = a;
             }
-            let (top, rest) = h.split_at_mut((k + 1) * n);
-            let r0 = &mut top[k * n + k..k * n + e + 1];
-            let len = r0.len();
-            if last {
-                // 2 × 2 reflector: rows e−1, e (columns e−1..=e), then columns e−1, e of rows
-                // l..=e.
-                let r1 = &mut rest[k..k + len];
-                for j in 0..len {
-                    let pp = r0[j] + q * r1[j];
-                    r1[j] -= pp * y;
-                    r0[j] -= pp * x;
-                }
-                for row in h[l * n..(e + 1) * n].chunks_exact_mut(n) {
-                    let c = &mut row[k..k + 2];
-                    let pp = x * c[0] + y * c[1];
-                    c[1] -= pp * q;
-                    c[0] -= pp;
-                }
-                continue;
-            }
-            // Row modification (rows k..k+2, columns k..=e), then column modification (columns
-            // k..k+2) of rows k+1..=min(k+3, e) and of rows l..=k.
-            let (mid, bot) = rest.split_at_mut(n);
-            let r1 = &mut mid[k..k + len];
-            let r2 = &mut bot[k..k + len];
+        }
+        let s = sign((p * p + q * q + r * r).sqrt(), p);
+        if s == 0.0 {
+            carry = None;
+            continue;
+        }
+        p += s;
+        let (inv_s, inv_p) = (1.0 / s, 1.0 / p);
+        x = p * inv_s;
+        y = q * inv_s;
+        z = r * inv_s;
+        q *= inv_p;
+        r *= inv_p;
+        if k != m {
+            h[idx(k, k - 1)] = -s * scale;
+        } else if l != m {
+            // The reflector applied to the one nonzero entry of column m − 1 (as LAPACK
+            // does, rather than negating it: exact when q and r underflow).
+            h[idx(k, k - 1)] *= 1.0 - x;
+        }
+        let (top, rest) = h.split_at_mut((k + 1) * n);
+        let r0 = &mut top[k * n + k..k * n + e + 1];
+        let len = r0.len();
+        if last {
+            // 2 × 2 reflector: rows e−1, e (columns e−1..=e), then columns e−1, e of rows
+            // l..=e.
+            let r1 = &mut rest[k..k + len];
             for j in 0..len {
-                let pp = r0[j] + q * r1[j] + r * r2[j];
-                r2[j] -= pp * z;
+                let pp = r0[j] + q * r1[j];
                 r1[j] -= pp * y;
                 r0[j] -= pp * x;
             }
-            let refl = (x, y, z, q, r);
-            // Rows k+1, k+2 (k+2 ≤ e) and k+3 if it is in the block; their new column-k
-            // entries are the next step's bulge column.
-            let crit = &mut h[(k + 1) * n..];
-            let n1 = reflect3(&mut crit[k..k + 3], refl);
-            let n2 = reflect3(&mut crit[n + k..n + k + 3], refl);
-            let n3 = if k + 3 <= e {
-                reflect3(&mut crit[2 * n + k..2 * n + k + 3], refl)
-            } else {
-                0.0
-            };
-            carry = Some((n1, n2, if k + 1 == e - 1 { 0.0 } else { n3 }));
-            col_reflect3(&mut h[l * n..(k + 1) * n], n, k, refl);
+            for row in h[l * n..(e + 1) * n].chunks_exact_mut(n) {
+                let c = &mut row[k..k + 2];
+                let pp = x * c[0] + y * c[1];
+                c[1] -= pp * q;
+                c[0] -= pp;
+            }
+            continue;
         }
+        // Row modification (rows k..k+2, columns k..=e), then column modification (columns
+        // k..k+2) of rows k+1..=min(k+3, e) and of rows l..=k.
+        let (mid, bot) = rest.split_at_mut(n);
+        let r1 = &mut mid[k..k + len];
+        let r2 = &mut bot[k..k + len];
+        for j in 0..len {
+            let pp = r0[j] + q * r1[j] + r * r2[j];
+            r2[j] -= pp * z;
+            r1[j] -= pp * y;
+            r0[j] -= pp * x;
+        }
+        let refl = (x, y, z, q, r);
+        // Rows k+1, k+2 (k+2 ≤ e) and k+3 if it is in the block; their new column-k
+        // entries are the next step's bulge column.
+        let crit = &mut h[(k + 1) * n..];
+        let n1 = reflect3(&mut crit[k..k + 3], refl);
+        let n2 = reflect3(&mut crit[n + k..n + k + 3], refl);
+        let n3 = if k + 3 <= e {
+            reflect3(&mut crit[2 * n + k..2 * n + k + 3], refl)
+        } else {
+            0.0
+        };
+        carry = Some((n1, n2, if k + 1 == e - 1 { 0.0 } else { n3 }));
+        col_reflect3(&mut h[l * n..(k + 1) * n], n, k, refl);
     }
-    Ok(total)
 }
