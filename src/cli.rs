@@ -305,10 +305,12 @@ pub struct SimulateArgs {
     /// writing ensemble.csv, ensemble.json and ensemble.png/.svg
     #[arg(long, value_name = "NAME=START:STOP:COUNT")]
     pub ensemble: Option<String>,
-    /// Print the summary as JSON: growth_rate (1/s), dominant_freq_hz (Hz),
-    /// rod_load_amplitude (of the signal the model declares, in its unit: the rod load in lb
-    /// for the paper's models), limit_cycle (null or {amplitude, freq_hz, mean, t_settled}),
-    /// rim_separation (s or null), full_separation (s or null), stopped
+    /// Print the summary as JSON: signal and signal_unit (the signal the model declares),
+    /// growth_rate (1/s), dominant_freq_hz (Hz), signal_amplitude (in signal_unit; also as
+    /// rod_load_amplitude where the signal is the rod load F_rod, in lb), limit_cycle (null or
+    /// {amplitude, freq_hz, mean, t_settled}), rim_separation (s or null), full_separation (s
+    /// or null), stopped (null or why the run diverged; then the signal measures are null and
+    /// signal_measures_reason says why), dt (s)
     #[arg(long)]
     pub json: bool,
     /// Output directory: time_history.csv, spectrum.csv, simulate.json, time_history.png/.svg,

@@ -621,7 +621,8 @@ class LimitCycle:
 class SimSummary:
     """Summary of one time history: growth, frequency and limit cycle of the signal the model
     declares (the brake-rod load of the paper's models). The fields of the command line's
-    simulate.json (``signal_amplitude`` is its ``rod_load_amplitude``)."""
+    simulate.json (``signal_amplitude`` also as ``rod_load_amplitude`` where the signal is the
+    rod load)."""
 
     #: Exponential growth rate of the signal's envelope (1/s); < 0 decays.
     growth_rate: float

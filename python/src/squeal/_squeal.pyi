@@ -58,7 +58,7 @@ class Study:
     def simulate(
         self,
         t_end: float,
-        dt: float,
+        dt: float | None,
         method: str,
         rtol: float,
         atol: float,
@@ -74,7 +74,7 @@ class Study:
         self,
         param: _Axis,
         t_end: float,
-        dt: float,
+        dt: float | None,
         method: str,
         rtol: float,
         atol: float,
