@@ -61,7 +61,8 @@ pub use columns::{default_columns, valid_columns};
 pub use ensemble::ensemble;
 pub use recorder::{NullSink, RowSink};
 pub use request::{
-    Method, SimRequest, Start, DEFAULT_ATOL, DEFAULT_MODE_AMPLITUDE, DEFAULT_RTOL, MAX_STEPS,
+    Method, SimRequest, Start, StepChoice, DEFAULT_ATOL, DEFAULT_MODE_AMPLITUDE, DEFAULT_RTOL,
+    MAX_STEPS,
 };
 pub use result::{
     Ensemble, EnsembleMember, LimitCycleInfo, Series, SimSummary, Simulation, SpectrumData,
@@ -74,6 +75,6 @@ pub use start::{
     Linearization, MODE_START_STATE_FRACTION,
 };
 pub use step::{
-    choose_step, stable_rk4_step, StepChoice, AUTO_STEP_BUDGET, DEFAULT_DT, DT_WARN_FRACTION,
-    RK4_STIFF_LIMIT, STABLE_STEP_SAFETY,
+    choose_step, stable_rk4_step, AUTO_STEP_BUDGET, DEFAULT_DT, DT_WARN_FRACTION, RK4_STIFF_LIMIT,
+    STABLE_STEP_SAFETY,
 };

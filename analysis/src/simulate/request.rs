@@ -5,10 +5,9 @@ use std::str::FromStr;
 
 use serde::ser::SerializeMap;
 
-use crate::error::{Error, Ref, Result};
+use crate::error::{Error, Message, Ref, Result};
 use crate::msg;
 use crate::simulate::cadence::Cadence;
-use crate::simulate::step::StepChoice;
 
 /// Largest number of integration steps (`t_end / dt`) one time history accepts.
 pub const MAX_STEPS: f64 = 1e8;
@@ -68,6 +67,20 @@ impl FromStr for Method {
             ])),
         }
     }
+}
+
+/// The step a run takes when its caller gives none, and why ([`crate::simulate::choose_step`]).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct StepChoice {
+    /// The step (s).
+    pub dt: f64,
+    /// It meets RK4's accuracy rule ([`crate::simulate::step`]) as far as it can be judged
+    /// (without a linearization it cannot); `false` where that would take more than
+    /// [`crate::simulate::AUTO_STEP_BUDGET`] steps.
+    pub accurate: bool,
+    /// Why this step, where it is not [`crate::simulate::DEFAULT_DT`] or not accurate: a note
+    /// for the caller, and the run's warning when it is not accurate.
+    pub note: Option<Message>,
 }
 
 /// Initial state of a run.

@@ -19,13 +19,12 @@
 //! need 1e-7 s for the accuracy rule: 5·10⁶ steps for the default 0.5 s, where 1e-6 s is stable
 //! with 5·10⁵; the squeal band near 200 Hz still has 5000 steps per period.)
 
-use serde::Serialize;
 use squeal_runtime::Model;
 
 use crate::error::{Message, Ref};
 use crate::msg;
 use crate::simulate::cadence::steps;
-use crate::simulate::request::{Method, SimRequest, Start};
+use crate::simulate::request::{Method, SimRequest, Start, StepChoice};
 use crate::simulate::start::{initial_state, nonlinear_spectral_radius, Linearization};
 
 /// The step (s) of a run whose caller gives none, where it meets both rules (single_wheel's
@@ -46,19 +45,6 @@ pub const RK4_STIFF_LIMIT: f64 = 2.5;
 pub const REGULARIZED_STIFFNESS_RATIO: f64 = 1.5;
 /// Fraction of RK4's stability bound [`RK4_STIFF_LIMIT`]`/ρ` that [`stable_rk4_step`] takes.
 pub const STABLE_STEP_SAFETY: f64 = 0.8;
-
-/// The step a run takes when its caller gives none, and why.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct StepChoice {
-    /// The step (s).
-    pub dt: f64,
-    /// It meets the accuracy rule (module docs) as far as it can be judged (without a
-    /// linearization it cannot); `false` where that would exceed [`AUTO_STEP_BUDGET`].
-    pub accurate: bool,
-    /// Why this step, where it is not [`DEFAULT_DT`] or not accurate: a note for the caller,
-    /// and the run's warning when it is not accurate.
-    pub note: Option<Message>,
-}
 
 /// The spectral radii (1/s) at the initial state of a run from `start`: of the linearization
 /// (`None` without an operating point) and of the nonlinear equations' Jacobian; `None` when
