@@ -41,7 +41,7 @@
 //! let mut req = SimRequest::new(0.02, 1e-5);
 //! req.start = Start::ModeAmplitude(1e-3);
 //! let sim = unstable_point.simulate(&req, &mut NullSink, &Silent)?;
-//! assert_eq!(sim.spectrum.signal, "F_rod"); // the signal single_wheel declares
+//! assert_eq!(sim.summary.signal, "F_rod"); // the signal single_wheel declares
 //! assert_eq!(sim.summary.linearly_unstable, Some(true));
 //! assert!(sim.summary.signal_amplitude > 0.0);
 //! # Ok(())
@@ -49,13 +49,14 @@
 //! ```
 
 pub mod axis;
-pub mod continuation;
 pub mod diagnosis;
 pub mod dynamic;
 pub mod error;
 pub mod family;
+pub mod grid_continuation;
 pub mod grid_point;
 pub mod map;
+pub mod mode_shape;
 pub mod modes;
 pub mod operating_point;
 pub mod params;
@@ -74,10 +75,10 @@ use squeal_runtime::params::Catalog;
 use squeal_runtime::Model;
 
 pub use axis::{Axis, MAX_GRID_POINTS};
-pub use continuation::Count;
 pub use dynamic::AnyStudy;
 pub use error::{Error, Message, Part, Ref, Result};
 pub use family::{Family, FamilyInfo, SharedLoad};
+pub use grid_continuation::Count;
 pub use grid_point::{GridPoint, GridSummary, PointSummary};
 pub use map::{Map, MAP_METHOD};
 pub use modes::{Mode, ModeSet};
@@ -86,7 +87,7 @@ pub use point_report::PointReport;
 pub use progress::{Progress, Silent};
 pub use simulate::{
     Ensemble, EnsembleMember, Method, NullSink, RowSink, SimRequest, SimSummary, Simulation, Start,
-    MIN_OSCILLATION_CYCLES,
+    StepChoice, MIN_OSCILLATION_CYCLES,
 };
 pub use stability::{Eigen, Growth, Verdict, STABILITY_TOL};
 pub use sweep::Sweep;
@@ -98,9 +99,11 @@ pub struct Study<M: Model> {
 }
 
 impl<M: Model> Study<M> {
-    /// A study of the parameter set `params` (checked against the model's constraints).
+    /// A study of the parameter set `params`, checked against the model's constraints and for
+    /// finite parameter-only constants ([`operating_point::check_constants`]).
     pub fn new(params: M::Params) -> Result<Self> {
         params::validate(&params)?;
+        operating_point::check_constants::<M>(&params)?;
         Ok(Study { params })
     }
 
@@ -122,9 +125,7 @@ impl<M: Model> Study<M> {
         sets: &[(String, f64)],
         catalog: &Catalog,
     ) -> Result<Self> {
-        Ok(Study {
-            params: params::resolve_in::<M>(file, sets, catalog)?,
-        })
+        Self::new(params::resolve_in::<M>(file, sets, catalog)?)
     }
 
     /// This study's parameters with the overrides `(name, value)` applied.
@@ -185,6 +186,21 @@ impl<M: Model> Study<M> {
     /// One-parameter sweep over `param`.
     pub fn sweep(&self, param: &Axis, progress: &dyn Progress) -> Result<Sweep> {
         sweep::sweep::<M>(&self.params, param, progress)
+    }
+
+    /// Give `req` the time step of a caller without one of its own
+    /// ([`simulate::choose_step`], the rule of every front end): `req.dt` and `req.auto_step`
+    /// are set, the rest of `req` is as the run will use it. Errors are those of
+    /// [`SimRequest::check`].
+    pub fn choose_step(&self, req: &mut SimRequest) -> Result<()> {
+        if req.t_end.is_finite() && req.t_end > 0.0 {
+            req.dt = simulate::DEFAULT_DT.min(req.t_end);
+        }
+        req.check()?;
+        let c = simulate::choose_step::<M>(&self.params, req);
+        req.dt = c.dt;
+        req.auto_step = Some(c);
+        req.check()
     }
 
     /// One time history, its rows streamed into `sink`.

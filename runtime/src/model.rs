@@ -65,6 +65,17 @@ pub struct OutputInfo {
     pub doc: &'static str,
 }
 
+/// Where one parameter-only constant of the force code ([`Model::prepare`]) comes from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct PreparedInfo {
+    /// The `let` of the model text whose value it is (e.g. an orifice coefficient), `None` for
+    /// an unnamed sub-expression (an entry of K or C, a contact coefficient, a reciprocal).
+    pub name: Option<&'static str>,
+    /// The parameters it is computed from (through parameter-only `let`s), in declaration
+    /// order.
+    pub params: &'static [&'static str],
+}
+
 /// Static description of one model parameter.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ParamInfo {
@@ -287,6 +298,12 @@ pub trait Model: Send + Sync + 'static {
         Vec::new()
     }
 
+    /// Where each value of [`Model::prepare`] comes from, in its order: the `let` of the model
+    /// text whose value it is, if any, and the parameters it is computed from. Empty by default.
+    fn prepared_info() -> &'static [PreparedInfo] {
+        &[]
+    }
+
     /// [`Model::forces`] with the parameter-only constants read from `prepared`, which must be
     /// `Self::prepare(p)` of the same `p` (the generated code panics on a wrong length; values
     /// from another parameter set give that set's constants). Results equal `forces` bit for
@@ -351,4 +368,28 @@ pub trait Model: Send + Sync + 'static {
     fn full_contact(p: &Self::Params) -> Self::Params {
         p.clone()
     }
+}
+
+/// Name and unit of state component `i` of model `M` (state layout in the module docs): the DOF
+/// name for `q`, `<dof>_dot` (unit/s) for the rates `q̇`, the state's name for `z`. The one
+/// naming of state components, in the runtime's messages and in every result of the analyses
+/// (`?` for an index past the state).
+pub fn state_component<M: Model>(i: usize) -> (String, String) {
+    let (n2, dofs) = (M::N2, M::dofs());
+    let dof = |k: usize| dofs.get(k).map_or(("?", ""), |d| (d.name, d.unit));
+    if i < n2 {
+        let (name, unit) = dof(i);
+        (name.to_string(), unit.to_string())
+    } else if i < 2 * n2 {
+        let (name, unit) = dof(i - n2);
+        (format!("{name}_dot"), format!("{unit}/s"))
+    } else {
+        let (name, unit) = dof(i - n2);
+        (name.to_string(), unit.to_string())
+    }
+}
+
+/// Name of state component `i` ([`state_component`]).
+pub fn state_name<M: Model>(i: usize) -> String {
+    state_component::<M>(i).0
 }
