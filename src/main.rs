@@ -55,7 +55,10 @@ fn unknown_model(name: &str) -> CliError {
         format!("available: {}", names.join(", "))
     };
     let hint = did_you_mean(name, &names).unwrap_or_default();
-    CliError::input(format!("--model `{name}`: no such model{hint} ({list})"))
+    CliError::input(format!(
+        "--model `{}`: no such model{hint} ({list})",
+        squeal_input::echo(name)
+    ))
 }
 
 /// Largest `--jobs`: more threads than this only cost memory and scheduling on any machine the

@@ -314,6 +314,175 @@ fn input_and_usage_errors() {
     }
 }
 
+/// The input defects a hostile probe found, one case (or more) per class; each failed before
+/// the fix as the comment says. All are input errors (exit code 2) found before any analysis
+/// runs or any value of an axis is made.
+#[test]
+fn hostile_input_is_refused_with_one_short_line() {
+    let root = scratch("hostile");
+    let file = |name: &str, text: &str| {
+        let p = root.join(name);
+        std::fs::write(&p, text).unwrap();
+        p.to_str().unwrap().to_string()
+    };
+    let unknown_table = file("aftt.toml", "model = \"wheel_pair\"\n[aftt]\nd_e = 7.0\n");
+    let misspelt = file("foer.toml", "[foer]\nK_rod = 2e5\n");
+    let middle = file("middle.toml", "[middle]\nK_rod = 2e5\n");
+    let named = file("named.toml", "contact_mode = \"partial\"\n");
+    let long_key = file("long.toml", &format!("{} = 1\n", "k".repeat(1 << 20)));
+    let long_set = format!("{}=1", "k".repeat(1 << 20));
+    let long_value = format!("P_net={}", "x".repeat(1 << 20));
+    let long_axis = format!("{}=1:2:3", "k".repeat(1 << 20));
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        // 1. exited 101 "capacity overflow": every count is bounded before anything is made
+        (
+            vec!["map", "--x", "P_net=100:3000:18446744073709551615", "--y", "mu_brk=0.1:0.7:3"],
+            "--x `P_net=100:3000:18446744073709551615`: too many values, 18446744073709551615 (at most 1000000)",
+        ),
+        (
+            vec!["sweep", "--param", "P_net=1:2:18446744073709551615"],
+            "--param `P_net=1:2:18446744073709551615`: too many values",
+        ),
+        (
+            vec!["simulate", "--ensemble", "P_net=1:2:99999999999999999999999"],
+            "--ensemble `P_net=1:2:18446744073709551615`: too many values",
+        ),
+        // 2. counts of 1e9 built an 8 GB axis before "grid too large"
+        (
+            vec!["map", "--x", "P_net=100:3000:1000000000", "--y", "mu_brk=0.1:0.7:1000000000"],
+            "--x `P_net=100:3000:1000000000`: too many values, 1000000000 (at most 1000000)",
+        ),
+        (
+            vec!["map", "--x", "P_net=100:3000:1000000", "--y", "mu_brk=0.1:0.7:1000000"],
+            "grid too large (at most 1000000 points)",
+        ),
+        // 3. overlapping axes exited 0 with one axis without effect
+        (
+            vec!["map", "--model", "multi_stage", "--x", "K1[3]=1000:1e5:3", "--y", "K1=1000:1e5:2"],
+            "--x `K1[3]=1000:100000:3` and --y `K1=1000:100000:2` both set `K1[3]`",
+        ),
+        (
+            vec!["map", "--model", "wheel_pair", "--x", "fore.d_e=0:10:3", "--y", "d_e=6:10:2"],
+            "--x `fore.d_e=0:10:3` and --y `d_e=6:10:2` both set `fore.d_e`",
+        ),
+        (
+            vec!["map", "--x", "P_net=100:3000:3", "--y", "mu_brk=0.1:0.7:2", "--set", "P_net=500"],
+            "--x `P_net=100:3000:3` and --set `P_net=500` both set `P_net`",
+        ),
+        (
+            vec!["sweep", "--model", "wheel_pair", "--param", "d_e=6:10:3", "--set", "aft.d_e=7"],
+            "--param `d_e=6:10:3` and --set `aft.d_e=7` both set `aft.d_e`",
+        ),
+        // 5. a mistyped table set every instance's copy
+        (
+            vec!["point", "--model", "wheel_pair", "--params", &unknown_table],
+            "aftt.toml:2: unknown table `[aftt]`; did you mean `[aft]`?",
+        ),
+        (
+            vec!["point", "--model", "multi_stage_pair", "--params", &misspelt],
+            "foer.toml:1: unknown table `[foer]`; did you mean `[fore]`?",
+        ),
+        (
+            vec!["point", "--model", "multi_stage_pair", "--params", &middle],
+            "middle.toml:1: unknown table `[middle]` (model `multi_stage_pair` has the instance tables [fore], [aft] and the grouping tables [geometry],",
+        ),
+        // 6. said "value is not a number" of a parameter the model does not have
+        (
+            vec!["point", "--model", "negative_damping", "--set", "contact_mode=partial"],
+            "--set `contact_mode=partial`: the model has no parameter `contact_mode`",
+        ),
+        (
+            vec!["point", "--model", "wheel_pair", "--set", "aft.contact_mode=partial"],
+            "--set `aft.contact_mode=partial`: the model has no parameter `aft.contact_mode`; did you mean `contact_mode`?",
+        ),
+        (
+            vec!["point", "--model", "negative_damping", "--params", &named],
+            "named.toml:1: unknown parameter `contact_mode`",
+        ),
+        (
+            vec!["point", "--set", "K3=partial"],
+            "--set `K3=partial`: expected a number (`partial` is not a number, and `K3` has no named values)",
+        ),
+        // 7. a 1 MB key gave a 1 MB line
+        (vec!["point", "--params", &long_key], "unknown parameter `kkkk"),
+        (vec!["point", "--set", &long_set], "the model has no parameter `kkkk"),
+        (vec!["point", "--set", &long_value], "expected a number (`xxxx"),
+        (vec!["map", "--x", &long_axis, "--y", "mu_brk=0.1:0.7:2"], "the model has no parameter `kkkk"),
+    ];
+    for (args, msg) in &cases {
+        let (code, e) = error(args);
+        let shown: Vec<String> = args
+            .iter()
+            .map(|a| squeal_input::echo(a).into_owned())
+            .collect();
+        assert_eq!(code, 2, "{shown:?}: {e}");
+        assert!(e.contains(msg), "{shown:?}: {e}");
+        assert!(!e.contains('\n'));
+        assert!(e.chars().count() < 600, "{shown:?}: {} characters", e.len());
+    }
+    std::fs::remove_dir_all(&root).ok();
+}
+
+/// 4. `"K1[3]" = 12345.0` followed by `K1 = 9000.0` gave `K1[3] = 9000`: a family's element
+/// and the family resolve the same way whatever their order (the element wins; an instance's
+/// key wins over a shared one, docs/conventions.md "Parameter files").
+#[test]
+fn a_files_keys_apply_whatever_their_order() {
+    let root = scratch("order");
+    for (name, text) in [
+        ("element_first.toml", "\"K1[3]\" = 12345.0\nK1 = 9000.0\n"),
+        ("family_first.toml", "K1 = 9000.0\n\"K1[3]\" = 12345.0\n"),
+        (
+            "tables.toml",
+            "[stack]\n\"K1[3]\" = 12345.0\n[contact]\nK1 = 9000.0\n",
+        ),
+    ] {
+        let path = root.join(name);
+        std::fs::write(&path, text).unwrap();
+        let (code, json) = run(&[
+            "point",
+            "--model",
+            "multi_stage",
+            "--params",
+            path.to_str().unwrap(),
+            "--json",
+        ]);
+        assert_eq!(code, 0, "{name}: {json}");
+        let j: Value = serde_json::from_str(&json).unwrap();
+        assert_eq!(j["parameters"]["K1[3]"], 12345.0, "{name}");
+        assert_eq!(j["parameters"]["K1[2]"], 9000.0, "{name}");
+    }
+    for (name, text) in [
+        (
+            "inst_first.toml",
+            "model = \"wheel_pair\"\n[aft]\nd_e = 7.0\n[geometry]\nd_e = 9.0\n",
+        ),
+        (
+            "shared_first.toml",
+            "model = \"wheel_pair\"\nd_e = 9.0\n[aft]\nd_e = 7.0\n",
+        ),
+    ] {
+        let path = root.join(name);
+        std::fs::write(&path, text).unwrap();
+        let (code, json) = run(&[
+            "point",
+            "--model",
+            "wheel_pair",
+            "--params",
+            path.to_str().unwrap(),
+            "--json",
+        ]);
+        assert_eq!(code, 0, "{name}: {json}");
+        let j: Value = serde_json::from_str(&json).unwrap();
+        assert_eq!(
+            (&j["parameters"]["fore.d_e"], &j["parameters"]["aft.d_e"]),
+            (&Value::from(9.0), &Value::from(7.0)),
+            "{name}"
+        );
+    }
+    std::fs::remove_dir_all(&root).ok();
+}
+
 #[test]
 fn point_json_contract() {
     let (code, text) = run(&[

@@ -12,11 +12,11 @@ use squeal_analysis::simulate::{
     linearize, mode_perturbation, primary_operating_point, simulate, RowSink, SimRequest, Start,
 };
 use squeal_analysis::Silent;
+use squeal_input::params::{apply_set, load_toml};
 use squeal_models::SingleWheel;
 use squeal_runtime::cut_annulus::{Annulus, ContactState};
 use squeal_runtime::integrate::{dopri5, rk4, DopriOptions, Rk4Options};
 use squeal_runtime::jacobian::Workspace;
-use squeal_runtime::params::{apply_set, load_toml};
 use squeal_runtime::{Model, ParamSet, Regime};
 use squeal_testkit::fd;
 use squeal_testkit::quadrature::CutAnnulusQuadrature;

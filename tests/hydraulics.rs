@@ -187,7 +187,7 @@ fn eigenvalues<M: Model>(file: Option<&Path>, p_net: f64, mu: f64) -> Vec<(f64, 
 #[test]
 fn reduces_to_single_wheel_eigenvalues_in_the_limit() {
     let file = limit_file();
-    let lp: P = squeal_runtime::params::load_toml_file(&file).unwrap();
+    let lp: P = squeal_input::params::load_toml_file(&file).unwrap();
     let circulation = -lp.C_lam * lp.nu_f / (2.0 * lp.D_L * lp.D_L);
     let mut worst: f64 = 0.0;
     let points = [
@@ -238,7 +238,7 @@ fn reduces_to_single_wheel_eigenvalues_in_the_limit() {
 #[test]
 fn reduces_to_single_wheel_time_history_in_the_limit() {
     let file = limit_file();
-    let mut p: P = squeal_runtime::params::load_toml_file(&file).unwrap();
+    let mut p: P = squeal_input::params::load_toml_file(&file).unwrap();
     set(&mut p, "P_net", 150.0);
     set(&mut p, "mu_brk", 0.5);
     let sp = single_wheel_params(&p);

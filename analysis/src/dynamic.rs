@@ -8,8 +8,8 @@ use squeal_runtime::{AnalysisInfo, DofInfo, Model, OutputInfo, ParamInfo, ParamS
 
 use crate::simulate::columns::{default_columns, signal, valid_columns};
 use crate::{
-    Axis, Count, Ensemble, Map, ModeSet, OperatingPoint, Progress, Result, RowSink, SimRequest,
-    Simulation, Study, Sweep,
+    Assignment, Axis, Count, Ensemble, Map, ModeSet, OperatingPoint, Progress, Result, RowSink,
+    SimRequest, Simulation, Study, Sweep,
 };
 
 /// A study of a model chosen at run time (see the module docs).
@@ -28,6 +28,8 @@ pub trait AnyStudy: Send + Sync {
     fn parameter_values(&self) -> Vec<(&'static str, f64)>;
     /// The same model with the overrides `(name, value)` applied.
     fn with(&self, sets: &[(String, f64)]) -> Result<Box<dyn AnyStudy>>;
+    /// The same model with the assignments applied ([`Study::assign`]).
+    fn assign(&self, sets: &[Assignment]) -> Result<Box<dyn AnyStudy>>;
     /// [`Study::default_map_axes`].
     fn default_map_axes(&self) -> Option<[Axis; 2]>;
     /// [`Study::default_sweep_axis`].
@@ -78,6 +80,9 @@ impl<M: Model> AnyStudy for Study<M> {
     }
     fn with(&self, sets: &[(String, f64)]) -> Result<Box<dyn AnyStudy>> {
         Ok(Box::new(Study::with(self, sets)?))
+    }
+    fn assign(&self, sets: &[Assignment]) -> Result<Box<dyn AnyStudy>> {
+        Ok(Box::new(Study::assign(self, sets)?))
     }
     fn default_map_axes(&self) -> Option<[Axis; 2]> {
         Study::<M>::default_map_axes()

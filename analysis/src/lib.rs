@@ -69,10 +69,9 @@ pub mod sweep;
 
 use std::path::Path;
 
-use squeal_runtime::params::Catalog;
 use squeal_runtime::Model;
 
-pub use axis::{Axis, MAX_GRID_POINTS};
+pub use axis::{Axis, Linspace, MAX_GRID_POINTS};
 pub use continuation::Count;
 pub use dynamic::AnyStudy;
 pub use error::{Error, Message, Part, Ref, Result};
@@ -81,6 +80,7 @@ pub use grid_point::{GridPoint, GridSummary, PointSummary};
 pub use map::{Map, MAP_METHOD};
 pub use modes::{Mode, ModeSet};
 pub use operating_point::OperatingPoint;
+pub use params::{Assignment, Catalog, Value};
 pub use progress::{Progress, Silent};
 pub use simulate::{
     Ensemble, EnsembleMember, Method, NullSink, RowSink, SimRequest, SimSummary, Simulation, Start,
@@ -107,28 +107,36 @@ impl<M: Model> Study<M> {
         Self::new(params::baseline::<M>()?)
     }
 
-    /// The embedded defaults, then the parameter file `file` if given, then the overrides
-    /// `(name, value)` in order (see [`params`]).
+    /// The embedded defaults, then the parameter file `file` if given, then the numeric
+    /// overrides `(name, value)` in order (see [`params`]; [`Study::resolve_in`] takes any
+    /// [`Assignment`]).
     pub fn resolve(file: Option<&Path>, sets: &[(String, f64)]) -> Result<Self> {
-        Self::resolve_in(file, sets, &Catalog::EMPTY)
+        Ok(Study {
+            params: params::resolve::<M>(file, sets)?,
+        })
     }
 
-    /// [`Study::resolve`], the file read with a `catalog` of every model's instance names (so a
-    /// file for another composite model is recognized as such; the model registry has one).
-    pub fn resolve_in(
-        file: Option<&Path>,
-        sets: &[(String, f64)],
-        catalog: &Catalog,
-    ) -> Result<Self> {
+    /// The embedded defaults, then the parameter file `file` if given (read with a `catalog` of
+    /// every model's instance names, so that a file for another composite model is recognized
+    /// as such; the model registry has one), then the assignments in order, then the model's
+    /// constraints: the one path of every front end ([`params::resolve_in`]).
+    pub fn resolve_in(file: Option<&Path>, sets: &[Assignment], catalog: &Catalog) -> Result<Self> {
         Ok(Study {
             params: params::resolve_in::<M>(file, sets, catalog)?,
         })
     }
 
-    /// This study's parameters with the overrides `(name, value)` applied.
+    /// This study's parameters with the numeric overrides `(name, value)` applied.
     pub fn with(&self, sets: &[(String, f64)]) -> Result<Self> {
         let mut p = self.params.clone();
         params::apply_overrides(&mut p, sets)?;
+        Self::new(p)
+    }
+
+    /// This study's parameters with the assignments applied in order.
+    pub fn assign(&self, sets: &[Assignment]) -> Result<Self> {
+        let mut p = self.params.clone();
+        params::apply_assignments(&mut p, sets)?;
         Self::new(p)
     }
 

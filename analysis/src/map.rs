@@ -13,9 +13,9 @@ use rayon::prelude::*;
 use serde::Serialize;
 use squeal_runtime::Model;
 
-use crate::axis::{Axis, MAX_GRID_POINTS};
+use crate::axis::Axis;
 use crate::continuation::{Count, Worker};
-use crate::error::{Error, Ref, Result};
+use crate::error::{Ref, Result};
 use crate::grid_point::{GridPoint, GridSummary};
 use crate::msg;
 use crate::params::set_param;
@@ -58,29 +58,10 @@ impl Map {
     }
 }
 
-/// Check two map axes for parameter set `P` (known, distinct parameters, a bounded grid).
+/// Check two map axes for parameter set `P`: known parameters, a bounded grid, no parameter
+/// set by both ([`crate::axis::check_pair`]).
 pub fn check_axes<P: squeal_runtime::ParamSet>(x: &Axis, y: &Axis) -> Result<()> {
-    if x.name == y.name {
-        return Err(Error::request(msg![
-            Ref::X,
-            " and ",
-            Ref::Y,
-            " sweep the same parameter; choose two different ones"
-        ]));
-    }
-    if x.len()
-        .checked_mul(y.len())
-        .is_none_or(|n| n > MAX_GRID_POINTS)
-    {
-        return Err(Error::request(msg![
-            Ref::X,
-            " × ",
-            Ref::Y,
-            format!(": grid too large (at most {MAX_GRID_POINTS} points)")
-        ]));
-    }
-    x.check::<P>(Ref::X)?;
-    y.check::<P>(Ref::Y)
+    crate::axis::check_pair::<P>(x, y)
 }
 
 /// Stability map of model `M` over `x × y` on top of `base` (see the module docs).

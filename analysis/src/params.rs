@@ -1,14 +1,24 @@
-//! Resolving a model's parameter set: the model's embedded defaults, then an optional parameter
-//! file, then overrides `name = value` in order, then the model's constraints. The runtime's
-//! loader ([`squeal_runtime::params`]) reads the files (regular files of bounded size only): one
-//! level of tables is flattened, a top-level `base = "other.toml"` is followed, unknown keys are
-//! rejected with the file and line. With a [`Catalog`] of every model's instance names (the
-//! model registry has one), a table named after an instance of another model is rejected as
-//! "a file for that model".
+//! Resolving a model's parameter set, the one path every front end takes: the model's embedded
+//! defaults, then an optional parameter file, then assignments `name = value` in order, then
+//! the model's constraints ([`resolve_in`]).
+//!
+//! Files are read by the input rules of `squeal_input` (regular files of bounded size, one level
+//! of tables flattened, `base` chains, keys checked before their values, the more specific key
+//! winning whatever the order; docs/conventions.md "Parameter files"). In a composite, the
+//! tables a file may use besides its instance tables are the model's grouping tables: the
+//! tables of its embedded defaults (which keep those of its defaults file and its bases), so
+//! `[aftt]` is an error suggesting `[aft]`. With a [`Catalog`] of every model's instance names
+//! (the model registry has one), a table named after an instance of another model is rejected
+//! as "a file for that model".
+//!
+//! Assignments are typed ([`Assignment`]: a name and a [`Value`], a number or a text such as a
+//! named value): a front end reads its own syntax into them once (the CLI's `--set NAME=VALUE`,
+//! Python's keyword values), and the name is checked before the value.
 
 use std::path::Path;
 
-use squeal_runtime::params::Catalog;
+use squeal_input::params::{apply, schema};
+use squeal_input::{echo, load_file, load_text, ParamError, Schema, Target};
 use squeal_runtime::{Model, ParamSet};
 
 use crate::error::{fold_lines, Error, Message, Ref, Result};
@@ -16,9 +26,96 @@ use crate::msg;
 use crate::ser::number_text;
 use crate::suggest::did_you_mean;
 
+pub use squeal_input::{Catalog, Value};
+
+/// One parameter assignment `name = value`, as a front end gives it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Assignment {
+    /// A parameter, a family (every element), or the plain name of per-instance parameters of a
+    /// composite (every instance's copy).
+    pub name: String,
+    pub value: Value,
+    /// How messages quote it ([`Assignment::cite`]).
+    cite: Option<Message>,
+}
+
+impl Assignment {
+    /// `name = value`.
+    pub fn new(name: impl Into<String>, value: Value) -> Assignment {
+        Assignment {
+            name: name.into(),
+            value,
+            cite: None,
+        }
+    }
+
+    /// `name = x`.
+    pub fn number(name: impl Into<String>, x: f64) -> Assignment {
+        Assignment::new(name, Value::Number(x))
+    }
+
+    /// `name = "text"` (a named value such as `partial`, or a number as text).
+    pub fn named(name: impl Into<String>, text: impl Into<String>) -> Assignment {
+        Assignment::new(name, Value::Named(text.into()))
+    }
+
+    /// The same, quoted as `cite` in messages (the text the user typed: ``--set `P_net = 800` ``).
+    pub fn cited(mut self, cite: Message) -> Assignment {
+        self.cite = Some(cite);
+        self
+    }
+
+    /// How messages quote it: as given to [`Assignment::cited`], else ``set `NAME=VALUE` ``
+    /// ([`Ref::Set`], the value as [`number_text`] writes a number).
+    pub fn cite(&self) -> Message {
+        if let Some(c) = &self.cite {
+            return c.clone();
+        }
+        let value = match &self.value {
+            Value::Number(x) => number_text(*x),
+            Value::Named(t) => t.clone(),
+        };
+        msg![
+            Ref::Set,
+            format!(" `{}`", echo(&format!("{}={value}", self.name)))
+        ]
+    }
+}
+
+impl From<(String, f64)> for Assignment {
+    fn from((name, x): (String, f64)) -> Assignment {
+        Assignment::number(name, x)
+    }
+}
+
+impl From<&(String, f64)> for Assignment {
+    fn from((name, x): &(String, f64)) -> Assignment {
+        Assignment::number(name.clone(), *x)
+    }
+}
+
 /// Origin named in messages about a model's embedded default file.
 pub fn embedded_origin(model: &str) -> String {
     format!("embedded defaults of model `{model}`")
+}
+
+/// A model's parameter set with the names of the tables its embedded defaults use.
+struct Baseline<P> {
+    params: P,
+    /// The tables of the embedded defaults (the model's grouping tables).
+    tables: Vec<String>,
+}
+
+fn load_baseline<P: ParamSet>(default_toml: Option<(&str, &str)>) -> Result<Baseline<P>> {
+    let mut params = P::default();
+    let mut tables = Vec::new();
+    if let Some((text, origin)) = default_toml {
+        let loaded = load_text(&schema::<P>(), text, origin, None, &Catalog::EMPTY)
+            .map_err(|e| Error::input(fold_lines(&e.to_string())))?;
+        apply(&mut params, &loaded.settings);
+        tables = loaded.tables;
+    }
+    Ok(Baseline { params, tables })
 }
 
 /// The model's baseline parameter set: its embedded default file (`Model::default_toml`) on top
@@ -30,79 +127,129 @@ pub fn baseline<M: Model>() -> Result<M::Params> {
 
 /// `P::default()` with the TOML text `(text, origin)` applied on top, when given.
 pub fn baseline_from<P: ParamSet>(default_toml: Option<(&str, &str)>) -> Result<P> {
-    let mut p = P::default();
-    if let Some((text, origin)) = default_toml {
-        squeal_runtime::params::apply_toml_text(&mut p, text, origin, None)
-            .map_err(|e| Error::input(fold_lines(&e.to_string())))?;
+    Ok(load_baseline::<P>(default_toml)?.params)
+}
+
+/// A parameter file's error as an input error citing [`Ref::Params`].
+fn file_error(path: &Path, e: ParamError) -> Error {
+    match e {
+        ParamError::File(f) => Error::input(msg![
+            Ref::Params,
+            format!(" `{}`: {}", echo(&path.display().to_string()), f.reason())
+        ]),
+        e => Error::input(msg![
+            Ref::Params,
+            format!(": {}", fold_lines(&e.to_string()))
+        ]),
     }
-    Ok(p)
+}
+
+/// Apply the parameter file at `path` on top of `p` (not validated), read against `schema`.
+fn apply_file_in<P: ParamSet>(
+    p: &mut P,
+    schema: &Schema,
+    path: &Path,
+    catalog: &Catalog,
+) -> Result<()> {
+    let loaded = load_file(schema, path, catalog).map_err(|e| file_error(path, e))?;
+    apply(p, &loaded.settings);
+    Ok(())
 }
 
 /// Apply the parameter file at `path` on top of `p` (not validated). Errors name the file and
 /// line.
 pub fn apply_file<P: ParamSet>(p: &mut P, path: &Path, catalog: &Catalog) -> Result<()> {
-    let text = squeal_runtime::params::read_text_file(path, "parameter file").map_err(|e| {
-        Error::input(msg![
-            Ref::Params,
-            format!(" `{}`: {}", path.display(), e.reason())
-        ])
-    })?;
-    let dir = match path.parent() {
-        Some(d) if d.as_os_str().is_empty() => Path::new("."),
-        Some(d) => d,
-        None => Path::new("."),
-    };
-    let origin = path.display().to_string();
-    squeal_runtime::params::apply_toml_text_in(p, &text, &origin, Some(dir), catalog).map_err(|e| {
-        Error::input(msg![
-            Ref::Params,
-            format!(": {}", fold_lines(&e.to_string()))
-        ])
-    })
+    apply_file_in(p, &schema::<P>(), path, catalog)
 }
 
 /// The hint after "no parameter `name`": the closest names, or where the list is.
-pub fn unknown_parameter_hint<P: ParamSet>(name: &str) -> Message {
-    let names: Vec<&str> = P::info().iter().map(|i| i.name).collect();
-    match did_you_mean(name, &names) {
+fn unknown_hint(schema: &Schema, name: &str) -> Message {
+    match did_you_mean(name, schema.names()) {
         Some(s) => msg![s],
         None => msg![" (", Ref::ParamList, " lists them)"],
     }
 }
 
-/// Set parameter `name` (a parameter, or the plain name of a per-instance parameter of a
-/// composite, which sets every instance's copy) to `value`. `Err` names `input` when the model
-/// has no such parameter.
-pub fn set_param<P: ParamSet>(p: &mut P, name: &str, value: f64, input: Message) -> Result<()> {
-    if squeal_runtime::params::set_value(p, name, value) > 0 {
-        Ok(())
-    } else {
-        Err(Error::input(
-            input
-                .then(msg![format!(": the model has no parameter `{name}`")])
-                .then(unknown_parameter_hint::<P>(name)),
-        ))
-    }
+/// The hint after "no parameter `name`" of `P`: the closest names, or where the list is.
+pub fn unknown_parameter_hint<P: ParamSet>(name: &str) -> Message {
+    unknown_hint(&schema::<P>(), name)
 }
 
-/// Apply overrides `(name, value)` in order (later ones win).
-pub fn apply_overrides<P: ParamSet>(p: &mut P, sets: &[(String, f64)]) -> Result<()> {
-    for (name, value) in sets {
-        set_param(
-            p,
-            name,
-            *value,
-            msg![Ref::Set, format!(" `{name}={}`", number_text(*value))],
-        )?;
+/// What `name` sets in `schema`; `Err` names `input` when it sets nothing.
+fn target_of(schema: &Schema, name: &str, input: Message) -> Result<Target> {
+    schema.target(name).ok_or_else(|| {
+        Error::input(
+            input
+                .then(msg![format!(
+                    ": the model has no parameter `{}`",
+                    echo(name)
+                )])
+                .then(unknown_hint(schema, name)),
+        )
+    })
+}
+
+/// The parameters `name` sets in `P` (a parameter, a family's elements, every instance's copy
+/// of a per-instance parameter), in declaration order. `Err` names `input` when it sets none.
+pub fn targets<P: ParamSet>(name: &str, input: Message) -> Result<Vec<&'static str>> {
+    let t = target_of(&schema::<P>(), name, input)?;
+    Ok(P::info()
+        .iter()
+        .map(|i| i.name)
+        .filter(|n| t.names().any(|m| m == *n))
+        .collect())
+}
+
+/// Set parameter `name` (a parameter, a family, or the plain name of a per-instance parameter
+/// of a composite, which sets every instance's copy) to `value`. `Err` names `input` when the
+/// model has no such parameter.
+pub fn set_param<P: ParamSet>(p: &mut P, name: &str, value: f64, input: Message) -> Result<()> {
+    if let Some(slot) = p.get_mut(name) {
+        *slot = value;
+        return Ok(());
+    }
+    for n in targets::<P>(name, input)? {
+        if let Some(slot) = p.get_mut(n) {
+            *slot = value;
+        }
     }
     Ok(())
 }
 
-/// Check that `name` is a parameter of `P` (or the plain name of a per-instance one); the error
-/// names `input` (e.g. a map axis) and suggests close names.
+/// What the assignment `a` sets and to which number: the name checked first ("no parameter
+/// …; did you mean …"), then the value for that parameter. Errors quote [`Assignment::cite`].
+pub fn resolve_assignment(schema: &Schema, a: &Assignment) -> Result<(Target, f64)> {
+    let target = target_of(schema, &a.name, a.cite())?;
+    let x = schema
+        .value(&a.name, &a.value)
+        .map_err(|e| Error::input(a.cite().then(msg![format!(": {e}")])))?;
+    Ok((target, x))
+}
+
+/// Apply assignments in order (later ones win).
+pub fn apply_assignments<P: ParamSet>(p: &mut P, sets: &[Assignment]) -> Result<()> {
+    let schema = schema::<P>();
+    for a in sets {
+        let (target, x) = resolve_assignment(&schema, a)?;
+        for n in target.names() {
+            if let Some(slot) = p.get_mut(n) {
+                *slot = x;
+            }
+        }
+    }
+    Ok(())
+}
+
+/// Apply numeric overrides `(name, value)` in order (later ones win).
+pub fn apply_overrides<P: ParamSet>(p: &mut P, sets: &[(String, f64)]) -> Result<()> {
+    let sets: Vec<Assignment> = sets.iter().map(Assignment::from).collect();
+    apply_assignments(p, &sets)
+}
+
+/// Check that `name` is a parameter of `P` (or a family, or the plain name of a per-instance
+/// one); the error names `input` (e.g. a map axis) and suggests close names.
 pub fn check_name<P: ParamSet>(name: &str, input: Ref) -> Result<()> {
-    let mut probe = P::default();
-    set_param(&mut probe, name, 0.0, msg![input])
+    targets::<P>(name, msg![input]).map(|_| ())
 }
 
 /// The model's constraints ([`ParamSet::validate`], every violation listed) and finiteness.
@@ -126,32 +273,36 @@ pub fn validate<P: ParamSet>(p: &P) -> Result<()> {
     Ok(())
 }
 
-/// [`baseline_from`] → optional file (read with `catalog`) → overrides → [`validate`].
+/// Defaults text `(text, origin)` → optional file (read with `catalog`, and in a composite
+/// with the defaults text's tables as its grouping tables) → assignments → [`validate`].
 pub fn resolve_from<P: ParamSet>(
     default_toml: Option<(&str, &str)>,
     file: Option<&Path>,
-    sets: &[(String, f64)],
+    sets: &[Assignment],
     catalog: &Catalog,
 ) -> Result<P> {
-    let mut p = baseline_from::<P>(default_toml)?;
+    let Baseline { mut params, tables } = load_baseline::<P>(default_toml)?;
     if let Some(path) = file {
-        apply_file(&mut p, path, catalog)?;
+        let schema = schema::<P>().with_groups(Some(tables));
+        apply_file_in(&mut params, &schema, path, catalog)?;
     }
-    apply_overrides(&mut p, sets)?;
-    validate(&p)?;
-    Ok(p)
+    apply_assignments(&mut params, sets)?;
+    validate(&params)?;
+    Ok(params)
 }
 
-/// The parameter set of model `M`: embedded defaults → optional file → overrides → validation
-/// (no catalog of other models: [`resolve_in`]).
+/// The parameter set of model `M`: embedded defaults → optional file → numeric overrides →
+/// validation (no catalog of other models: [`resolve_in`]).
 pub fn resolve<M: Model>(file: Option<&Path>, sets: &[(String, f64)]) -> Result<M::Params> {
-    resolve_in::<M>(file, sets, &Catalog::EMPTY)
+    let sets: Vec<Assignment> = sets.iter().map(Assignment::from).collect();
+    resolve_in::<M>(file, &sets, &Catalog::EMPTY)
 }
 
-/// [`resolve`], the file read with `catalog` (every model's instance names).
+/// The parameter set of model `M`: embedded defaults → optional file (read with `catalog`, every
+/// model's instance names) → assignments → validation. The one path of every front end.
 pub fn resolve_in<M: Model>(
     file: Option<&Path>,
-    sets: &[(String, f64)],
+    sets: &[Assignment],
     catalog: &Catalog,
 ) -> Result<M::Params> {
     let origin = embedded_origin(M::NAME);
@@ -262,7 +413,8 @@ pub(crate) mod tests {
         file: Option<&Path>,
         sets: &[(String, f64)],
     ) -> Result<TestParams> {
-        resolve_from(default_toml, file, sets, &Catalog::EMPTY)
+        let sets: Vec<Assignment> = sets.iter().map(Assignment::from).collect();
+        resolve_from(default_toml, file, &sets, &Catalog::EMPTY)
     }
 
     fn set(name: &str, value: f64) -> (String, f64) {
@@ -349,5 +501,37 @@ pub(crate) mod tests {
             e.to_string().contains("embedded defaults of model `test`"),
             "{e}"
         );
+    }
+
+    #[test]
+    fn typed_assignments_name_first_then_value() {
+        let res =
+            |sets: &[Assignment]| resolve_from::<TestParams>(None, None, sets, &Catalog::EMPTY);
+        let p = res(&[Assignment::named("P_net", " 1500 ")]).unwrap();
+        assert_eq!(p.P_net, 1500.0, "a number as text");
+        // the name first: an unknown name with a value that is no number says "no parameter"
+        let e = res(&[Assignment::named("contact_mode", "partial")]).unwrap_err();
+        assert_eq!(
+            e.render(&flags),
+            "--set `contact_mode=partial`: the model has no parameter `contact_mode` (`squeal params` lists them)"
+        );
+        let e = res(&[Assignment::named("K3", "partial")]).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "set `K3=partial`: expected a number (`partial` is not a number, and `K3` has no named values)"
+        );
+        let e = res(&[Assignment::number("mu_brk", f64::INFINITY)]).unwrap_err();
+        assert!(e.to_string().contains("must be a finite number"), "{e}");
+        // a front end quotes the assignment its own way
+        let a = Assignment::named("K3", "x").cited(msg![Ref::Set, ": `K3` = \"x\""]);
+        let e = res(&[a]).unwrap_err();
+        assert!(
+            e.to_string()
+                .starts_with("set: `K3` = \"x\": expected a number"),
+            "{e}"
+        );
+        // a 1 MB name gives a short message
+        let e = res(&[Assignment::number("k".repeat(1 << 20), 1.0)]).unwrap_err();
+        assert!(e.to_string().len() < 300, "{}", e.to_string().len());
     }
 }

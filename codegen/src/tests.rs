@@ -298,7 +298,10 @@ fn defaults_file_keys_are_checked() {
     let err = expand_in(model("params/dup.toml"), Some(&dir))
         .unwrap_err()
         .to_string();
-    assert!(err.contains("appears twice"), "{err}");
+    assert!(
+        err.contains("line 4: parameter `m` is given twice"),
+        "{err}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -449,7 +452,7 @@ fn composite_defaults_follow_base_and_instance_tables() {
         .unwrap_err()
         .to_string();
     assert!(
-        err.contains("line 3, table [aft]") && err.contains("`k` cannot be set for instance `aft`"),
+        err.contains("bad.toml` line 3: `k` cannot be set for instance `aft`"),
         "{err}"
     );
     let err = expand_in(pair(Some("params/loop.toml"), eq), Some(&dir))
@@ -1061,8 +1064,8 @@ fn defaults_files_set_families_whole_by_element_and_per_instance() {
         .unwrap_err()
         .to_string();
     assert!(
-        err.contains("parameter `K` in `")
-            && err.contains("has 2 elements, but the array has 1 values"),
+        err.contains("short.toml` line 2: parameter `b.K`: the family has 2 elements")
+            && err.contains("but the array has 1 values"),
         "{err}"
     );
     // a plain model's defaults file: whole family, element, array
@@ -1091,7 +1094,7 @@ fn defaults_files_set_families_whole_by_element_and_per_instance() {
     let err = expand_in(with_defaults("params/chain_bad.toml"), Some(&dir))
         .unwrap_err()
         .to_string();
-    assert!(err.contains("parameter `k` in `params/chain_bad.toml` line 1 has 3 elements, but the array has 2 values"), "{err}");
+    assert!(err.contains("defaults file `params/chain_bad.toml` line 1: parameter `k`: the family has 3 elements (k[1] … k[3]), but the array has 2 values"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }
 

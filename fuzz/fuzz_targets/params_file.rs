@@ -7,7 +7,8 @@ mod harness;
 fn dir() -> &'static std::path::Path {
     static DIR: std::sync::OnceLock<std::path::PathBuf> = std::sync::OnceLock::new();
     DIR.get_or_init(|| {
-        let d = std::env::temp_dir().join(format!("squeal-fuzz-params_file-{}", std::process::id()));
+        let d =
+            std::env::temp_dir().join(format!("squeal-fuzz-params_file-{}", std::process::id()));
         std::fs::create_dir_all(&d).expect("create the fuzz input directory");
         d
     })

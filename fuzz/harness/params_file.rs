@@ -1,5 +1,9 @@
-//! Fuzz harness of the parameter-file loader with `base` chains
-//! (`squeal_runtime::params::apply_toml_file`), for the three shipped models.
+//! Fuzz harness of the parameter-file rules (`squeal_input::load`) with `base` chains, through
+//! the analyses' resolution (`squeal_analysis::params::resolve_in`, the path of every front end:
+//! embedded defaults, the file with the registry's catalog and, in a composite, the model's
+//! grouping tables), for plain models (single_wheel, negative_damping), a model with families
+//! (multi_stage: `K1 = 9000.0`, `K1 = [..]`, `"K1[3]" = ..`) and composites with instances and
+//! per-instance families (wheel_pair, multi_stage_pair: `[fore]`, `[aft]`, `aft.L_tt`).
 //!
 //! Shared (by `#[path]`) between the libFuzzer target `fuzz/fuzz_targets/params_file.rs` and the
 //! corpus replay in `tests/fuzz_corpus.rs`, so every corpus file also runs under `cargo test`.
@@ -7,12 +11,16 @@
 //! An input is up to [`MAX_FILES`] files separated by [`SEPARATOR`]: the first is written as
 //! `p0.toml` and loaded, the others as `p1.toml`, `p2.toml`, … beside it for its `base` chain
 //! (`base = "p1.toml"`). Properties checked, whatever the input:
-//! * the loader returns, and never panics;
-//! * an error is one line;
-//! * a set that loads has finite values, and its stamp (`params::to_toml`) reads back to the
-//!   same values bit for bit.
+//! * the resolution returns, and never panics;
+//! * an error is one line, of bounded length (input is quoted through `squeal_input::echo`);
+//! * a set that resolves has finite values, and its stamp (`squeal_input::params::to_toml`)
+//!   reads back to the same values bit for bit;
+//! * the file alone (`squeal_input::load_file`) sets parameters of the model only, and its
+//!   settings are idempotent (applied twice they give the set applied once).
 
-use squeal_runtime::params::{self, Catalog};
+use squeal_analysis::params::resolve_in;
+use squeal_analysis::Catalog;
+use squeal_input::params::{apply, schema, to_toml};
 use squeal_runtime::{Model, ParamSet};
 use std::path::Path;
 
@@ -20,6 +28,9 @@ use std::path::Path;
 pub const SEPARATOR: &[u8] = b"\n%%\n";
 /// Files per input (the loaded one and its bases).
 pub const MAX_FILES: usize = 4;
+/// Longest error message: the file and line, at most 80 characters of each piece of input
+/// quoted, and the reason (with lists of a model's instances and grouping tables).
+const MAX_MESSAGE: usize = 1200;
 
 /// Run one input, writing its files into `dir` (which must exist and belong to the caller).
 pub fn run(data: &[u8], dir: &Path) {
@@ -54,21 +65,23 @@ pub fn run(data: &[u8], dir: &Path) {
     check::<squeal_models::SingleWheel>(&top, &catalog);
     check::<squeal_models::WheelPair>(&top, &catalog);
     check::<squeal_models::NegativeDamping>(&top, &catalog);
+    check::<squeal_models::MultiStage>(&top, &catalog);
+    check::<squeal_models::MultiStagePair>(&top, &catalog);
 }
 
 fn check<M: Model>(top: &Path, catalog: &Catalog) {
-    let mut p = M::Params::default();
-    match params::apply_toml_file(&mut p, top, catalog) {
-        Ok(()) => {
+    match resolve_in::<M>(Some(top), &[], catalog) {
+        Ok(p) => {
             for info in M::Params::info() {
                 let v = p.get(info.name).expect("every declared parameter");
                 assert!(v.is_finite(), "{}: loaded {} = {v}", M::NAME, info.name);
             }
-            let stamp = params::to_toml(&p);
+            let stamp = to_toml(&p);
             let mut q = M::Params::default();
-            params::apply_toml_text_in(&mut q, &stamp, "stamp", None, catalog).unwrap_or_else(
-                |e| panic!("{}: the stamp does not read back: {e}\n{stamp}", M::NAME),
-            );
+            squeal_input::params::apply_toml_text_in(&mut q, &stamp, "stamp", None, catalog)
+                .unwrap_or_else(|e| {
+                    panic!("{}: the stamp does not read back: {e}\n{stamp}", M::NAME)
+                });
             for info in M::Params::info() {
                 let (a, b) = (p.get(info.name).unwrap(), q.get(info.name).unwrap());
                 assert_eq!(
@@ -79,18 +92,44 @@ fn check<M: Model>(top: &Path, catalog: &Catalog) {
                     info.name
                 );
             }
-            let _ = params::validated(p, "fuzz input");
         }
-        Err(e) => {
-            let msg = e.to_string();
-            assert!(
-                !msg.contains('\n'),
-                "{}: multi-line error: {msg:?}",
-                M::NAME
-            );
-            assert!(!msg.is_empty());
-        }
+        Err(e) => one_line(M::NAME, &e.to_string()),
     }
+    // the file's own settings: parameters of the model, idempotent
+    match squeal_input::load_file(&schema::<M::Params>(), top, catalog) {
+        Ok(loaded) => {
+            let names: Vec<&str> = M::Params::info().iter().map(|i| i.name).collect();
+            for s in &loaded.settings {
+                assert!(
+                    names.contains(&s.name.as_str()),
+                    "{}: sets {}",
+                    M::NAME,
+                    s.name
+                );
+            }
+            let mut once = M::Params::default();
+            apply(&mut once, &loaded.settings);
+            let mut twice = once.clone();
+            apply(&mut twice, &loaded.settings);
+            for n in &names {
+                assert_eq!(
+                    once.get(n).map(f64::to_bits),
+                    twice.get(n).map(f64::to_bits)
+                );
+            }
+        }
+        Err(e) => one_line(M::NAME, &e.to_string()),
+    }
+}
+
+fn one_line(model: &str, msg: &str) {
+    assert!(!msg.contains('\n'), "{model}: multi-line error: {msg:?}");
+    assert!(!msg.is_empty());
+    assert!(
+        msg.chars().count() <= MAX_MESSAGE,
+        "{model}: a message of {} characters",
+        msg.chars().count()
+    );
 }
 
 fn find(hay: &[u8], needle: &[u8]) -> Option<usize> {

@@ -62,7 +62,7 @@ registry!(
 pub const DEFAULT_MODEL: &str = "single_wheel";
 
 /// Every model's instance names, `(model, instances)` (empty for a plain model): the
-/// parameter-file loader's [`squeal_runtime::params::Catalog`], so that a table named after an
+/// parameter-file loader's [`squeal_input::params::Catalog`], so that a table named after an
 /// instance of another model (`[fore]` in a file loaded for `single_wheel`) is recognized.
 pub fn instance_catalog() -> Vec<(&'static str, &'static [&'static str])> {
     struct Instances;
@@ -116,7 +116,7 @@ mod tests {
         let p = M::Params::default();
         let mut n = 0;
         for (k, v) in &table {
-            if k == squeal_runtime::params::MODEL_KEY {
+            if k == squeal_input::params::MODEL_KEY {
                 assert_eq!(v.as_str(), Some(M::NAME), "the file names its model");
                 continue;
             }
@@ -154,7 +154,7 @@ mod tests {
     /// single_wheel.toml's.
     #[test]
     fn wheel_pair_defaults_resolve_base_and_instance_tables() {
-        use squeal_runtime::params;
+        use squeal_input::params;
         let d = <WheelPair as Model>::Params::default();
         let text = WheelPair::default_toml().expect("embedded defaults");
         assert!(

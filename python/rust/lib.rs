@@ -21,8 +21,8 @@ use pyo3::types::PyDict;
 use serde_json::{json, Value};
 use squeal_analysis::suggest::did_you_mean;
 use squeal_analysis::{
-    msg, AnyStudy, Axis, Count, Error, Message, Method, Ref, RowSink, Silent, SimRequest, Start,
-    MAX_GRID_POINTS,
+    msg, AnyStudy, Assignment, Axis, Count, Error, Linspace, Message, Method, Ref, RowSink, Silent,
+    SimRequest, Start, MAX_GRID_POINTS,
 };
 use squeal_models::MODELS;
 use squeal_runtime::{Constraint, DofKind};
@@ -72,16 +72,10 @@ impl PyStudy {
                     msg![input, format!(": count `{count}` must be an integer ≥ 1")],
                 ));
             }
-            if count as u64 > MAX_GRID_POINTS as u64 {
-                return Err(self.request(
-                    py,
-                    msg![
-                        input,
-                        format!(": too many values (at most {MAX_GRID_POINTS})")
-                    ],
-                ));
-            }
-            return Ok(Axis::linspace(name, start, stop, count as usize));
+            // the count bounded before the values are made
+            return Linspace::new(name, start, stop, count as u64)
+                .axis(input)
+                .map_err(|e| self.err(py, &e));
         }
         match arg.extract::<(String, Vec<f64>)>() {
             Ok((name, values)) => Ok(Axis::new(name, values)),
@@ -245,7 +239,7 @@ impl PyStudy {
         params_file: Option<PathBuf>,
     ) -> PyResult<Self> {
         let params = if MODELS.iter().any(|(n, _)| *n == model) {
-            overrides(py, model, params)?
+            overrides(py, params)?
         } else {
             Vec::new()
         };
@@ -258,7 +252,8 @@ impl PyStudy {
                     py,
                     "InputError",
                     format!(
-                        "model `{model}`: no such model{} (available: {})",
+                        "model `{}`: no such model{} (available: {})",
+                        squeal_input::echo(model),
                         did_you_mean(model, &names).unwrap_or_default(),
                         names.join(", ")
                     ),
@@ -317,8 +312,8 @@ impl PyStudy {
         py: Python<'_>,
         params: Vec<(String, Bound<'_, PyAny>)>,
     ) -> PyResult<Self> {
-        let params = overrides(py, self.inner.model(), params)?;
-        match self.inner.with(&params) {
+        let params = overrides(py, params)?;
+        match self.inner.assign(&params) {
             Ok(inner) => Ok(PyStudy { inner }),
             Err(e) => Err(self.err(py, &e)),
         }
@@ -559,33 +554,32 @@ impl PyStudy {
     }
 }
 
-/// Parameter overrides from Python as numbers: a value that is a number as it is, a string
-/// through the parameter's named values (`{"contact_mode": "partial"}`, as `--set
-/// contact_mode=partial`); anything else an `InputError` naming the parameter.
-fn overrides(
-    py: Python<'_>,
-    model: &str,
-    params: Vec<(String, Bound<'_, PyAny>)>,
-) -> PyResult<Vec<(String, f64)>> {
+/// Parameter overrides from Python as typed assignments ([`study::assignment`]): a number, or
+/// a string (a named value, `{"contact_mode": "partial"}`, as `--set contact_mode=partial`);
+/// anything else an `InputError` naming the parameter.
+fn overrides(py: Python<'_>, params: Vec<(String, Bound<'_, PyAny>)>) -> PyResult<Vec<Assignment>> {
     params
         .into_iter()
         .map(|(name, v)| {
             let value = if let Ok(text) = v.extract::<String>() {
-                study::override_value(model, &name, &text).expect("a registered model")
+                squeal_analysis::Value::Named(text)
             } else if let Ok(x) = v.extract::<f64>() {
-                Ok(x)
+                squeal_analysis::Value::Number(x)
             } else {
                 let ty = v
                     .get_type()
                     .name()
                     .map_or_else(|_| "?".to_string(), |n| n.to_string());
-                Err(format!(
-                    "params: `{name}`: expected a number or a named value, got {ty}"
-                ))
+                return Err(errors::raise(
+                    py,
+                    "InputError",
+                    format!(
+                        "params: `{}`: expected a number or a named value, got {ty}",
+                        squeal_input::echo(&name)
+                    ),
+                ));
             };
-            value
-                .map(|x| (name, x))
-                .map_err(|msg| errors::raise(py, "InputError", msg))
+            Ok(study::assignment(name, value))
         })
         .collect()
 }

@@ -5,7 +5,9 @@
 //!
 //! Everything is generic over the [`Model`] contract ([`model`]). Typical use:
 //!
-//! * parameters: [`params::load_toml_file`], [`params::apply_set`], [`params::validated`];
+//! * parameters: the [`ParamSet`] contract the generated parameter sets implement (reading
+//!   them from files and `--set` values is the `squeal-input` crate's; the runtime reads no
+//!   files);
 //! * operating points (Eq. 35): [`equilibrium::EquilibriumSolver`];
 //! * linearization (Eq. 39): the state matrix [`linearize`] from exact Jacobians [`jacobian`],
 //!   its eigenvalues and eigenvectors [`eigen`] (balancing [`balance`]);
@@ -23,7 +25,6 @@ pub mod jacobian;
 pub mod linearize;
 mod lu;
 pub mod model;
-pub mod params;
 pub mod signal;
 
 pub use eigen::balance;

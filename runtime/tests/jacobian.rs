@@ -134,7 +134,6 @@ fn everything_is_send_and_sync() {
     check::<squeal_runtime::equilibrium::OperatingPoint>();
     check::<squeal_runtime::eigen::EigenWorkspace>();
     check::<squeal_runtime::integrate::Rk4Buffers>();
-    check::<squeal_runtime::params::ParamError>();
     check::<squeal_runtime::equilibrium::EquilibriumError>();
     check::<squeal_runtime::integrate::IntegrateError>();
 }

@@ -5,19 +5,21 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use serde_json::{json, Value};
-use squeal_analysis::{Ref, MAP_METHOD};
+use squeal_analysis::axis::check_against;
+use squeal_analysis::{Linspace, Ref, MAP_METHOD};
+use squeal_input::echo;
 use squeal_runtime::{AxisDefault, Model};
 
 use crate::cli::{GlobalArgs, MapArgs};
 use crate::commands::{
-    finish, json_summary, open, out_dir, plot_both, stamp, undetermined_note, unit_of,
+    finish, json_summary, open_with, out_dir, plot_both, sets, stamp, undetermined_note, unit_of,
 };
 use crate::error::{CliError, Names};
 use crate::output_dir::OutputDir;
 use crate::plot::stability_map::stability_map;
 use crate::progress::Bar;
 use crate::render::map::{map_csv, map_json, map_plot};
-use crate::spec::{parse_range, RangeSpec};
+use crate::spec::parse_range;
 
 /// The axis given to `flag`, else the one the model declares (`what` names it in the error).
 pub(crate) fn axis_or_default<M: Model>(
@@ -25,10 +27,10 @@ pub(crate) fn axis_or_default<M: Model>(
     given: Option<&str>,
     default: Option<AxisDefault>,
     what: &str,
-) -> Result<RangeSpec, CliError> {
+) -> Result<Linspace, CliError> {
     match (given, default) {
         (Some(text), _) => Ok(parse_range(flag, text)?),
-        (None, Some(d)) => Ok(RangeSpec::from_default(&d)),
+        (None, Some(d)) => Ok(Linspace::from_default(&d)),
         (None, None) => Err(CliError::usage(format!(
             "{flag}: model `{}` declares no default {what}; give {flag} NAME=START:STOP:COUNT",
             M::NAME
@@ -46,11 +48,15 @@ pub fn run<M: Model>(
     let x = axis_or_default::<M>("--x", args.x.as_deref(), declared.map(|a| a[0]), "map axes")?;
     let y = axis_or_default::<M>("--y", args.y.as_deref(), declared.map(|a| a[1]), "map axes")?;
     let names = Names::default()
-        .with(Ref::X, x.to_string())
-        .with(Ref::Y, y.to_string());
-    let (xa, ya) = (x.to_axis(), y.to_axis());
-    squeal_analysis::map::check_axes::<M::Params>(&xa, &ya).map_err(|e| names.error(e))?;
-    let study = open::<M>(global)?;
+        .with(Ref::X, echo(&x.to_string()))
+        .with(Ref::Y, echo(&y.to_string()));
+    // the counts and the grid bounded before the values are made; the axes themselves are
+    // checked once, by the map
+    let [xa, ya] = squeal_analysis::axis::grid(&x, &y).map_err(|e| names.error(e))?;
+    let sets = sets(global)?;
+    let study = open_with::<M>(global, &sets)?;
+    check_against::<M::Params>(&[(Ref::X, &xa), (Ref::Y, &ya)], &sets)
+        .map_err(|e| names.error(e))?;
     let mut dir = OutputDir::create(&out_dir(&args.out, "map"))?;
     let bar = Bar::new(global.quiet);
     let map = study.map(&xa, &ya, &bar);
@@ -65,7 +71,7 @@ pub fn run<M: Model>(
             M::NAME
         )));
     }
-    let mut grid = json!({ "x": x.to_json(), "y": y.to_json() });
+    let mut grid = json!({ "x": x, "y": y });
     grid["method"] = Value::String(MAP_METHOD.to_string());
     let stamp = stamp(&study).with_grid(grid);
     dir.write_csv("map.csv", &map_csv(&map))?;

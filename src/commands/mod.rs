@@ -7,14 +7,14 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use squeal_analysis::Study;
+use squeal_analysis::{Assignment, Catalog, Study};
 use squeal_runtime::{Model, ParamSet};
 
 use crate::cli::{default_out, Cli, Command, GlobalArgs, MapArgs};
 use crate::error::CliError;
 use crate::output_dir::OutputDir;
 use crate::plot::PlotError;
-use crate::spec::parse_assignments;
+use crate::spec::parse_sets;
 use crate::stamp::{json_text, Stamp};
 
 pub mod map;
@@ -44,24 +44,29 @@ pub fn run<M: Model>(cli: &Cli, global: &GlobalArgs, out: &mut dyn Write) -> Res
     }
 }
 
+/// The `--set` values, each read once into a name and a typed value ([`parse_sets`]).
+pub(crate) fn sets(global: &GlobalArgs) -> Result<Vec<Assignment>, CliError> {
+    Ok(parse_sets(&global.set)?)
+}
+
 /// The study of `--params` and `--set` on top of the model's embedded defaults.
 pub(crate) fn open<M: Model>(global: &GlobalArgs) -> Result<Study<M>, CliError> {
-    // named values of a parameter (a contact law: `--set contact_mode=partial`) as numbers
-    let texts = global
-        .set
-        .iter()
-        .map(|t| squeal_runtime::params::resolve_named_set::<M::Params>(t))
-        .collect::<Result<Vec<String>, _>>()
-        .map_err(|e| CliError::usage(e.to_string()))?;
-    let sets: Vec<(String, f64)> = parse_assignments("--set", &texts)?
-        .into_iter()
-        .map(|a| (a.name, a.value))
-        .collect();
+    open_with::<M>(global, &sets(global)?)
+}
+
+/// The study of `--params` and the assignments `sets` (the `--set` values, [`sets`]) on top of
+/// the model's embedded defaults: `squeal_analysis::Study::resolve_in`, the resolution every
+/// front end takes (names checked before values, a file for another model recognized by the
+/// registry's catalog of instance names).
+pub(crate) fn open_with<M: Model>(
+    global: &GlobalArgs,
+    sets: &[Assignment],
+) -> Result<Study<M>, CliError> {
     let catalog = squeal_models::instance_catalog();
-    let catalog = squeal_runtime::params::Catalog { models: &catalog };
+    let catalog = Catalog { models: &catalog };
     Ok(Study::<M>::resolve_in(
         global.params.as_deref(),
-        &sets,
+        sets,
         &catalog,
     )?)
 }

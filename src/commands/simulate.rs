@@ -5,15 +5,19 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde_json::{json, Value};
+use squeal_analysis::axis::{check_against, check_count};
 use squeal_analysis::simulate::columns::signal;
 use squeal_analysis::simulate::{
     default_columns, stable_rk4_step, RK4_STIFF_LIMIT, STABLE_STEP_SAFETY,
 };
-use squeal_analysis::{Method, Ref, SimRequest, Start, MAX_GRID_POINTS};
+use squeal_analysis::{Linspace, Method, Ref, SimRequest, Start};
+use squeal_input::echo;
 use squeal_runtime::Model;
 
 use crate::cli::{GlobalArgs, SimulateArgs, DEFAULT_DT};
-use crate::commands::{finish, open, out_dir, plot_both, stamp, unit_of, write_out};
+use crate::commands::{
+    finish, open, open_with, out_dir, plot_both, sets, stamp, unit_of, write_out,
+};
 use crate::csv::CsvSink;
 use crate::error::{CliError, Names};
 use crate::limits;
@@ -27,17 +31,14 @@ use crate::render::ensemble::{ensemble_counts, ensemble_csv, ensemble_json, ense
 use crate::render::simulate::{
     history_plot, spectrum_csv, spectrum_csv_limit, spectrum_plot, summary_json, summary_text,
 };
-use crate::spec::{parse_assignment, parse_range, parse_state, RangeSpec};
+use crate::spec::{parse_number_assignment, parse_range, parse_state};
 use crate::stamp::json_text;
 
 /// The start of `--perturb`, `--from-state` (read here) or `--mode-amplitude`.
 fn start(args: &SimulateArgs) -> Result<Start, CliError> {
     if let Some(p) = &args.perturb {
-        let a = parse_assignment("--perturb", p)?;
-        return Ok(Start::Perturb {
-            name: a.name,
-            size: a.value,
-        });
+        let (name, size) = parse_number_assignment("--perturb", p)?;
+        return Ok(Start::Perturb { name, size });
     }
     if let Some(path) = &args.from_state {
         return from_state(path);
@@ -50,7 +51,7 @@ fn start(args: &SimulateArgs) -> Result<Start, CliError> {
 /// `--from-state FILE.json`: a JSON object of state components ([`parse_state`]).
 fn from_state(path: &Path) -> Result<Start, CliError> {
     let origin = format!("--from-state `{}`", path.display());
-    let text = squeal_runtime::params::read_text_file(path, "state file")
+    let text = squeal_input::read_text_file(path, "state file")
         .map_err(|e| CliError::input(format!("{origin}: {}", e.reason())))?;
     let values = parse_state(&origin, &text).map_err(CliError::input)?;
     Ok(Start::FromState { origin, values })
@@ -67,14 +68,16 @@ pub fn request(args: &SimulateArgs) -> Result<SimRequest, CliError> {
         },
         m => {
             return Err(CliError::usage(format!(
-                "--method `{m}`: expected rk4 or dopri"
+                "--method `{}`: expected rk4 or dopri",
+                echo(m)
             )))
         }
     };
     let fit_window = match &args.fit_window {
         None => None,
         Some(w) => {
-            let bad = || CliError::usage(format!("--fit-window `{w}`: expected T0:T1 in s"));
+            let bad =
+                || CliError::usage(format!("--fit-window `{}`: expected T0:T1 in s", echo(w)));
             let (a, b) = w.split_once(':').ok_or_else(bad)?;
             let a: f64 = a.trim().parse().map_err(|_| bad())?;
             let b: f64 = b.trim().parse().map_err(|_| bad())?;
@@ -139,19 +142,18 @@ pub fn run<M: Model>(
     stable_default_step::<M>(global, args, &mut req)?;
     if let Some(e) = &args.ensemble {
         let range = parse_range("--ensemble", e)?;
-        if range.count > MAX_GRID_POINTS {
-            return Err(CliError::usage(format!(
-                "--ensemble `{e}`: too many values (at most {MAX_GRID_POINTS})"
-            )));
-        }
+        let shown = echo(&range.to_string()).into_owned();
+        let names = Names::default().with(Ref::Ensemble, shown.clone());
+        // the count bounded before anything is estimated or made
+        let n = check_count(range.count, Ref::Ensemble).map_err(|e| names.error(e))?;
         let steps = req.steps();
         limits::check_steps(
             global,
-            &format!("--ensemble `{e}`"),
-            range.count as f64 * steps as f64,
-            &format!("{} members × {steps} steps", range.count),
+            &format!("--ensemble `{shown}`"),
+            n as f64 * steps as f64,
+            &format!("{n} members × {steps} steps"),
         )?;
-        return run_ensemble::<M>(global, args, &req, &range, out);
+        return run_ensemble::<M>(global, args, &req, &range, &names, out);
     }
     let steps = req.steps();
     limits::check_steps(global, "simulate", steps as f64, "--t-end / --dt")?;
@@ -217,28 +219,32 @@ fn run_ensemble<M: Model>(
     global: &GlobalArgs,
     args: &SimulateArgs,
     req: &SimRequest,
-    range: &RangeSpec,
+    range: &Linspace,
+    names: &Names,
     out: &mut dyn Write,
 ) -> Result<PathBuf, CliError> {
-    let study = open::<M>(global)?;
-    let names = Names::default().with(Ref::Ensemble, range.to_string());
-    let axis = range.to_axis();
+    let sets = sets(global)?;
+    let study = open_with::<M>(global, &sets)?;
+    let axis = range.axis(Ref::Ensemble).map_err(|e| names.error(e))?;
+    // the axis is checked here, before its members are (the ensemble checks it again)
     axis.check::<M::Params>(Ref::Ensemble)
         .map_err(|e| names.error(e))?;
+    check_against::<M::Params>(&[(Ref::Ensemble, &axis)], &sets).map_err(|e| names.error(e))?;
     // A value outside a parameter's valid range is an input error before anything runs, not
     // a member that "failed".
     for &v in &axis.values {
         study.with(&[(range.name.clone(), v)]).map_err(|e| {
             CliError::input(format!(
-                "--ensemble `{range}`: member {} = {v}: {}",
-                range.name,
+                "{}: member {} = {v}: {}",
+                names.name(Ref::Ensemble),
+                echo(&range.name),
                 names.error(e)
             ))
         })?;
     }
     let mut dir = OutputDir::create(&out_dir(&args.out, "simulate"))?;
     let mut grid = grid(req);
-    grid["ensemble"] = range.to_json();
+    grid["ensemble"] = json!(range);
     let stamp = stamp(&study).with_grid(grid);
     let bar = Bar::new(global.quiet);
     let ens = study.ensemble(req, &axis, &bar);

@@ -5,13 +5,15 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use serde_json::json;
+use squeal_analysis::axis::{check_against, check_count};
 use squeal_analysis::Ref;
+use squeal_input::echo;
 use squeal_runtime::Model;
 
 use crate::cli::{GlobalArgs, SweepArgs};
 use crate::commands::map::axis_or_default;
 use crate::commands::{
-    finish, json_summary, open, out_dir, plot_both, stamp, undetermined_note, unit_of,
+    finish, json_summary, open_with, out_dir, plot_both, sets, stamp, undetermined_note, unit_of,
 };
 use crate::error::{CliError, Names};
 use crate::limits;
@@ -39,17 +41,21 @@ pub fn run<M: Model>(
             )));
         }
     }
+    let shown = echo(&param.to_string()).into_owned();
+    let names = Names::default().with(Ref::Param, shown.clone());
+    // the count bounded before the values are made (and before the output estimate, which
+    // needs a count in range); the axis itself is checked once, by the sweep
+    let n = check_count(param.count, Ref::Param).map_err(|e| names.error(e))?;
     limits::check_output(
         global,
-        &format!("sweep over --param `{param}`"),
-        limits::sweep_bytes(param.count, M::N_STATE),
-        &format!("{} values × {} states", param.count, M::N_STATE),
+        &format!("sweep over --param `{shown}`"),
+        limits::sweep_bytes(n, M::N_STATE),
+        &format!("{n} values × {} states", M::N_STATE),
     )?;
-    let names = Names::default().with(Ref::Param, param.to_string());
-    let axis = param.to_axis();
-    axis.check::<M::Params>(Ref::Param)
-        .map_err(|e| names.error(e))?;
-    let study = open::<M>(global)?;
+    let axis = param.axis(Ref::Param).map_err(|e| names.error(e))?;
+    let sets = sets(global)?;
+    let study = open_with::<M>(global, &sets)?;
+    check_against::<M::Params>(&[(Ref::Param, &axis)], &sets).map_err(|e| names.error(e))?;
     let mut dir = OutputDir::create(&out_dir(&args.out, "sweep"))?;
     let bar = Bar::new(global.quiet);
     let sweep = study.sweep(&axis, &bar);
@@ -63,7 +69,7 @@ pub fn run<M: Model>(
             M::NAME
         )));
     }
-    let stamp = stamp(&study).with_grid(json!({ "param": param.to_json() }));
+    let stamp = stamp(&study).with_grid(json!({ "param": param }));
     dir.write_csv("sweep.csv", &sweep_csv(&sweep))?;
     dir.write_csv("eigenvalues.csv", &eigen_csv(&sweep))?;
     let unit = unit_of::<M::Params>(&sweep.param.name);

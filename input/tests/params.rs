@@ -1,6 +1,6 @@
 //! Parameter files: flattening, errors with file:line, base files, --set, to_toml round trip.
 
-use squeal_runtime::params::{
+use squeal_input::params::{
     apply_set, apply_toml_file, apply_toml_text_in, check_float_literal, load_toml, load_toml_file,
     read_text_file, to_toml, validated, Catalog, FileError, LiteralRange, ParamError,
     MAX_BASE_DEPTH, MAX_FILE_BYTES,
@@ -10,10 +10,7 @@ use squeal_testkit::models::{ChainParams, TwoRootParams};
 use std::path::PathBuf;
 
 fn tmpdir(tag: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!(
-        "squeal-runtime-params-{tag}-{}",
-        std::process::id()
-    ));
+    let d = std::env::temp_dir().join(format!("squeal-input-params-{tag}-{}", std::process::id()));
     std::fs::create_dir_all(&d).unwrap();
     d
 }
@@ -334,7 +331,7 @@ impl squeal_runtime::ParamSet for PairParams {
 
 #[test]
 fn instance_tables_and_shared_defaults_of_per_instance_parameters() {
-    use squeal_runtime::params::{apply_toml_text, instance_prefixes, set_value};
+    use squeal_input::params::{apply_toml_text, instance_prefixes, set_value};
     assert_eq!(instance_prefixes::<PairParams>(), ["a", "b"]);
     // the instance table wins over the shared value, whatever their order in the file
     let p: PairParams =
@@ -833,4 +830,11 @@ fn errors_are_one_line_whatever_the_text() {
         e.to_string(),
         "f.toml:1: key `a\\nb` contains a control character"
     );
+}
+
+#[test]
+fn errors_are_send_and_sync() {
+    fn check<T: Send + Sync>() {}
+    check::<ParamError>();
+    check::<squeal_input::Loaded>();
 }
