@@ -423,9 +423,9 @@ fn hostile_input_is_refused_with_one_short_line() {
     std::fs::remove_dir_all(&root).ok();
 }
 
-/// 4. `"K1[3]" = 12345.0` followed by `K1 = 9000.0` gave `K1[3] = 9000`: a family's element
-/// and the family resolve the same way whatever their order (the element wins; an instance's
-/// key wins over a shared one, docs/conventions.md "Parameter files").
+/// Defect class 4: `"K1[3]" = 12345.0` followed by `K1 = 9000.0` gave `K1[3] = 9000`. A
+/// family's element and the family resolve the same way whatever their order (the element
+/// wins; an instance's key wins over a shared one, docs/conventions.md "Parameter files").
 #[test]
 fn a_files_keys_apply_whatever_their_order() {
     let root = scratch("order");

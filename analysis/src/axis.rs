@@ -320,4 +320,34 @@ mod tests {
             5
         );
     }
+
+    /// `map --model multi_stage --x K1[3]=… --y K1=…` and `--x fore.d_e=… --y d_e=…` exited 0
+    /// with one axis without effect, and so did `--set P_net=… --x P_net=…`: axes whose
+    /// parameters overlap, and an assignment to a parameter an axis sets, are refused naming
+    /// both.
+    #[test]
+    fn overlapping_axes_and_assignments_are_refused() {
+        use squeal_models::{MultiStage, WheelPair};
+        use squeal_runtime::Model;
+        type P<M> = <M as Model>::Params;
+        let a = |n: &str| Axis::linspace(n, 1.0, 2.0, 2);
+        let e = check_pair::<P<MultiStage>>(&a("K1[3]"), &a("K1")).unwrap_err();
+        assert!(matches!(e, Error::Request(_)));
+        assert!(e.to_string().starts_with("x and y both set `K1[3]`"), "{e}");
+        let e = check_pair::<P<WheelPair>>(&a("fore.d_e"), &a("d_e")).unwrap_err();
+        assert!(e.to_string().contains("both set `fore.d_e`"), "{e}");
+        let e = check_pair::<P<WheelPair>>(&a("d_e"), &a("d_e")).unwrap_err();
+        assert!(e.to_string().contains("sweep the same parameter"), "{e}");
+        assert!(check_pair::<P<WheelPair>>(&a("fore.d_e"), &a("aft.d_e")).is_ok());
+        assert!(check_pair::<P<MultiStage>>(&a("K1[3]"), &a("K1[4]")).is_ok());
+        let axes = [(Ref::Param, &a("d_e"))];
+        let e = check_against::<P<WheelPair>>(&axes, &[Assignment::number("aft.d_e", 7.0)])
+            .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "param and set `aft.d_e=7` both set `aft.d_e`: the axis replaces that value at every point, so the assignment would have no effect; drop one of them"
+        );
+        assert!(check_against::<P<WheelPair>>(&axes, &[Assignment::number("P_net", 1.0)]).is_ok());
+        assert!(check_against::<P<WheelPair>>(&axes, &[Assignment::number("nope", 1.0)]).is_ok());
+    }
 }

@@ -140,12 +140,12 @@ pub enum ParamError {
     },
     /// In a composite, a table that is neither an instance table nor one of the model's
     /// grouping tables (its keys would set every instance's copy: `[aftt] d_e` both `d_e`).
-    #[error("{}:{line}: unknown table `[{}]`{suggestion} (model `{model}` has the instance tables {} and the grouping tables {}; docs/conventions.md, \"Parameter files\")", echo(.origin), echo(.table), bracketed(.instances), bracketed(.groups))]
+    #[error("{}:{line}: unknown table `[{}]`{suggestion} ({known}; docs/conventions.md, \"Parameter files\")", echo(.origin), echo(.table))]
     UnknownTable {
         table: String,
-        model: String,
-        instances: Vec<String>,
-        groups: Vec<String>,
+        /// What the model has: "model `pair` has the instance tables [a], [b] and the
+        /// grouping tables [geometry], [lug]" ([`known_tables`]).
+        known: String,
         /// `"; did you mean `[aft]`?"` or empty.
         suggestion: String,
         origin: String,
@@ -243,6 +243,17 @@ fn in_line(source_line: &str) -> String {
     } else {
         format!(" (in `{source_line}`)")
     }
+}
+
+/// "model `MODEL` has the instance tables [a], [b] and the grouping tables [g], [h]", for
+/// [`ParamError::UnknownTable`].
+pub fn known_tables(model: &str, instances: &[&str], groups: &[String]) -> String {
+    let instances: Vec<String> = instances.iter().map(|s| s.to_string()).collect();
+    format!(
+        "model `{model}` has the instance tables {} and the grouping tables {}",
+        bracketed(&instances),
+        bracketed(groups)
+    )
 }
 
 /// `[a], [b]`, or `(none)`.

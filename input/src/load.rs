@@ -36,7 +36,7 @@ use std::collections::{HashMap, HashSet};
 use std::path::{Path, PathBuf};
 
 use crate::echo::echo;
-use crate::error::{ParamError, SNIPPET_CHARS};
+use crate::error::{known_tables, ParamError, SNIPPET_CHARS};
 use crate::file::read_text_file;
 use crate::literal::check_float_literal;
 use crate::schema::{choice_list, Rank, Schema};
@@ -496,9 +496,7 @@ impl Cx<'_, '_> {
                     .unwrap_or_default();
                 return Err(ParamError::UnknownTable {
                     table: k.to_string(),
-                    model: schema.model().to_string(),
-                    instances: schema.instances().iter().map(|s| s.to_string()).collect(),
-                    groups: groups.to_vec(),
+                    known: known_tables(schema.model(), schema.instances(), groups),
                     suggestion,
                     origin: origin.to_string(),
                     line,
@@ -671,5 +669,186 @@ impl Cx<'_, '_> {
             })
             .collect();
         Ok((rank, out))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::collections::BTreeMap;
+
+    const MODES: &[(&str, f64)] = &[("full", 0.0), ("partial", 1.0)];
+
+    /// A composite: shared `k`, family `K[1..3]`, per-instance `d` and family `L[1..2]` of
+    /// instances `a`, `b`, named values of `mode`; grouping tables `geometry`, `lug`.
+    fn pair() -> Schema<'static> {
+        Schema::new(
+            "pair",
+            [
+                "k", "K[1]", "K[2]", "K[3]", "mode", "a.d", "b.d", "a.L[1]", "a.L[2]", "b.L[1]",
+                "b.L[2]",
+            ],
+        )
+        .with_instances(&["a", "b"])
+        .with_named_values(|n| if n == "mode" { MODES } else { &[] })
+        .with_groups(Some(vec!["geometry".into(), "lug".into()]))
+    }
+
+    fn values(schema: &Schema, text: &str) -> Result<BTreeMap<String, f64>, ParamError> {
+        let l = load_text(schema, text, "p.toml", None, &Catalog::EMPTY)?;
+        Ok(l.settings.into_iter().map(|s| (s.name, s.value)).collect())
+    }
+
+    #[test]
+    fn an_element_wins_over_its_family_whatever_the_order() {
+        let s = pair();
+        for text in [
+            "\"K[2]\" = 5.0\nK = 9.0\n",
+            "K = 9.0\n\"K[2]\" = 5.0\n",
+            "[geometry]\n\"K[2]\" = 5.0\n[lug]\nK = 9.0\n",
+            "[lug]\nK = [9.0, 9.0, 9.0]\n[geometry]\n\"K[2]\" = 5.0\n",
+        ] {
+            let v = values(&s, text).unwrap();
+            assert_eq!(
+                (v["K[1]"], v["K[2]"], v["K[3]"]),
+                (9.0, 5.0, 9.0),
+                "{text:?}"
+            );
+        }
+        // an instance's key over a shared one, whatever the order; then element over family
+        for text in [
+            "[a]\nL = 2.0\n[geometry]\n\"L[2]\" = 7.0\nd = 1.0\n",
+            "\"L[2]\" = 7.0\nd = 1.0\n[a]\nL = 2.0\n",
+        ] {
+            let v = values(&s, text).unwrap();
+            assert_eq!(
+                (v["a.L[1]"], v["a.L[2]"], v["b.L[2]"], v["a.d"], v["b.d"]),
+                (2.0, 2.0, 7.0, 1.0, 1.0),
+                "{text:?}"
+            );
+        }
+        let v = values(&s, "[a]\n\"L[2]\" = 3.0\nL = 2.0\n").unwrap();
+        assert_eq!((v["a.L[1]"], v["a.L[2]"]), (2.0, 3.0));
+    }
+
+    #[test]
+    fn a_table_of_a_composite_is_an_instance_or_a_grouping_table() {
+        let s = pair();
+        let e = values(&s, "[aa]\nd = 7.0\n").unwrap_err();
+        assert!(
+            matches!(&e, ParamError::UnknownTable { table, line: 1, suggestion, .. }
+                if table == "aa" && suggestion == "; did you mean `[a]`?"),
+            "{e:?}"
+        );
+        assert_eq!(
+            e.to_string(),
+            "p.toml:1: unknown table `[aa]`; did you mean `[a]`? (model `pair` has the instance tables [a], [b] and the grouping tables [geometry], [lug]; docs/conventions.md, \"Parameter files\")"
+        );
+        let e = values(&s, "k = 1.0\ngeometr.k = 2.0\n").unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("unknown table `[geometr]`; did you mean `[geometry]`?"),
+            "dotted keys are tables: {e}"
+        );
+        let e = values(&s, "[middle]\nk = 1.0\n").unwrap_err();
+        assert!(
+            matches!(&e, ParamError::UnknownTable { suggestion, .. } if suggestion.is_empty()),
+            "{e:?}"
+        );
+        // a table named after a parameter is that error first
+        assert!(matches!(
+            values(&s, "[d]\nx = 1.0\n"),
+            Err(ParamError::ParameterAsTable { .. })
+        ));
+        assert!(values(&s, "[lug]\nk = 2.0\n[b]\nd = 1.0\n").is_ok());
+        // without declared groups (a hand-written set) any other table groups shared keys
+        let lax = pair().with_groups(None);
+        assert_eq!(values(&lax, "[middle]\nk = 1.0\n").unwrap()["k"], 1.0);
+        // a plain model takes any table
+        let plain = Schema::new("", ["k"]).with_groups(Some(Vec::new()));
+        assert_eq!(values(&plain, "[any]\nk = 1.0\n").unwrap()["k"], 1.0);
+        // the tables a file uses, in order of first appearance
+        let l = load_text(
+            &lax,
+            "[lug]\nk = 1.0\n[a]\nd = 2.0\n[x]\nmode = 1\n",
+            "p",
+            None,
+            &Catalog::EMPTY,
+        )
+        .unwrap();
+        assert_eq!(l.tables, ["lug", "x"]);
+        assert_eq!(l.settings[0].table.as_deref(), Some("lug"));
+    }
+
+    #[test]
+    fn a_key_is_checked_before_its_value() {
+        let s = pair();
+        // no such parameter: said so, whatever the value
+        for text in [
+            "contact_mode = \"partial\"\n",
+            "zz = [1, 2]\n",
+            "zz = true\n",
+        ] {
+            let e = values(&s, text).unwrap_err();
+            assert!(
+                matches!(e, ParamError::UnknownKey { .. }),
+                "{text:?}: {e:?}"
+            );
+        }
+        let e = values(&s, "[a]\nmode = \"partial\"\n").unwrap_err();
+        assert!(
+            e.to_string()
+                .contains("`mode` cannot be set for instance `a`: `mode` is shared"),
+            "{e}"
+        );
+        // then the value
+        assert_eq!(values(&s, "mode = \"partial\"\n").unwrap()["mode"], 1.0);
+        assert!(matches!(
+            values(&s, "mode = \"half\"\n"),
+            Err(ParamError::NotANamedValue { .. })
+        ));
+        assert!(matches!(
+            values(&s, "k = \"partial\"\n"),
+            Err(ParamError::NotANumber { .. })
+        ));
+        // an array sets a family only (a per-instance scalar is no family)
+        assert!(matches!(
+            values(&s, "d = [1.0]\n"),
+            Err(ParamError::BadArray { .. })
+        ));
+        let e = values(&s, "L = [1.0]\n").unwrap_err();
+        assert!(
+            e.to_string().contains(
+                "the family has 2 elements (a.L[1] … a.L[2]), but the array has 1 values"
+            ),
+            "{e}"
+        );
+        // errors come in file order
+        let e = values(&s, "[a]\nzz = 1\n[geometry]\nyy = 2\n").unwrap_err();
+        assert!(
+            matches!(e, ParamError::NotPerInstance { line: 2, .. }),
+            "{e:?}"
+        );
+    }
+
+    #[test]
+    fn messages_quote_at_most_80_characters_of_a_key() {
+        let s = pair();
+        let key = "k".repeat(1 << 20);
+        for text in [
+            format!("{key} = 1\n"),
+            format!("[{key}]\nk = 1\n"),
+            format!("\"{key}\" = \"x\"\n"),
+            format!("model = \"{key}\"\n"),
+            format!("k = 1\nk{key} = = 2\n"),
+        ] {
+            let e = values(&s, &text).unwrap_err().to_string();
+            assert!(
+                e.chars().count() < 400,
+                "{} characters: {}",
+                e.len(),
+                &e[..200]
+            );
+        }
     }
 }

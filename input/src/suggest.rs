@@ -1,24 +1,33 @@
 //! "Did you mean …?" for names that are not found, by one rule everywhere (parameter files,
-//! `--set`, axes, models, outputs, the model compiler's names): a candidate is suggested when its
-//! edit distance from the name ([`edit_distance`], ASCII case ignored) is at most
-//! max(2, ⌊len/3⌋) of the candidate's length, and less than the longer of the two lengths (one
-//! letter is not "meant" by any other one letter). The closest come first, ties in name order.
+//! tables, `--set`, axes, models, outputs, the model compiler's names): a candidate is suggested
+//! when its edit distance from the name ([`edit_distance`]: insertions, deletions,
+//! substitutions and swaps of neighbours, ASCII case ignored) is at most max(1, ⌊len/3⌋) of the
+//! candidate's length, and less than the longer of the two lengths (one letter is not "meant" by
+//! any other one letter). The closest come first, ties in name order.
 
 use crate::echo::echo;
 
-/// Levenshtein edit distance, ASCII case ignored (`p_net` is one edit from nothing: 0 from
-/// `P_net`).
+/// Edit distance with adjacent transpositions (optimal string alignment: an insertion, a
+/// deletion, a substitution or a swap of two neighbours is one edit, so `F_rdo` is one edit from
+/// `F_rod`), ASCII case ignored (`p_net` is 0 from `P_net`).
 pub fn edit_distance(a: &str, b: &str) -> usize {
     let a: Vec<char> = a.to_ascii_lowercase().chars().collect();
     let b: Vec<char> = b.to_ascii_lowercase().chars().collect();
+    // rows i - 2, i - 1 and i of the table
+    let mut older: Vec<usize> = vec![0; b.len() + 1];
     let mut prev: Vec<usize> = (0..=b.len()).collect();
     let mut cur = vec![0; b.len() + 1];
-    for (i, ca) in a.iter().enumerate() {
+    for i in 0..a.len() {
         cur[0] = i + 1;
-        for (j, cb) in b.iter().enumerate() {
-            let sub = prev[j] + usize::from(ca != cb);
-            cur[j + 1] = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
+        for j in 0..b.len() {
+            let sub = prev[j] + usize::from(a[i] != b[j]);
+            let mut d = sub.min(prev[j + 1] + 1).min(cur[j] + 1);
+            if i > 0 && j > 0 && a[i] == b[j - 1] && a[i - 1] == b[j] {
+                d = d.min(older[j - 1] + 1);
+            }
+            cur[j + 1] = d;
         }
+        std::mem::swap(&mut older, &mut prev);
         std::mem::swap(&mut prev, &mut cur);
     }
     prev[b.len()]
@@ -35,7 +44,7 @@ fn distance_if_near(name: &str, candidate: &str) -> Option<usize> {
     // than the candidate is not near it, without the quadratic distance
     let len = candidate.chars().count();
     let name_len = name.chars().count();
-    let limit = 2.max(len / 3);
+    let limit = 1.max(len / 3);
     if name_len.abs_diff(len) > limit {
         return None;
     }
@@ -93,6 +102,10 @@ mod tests {
         assert_eq!(edit_distance("K_rd", "K_rod"), 1);
         assert_eq!(edit_distance("kitten", "sitting"), 3);
         assert_eq!(edit_distance("p_net", "P_net"), 0);
+        assert_eq!(edit_distance("F_rdo", "F_rod"), 1, "a swap of neighbours");
+        assert_eq!(edit_distance("foer", "fore"), 1);
+        assert_eq!(edit_distance("ab", "ba"), 1);
+        assert_eq!(edit_distance("", "abc"), 3);
     }
 
     #[test]
@@ -114,6 +127,10 @@ mod tests {
         assert_eq!(closest("aftt", ["fore", "aft"]), Some("aft"));
         assert_eq!(closest("foer", ["fore", "aft"]), Some("fore"));
         assert_eq!(closest("middle", ["fore", "aft"]), None);
+        assert_eq!(closest("F_rdo", ["F_rod", "F_n"]), Some("F_rod"));
+        assert_eq!(closest("kk", ["k", "m"]), Some("k"));
+        // two edits from a one-letter name is not near it
+        assert_eq!(closest("c_q", ["q", "m"]), None);
         // one letter is not meant by another, but by itself in another case
         assert_eq!(closest("x", ["k"]), None);
         assert_eq!(closest("M", ["m"]), Some("m"));

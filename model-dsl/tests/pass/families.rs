@@ -2,7 +2,8 @@
 //! family parameter set whole (`k = ...`), by element (`k[2] = ...`) or as an array of its
 //! exact length, the same text reused with another size (`Stack(N = 2)`), and the force code
 //! against the equations written out by hand.
-use squeal_runtime::{params, Model, ParamSet, Regime};
+use squeal_input::params;
+use squeal_runtime::{Model, ParamSet, Regime};
 
 squeal_model_dsl::model! {
     component
