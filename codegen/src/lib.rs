@@ -24,9 +24,6 @@ pub mod unroll;
 use proc_macro2::TokenStream;
 use std::path::{Path, PathBuf};
 
-/// The top-level key of a parameter file naming the model it is for (`model = "single_wheel"`).
-pub const MODEL_KEY: &str = "model";
-
 /// The first token of a `model!` input produced by the component macro of a component whose
 /// own text failed to compile: only stubs are emitted (its errors are reported once, where the
 /// component is compiled).
