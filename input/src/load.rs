@@ -614,7 +614,7 @@ impl Cx<'_, '_> {
             }
             return Ok((rank, out));
         }
-        let named = schema.named_values(k);
+        let named = schema.named_values_of(&target);
         let value = match (item.as_integer(), item.as_float(), item.as_str()) {
             (Some(i), _, _) => i as f64,
             (None, Some(f), _) => f,

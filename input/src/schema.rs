@@ -14,6 +14,8 @@
 //! are given in a file ([`Rank`]): an instance's name (`aft.d_e`, `[aft] d_e`) over a shared
 //! one (`d_e`), and then an element (`K1[3]`) over its family (`K1`).
 
+use std::collections::HashMap;
+
 use crate::assign::Value;
 use crate::echo::echo;
 use crate::literal::{parse_number, LiteralRange, NumberError};
@@ -88,6 +90,8 @@ pub enum ValueError {
 pub struct Schema<'a> {
     model: &'a str,
     names: Vec<&'a str>,
+    /// Position of each name in `names`.
+    index: HashMap<&'a str, usize>,
     instances: Vec<&'a str>,
     groups: Option<Vec<String>>,
     named: Vec<&'a [(&'a str, f64)]>,
@@ -112,6 +116,7 @@ impl<'a> Schema<'a> {
         Schema {
             model,
             named: vec![&[]; names.len()],
+            index: names.iter().enumerate().map(|(i, n)| (*n, i)).collect(),
             names,
             instances,
             groups: None,
@@ -175,7 +180,7 @@ impl<'a> Schema<'a> {
     }
 
     fn index(&self, name: &str) -> Option<usize> {
-        self.names.iter().position(|n| *n == name)
+        self.index.get(name).copied()
     }
 
     /// The parameter `n` itself, or the elements of family `n`; the flag says it is a family.
@@ -239,10 +244,15 @@ impl<'a> Schema<'a> {
     /// The named values `name` accepts (for a shared name of per-instance copies, those of its
     /// first copy; for a family, those of its first element).
     pub fn named_values(&self, name: &str) -> &'a [(&'a str, f64)] {
-        let Some(t) = self.target(name) else {
-            return &[];
-        };
-        let found = t
+        match self.target(name) {
+            Some(t) => self.named_values_of(&t),
+            None => &[],
+        }
+    }
+
+    /// The named values of what `target` sets (those of its first parameter that has any).
+    pub fn named_values_of(&self, target: &Target) -> &'a [(&'a str, f64)] {
+        let found = target
             .names()
             .filter_map(|n| self.index(n))
             .map(|i| self.named[i])
