@@ -2,7 +2,7 @@
 //! `squeal map` computes it: primary operating point by continuation along each row, Jacobian
 //! and all eigenvalues, on a rayon pool of 1 and of 2 threads; and the CLI's default mode, which
 //! also counts further operating points by the rate scan (`Engine::others_near`). The same
-//! 100 × 100 map of the 32-state wheel_pair model on 2 threads (issue 5 target: ≤ 1 s). Through
+//! 100 × 100 map of the 32-state wheel_pair model on 2 threads (target: ≤ 1 s). Through
 //! the analysis library (`squeal_analysis::Study::map_counting`), as the CLI calls it.
 //!
 //! Run: `CARGO_TARGET_DIR=… cargo bench --bench map -- --warm-up-time 1 --measurement-time 3`

@@ -1,5 +1,5 @@
 //! Cost of the pieces of one multi_stage map point (embedded defaults, P_net = 300 psi,
-//! μ_brk = 0.4; 40 second-order DOFs + Ω_w, 81 states; issue 11 §4), in one run: one
+//! μ_brk = 0.4; 40 second-order DOFs + Ω_w, 81 states), in one run: one
 //! right-hand-side evaluation (with M⁻¹ through the Cholesky factor), one full 81 × 81
 //! dual-number Jacobian, the operating point (Newton from a neighbouring grid point's solution,
 //! as the map continues along a row), the eigenvalues of the state matrix (the runtime's

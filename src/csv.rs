@@ -192,7 +192,7 @@ impl<W: Write> RowSink for CsvSink<W> {
 mod tests {
     use super::*;
 
-    /// issue 9: `#` provenance lines made pandas.read_csv and csv.DictReader take the comment
+    /// Regression: `#` provenance lines made pandas.read_csv and csv.DictReader take the comment
     /// for the header.
     #[test]
     fn csv_is_plain_header_first_then_rows() {

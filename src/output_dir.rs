@@ -907,7 +907,7 @@ mod tests {
         v
     }
 
-    /// issue 9: `--out /proc/x` reported "cannot create directory `/proc/.x.tmp-…`".
+    /// Regression: `--out /proc/x` reported "cannot create directory `/proc/.x.tmp-…`".
     #[test]
     fn an_unwritable_parent_is_reported_by_the_users_path() {
         let e = OutputDir::create(Path::new("/proc/x")).unwrap_err();
@@ -995,7 +995,7 @@ mod tests {
     }
 
     /// A rerun into an output directory keeps every file squeal did not write: it refuses,
-    /// naming the file, instead of deleting it (issue 9: `my_notes.txt`, a copied marker next to
+    /// naming the file, instead of deleting it (`my_notes.txt`, a copied marker next to
     /// `thesis.tex`, an edited result).
     #[test]
     fn rerun_never_deletes_a_file_squeal_did_not_write() {

@@ -294,7 +294,7 @@ mod tests {
 
     #[test]
     fn instance_and_indexed_names_are_names() {
-        // issue 9: `--set fore.d_e=7.5` was "must be an identifier" though `params` lists it
+        // Regression: `--set fore.d_e=7.5` was "must be an identifier" though `params` lists it
         assert_eq!(parse_set("fore.d_e=7.5").unwrap().name, "fore.d_e");
         assert_eq!(
             parse_range("--x", "fore.d_e=5:8:3").unwrap().name,
@@ -311,7 +311,7 @@ mod tests {
 
     #[test]
     fn underflowing_and_overflowing_literals_are_refused() {
-        // issue 9: `P_net = 1e-400` became 0 without a word; the same on the command line
+        // Regression: `P_net = 1e-400` became 0 without a word; the same on the command line
         let e = parse_range("--x", "P_net=1e-400:1:3")
             .unwrap_err()
             .to_string();

@@ -74,7 +74,7 @@ fn map_writes_csv_json_and_plots() {
         "{text}"
     );
     let csv = std::fs::read_to_string(out.join("map.csv")).unwrap();
-    // plain CSV, header first (issue 9); the provenance is the stamp of map.json
+    // plain CSV, header first; the provenance is the stamp of map.json
     assert!(
         csv.starts_with("P_net,mu_nd,") && !csv.contains('#'),
         "{csv}"
@@ -256,7 +256,7 @@ fn input_and_usage_errors() {
             2,
             "--model `single_whel`: no such model; did you mean `single_wheel`? (available: single_wheel, negative_damping, wheel_pair, multi_stage, single_wheel_hydraulic, multi_stage_hydraulic, multi_stage_pair)",
         ),
-        // issue 9: `params --set P_nett=1` exited 0, ignoring the bad --set
+        // Regression: `params --set P_nett=1` exited 0, ignoring the bad --set
         (
             &["params", "--set", "P_nett=1"],
             2,
@@ -267,13 +267,13 @@ fn input_and_usage_errors() {
             2,
             "--params `/nonexistent/p.toml`",
         ),
-        // issue 9: extreme values printed as 300-digit decimals
+        // Regression: extreme values printed as 300-digit decimals
         (
             &["point", "--model", "negative_damping", "--set", "K_theta=1e300"],
             2,
             "--set `K_theta=1e300`: the model has no parameter `K_theta`",
         ),
-        // issue 9: unbounded work and output, refused with the estimate and the flag
+        // Regression: unbounded work and output, refused with the estimate and the flag
         (
             &["sweep", "--param", "P_net=100:3000:150000"],
             2,
@@ -294,7 +294,7 @@ fn input_and_usage_errors() {
             2,
             "--ensemble `P_net=100:3000:1000000` would take 5.000e10 integration steps (1000000 members × 50000 steps), more than the limit of 1e9; raise it with --max-steps",
         ),
-        // issue 9: `--jobs 100000` tried to spawn 100 000 threads
+        // Regression: `--jobs 100000` tried to spawn 100 000 threads
         (
             &["--jobs", "100000", "point"],
             2,
@@ -637,7 +637,7 @@ fn main_with_exit_codes() {
     assert!(!e.to_string().contains('\n'));
 }
 
-/// issue 9: `simulate --t-end 0.01` printed "growth rate NaN 1/s" with exit 0; the default run
+/// Regression: `simulate --t-end 0.01` printed "growth rate NaN 1/s" with exit 0; the default run
 /// (linearly unstable, decaying: Coulomb stick at small amplitude) printed −71.5 1/s at "3 Hz"
 /// without a word.
 #[test]
@@ -681,7 +681,7 @@ fn simulate_summary_says_what_it_could_not_measure() {
     std::fs::remove_dir_all(&root).ok();
 }
 
-/// issue 9: `--ensemble m_s=-1:1:3` and `--ensemble W=100:200:2` exited 0 with invalid or
+/// Regression: `--ensemble m_s=-1:1:3` and `--ensemble W=100:200:2` exited 0 with invalid or
 /// all-failed members.
 #[test]
 fn ensembles_of_invalid_or_failed_members_are_errors() {
@@ -721,7 +721,7 @@ fn ensembles_of_invalid_or_failed_members_are_errors() {
     std::fs::remove_dir_all(&root).ok();
 }
 
-/// issue 9: `point --set m_s=1e-300` printed "— stable" beside λ = +264.8 1/s (the stability
+/// Regression: `point --set m_s=1e-300` printed "— stable" beside λ = +264.8 1/s (the stability
 /// tolerance scales with a spectral radius of 8e300); `1e300` likewise beside λ = 0.
 #[test]
 fn no_verdict_beside_eigenvalues_it_cannot_classify() {
@@ -748,7 +748,7 @@ fn no_verdict_beside_eigenvalues_it_cannot_classify() {
     assert!(j["operating_points"][0]["stable"].is_boolean());
 }
 
-/// issue 9: a sweep or map point whose eigenvalues cannot be classified is counted as
+/// Regression: a sweep or map point whose eigenvalues cannot be classified is counted as
 /// undetermined, and its `unstable` cell is empty, not 0.
 #[test]
 fn maps_and_sweeps_count_undetermined_points() {
@@ -782,7 +782,7 @@ fn maps_and_sweeps_count_undetermined_points() {
     std::fs::remove_dir_all(&d).ok();
 }
 
-/// issue 9: the bounds are documented in `--help`.
+/// Regression: the bounds are documented in `--help`.
 #[test]
 fn help_documents_the_bounds() {
     let (code, text) = run(&["--help"]);
@@ -798,7 +798,7 @@ fn help_documents_the_bounds() {
     }
 }
 
-/// issue 9: negative_damping's stiffness warning blamed regularized Coulomb terms tanh(v/eps)
+/// Regression: negative_damping's stiffness warning blamed regularized Coulomb terms tanh(v/eps)
 /// that the model does not have.
 #[test]
 fn stiffness_warning_blames_only_terms_the_model_has() {
@@ -834,7 +834,7 @@ fn stiffness_warning_blames_only_terms_the_model_has() {
     std::fs::remove_dir_all(&root).ok();
 }
 
-/// issue 9: `--set fore.d_e=7.5` and `map --x fore.d_e=…` were "must be an identifier" though
+/// Regression: `--set fore.d_e=7.5` and `map --x fore.d_e=…` were "must be an identifier" though
 /// `params wheel_pair` lists `fore.d_e`; `map --model wheel_pair --x d_e=…` said there is no
 /// `d_e`.
 #[test]
@@ -877,7 +877,7 @@ fn instance_parameters_by_their_listed_and_plain_names() {
     std::fs::remove_dir_all(&root).ok();
 }
 
-/// issue 9: `point --json` for wheel_pair lacked each mode's family, which `modes --json` has.
+/// Regression: `point --json` for wheel_pair lacked each mode's family, which `modes --json` has.
 #[test]
 fn point_json_carries_each_modes_family() {
     let (code, json) = run(&["point", "--model", "wheel_pair", "--json"]);
@@ -896,7 +896,7 @@ fn point_json_carries_each_modes_family() {
     assert!(j["operating_points"][0]["eigenvalues"][0]["family"].is_null());
 }
 
-/// issue 9: `simulate --set K_rod=1e12` failed with "cannot draw plot `./.o.tmp-…`: F_n[3] is
+/// Regression: `simulate --set K_rod=1e12` failed with "cannot draw plot `./.o.tmp-…`: F_n[3] is
 /// not finite"; the error names the divergence: time, step, state and the likely cause.
 #[test]
 fn divergence_is_named_not_the_plot_or_a_temporary() {

@@ -174,7 +174,7 @@ fn bad_input_is_one_line_nonzero_and_leaves_nothing() {
     std::fs::remove_dir_all(&d).unwrap();
 }
 
-/// Issue 9: `--set P_net=0` gave only the generic Newton failure; the model's hint says why.
+/// Regression: `--set P_net=0` gave only the generic Newton failure; the model's hint says why.
 #[test]
 fn zero_brake_pressure_says_why_there_is_no_operating_point() {
     let d = scratch("no-pressure");
@@ -214,7 +214,7 @@ fn skidding_wheel_is_an_analysis_error_with_a_reason() {
         err.contains("(T > F_drag * R_r at every balanced state: T ≥ "),
         "{err}"
     );
-    // issue 9: the skid message was one line of ~600 characters
+    // Regression: the skid message was one line of ~600 characters
     assert!(
         err.chars().count() < 400,
         "{} chars: {err}",
@@ -227,7 +227,7 @@ fn skidding_wheel_is_an_analysis_error_with_a_reason() {
     std::fs::remove_dir_all(&d).unwrap();
 }
 
-/// issue 9: `squeal point >&-` exited 0 with its output lost; a closed stdout is an error.
+/// Regression: `squeal point >&-` exited 0 with its output lost; a closed stdout is an error.
 #[test]
 fn closed_stdout_is_an_error() {
     let o = std::process::Command::new("sh")

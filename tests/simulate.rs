@@ -1,4 +1,4 @@
-//! Consistency tests of the nonlinear time integration (`squeal simulate`, issue 4) on the
+//! Consistency tests of the nonlinear time integration (`squeal simulate`) on the
 //! single-wheel model with its default parameters (paper Sec. IV.C).
 //!
 //! **Why Coulomb friction is switched off in the linear-growth tests.** The eigenvalues of the

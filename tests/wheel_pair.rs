@@ -1,4 +1,4 @@
-//! The fore-aft wheel pair (issue 5): two single-wheel instances sharing the centre lug.
+//! The fore-aft wheel pair: two single-wheel instances sharing the centre lug.
 //!
 //! * the dual-number Jacobian of `forces`/`rate` equals Richardson-extrapolated central
 //!   differences (32 states, both regimes);
@@ -127,9 +127,10 @@ fn dual_jacobian_matches_finite_differences() {
     let o = op::<WheelPair>(&p);
     let n = WheelPair::N_STATE;
     let mut perturbed = o.state.clone();
+    let mut rng = squeal_testkit::Rng(11);
     for (i, x) in perturbed.iter_mut().enumerate() {
         // small rates and displacements around the operating point (deterministic)
-        let u = ((i as u64).wrapping_mul(0x9E37_79B9_7F4A_7C15) >> 40) as f64 / (1u64 << 24) as f64;
+        let u = rng.uniform();
         *x += if i < 2 * WheelPair::N2 {
             1e-3 * (u - 0.5)
         } else {

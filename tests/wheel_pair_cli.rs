@@ -1,6 +1,6 @@
 //! End-to-end: `squeal map --model wheel_pair` marks the mode family of the most unstable mode
 //! (map.csv column `family`), `squeal modes --model wheel_pair` shows both families with their
-//! centre-lug loads, and `--set` of a per-instance parameter sets both brakes (issue 5).
+//! centre-lug loads, and `--set` of a per-instance parameter sets both brakes.
 
 use squeal_testkit::cli::scratch;
 use squeal_testkit::squeal;

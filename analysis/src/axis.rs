@@ -281,7 +281,7 @@ mod tests {
 
     #[test]
     fn linspace_of_a_span_beyond_f64_is_finite() {
-        // issue 9: `map --x d_e=-1e308:1e308:3` reported the grid point d_e=NaN
+        // Regression: `map --x d_e=-1e308:1e308:3` reported the grid point d_e=NaN
         let a = Axis::linspace("d_e", -1e308, 1e308, 3);
         assert_eq!(a.values, [-1e308, 0.0, 1e308]);
         let a = Axis::linspace("d_e", f64::MAX, -f64::MAX, 5);

@@ -168,7 +168,7 @@ mod tests {
 
     #[test]
     fn unclassifiable_eigenvalues_leave_a_grid_point_undetermined() {
-        // issue 9: λ = +264.8 beside ρ = 8e300 is neither stable nor unstable
+        // Regression: λ = +264.8 beside ρ = 8e300 is neither stable nor unstable
         let hidden = gp(&[(264.8, 0.0), (-8e300, 0.0)], 1e-12);
         let s = GridPoint {
             points: vec![hidden.clone()],

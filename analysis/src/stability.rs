@@ -245,7 +245,7 @@ mod tests {
 
     #[test]
     fn eigenvalues_below_the_resolution_are_unresolved() {
-        // issue 9: m_s = 1e-300 gave ρ = 8e300 and a "stable" verdict beside λ = +264.8 1/s
+        // Regression: m_s = 1e-300 gave ρ = 8e300 and a "stable" verdict beside λ = +264.8 1/s
         let eigs = [
             Eigen::new(264.8, 0.0),
             Eigen::new(-57.0, 529.0),

@@ -1,7 +1,7 @@
 //! multi_stage (embedded defaults, P_net = 300 psi, μ_brk = 0.4; 81 states): one map point
 //! (Newton from a neighbouring grid point's solution + state matrix + eigenvalues + least-stable
 //! selection) against the eigenvalue-only solve of the same 81 × 81 state matrix by the runtime,
-//! nalgebra (real Schur) and faer (single-threaded), in one run (issue 11 §4: the map point is
+//! nalgebra (real Schur) and faer (single-threaded), in one run (the map point is
 //! to cost ≤ 1.2× the faster of nalgebra and faer). README.md says how to run it.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};

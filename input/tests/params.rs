@@ -388,7 +388,7 @@ fn instance_tables_and_shared_defaults_of_per_instance_parameters() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Regressions of issue 9 (each failed on the loader before the fix).
+// Regressions found by a hostile-input probe (each failed on the loader before the fix).
 // ---------------------------------------------------------------------------------------------
 
 /// `P_net = {v = 1}` set `v` and left `P_net` at its default: inline tables are rejected, and a

@@ -183,16 +183,10 @@ mod looped {
     }
 }
 
-/// A deterministic state near the operating region (splitmix-like sequence).
+/// A deterministic state near the operating region (the test kit's PRNG, fixed seed).
 fn state() -> Vec<f64> {
-    let mut x = 0x9e37_79b9_7f4a_7c15u64;
-    let mut next = || {
-        x = x.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = x;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-    };
+    let mut rng = squeal_testkit::Rng(0x9e37_79b9_7f4a_7c15);
+    let mut next = || rng.uniform() - 0.5;
     let n = Stack::N_STATE;
     let mut s = vec![0.0; n];
     for (i, v) in s.iter_mut().enumerate() {

@@ -1,4 +1,4 @@
-//! The fore-aft pair of multi-stage brakes (issue 11): two instances of `multi_stage`
+//! The fore-aft pair of multi-stage brakes: two instances of `multi_stage`
 //! (docs/multi_stage.md) on one truck sharing the centre-lug deflection `y_lug`, which both brake
 //! rods load (Eq. 28 with the sum of the rod loads) — the composition `wheel_pair` makes of
 //! `single_wheel`, with the Appendix B brake.

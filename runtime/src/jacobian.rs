@@ -385,7 +385,7 @@ impl<M: Model> Workspace<M> {
         Ok(())
     }
 
-    // --- Added for the map hot path (issue 3): reuse of the operating-point Jacobian. ---
+    // --- For the map hot path: reuse of the operating-point Jacobian. ---
 
     /// The state Jacobian [`Self::jacobian`] at an operating-point state (`q̇ = 0`, i.e.
     /// `state = [q, 0, z]`) from `rjac = ∂r/∂x`, the [`Self::residual_jacobian`] at its unknowns

@@ -257,7 +257,7 @@ mod tests {
 
     #[test]
     fn too_few_cycles_give_a_reason_not_a_nan() {
-        // issue 9: `simulate --t-end 0.01` printed "growth rate NaN 1/s": one cycle of 150 Hz
+        // Regression: `simulate --t-end 0.01` printed "growth rate NaN 1/s": one cycle of 150 Hz
         let dt = 1e-5;
         let x: Vec<f64> = (0..700)
             .map(|i| (2.0 * std::f64::consts::PI * 150.0 * i as f64 * dt).sin())

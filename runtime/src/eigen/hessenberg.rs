@@ -169,14 +169,6 @@ mod tests {
     use super::super::C64;
     use super::*;
 
-    fn splitmix(state: &mut u64) -> f64 {
-        *state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = *state;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-
     /// Spectrum of `a` after the given reduction, sorted for comparison.
     fn spectrum(a: &[f64], n: usize, householder: bool) -> Vec<C64> {
         let mut h = a.to_vec();
@@ -202,15 +194,15 @@ mod tests {
     #[test]
     fn elimination_and_householder_reductions_give_the_same_spectrum() {
         // Mixed-scale matrices with zeros (the state matrices are sparse) and dense ones.
-        let mut s = 7u64;
+        let mut s = squeal_testkit::Rng(7);
         for case in 0..60 {
             let n = 3 + case % 20;
             let a: Vec<f64> = (0..n * n)
                 .map(|_| {
-                    if case % 2 == 0 && splitmix(&mut s) < 0.5 {
+                    if case % 2 == 0 && s.uniform() < 0.5 {
                         0.0
                     } else {
-                        (splitmix(&mut s) - 0.5) * 10f64.powf(6.0 * splitmix(&mut s) - 2.0)
+                        (s.uniform() - 0.5) * 10f64.powf(6.0 * s.uniform() - 2.0)
                     }
                 })
                 .collect();
