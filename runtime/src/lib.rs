@@ -9,7 +9,8 @@
 //! * operating points (Eq. 35): [`equilibrium::EquilibriumSolver`];
 //! * linearization (Eq. 39): the state matrix [`linearize`] from exact Jacobians [`jacobian`],
 //!   its eigenvalues and eigenvectors [`eigen`] (balancing [`balance`]);
-//! * time histories: [`integrate::rk4`], [`integrate::dopri5`].
+//! * time histories: [`integrate::rk4`], [`integrate::dopri5`]; exact derivatives of the
+//!   discrete RK4 flow map (periodic orbits by shooting): [`flow_derivative`].
 //!
 //! All workspaces and results are `Send + Sync`, so sweeps parallelize over grid points.
 
@@ -18,10 +19,11 @@ pub mod cut_annulus;
 pub mod eigen;
 pub mod elementary;
 pub mod equilibrium;
+pub mod flow_derivative;
 pub mod integrate;
 pub mod jacobian;
 pub mod linearize;
-mod lu;
+pub mod lu;
 pub mod model;
 pub mod params;
 pub mod signal;
