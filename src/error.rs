@@ -153,6 +153,12 @@ pub fn flag(r: Ref) -> &'static str {
         Ref::FitWindow => "--fit-window",
         Ref::Output => "--output",
         Ref::ParamList => "`squeal params`",
+        Ref::Segments => "--segments",
+        Ref::StepsPerPeriod => "--steps-per-period",
+        Ref::MaxStepsPerPeriod => "--max-steps-per-period",
+        Ref::MaxPoints => "--max-points",
+        Ref::Amplitude => "--amplitude",
+        Ref::CycleStart => "--start",
     }
 }
 

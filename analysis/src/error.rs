@@ -47,6 +47,18 @@ pub enum Ref {
     Output,
     /// Where a user finds the list of a model's parameters.
     ParamList,
+    /// The shooting segments of a limit-cycle branch.
+    Segments,
+    /// The fewest RK4 steps per period of a limit cycle.
+    StepsPerPeriod,
+    /// The most RK4 steps per period of a limit cycle.
+    MaxStepsPerPeriod,
+    /// The most points of a limit-cycle branch.
+    MaxPoints,
+    /// The amplitude of a limit cycle's start orbit.
+    Amplitude,
+    /// How a limit-cycle branch starts.
+    CycleStart,
 }
 
 impl Ref {
@@ -70,6 +82,12 @@ impl Ref {
             Ref::FitWindow => "fit_window",
             Ref::Output => "output",
             Ref::ParamList => "the model's parameter list",
+            Ref::Segments => "segments",
+            Ref::StepsPerPeriod => "steps_per_period",
+            Ref::MaxStepsPerPeriod => "max_steps_per_period",
+            Ref::MaxPoints => "max_points",
+            Ref::Amplitude => "amplitude",
+            Ref::CycleStart => "start",
         }
     }
 }

@@ -1,7 +1,8 @@
 //! The analyses of squeal as a library, generic over any model the DSL compiles
 //! ([`squeal_runtime::Model`]): operating points (paper Eq. 35), eigenvalues and modes of the
 //! linearization (Eqs. 39–42) with mode families, stability maps and one-parameter sweeps
-//! (Fig. 4), time histories of the nonlinear equations (Sec. IV.C) and ensembles of them.
+//! (Fig. 4), time histories of the nonlinear equations (Sec. IV.C) and ensembles of them, and
+//! limit-cycle branches of those equations with their stability ([`cycles`]).
 //!
 //! A [`Study`] is a model with a resolved parameter set; every analysis is one method call that
 //! returns plain result types (serde-serializable). What the analyses need to know about a model
@@ -50,6 +51,7 @@
 
 pub mod axis;
 pub mod continuation;
+pub mod cycles;
 pub mod diagnosis;
 pub mod dynamic;
 pub mod error;
@@ -74,6 +76,7 @@ use squeal_runtime::Model;
 
 pub use axis::{Axis, MAX_GRID_POINTS};
 pub use continuation::Count;
+pub use cycles::{CycleBranch, CycleRequest, CycleStart, HopfStart, OrbitStart};
 pub use dynamic::AnyStudy;
 pub use error::{Error, Message, Part, Ref, Result};
 pub use family::{Family, FamilyInfo, SharedLoad};
@@ -193,6 +196,16 @@ impl<M: Model> Study<M> {
         progress: &dyn Progress,
     ) -> Result<Simulation> {
         simulate::simulate::<M>(&self.params, req, sink, progress, true)
+    }
+
+    /// The limit-cycle branch from `start` over `req`'s parameter range ([`cycles`]).
+    pub fn cycles(
+        &self,
+        start: &CycleStart,
+        req: &CycleRequest,
+        progress: &dyn Progress,
+    ) -> Result<CycleBranch> {
+        cycles::branch::<M>(&self.params, start, req, progress)
     }
 
     /// One time history (summary only) per value of `over`.

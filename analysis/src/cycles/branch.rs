@@ -1,0 +1,727 @@
+//! Continuation of a limit-cycle branch in one parameter: pseudo-arclength with step control,
+//! bounded steps and points; stability and bifurcations of the cycles along it, located by
+//! bisection in arclength; the operating-point branch beside it.
+
+use squeal_runtime::eigen::EigenWorkspace;
+use squeal_runtime::jacobian::Workspace;
+use squeal_runtime::{Model, ParamSet, Regime};
+
+use crate::axis::Axis;
+use crate::cycles::floquet::{multipliers, Signature};
+use crate::cycles::orbit::{measure, segment_starts, signal_value, OrbitMeasure};
+use crate::cycles::request::CycleRequest;
+use crate::cycles::result::{CycleBranch, CyclePoint, EquilibriumPoint, SpecialKind, SpecialPoint};
+use crate::cycles::shooting::{
+    condition, tangent, Closing, Layout, NewtonSettings, Phase, Scales, Shooting, Solution,
+};
+use crate::cycles::start::{hopf_orbit_shape, CycleStart};
+use crate::error::{Error, Ref, Result};
+use crate::msg;
+use crate::operating_point::Engine;
+use crate::params::{check_name, set_param, validate};
+use crate::progress::{advance, Progress};
+use crate::ser::number_text;
+use crate::simulate::columns::{signal, Col};
+use crate::simulate::{RK4_STIFF_LIMIT, STABLE_STEP_SAFETY};
+use crate::stability::{pairs_once, verdict};
+use crate::state_names::{named_state, state_units};
+
+/// Arclength of the first step (scaled, [`Scales`]).
+pub const DS_START: f64 = 0.05;
+/// Largest arclength step.
+pub const DS_MAX: f64 = 0.3;
+/// Smallest arclength step before the continuation gives up.
+pub const DS_MIN: f64 = 1e-5;
+/// A step moves the parameter by at most the range's width over this.
+pub const MIN_STEPS_PER_RANGE: f64 = 20.0;
+/// The branch ends when the period exceeds this multiple of the first point's (an orbit
+/// approaching a homoclinic connection slows down without bound).
+pub const MAX_PERIOD_GROWTH: f64 = 50.0;
+/// Bisection steps to locate a bifurcation between two branch points.
+pub const MAX_BISECTIONS: usize = 30;
+/// Bisection stops when the arclength interval is below this fraction of the step.
+pub const BISECTION_TOL: f64 = 1e-6;
+/// Operating points computed beside the branch (evenly over the range).
+pub const OPERATING_POINTS: usize = 41;
+
+/// A converged branch point with everything needed to step from it.
+#[derive(Clone)]
+struct Node {
+    z: Vec<f64>,
+    tangent: Vec<f64>,
+    scales: Scales,
+    signature: Signature,
+    /// RK4 steps per segment for a step from it (its stiffness's), or why there are none.
+    next_steps: std::result::Result<u64, String>,
+}
+
+/// RK4 steps per period: the request's fewest, or more where the stiffness asks for them
+/// (`h ρ ≤ STABLE_STEP_SAFETY · RK4_STIFF_LIMIT`), a multiple of `m`; refused above the
+/// request's most.
+fn steps_per_segment(
+    period: f64,
+    stiffness: f64,
+    req: &CycleRequest,
+    m: usize,
+    at: &str,
+) -> Result<u64> {
+    let stable = (period * stiffness / (STABLE_STEP_SAFETY * RK4_STIFF_LIMIT)).ceil();
+    let want = if stable.is_finite() {
+        stable.max(req.min_steps_per_period as f64)
+    } else {
+        f64::INFINITY
+    };
+    if want > req.max_steps_per_period as f64 {
+        return Err(Error::analysis(msg![
+            format!(
+                "{at}: the cycle needs {want:.3e} RK4 steps per period (stiffness {stiffness:.4e} \
+                 1/s along the orbit, period {period:.4e} s; RK4 is stable for h·ρ up to \
+                 {RK4_STIFF_LIMIT}, taken at {STABLE_STEP_SAFETY} of that), more than "
+            ),
+            Ref::MaxStepsPerPeriod,
+            format!(
+                " = {}: raise it, or widen the regularization of the stiff terms",
+                req.max_steps_per_period
+            )
+        ]));
+    }
+    let m = m as u64;
+    Ok((want as u64).div_ceil(m).max(1))
+}
+
+/// Stiffness at a state: the larger of the spectral radius of the Jacobian of the regularized
+/// equations and its largest diagonal entry in magnitude.
+fn stiffness_at<M: Model>(ws: &mut Workspace<M>, x: &[f64]) -> Result<f64> {
+    let n = M::N_STATE;
+    let mut a = vec![0.0; n * n];
+    ws.jacobian(Regime::Nonlinear, x, &mut a)
+        .map_err(|e| Error::analysis(e.to_string()))?;
+    let diag = (0..n).map(|i| a[i * n + i].abs()).fold(0.0f64, f64::max);
+    let rho = EigenWorkspace::new(n)
+        .eigenvalues(&a, n)
+        .map(|v| v.iter().map(|z| z.norm()).fold(0.0f64, f64::max))
+        .unwrap_or(0.0);
+    Ok(diag.max(rho))
+}
+
+/// The state scales of a measured orbit.
+fn scales_of<M: Model>(o: &OrbitMeasure, period: f64, width: f64) -> Scales {
+    let ranges: Vec<f64> = o.max.iter().zip(&o.min).map(|(a, b)| a - b).collect();
+    Scales::from_ranges(&ranges, &o.mean, &state_units::<M>(), period, width)
+}
+
+/// The largest displacement half range of an orbit (second-order DOFs; every state of a model
+/// without them), in or rad: the measure of [`CycleStart::Hopf`]'s amplitude.
+fn orbit_size<M: Model>(o: &OrbitMeasure) -> f64 {
+    let k = if M::N2 > 0 { M::N2 } else { M::N_STATE };
+    (0..k).map(|i| o.half_range(i)).fold(0.0, f64::max)
+}
+
+/// The limit-cycle branch of model `M` with parameters `base` from `start` over `req`'s range
+/// (module docs of [`crate::cycles`]).
+pub fn branch<M: Model>(
+    base: &M::Params,
+    start: &CycleStart,
+    req: &CycleRequest,
+    progress: &dyn Progress,
+) -> Result<CycleBranch> {
+    req.check()?;
+    check_name::<M::Params>(&req.param, Ref::Param)?;
+    let named = M::Params::named_values(&req.param);
+    if !named.is_empty() {
+        let names: Vec<&str> = named.iter().map(|(n, _)| *n).collect();
+        return Err(Error::request(msg![
+            Ref::Param,
+            format!(
+                " `{}`: a parameter with named values ({}) selects a law and cannot be \
+                 continued",
+                req.param,
+                names.join(", ")
+            )
+        ]));
+    }
+    if M::N_STATE < 2 {
+        return Err(Error::request(format!(
+            "{}: a periodic orbit needs at least two state components",
+            M::NAME
+        )));
+    }
+    let (lo, hi) = req.range();
+    let width = hi - lo;
+    let v0 = start.value();
+    if !(v0 >= lo - 1e-12 * width && v0 <= hi + 1e-12 * width) {
+        return Err(Error::request(msg![
+            Ref::Param,
+            format!(
+                " `{}={}:{}`: the start at {} = {} lies outside the range",
+                req.param,
+                number_text(req.start),
+                number_text(req.stop),
+                req.param,
+                number_text(v0)
+            )
+        ]));
+    }
+    let (sig, sig_name, sig_unit) = signal::<M>()?;
+    let mut p0 = base.clone();
+    set_param(&mut p0, &req.param, v0, msg![Ref::Param])?;
+    validate(&p0)?;
+    let m = req.segments;
+    let n = M::N_STATE;
+    let layout = Layout { n, m };
+    let at = |v: f64| format!("{}: {} = {}", M::NAME, req.param, number_text(v));
+    progress.begin("cycles", req.max_points as u64);
+
+    let mut sh = Shooting::<M>::new(&p0, &req.param, v0, m, 1, width)?;
+    let newton = NewtonSettings::default();
+    let mut notes = Vec::new();
+    let mut special = Vec::new();
+
+    // the first point's guess, phase reference, closing equation and prior tangent
+    let (z0, phase, predicted, prior, hopf_size, hopf_point) = match start {
+        CycleStart::Hopf { point, amplitude } => {
+            let (vr, vi) = hopf_orbit_shape::<M>(&p0, point, &req.param, *amplitude)?;
+            let period = 2.0 * std::f64::consts::PI / point.omega;
+            let ranges: Vec<f64> = vr.iter().zip(&vi).map(|(a, b)| 2.0 * a.hypot(*b)).collect();
+            let sc = Scales::from_ranges(&ranges, &point.state, &state_units::<M>(), period, width);
+            let rho = stiffness_at(&mut sh.ws, &point.state)?;
+            sh.steps = steps_per_segment(period, rho, req, m, &at(v0))?;
+            let mut z = Vec::with_capacity(layout.len());
+            let mut base_z = Vec::with_capacity(layout.len());
+            for i in 0..m {
+                let th = 2.0 * std::f64::consts::PI * i as f64 / m as f64;
+                z.extend((0..n).map(|k| point.state[k] + vr[k] * th.cos() - vi[k] * th.sin()));
+                base_z.extend_from_slice(&point.state);
+            }
+            z.extend([period, v0]);
+            base_z.extend([period, v0]);
+            let mut t: Vec<f64> = z.iter().zip(&base_z).map(|(a, b)| a - b).collect();
+            let norm = sc.norm(&layout, &t);
+            for x in &mut t {
+                *x /= norm;
+            }
+            let x0 = layout.segment(&z, 0).to_vec();
+            let g = sh.rhs(&x0);
+            let hopf = CyclePoint::at_hopf::<M>(v0, period, point, &sh.ws, sig);
+            (
+                z.clone(),
+                (Phase { x: x0, g }, sc),
+                Some(z),
+                t,
+                Some(*amplitude),
+                Some(hopf),
+            )
+        }
+        CycleStart::Orbit(o) => {
+            if o.state.len() != n || !(o.period.is_finite() && o.period > 0.0) {
+                return Err(Error::request(format!(
+                    "{}: the orbit start needs a state of {n} components and a period > 0",
+                    M::NAME
+                )));
+            }
+            // steps from the stiffness along the start orbit, measured at the fewest steps
+            let trial = req.min_steps_per_period.div_ceil(m as u64) * m as u64;
+            let o1 = measure(&mut sh.ws, &o.state, o.period / trial as f64, trial, sig)?;
+            sh.steps = steps_per_segment(o.period, o1.stiffness, req, m, &at(v0))?;
+            let h = sh.step(o.period);
+            let mut z = segment_starts(&mut sh.ws, &o.state, h, m, sh.steps)?;
+            z.extend([o.period, v0]);
+            let sc = scales_of::<M>(&o1, o.period, width);
+            let g = sh.rhs(&o.state);
+            let mut t = vec![0.0; layout.len()];
+            t[layout.param()] = (req.stop - req.start).signum() * sc.param;
+            (
+                z,
+                (
+                    Phase {
+                        x: o.state.clone(),
+                        g,
+                    },
+                    sc,
+                ),
+                None,
+                t,
+                None,
+                None,
+            )
+        }
+    };
+    let (phase, sc0) = phase;
+    let closing = match &predicted {
+        Some(zp) => Closing::Arclength {
+            tangent: &prior,
+            predicted: zp,
+        },
+        None => Closing::Parameter(v0),
+    };
+    let sol = sh
+        .correct(z0, &phase, closing, &sc0, &newton)
+        .map_err(|why| {
+            Error::analysis(format!(
+                "{}: no periodic orbit at the {} start: {why}",
+                at(v0),
+                start.kind()
+            ))
+        })?;
+    if let Some(h) = hopf_point {
+        special.push(SpecialPoint {
+            kind: SpecialKind::Hopf,
+            point: h,
+            after: 0,
+            located: "the start".into(),
+        });
+    }
+    let rec = Recorder {
+        sig,
+        width,
+        layout,
+        newton,
+        req: req.clone(),
+    };
+    let (mut node, first) = rec.accept(&mut sh, sol, &prior, &sc0)?;
+    let first_period = node.z[layout.period()];
+    let mut largest = orbit_size::<M>(&first.1);
+    let mut points = vec![first.0];
+    advance(progress, 1)?;
+    let mut ds = DS_START;
+    let stop;
+    loop {
+        if points.len() >= req.max_points {
+            stop = format!("reached the most points ({})", req.max_points);
+            break;
+        }
+        // bounded step: at most width / MIN_STEPS_PER_RANGE in the parameter
+        let tp = node.tangent[layout.param()].abs();
+        let cap = if tp > 0.0 {
+            width / MIN_STEPS_PER_RANGE / tp
+        } else {
+            DS_MAX
+        };
+        ds = ds.min(DS_MAX).min(cap);
+        let (sol, used) = match rec.step(&mut sh, &node, ds) {
+            Ok(s) => (s, ds),
+            Err(why) => {
+                ds *= 0.5;
+                if ds < DS_MIN {
+                    stop = format!(
+                        "the corrector failed down to the smallest step {DS_MIN:e} at {} = {}: \
+                         {why}",
+                        req.param,
+                        number_text(node.z[layout.param()])
+                    );
+                    break;
+                }
+                continue;
+            }
+        };
+        let value = sol.z[layout.param()];
+        let leaving = value < lo || value > hi;
+        let (sol, used) = if leaving {
+            // put the last point on the bound it leaves by
+            let bound = if value > hi { hi } else { lo };
+            let pa = node.z[layout.param()];
+            let th = ((bound - pa) / (value - pa)).clamp(0.0, 1.0);
+            let guess: Vec<f64> = node
+                .z
+                .iter()
+                .zip(&sol.z)
+                .map(|(a, b)| a + th * (b - a))
+                .collect();
+            sh.steps = node.next_steps.clone().map_err(Error::analysis)?;
+            let phase = rec.phase(&mut sh, &node)?;
+            match sh.correct(
+                guess,
+                &phase,
+                Closing::Parameter(bound),
+                &node.scales,
+                &newton,
+            ) {
+                Ok(s) => (s, th * used),
+                Err(why) => {
+                    stop = format!(
+                        "left the range at {} = {}, and the cycle on the bound was not found: \
+                         {why}",
+                        req.param,
+                        number_text(value)
+                    );
+                    break;
+                }
+            }
+        } else {
+            (sol, used)
+        };
+        let iterations = sol.iterations;
+        let (next, (point, orbit)) = rec.accept(&mut sh, sol, &node.tangent, &node.scales)?;
+        // bifurcations between node and next
+        for (kind, at, located) in rec.bifurcations(&mut sh, &node, (&next, &point), used) {
+            special.push(SpecialPoint {
+                kind,
+                point: at,
+                after: points.len() - 1,
+                located,
+            });
+        }
+        let size = orbit_size::<M>(&orbit);
+        largest = largest.max(size);
+        let period = next.z[layout.period()];
+        points.push(point);
+        advance(progress, 1)?;
+        if leaving {
+            stop = format!(
+                "reached the end of the range at {} = {}",
+                req.param,
+                number_text(next.z[layout.param()])
+            );
+            break;
+        }
+        let collapsed = match hopf_size {
+            Some(a) => points.len() > 2 && size < 0.5 * a,
+            None => size < 1e-3 * largest,
+        };
+        if collapsed {
+            let last = points.last().expect("a point").clone();
+            stop = format!(
+                "the cycle shrinks onto an operating point (a Hopf point) near {} = {}",
+                req.param,
+                number_text(last.value)
+            );
+            special.push(SpecialPoint {
+                kind: SpecialKind::Hopf,
+                point: last,
+                after: points.len() - 1,
+                located: "the amplitude fell below half the start's: the last point".into(),
+            });
+            break;
+        }
+        if period > MAX_PERIOD_GROWTH * first_period {
+            stop = format!(
+                "the period grew to {} s, {MAX_PERIOD_GROWTH} times the first point's (an orbit \
+                 approaching a homoclinic connection?)",
+                number_text(period)
+            );
+            break;
+        }
+        node = next;
+        ds = if iterations <= 3 {
+            ds * 1.5
+        } else if iterations >= 7 {
+            ds * 0.6
+        } else {
+            ds
+        };
+    }
+    if points
+        .iter()
+        .any(|p| p.steps_per_period > req.min_steps_per_period)
+    {
+        let most = points.iter().map(|p| p.steps_per_period).max().unwrap_or(0);
+        let rho = points.iter().map(|p| p.stiffness).fold(0.0f64, f64::max);
+        notes.push(format!(
+            "stiff orbits: up to {most} RK4 steps per period (stiffness up to {rho:.3e} 1/s) \
+             where {} suffice for accuracy",
+            req.min_steps_per_period
+        ));
+    }
+    let operating_points = operating_branch::<M>(base, &req.param, lo, hi, sig, &mut notes)?;
+    Ok(CycleBranch {
+        param: req.param.clone(),
+        range: (lo, hi),
+        signal: sig_name,
+        signal_unit: sig_unit,
+        start: start.kind().to_string(),
+        start_value: v0,
+        segments: m,
+        points,
+        special_points: special,
+        operating_points,
+        stop,
+        notes,
+    })
+}
+
+/// What every branch point needs besides the shooting: the signal, the range, the layout.
+struct Recorder {
+    sig: Col,
+    width: f64,
+    layout: Layout,
+    newton: NewtonSettings,
+    req: CycleRequest,
+}
+
+impl Recorder {
+    /// The phase reference of a step from `node`: its first segment start and the flow there.
+    fn phase<M: Model>(&self, sh: &mut Shooting<M>, node: &Node) -> Result<Phase> {
+        sh.set_value(node.z[self.layout.param()])?;
+        let x = self.layout.segment(&node.z, 0).to_vec();
+        let g = sh.rhs(&x);
+        Ok(Phase { x, g })
+    }
+
+    /// The corrector at arclength `ds` from `node` along its tangent, with the steps its
+    /// stiffness asks for. `Err` says why it failed.
+    fn step<M: Model>(
+        &self,
+        sh: &mut Shooting<M>,
+        node: &Node,
+        ds: f64,
+    ) -> std::result::Result<Solution, String> {
+        let predicted: Vec<f64> = node
+            .z
+            .iter()
+            .zip(&node.tangent)
+            .map(|(z, t)| z + ds * t)
+            .collect();
+        let phase = self.phase(sh, node).map_err(|e| e.to_string())?;
+        sh.steps = node.next_steps.clone()?;
+        sh.correct(
+            predicted.clone(),
+            &phase,
+            Closing::Arclength {
+                tangent: &node.tangent,
+                predicted: &predicted,
+            },
+            &node.scales,
+            &self.newton,
+        )
+    }
+
+    /// A converged solution as a branch node and a reported point: its orbit measured, its
+    /// Floquet multipliers, its tangent (oriented along `prior`), the steps for the next one.
+    fn accept<M: Model>(
+        &self,
+        sh: &mut Shooting<M>,
+        sol: Solution,
+        prior: &[f64],
+        sc: &Scales,
+    ) -> Result<(Node, (CyclePoint, OrbitMeasure))> {
+        let l = self.layout;
+        let value = sol.z[l.param()];
+        let period = sol.z[l.period()];
+        sh.set_value(value)?;
+        let x0 = l.segment(&sol.z, 0).to_vec();
+        let total = sh.steps * l.m as u64;
+        let h = sh.step(period);
+        let orbit = measure(&mut sh.ws, &x0, h, total, self.sig)?;
+        let scales = scales_of::<M>(&orbit, period, self.width);
+        let g = sh.rhs(&x0);
+        let blocks: Vec<&[f64]> = sol.blocks.iter().map(Vec::as_slice).collect();
+        let floquet = multipliers(&blocks, &g, &scales.state, l.n)?;
+        let mut t = tangent(&l, &sol, prior, sc)?;
+        let norm = scales.norm(&l, &t);
+        for x in &mut t {
+            *x /= norm;
+        }
+        let defect = (0..l.n)
+            .map(|i| (orbit.end[i] - x0[i]).abs() / scales.state[i])
+            .fold(0.0f64, f64::max);
+        let point = CyclePoint {
+            value,
+            period,
+            freq_hz: 1.0 / period,
+            amplitude: orbit.amplitude(),
+            signal_max: orbit.signal_max,
+            signal_min: orbit.signal_min,
+            signal_mean: orbit.signal_mean,
+            max_multiplier: floquet.max_abs(),
+            stable: floquet.stable(),
+            trivial_multiplier: floquet.trivial,
+            multipliers: floquet.multipliers.clone(),
+            steps_per_period: total,
+            stiffness: orbit.stiffness,
+            newton_iterations: sol.iterations,
+            condition: condition(&sol.jac, l.len()),
+            defect,
+            rim_separation: orbit.rim_separation,
+            full_separation: orbit.full_separation,
+            state: named_state::<M>(&x0),
+        };
+        let at = format!("{}: {} = {}", M::NAME, self.req.param, number_text(value));
+        let next_steps = steps_per_segment(period, orbit.stiffness, &self.req, l.m, &at)
+            .map_err(|e| e.to_string());
+        let node = Node {
+            z: sol.z,
+            tangent: t,
+            signature: floquet.signature(),
+            scales,
+            next_steps,
+        };
+        Ok((node, (point, orbit)))
+    }
+
+    /// The bifurcations between neighbouring nodes `a` and `b` (`b` at arclength `ds` from
+    /// `a`, reported as `b_point`), each located by bisection in arclength on the test that
+    /// detected it: the sign of the tangent's parameter component (fold) or the parity of a
+    /// multiplier count ([`Signature`]).
+    fn bifurcations<M: Model>(
+        &self,
+        sh: &mut Shooting<M>,
+        a: &Node,
+        b: (&Node, &CyclePoint),
+        ds: f64,
+    ) -> Vec<(SpecialKind, CyclePoint, String)> {
+        let pc = self.layout.param();
+        let (b, b_point) = b;
+        let fold = (a.tangent[pc] > 0.0) != (b.tangent[pc] > 0.0);
+        let (sa, sb) = (a.signature, b.signature);
+        let mut kinds = Vec::new();
+        if fold {
+            kinds.push(SpecialKind::Fold);
+        }
+        if sa.real_below_minus_one % 2 != sb.real_below_minus_one % 2 {
+            kinds.push(SpecialKind::PeriodDoubling);
+        }
+        if !fold && sa.real_above_one % 2 != sb.real_above_one % 2 {
+            kinds.push(SpecialKind::BranchPoint);
+        }
+        if sa.complex_outside != sb.complex_outside {
+            kinds.push(SpecialKind::NeimarkSacker);
+        }
+        let side = |kind: SpecialKind, n: &Node| -> bool {
+            match kind {
+                SpecialKind::Fold => (n.tangent[pc] > 0.0) != (a.tangent[pc] > 0.0),
+                SpecialKind::PeriodDoubling => {
+                    n.signature.real_below_minus_one % 2 != sa.real_below_minus_one % 2
+                }
+                SpecialKind::BranchPoint => n.signature.real_above_one % 2 != sa.real_above_one % 2,
+                SpecialKind::NeimarkSacker | SpecialKind::Hopf => {
+                    n.signature.complex_outside != sa.complex_outside
+                }
+            }
+        };
+        let mut out = Vec::new();
+        for kind in kinds {
+            let (mut s0, mut s1) = (0.0, ds);
+            let mut best: Option<CyclePoint> = None;
+            let mut steps = 0;
+            while steps < MAX_BISECTIONS && s1 - s0 > BISECTION_TOL * ds {
+                let s = 0.5 * (s0 + s1);
+                steps += 1;
+                let Ok(sol) = self.step(sh, a, s) else {
+                    break;
+                };
+                let Ok((node, (point, _))) = self.accept(sh, sol, &a.tangent, &a.scales) else {
+                    break;
+                };
+                if side(kind, &node) {
+                    s1 = s;
+                    best = Some(point);
+                } else {
+                    s0 = s;
+                }
+            }
+            let located = format!(
+                "{steps} bisection steps in arclength, to an interval of {:.2e} of the step \
+                 (the parameter within {:.2e})",
+                (s1 - s0) / ds,
+                (s1 - s0) * a.tangent[pc].abs()
+            );
+            out.push((kind, best.unwrap_or_else(|| b_point.clone()), located));
+        }
+        out
+    }
+}
+
+impl CyclePoint {
+    /// The zero-amplitude cycle at a Hopf point: the operating point, period 2π/ω, the
+    /// multipliers on the unit circle.
+    fn at_hopf<M: Model>(
+        value: f64,
+        period: f64,
+        h: &crate::cycles::start::HopfStart,
+        ws: &Workspace<M>,
+        sig: Col,
+    ) -> CyclePoint {
+        let mut ws = ws.clone();
+        let mut out = vec![0.0; M::output_info().len()];
+        let mut ds = vec![0.0; M::N_STATE];
+        let s = signal_value(&mut ws, sig, &h.state, &mut out, &mut ds);
+        CyclePoint {
+            value,
+            period,
+            freq_hz: 1.0 / period,
+            amplitude: 0.0,
+            signal_max: s,
+            signal_min: s,
+            signal_mean: s,
+            max_multiplier: 1.0,
+            stable: None,
+            trivial_multiplier: crate::cycles::floquet::Multiplier::new(1.0, 0.0),
+            multipliers: Vec::new(),
+            steps_per_period: 0,
+            stiffness: f64::NAN,
+            newton_iterations: 0,
+            condition: f64::NAN,
+            defect: 0.0,
+            rim_separation: false,
+            full_separation: false,
+            state: named_state::<M>(&h.state),
+        }
+    }
+}
+
+/// The primary operating point at [`OPERATING_POINTS`] values over `[lo, hi]` (continuation
+/// from the neighbour), with its stability in the cycles' equations and in the linearization.
+/// Values without an operating point are left out (and noted).
+fn operating_branch<M: Model>(
+    base: &M::Params,
+    name: &str,
+    lo: f64,
+    hi: f64,
+    sig: Col,
+    notes: &mut Vec<String>,
+) -> Result<Vec<EquilibriumPoint>> {
+    let axis = Axis::linspace(name, lo, hi, OPERATING_POINTS);
+    let mut engine: Option<Engine<M>> = None;
+    let mut prev: Option<Vec<f64>> = None;
+    let mut out = Vec::new();
+    let mut missing = 0;
+    let n = M::N_STATE;
+    for &v in &axis.values {
+        let mut p = base.clone();
+        set_param(&mut p, name, v, msg![Ref::Param])?;
+        if validate(&p).is_err() {
+            missing += 1;
+            continue;
+        }
+        let e = match engine.as_mut() {
+            Some(e) => {
+                e.set_params(p.clone())?;
+                e
+            }
+            None => engine.insert(Engine::<M>::new(p.clone())?),
+        };
+        let guesses: Vec<&[f64]> = prev.iter().map(Vec::as_slice).collect();
+        let Ok((root, _)) = e.primary_from(&guesses) else {
+            missing += 1;
+            prev = None;
+            continue;
+        };
+        let linearized = e.eigenvalues(&root.state).ok();
+        let mut ws = Workspace::<M>::new(p).map_err(|e| Error::analysis(e.to_string()))?;
+        let mut a = vec![0.0; n * n];
+        let nonlinear = ws
+            .jacobian(Regime::Nonlinear, &root.state, &mut a)
+            .ok()
+            .and_then(|_| {
+                EigenWorkspace::new(n)
+                    .eigenvalues(&a, n)
+                    .ok()
+                    .map(pairs_once)
+            });
+        let mut outs = vec![0.0; M::output_info().len()];
+        let mut ds = vec![0.0; n];
+        out.push(EquilibriumPoint {
+            value: v,
+            signal: signal_value(&mut ws, sig, &root.state, &mut outs, &mut ds),
+            stable: nonlinear.and_then(|e| verdict(&e).stable()),
+            linearized_stable: linearized.and_then(|e| verdict(&e).stable()),
+        });
+        prev = Some(root.state);
+    }
+    if missing > 0 {
+        notes.push(format!(
+            "no operating point at {missing} of the {OPERATING_POINTS} values over the range"
+        ));
+    }
+    Ok(out)
+}
