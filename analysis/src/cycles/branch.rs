@@ -7,7 +7,7 @@ use squeal_runtime::jacobian::Workspace;
 use squeal_runtime::{Model, ParamSet, Regime};
 
 use crate::axis::Axis;
-use crate::cycles::floquet::{multipliers, Signature};
+use crate::cycles::floquet::{multipliers, Floquet, Signature};
 use crate::cycles::orbit::{measure, segment_starts, signal_value, OrbitMeasure};
 use crate::cycles::request::CycleRequest;
 use crate::cycles::result::{CycleBranch, CyclePoint, EquilibriumPoint, SpecialKind, SpecialPoint};
@@ -22,7 +22,7 @@ use crate::params::{check_name, set_param, validate};
 use crate::progress::{advance, Progress};
 use crate::ser::number_text;
 use crate::simulate::columns::{signal, Col};
-use crate::simulate::{RK4_STIFF_LIMIT, STABLE_STEP_SAFETY};
+use crate::simulate::RK4_STIFF_LIMIT;
 use crate::stability::{pairs_once, verdict};
 use crate::state_names::{named_state, state_units};
 
@@ -38,9 +38,16 @@ pub const MIN_STEPS_PER_RANGE: f64 = 20.0;
 /// approaching a homoclinic connection slows down without bound).
 pub const MAX_PERIOD_GROWTH: f64 = 50.0;
 /// Bisection steps to locate a bifurcation between two branch points.
-pub const MAX_BISECTIONS: usize = 30;
+pub const MAX_BISECTIONS: usize = 16;
 /// Bisection stops when the arclength interval is below this fraction of the step.
-pub const BISECTION_TOL: f64 = 1e-6;
+pub const BISECTION_TOL: f64 = 1e-4;
+/// Largest `h ρ` of the shooting's RK4 steps, ρ the stiffness along the orbit
+/// ([`OrbitMeasure::stiffness`]). RK4 is stable up to 2.785 and `simulate` takes
+/// `STABLE_STEP_SAFETY · RK4_STIFF_LIMIT` = 2; the multipliers of a stick–slip cycle need the
+/// transitions of the regularized terms resolved as well: on single_wheel with its default
+/// Coulomb friction the branch shows spurious folds and stability changes at `h ρ` ≈ 2 and the
+/// same single fold at `h ρ` ≤ 1.1 as at 0.3 (docs/analyses-cycles.md, "Stiffness").
+pub const CYCLE_STEP_STIFFNESS: f64 = 1.0;
 /// Operating points computed beside the branch (evenly over the range).
 pub const OPERATING_POINTS: usize = 41;
 
@@ -50,22 +57,26 @@ struct Node {
     z: Vec<f64>,
     tangent: Vec<f64>,
     scales: Scales,
+    floquet: Floquet,
     signature: Signature,
     /// RK4 steps per segment for a step from it (its stiffness's), or why there are none.
     next_steps: std::result::Result<u64, String>,
 }
 
-/// RK4 steps per period: the request's fewest, or more where the stiffness asks for them
-/// (`h ρ ≤ STABLE_STEP_SAFETY · RK4_STIFF_LIMIT`), a multiple of `m`; refused above the
-/// request's most.
+/// RK4 steps per segment: the request's fewest per period, or more where the stiffness asks
+/// for them (`h ρ ≤ CYCLE_STEP_STIFFNESS`), a multiple of `m`; refused above
+/// the request's most. `current` (the steps of the point stepped from) is kept while the need
+/// lies between half of it and it: the discrete map changes with the step, and a branch of one
+/// map is smoother than a branch whose map changes at every point.
 fn steps_per_segment(
     period: f64,
     stiffness: f64,
     req: &CycleRequest,
     m: usize,
+    current: Option<u64>,
     at: &str,
 ) -> Result<u64> {
-    let stable = (period * stiffness / (STABLE_STEP_SAFETY * RK4_STIFF_LIMIT)).ceil();
+    let stable = (period * stiffness / CYCLE_STEP_STIFFNESS).ceil();
     let want = if stable.is_finite() {
         stable.max(req.min_steps_per_period as f64)
     } else {
@@ -75,8 +86,8 @@ fn steps_per_segment(
         return Err(Error::analysis(msg![
             format!(
                 "{at}: the cycle needs {want:.3e} RK4 steps per period (stiffness {stiffness:.4e} \
-                 1/s along the orbit, period {period:.4e} s; RK4 is stable for h·ρ up to \
-                 {RK4_STIFF_LIMIT}, taken at {STABLE_STEP_SAFETY} of that), more than "
+                 1/s along the orbit, period {period:.4e} s, h·ρ at most \
+                 {CYCLE_STEP_STIFFNESS}; RK4 is stable up to {RK4_STIFF_LIMIT}), more than "
             ),
             Ref::MaxStepsPerPeriod,
             format!(
@@ -86,7 +97,11 @@ fn steps_per_segment(
         ]));
     }
     let m = m as u64;
-    Ok((want as u64).div_ceil(m).max(1))
+    let need = (want as u64).div_ceil(m).max(1);
+    Ok(match current {
+        Some(c) if need <= c && 2 * need >= c => c,
+        _ => need,
+    })
 }
 
 /// Stiffness at a state: the larger of the spectral radius of the Jacobian of the regularized
@@ -185,7 +200,7 @@ pub fn branch<M: Model>(
             let ranges: Vec<f64> = vr.iter().zip(&vi).map(|(a, b)| 2.0 * a.hypot(*b)).collect();
             let sc = Scales::from_ranges(&ranges, &point.state, &state_units::<M>(), period, width);
             let rho = stiffness_at(&mut sh.ws, &point.state)?;
-            sh.steps = steps_per_segment(period, rho, req, m, &at(v0))?;
+            sh.steps = steps_per_segment(period, rho, req, m, None, &at(v0))?;
             let mut z = Vec::with_capacity(layout.len());
             let mut base_z = Vec::with_capacity(layout.len());
             for i in 0..m {
@@ -222,7 +237,7 @@ pub fn branch<M: Model>(
             // steps from the stiffness along the start orbit, measured at the fewest steps
             let trial = req.min_steps_per_period.div_ceil(m as u64) * m as u64;
             let o1 = measure(&mut sh.ws, &o.state, o.period / trial as f64, trial, sig)?;
-            sh.steps = steps_per_segment(o.period, o1.stiffness, req, m, &at(v0))?;
+            sh.steps = steps_per_segment(o.period, o1.stiffness, req, m, None, &at(v0))?;
             let h = sh.step(o.period);
             let mut z = segment_starts(&mut sh.ws, &o.state, h, m, sh.steps)?;
             z.extend([o.period, v0]);
@@ -278,138 +293,65 @@ pub fn branch<M: Model>(
         newton,
         req: req.clone(),
     };
-    let (mut node, first) = rec.accept(&mut sh, sol, &prior, &sc0)?;
-    let first_period = node.z[layout.period()];
-    let mut largest = orbit_size::<M>(&first.1);
-    let mut points = vec![first.0];
+    let (node, (first, orbit)) = rec.accept(&mut sh, sol, &prior, &sc0)?;
     advance(progress, 1)?;
-    let mut ds = DS_START;
-    let stop;
-    loop {
-        if points.len() >= req.max_points {
-            stop = format!("reached the most points ({})", req.max_points);
-            break;
+    let size = orbit_size::<M>(&orbit);
+    let end = Ending {
+        hopf_size,
+        first_size: size,
+        first_period: node.z[layout.period()],
+    };
+    let budget = req.max_points - 1;
+    let (points, special, stop) = if hopf_size.is_some() {
+        // away from the operating point only
+        let leg = rec.follow(&mut sh, node, &end, budget, progress)?;
+        let mut points = vec![first];
+        points.extend(leg.points);
+        special.extend(
+            leg.special
+                .into_iter()
+                .map(|(j, s)| SpecialPoint { after: j, ..s }),
+        );
+        (points, special, leg.stop)
+    } else {
+        // from the orbit both ways: toward `stop` (the prior tangent's way), then back
+        let mut back = node.clone();
+        for t in &mut back.tangent {
+            *t = -*t;
         }
-        // bounded step: at most width / MIN_STEPS_PER_RANGE in the parameter
-        let tp = node.tangent[layout.param()].abs();
-        let cap = if tp > 0.0 {
-            width / MIN_STEPS_PER_RANGE / tp
-        } else {
-            DS_MAX
-        };
-        ds = ds.min(DS_MAX).min(cap);
-        let (sol, used) = match rec.step(&mut sh, &node, ds) {
-            Ok(s) => (s, ds),
-            Err(why) => {
-                ds *= 0.5;
-                if ds < DS_MIN {
-                    stop = format!(
-                        "the corrector failed down to the smallest step {DS_MIN:e} at {} = {}: \
-                         {why}",
-                        req.param,
-                        number_text(node.z[layout.param()])
-                    );
-                    break;
-                }
-                continue;
-            }
-        };
-        let value = sol.z[layout.param()];
-        let leaving = value < lo || value > hi;
-        let (sol, used) = if leaving {
-            // put the last point on the bound it leaves by
-            let bound = if value > hi { hi } else { lo };
-            let pa = node.z[layout.param()];
-            let th = ((bound - pa) / (value - pa)).clamp(0.0, 1.0);
-            let guess: Vec<f64> = node
-                .z
-                .iter()
-                .zip(&sol.z)
-                .map(|(a, b)| a + th * (b - a))
-                .collect();
-            sh.steps = node.next_steps.clone().map_err(Error::analysis)?;
-            let phase = rec.phase(&mut sh, &node)?;
-            match sh.correct(
-                guess,
-                &phase,
-                Closing::Parameter(bound),
-                &node.scales,
-                &newton,
-            ) {
-                Ok(s) => (s, th * used),
-                Err(why) => {
-                    stop = format!(
-                        "left the range at {} = {}, and the cycle on the bound was not found: \
-                         {why}",
-                        req.param,
-                        number_text(value)
-                    );
-                    break;
-                }
-            }
-        } else {
-            (sol, used)
-        };
-        let iterations = sol.iterations;
-        let (next, (point, orbit)) = rec.accept(&mut sh, sol, &node.tangent, &node.scales)?;
-        // bifurcations between node and next
-        for (kind, at, located) in rec.bifurcations(&mut sh, &node, (&next, &point), used) {
-            special.push(SpecialPoint {
-                kind,
-                point: at,
-                after: points.len() - 1,
-                located,
-            });
-        }
-        let size = orbit_size::<M>(&orbit);
-        largest = largest.max(size);
-        let period = next.z[layout.period()];
-        points.push(point);
-        advance(progress, 1)?;
-        if leaving {
-            stop = format!(
-                "reached the end of the range at {} = {}",
-                req.param,
-                number_text(next.z[layout.param()])
-            );
-            break;
-        }
-        let collapsed = match hopf_size {
-            Some(a) => points.len() > 2 && size < 0.5 * a,
-            None => size < 1e-3 * largest,
-        };
-        if collapsed {
-            let last = points.last().expect("a point").clone();
-            stop = format!(
-                "the cycle shrinks onto an operating point (a Hopf point) near {} = {}",
-                req.param,
-                number_text(last.value)
-            );
-            special.push(SpecialPoint {
-                kind: SpecialKind::Hopf,
-                point: last,
-                after: points.len() - 1,
-                located: "the amplitude fell below half the start's: the last point".into(),
-            });
-            break;
-        }
-        if period > MAX_PERIOD_GROWTH * first_period {
-            stop = format!(
-                "the period grew to {} s, {MAX_PERIOD_GROWTH} times the first point's (an orbit \
-                 approaching a homoclinic connection?)",
-                number_text(period)
-            );
-            break;
-        }
-        node = next;
-        ds = if iterations <= 3 {
-            ds * 1.5
-        } else if iterations >= 7 {
-            ds * 0.6
-        } else {
-            ds
-        };
-    }
+        let ahead = rec.follow(&mut sh, node, &end, budget.div_ceil(2), progress)?;
+        let behind = rec.follow(&mut sh, back, &end, budget - ahead.points.len(), progress)?;
+        let nb = behind.points.len();
+        let mut points: Vec<CyclePoint> = behind.points.into_iter().rev().collect();
+        points.push(first);
+        points.extend(ahead.points);
+        special.extend(
+            behind
+                .special
+                .into_iter()
+                .map(|(j, s)| SpecialPoint {
+                    after: nb.saturating_sub(j + 1),
+                    ..s
+                })
+                .rev(),
+        );
+        special.extend(
+            ahead
+                .special
+                .into_iter()
+                .map(|(j, s)| SpecialPoint { after: nb + j, ..s }),
+        );
+        let stop = format!(
+            "toward {} = {}: {}; toward {} = {}: {}",
+            req.param,
+            number_text(req.stop),
+            ahead.stop,
+            req.param,
+            number_text(req.start),
+            behind.stop
+        );
+        (points, special, stop)
+    };
     if points
         .iter()
         .any(|p| p.steps_per_period > req.min_steps_per_period)
@@ -439,6 +381,25 @@ pub fn branch<M: Model>(
     })
 }
 
+/// When a leg of the branch ends besides the range and the point budget.
+struct Ending {
+    /// The Hopf start's amplitude: the branch ends on an operating point when its orbit shrinks
+    /// below half of it.
+    hopf_size: Option<f64>,
+    /// The first point's orbit size (an orbit start ends on an operating point below 1e-3 of
+    /// the largest size seen).
+    first_size: f64,
+    first_period: f64,
+}
+
+/// One direction of the continuation: its points (the start excluded), its special points
+/// (with the index `j` of the leg point they precede), why it ended.
+struct Leg {
+    points: Vec<CyclePoint>,
+    special: Vec<(usize, SpecialPoint)>,
+    stop: String,
+}
+
 /// What every branch point needs besides the shooting: the signal, the range, the layout.
 struct Recorder {
     sig: Col,
@@ -449,6 +410,171 @@ struct Recorder {
 }
 
 impl Recorder {
+    /// Continue from `node` along its tangent for at most `budget` points (module docs of
+    /// [`crate::cycles`]).
+    fn follow<M: Model>(
+        &self,
+        sh: &mut Shooting<M>,
+        mut node: Node,
+        end: &Ending,
+        budget: usize,
+        progress: &dyn Progress,
+    ) -> Result<Leg> {
+        let l = self.layout;
+        let req = &self.req;
+        let (lo, hi) = req.range();
+        let width = self.width;
+        let mut points: Vec<CyclePoint> = Vec::new();
+        let mut special = Vec::new();
+        let mut largest = end.first_size;
+        let mut ds = DS_START;
+        let stop;
+        loop {
+            if points.len() >= budget {
+                stop = format!("reached the most points ({})", req.max_points);
+                break;
+            }
+            // bounded step: at most width / MIN_STEPS_PER_RANGE in the parameter
+            let tp = node.tangent[l.param()].abs();
+            let cap = if tp > 0.0 {
+                width / MIN_STEPS_PER_RANGE / tp
+            } else {
+                DS_MAX
+            };
+            ds = ds.min(DS_MAX).min(cap);
+            let sol = match self.step(sh, &node, ds) {
+                Ok(s) => s,
+                Err(why) => {
+                    ds *= 0.5;
+                    if ds < DS_MIN {
+                        stop = format!(
+                            "the corrector failed down to the smallest step {DS_MIN:e} at {} = \
+                             {}: {why}",
+                            req.param,
+                            number_text(node.z[l.param()])
+                        );
+                        break;
+                    }
+                    continue;
+                }
+            };
+            let value = sol.z[l.param()];
+            let leaving = value < lo || value > hi;
+            let (sol, used) = if leaving {
+                // put the last point on the bound it leaves by
+                let bound = if value > hi { hi } else { lo };
+                let pa = node.z[l.param()];
+                let th = ((bound - pa) / (value - pa)).clamp(0.0, 1.0);
+                let guess: Vec<f64> = node
+                    .z
+                    .iter()
+                    .zip(&sol.z)
+                    .map(|(a, b)| a + th * (b - a))
+                    .collect();
+                sh.steps = node.next_steps.clone().map_err(Error::analysis)?;
+                let phase = self.phase(sh, &node)?;
+                if th * ds <= 1e-9 {
+                    stop = format!(
+                        "at the end of the range, {} = {}",
+                        req.param,
+                        number_text(bound)
+                    );
+                    break;
+                }
+                match sh.correct(
+                    guess,
+                    &phase,
+                    Closing::Parameter(bound),
+                    &node.scales,
+                    &self.newton,
+                ) {
+                    Ok(s) => (s, th * ds),
+                    Err(why) => {
+                        stop = format!(
+                            "left the range at {} = {}, and the cycle on the bound was not \
+                             found: {why}",
+                            req.param,
+                            number_text(value)
+                        );
+                        break;
+                    }
+                }
+            } else {
+                (sol, ds)
+            };
+            let iterations = sol.iterations;
+            let (next, (point, orbit)) = self.accept(sh, sol, &node.tangent, &node.scales)?;
+            for (kind, at, located) in self.bifurcations(sh, &node, (&next, &point), used) {
+                special.push((
+                    points.len(),
+                    SpecialPoint {
+                        kind,
+                        point: at,
+                        after: 0,
+                        located,
+                    },
+                ));
+            }
+            let size = orbit_size::<M>(&orbit);
+            largest = largest.max(size);
+            let period = next.z[l.period()];
+            points.push(point);
+            advance(progress, 1)?;
+            if leaving {
+                stop = format!(
+                    "reached the end of the range at {} = {}",
+                    req.param,
+                    number_text(next.z[l.param()])
+                );
+                break;
+            }
+            let collapsed = match end.hopf_size {
+                Some(a) => points.len() > 1 && size < 0.5 * a,
+                None => size < 1e-3 * largest,
+            };
+            if collapsed {
+                let last = points.last().expect("a point").clone();
+                stop = format!(
+                    "the cycle shrinks onto an operating point (a Hopf point) near {} = {}",
+                    req.param,
+                    number_text(last.value)
+                );
+                special.push((
+                    points.len(),
+                    SpecialPoint {
+                        kind: SpecialKind::Hopf,
+                        point: last,
+                        after: 0,
+                        located: "the orbit's size fell below the end criterion: the last point"
+                            .into(),
+                    },
+                ));
+                break;
+            }
+            if period > MAX_PERIOD_GROWTH * end.first_period {
+                stop = format!(
+                    "the period grew to {} s, {MAX_PERIOD_GROWTH} times the first point's (an \
+                     orbit approaching a homoclinic connection?)",
+                    number_text(period)
+                );
+                break;
+            }
+            node = next;
+            ds = if iterations <= 3 {
+                ds * 1.5
+            } else if iterations >= 7 {
+                ds * 0.6
+            } else {
+                ds
+            };
+        }
+        Ok(Leg {
+            points,
+            special,
+            stop,
+        })
+    }
+
     /// The phase reference of a step from `node`: its first segment start and the flow there.
     fn phase<M: Model>(&self, sh: &mut Shooting<M>, node: &Node) -> Result<Phase> {
         sh.set_value(node.z[self.layout.param()])?;
@@ -536,16 +662,37 @@ impl Recorder {
             state: named_state::<M>(&x0),
         };
         let at = format!("{}: {} = {}", M::NAME, self.req.param, number_text(value));
-        let next_steps = steps_per_segment(period, orbit.stiffness, &self.req, l.m, &at)
-            .map_err(|e| e.to_string());
+        let next_steps =
+            steps_per_segment(period, orbit.stiffness, &self.req, l.m, Some(sh.steps), &at)
+                .map_err(|e| e.to_string());
         let node = Node {
             z: sol.z,
             tangent: t,
             signature: floquet.signature(),
+            floquet: floquet.clone(),
             scales,
             next_steps,
         };
         Ok((node, (point, orbit)))
+    }
+
+    /// The tangent and the multiplier counts of a solution near `a` (in `a`'s scales): what
+    /// the bisection of [`Self::bifurcations`] needs, without measuring the orbit.
+    fn probe<M: Model>(&self, sh: &mut Shooting<M>, sol: &Solution, a: &Node) -> Result<Node> {
+        let l = self.layout;
+        sh.set_value(sol.z[l.param()])?;
+        let x0 = l.segment(&sol.z, 0).to_vec();
+        let g = sh.rhs(&x0);
+        let blocks: Vec<&[f64]> = sol.blocks.iter().map(Vec::as_slice).collect();
+        let floquet = multipliers(&blocks, &g, &a.scales.state, l.n)?;
+        Ok(Node {
+            z: sol.z.clone(),
+            tangent: tangent(&l, sol, &a.tangent, &a.scales)?,
+            scales: a.scales.clone(),
+            signature: floquet.signature(),
+            floquet,
+            next_steps: a.next_steps.clone(),
+        })
     }
 
     /// The bifurcations between neighbouring nodes `a` and `b` (`b` at arclength `ds` from
@@ -576,22 +723,13 @@ impl Recorder {
         if sa.complex_outside != sb.complex_outside {
             kinds.push(SpecialKind::NeimarkSacker);
         }
-        let side = |kind: SpecialKind, n: &Node| -> bool {
-            match kind {
-                SpecialKind::Fold => (n.tangent[pc] > 0.0) != (a.tangent[pc] > 0.0),
-                SpecialKind::PeriodDoubling => {
-                    n.signature.real_below_minus_one % 2 != sa.real_below_minus_one % 2
-                }
-                SpecialKind::BranchPoint => n.signature.real_above_one % 2 != sa.real_above_one % 2,
-                SpecialKind::NeimarkSacker | SpecialKind::Hopf => {
-                    n.signature.complex_outside != sa.complex_outside
-                }
-            }
-        };
         let mut out = Vec::new();
         for kind in kinds {
+            let v0 = test_value(kind, a, pc);
+            let side = |n: &Node| (test_value(kind, n, pc) > 0.0) != (v0 > 0.0);
             let (mut s0, mut s1) = (0.0, ds);
-            let mut best: Option<CyclePoint> = None;
+            let (mut f0, mut f1) = (v0, test_value(kind, b, pc));
+            let mut best: Option<Solution> = None;
             let mut steps = 0;
             while steps < MAX_BISECTIONS && s1 - s0 > BISECTION_TOL * ds {
                 let s = 0.5 * (s0 + s1);
@@ -599,25 +737,61 @@ impl Recorder {
                 let Ok(sol) = self.step(sh, a, s) else {
                     break;
                 };
-                let Ok((node, (point, _))) = self.accept(sh, sol, &a.tangent, &a.scales) else {
+                let Ok(node) = self.probe(sh, &sol, a) else {
                     break;
                 };
-                if side(kind, &node) {
-                    s1 = s;
-                    best = Some(point);
+                if side(&node) {
+                    (s1, f1) = (s, test_value(kind, &node, pc));
+                    best = Some(sol);
                 } else {
-                    s0 = s;
+                    (s0, f0) = (s, test_value(kind, &node, pc));
+                }
+            }
+            // one regula falsi step on the bracket: the test functions are smooth through
+            // their zero (module docs), so it takes the location from the bracket's width to
+            // its square
+            if f0.is_finite() && f1.is_finite() && f1 != f0 {
+                let s = s0 - f0 * (s1 - s0) / (f1 - f0);
+                if s > s0 && s < s1 {
+                    if let Ok(sol) = self.step(sh, a, s) {
+                        best = Some(sol);
+                    }
                 }
             }
             let located = format!(
-                "{steps} bisection steps in arclength, to an interval of {:.2e} of the step \
-                 (the parameter within {:.2e})",
+                "{steps} bisection steps in arclength to a bracket of {:.2e} of the step, then \
+                 a regula falsi step (the parameter within {:.2e} before it)",
                 (s1 - s0) / ds,
                 (s1 - s0) * a.tangent[pc].abs()
             );
-            out.push((kind, best.unwrap_or_else(|| b_point.clone()), located));
+            let point = best
+                .and_then(|sol| self.accept(sh, sol, &a.tangent, &a.scales).ok())
+                .map_or_else(|| b_point.clone(), |(_, (p, _))| p);
+            out.push((kind, point, located));
         }
         out
+    }
+}
+
+/// The test function of a bifurcation, smooth through zero where it happens: the tangent's
+/// parameter component (fold); `μ + 1` of the real multiplier nearest −1 (period doubling);
+/// `μ − 1` of the real multiplier nearest +1 (branch point); `|μ| − 1` of the complex
+/// multiplier nearest the unit circle (Neimark–Sacker). `NaN` without such a multiplier.
+fn test_value(kind: SpecialKind, n: &Node, pc: usize) -> f64 {
+    let nearest = |real: bool, target: f64| {
+        n.floquet
+            .multipliers
+            .iter()
+            .filter(|m| (m.im == 0.0) == real)
+            .map(|m| if real { m.re - target } else { m.abs - 1.0 })
+            .min_by(|a, b| a.abs().total_cmp(&b.abs()))
+            .unwrap_or(f64::NAN)
+    };
+    match kind {
+        SpecialKind::Fold => n.tangent[pc],
+        SpecialKind::PeriodDoubling => nearest(true, -1.0),
+        SpecialKind::BranchPoint => nearest(true, 1.0),
+        SpecialKind::NeimarkSacker | SpecialKind::Hopf => nearest(false, 1.0),
     }
 }
 

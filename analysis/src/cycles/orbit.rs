@@ -10,8 +10,8 @@ use squeal_runtime::{Model, Regime};
 use crate::error::{Error, Result};
 use crate::simulate::columns::Col;
 
-/// Samples per period at which the spectral radius of the Jacobian is computed exactly; at every
-/// step its largest diagonal entry is taken as well (module [`crate::cycles`] docs, "Step size").
+/// Samples per period at which the spectral radius of the Jacobian is computed exactly; its
+/// largest diagonal entry is taken at every step and where a rate passes zero as well.
 pub const SPECTRAL_SAMPLES: usize = 32;
 
 /// What one period of an orbit measures.
@@ -28,9 +28,11 @@ pub struct OrbitMeasure {
     pub max: Vec<f64>,
     /// Mean of every state component over the period.
     pub mean: Vec<f64>,
-    /// Stiffness along the orbit (1/s): the larger of the spectral radius of the Jacobian of the
-    /// regularized equations at [`SPECTRAL_SAMPLES`] points and its largest diagonal entry in
-    /// magnitude at every step.
+    /// Stiffness along the orbit (1/s): the largest of the spectral radius of the Jacobian of
+    /// the regularized equations at [`SPECTRAL_SAMPLES`] points, its largest diagonal entry in
+    /// magnitude at every step, and that entry where a rate `q̇_i` passes zero (interpolated
+    /// between the steps). A regularized Coulomb term `F_c tanh(v/ε)` is a damper of slope
+    /// `F_c/ε` at `v = 0`, on the diagonal, for a time `~ε/|v̇|` that can be shorter than a step.
     pub stiffness: f64,
     /// The state after one period (`φ_T(x0)`).
     pub end: Vec<f64>,
@@ -110,6 +112,10 @@ pub fn measure<M: Model>(
     let mut stiffness = 0.0f64;
     let (mut rim, mut full) = (false, false);
     let every = (steps / SPECTRAL_SAMPLES as u64).max(1);
+    let n2 = M::N2;
+    let mut before = vec![0.0; n];
+    let mut crossing = vec![0.0; n];
+    let diagonal = |jac: &[f64]| (0..n).map(|i| jac[i * n + i].abs()).fold(0.0f64, f64::max);
     for k in 0..steps {
         // the sample at step k (t = k h), before the step
         signal.push(signal_value(ws, sig, &s, &mut out, &mut ds));
@@ -124,17 +130,31 @@ pub fn measure<M: Model>(
         if M::min_peak_contact_compression(ws.params(), &s).is_some_and(|c| c <= 0.0) {
             full = true;
         }
+        let jac_err = |e: squeal_runtime::jacobian::EvalError| {
+            Error::analysis(format!("{}: Jacobian on the orbit: {e}", M::NAME))
+        };
         ws.jacobian(Regime::Nonlinear, &s, &mut jac)
-            .map_err(|e| Error::analysis(format!("{}: Jacobian on the orbit: {e}", M::NAME)))?;
-        for i in 0..n {
-            stiffness = stiffness.max(jac[i * n + i].abs());
-        }
+            .map_err(jac_err)?;
+        stiffness = stiffness.max(diagonal(&jac));
         if k % every == 0 {
             if let Ok(v) = eig.eigenvalues(&jac, n) {
                 stiffness = v.iter().map(|z| z.norm()).fold(stiffness, f64::max);
             }
         }
+        before.copy_from_slice(&s);
         buf.step(ws, Regime::Nonlinear, &mut s, h);
+        for i in n2..2 * n2 {
+            let (a, b) = (before[i], s[i]);
+            if (a < 0.0) != (b < 0.0) && a != b {
+                let th = a / (a - b);
+                for (c, (x, y)) in crossing.iter_mut().zip(before.iter().zip(&s)) {
+                    *c = x + th * (y - x);
+                }
+                ws.jacobian(Regime::Nonlinear, &crossing, &mut jac)
+                    .map_err(jac_err)?;
+                stiffness = stiffness.max(diagonal(&jac));
+            }
+        }
         if let Some(i) = s.iter().position(|v| !v.is_finite()) {
             return Err(Error::analysis(format!(
                 "{}: the orbit became non-finite at step {} of {steps} (`{}` = {})",

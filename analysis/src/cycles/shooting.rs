@@ -162,6 +162,12 @@ pub struct NewtonSettings {
     pub max_iterations: usize,
     /// Converged when the largest scaled update is at most this.
     pub tol: f64,
+    /// Converged, too, when the largest scaled residual is at most this and no longer falls by
+    /// a factor of 4 from one iteration to the next: the residual has reached its round-off
+    /// floor (`φ(x) − x` of states of magnitude |x| carries ε|x| per step, which beside a small
+    /// orbit — a start near a Hopf point, a wheel speed of 43 rad/s beside oscillations of
+    /// 1e-5 rad/s — is not small in the orbit's scale).
+    pub noise: f64,
 }
 
 impl Default for NewtonSettings {
@@ -169,6 +175,7 @@ impl Default for NewtonSettings {
         NewtonSettings {
             max_iterations: 12,
             tol: 1e-9,
+            noise: 1e-7,
         }
     }
 }
@@ -362,6 +369,7 @@ impl<M: Model> Shooting<M> {
             return Err("the phase reference is an equilibrium (f = 0 there)".into());
         }
         let mut first_residual = None;
+        let mut previous = f64::INFINITY;
         for it in 1..=newton.max_iterations {
             self.evaluate(&z, &mut r, &mut blocks, &mut d_period, &mut d_param)
                 .map_err(|e| e.to_string())?;
@@ -434,7 +442,9 @@ impl<M: Model> Shooting<M> {
                     "the Newton step became non-finite (iteration {it})"
                 ));
             }
-            if step <= newton.tol {
+            let floor = res <= newton.noise && res > 0.25 * previous;
+            previous = res;
+            if step <= newton.tol || floor {
                 return Ok(Solution {
                     z,
                     iterations: it,

@@ -170,11 +170,11 @@ pub fn hopf_orbit_shape<M: Model>(
                      Jacobian there differs in the rows of {} (largest entry difference per \
                      row): regularized terms such as tanh(v/eps) are stiff dampers at rest, so \
                      no small cycle is born at this point — start from a time history's limit \
-                     cycle (",
+                     cycle instead (",
                     list.join(", ")
                 ),
                 Ref::CycleStart,
-                " from a simulation), or remove the regularized terms"
+                " `simulation`), or remove the regularized terms"
             ]));
         }
         return Err(Error::analysis(format!(
