@@ -6,7 +6,7 @@ use squeal_runtime::integrate::Rk4Buffers;
 use squeal_runtime::jacobian::Workspace;
 use squeal_runtime::{Model, ParamSet, Regime};
 use squeal_testkit::fd::{jacobian as fd_jacobian, relative_step};
-use squeal_testkit::models::{Duffing, DuffingParams, HopfNormalForm, HopfNormalFormParams};
+use squeal_testkit::models::{Bautin, BautinParams, Duffing, DuffingParams};
 
 /// `steps` f64 RK4 steps of size `h` from `s0` with the parameters `p`.
 fn rk4_map<M: Model>(p: &M::Params, s0: &[f64], h: f64, steps: u64) -> Vec<f64> {
@@ -120,20 +120,20 @@ fn duffing_flow_derivatives_match_finite_differences() {
 #[test]
 fn normal_form_flow_derivatives_match_finite_differences() {
     // first-order states only, near the cycle of radius 0.2
-    let p = HopfNormalFormParams::default();
+    let p = BautinParams::default();
     let s0 = [0.21, -0.03];
-    check_against_fd::<HopfNormalForm>(&p, "mu", &s0, 0.02, 200);
-    check_against_fd::<HopfNormalForm>(&p, "b", &s0, 0.02, 200);
+    check_against_fd::<Bautin>(&p, "mu", &s0, 0.02, 200);
+    check_against_fd::<Bautin>(&p, "b", &s0, 0.02, 200);
 }
 
 #[test]
 fn normal_form_monodromy_has_the_closed_form_multipliers() {
     // One period of the RK4 map from a point of the exact cycle: the monodromy matrix has the
     // trivial multiplier 1 and exp(-2 μ T), to the discretization error of 2000 steps per period.
-    let p = HopfNormalFormParams::default();
-    let c = HopfNormalForm::cycles(&p)[0];
+    let p = BautinParams::default();
+    let c = Bautin::cycles(&p)[0];
     let steps = 2000;
-    let mut flow = FlowDerivative::<HopfNormalForm>::new(p).unwrap();
+    let mut flow = FlowDerivative::<Bautin>::new(p).unwrap();
     let mut jac = FlowJacobian::default();
     flow.flow_jacobian(
         Regime::Nonlinear,

@@ -7,19 +7,19 @@
 //! * [`Lag`] — an oscillator with a first-order lag (block-triangular, exact eigenvalues);
 //! * [`Duffing`] — a forced Duffing oscillator in autonomous form (time integration);
 //! * [`Chain8`] — 8 DOFs + 1 state, the size of the single-wheel model (benchmarks);
-//! * [`HopfNormalForm`] — the Hopf normal form (periodic orbits and their Floquet multipliers
-//!   in closed form).
+//! * [`Bautin`] — the generalized Hopf normal form (periodic orbits, their fold and Floquet
+//!   multipliers in closed form).
 
+mod bautin;
 mod chain;
 mod chain8;
 mod duffing;
-mod hopf_normal_form;
 mod lag;
 mod two_root;
 
+pub use bautin::{Bautin, BautinParams, NormalFormCycle};
 pub use chain::{Chain, ChainParams};
 pub use chain8::{Chain8, Chain8Params};
 pub use duffing::{Duffing, DuffingParams};
-pub use hopf_normal_form::{HopfNormalForm, HopfNormalFormParams, NormalFormCycle};
 pub use lag::{Lag, LagParams};
 pub use two_root::{TwoRoot, TwoRootParams};

@@ -1,5 +1,6 @@
-//! The Hopf normal form in Cartesian coordinates, with a cubic and a quintic radial term and a
-//! cubic frequency shift: in polar coordinates `x = r cos θ`, `y = r sin θ`
+//! The normal form of the generalized Hopf (Bautin) bifurcation in Cartesian coordinates: the
+//! Hopf normal form with a cubic and a quintic radial term and a cubic frequency shift. In polar
+//! coordinates `x = r cos θ`, `y = r sin θ`
 //!
 //! ```text
 //! ṙ = μ r + l r³ + c5 r⁵,     θ̇ = ω + b r²
@@ -7,7 +8,7 @@
 //!
 //! so every periodic orbit is a circle of radius `r` with `μ + l r² + c5 r⁴ = 0`, period
 //! `2π / (ω + b r²)` and nontrivial Floquet multiplier `exp(T · (μ + 3 l r² + 5 c5 r⁴))`
-//! ([`HopfNormalForm::cycle`]). The equilibrium `x = y = 0` has the eigenvalues `μ ± iω`: a Hopf
+//! ([`Bautin::cycles`]). The equilibrium `x = y = 0` has the eigenvalues `μ ± iω`: a Hopf
 //! point at `μ = 0` with eigenvector `(1, −i)`; in Kuznetsov's normalization the first
 //! Lyapunov coefficient is `l₁ = l/ω`. With `c5 = 0`, `l < 0` is supercritical (stable cycles
 //! of radius `√(−μ/l)` for `μ > 0`), `l > 0` subcritical (unstable ones for `μ < 0`); `l > 0`
@@ -15,9 +16,9 @@
 //! `r² = −l/(2 c5)`, beyond which (larger r) the cycle is stable.
 
 squeal_model_dsl::model! {
-    /// Hopf normal form (cubic and quintic radial terms, cubic frequency shift)
-    pub model HopfNormalForm {
-        name = "hopf_normal_form";
+    /// Bautin normal form (Hopf with cubic and quintic radial terms, cubic frequency shift)
+    pub model Bautin {
+        name = "bautin";
         params {
             /// real part of the equilibrium's eigenvalues (the distance from the Hopf point)
             mu: "1/s" = 0.04 (finite),
@@ -46,7 +47,7 @@ squeal_model_dsl::model! {
     }
 }
 
-/// A periodic orbit of [`HopfNormalForm`] in closed form.
+/// A periodic orbit of [`Bautin`] in closed form.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NormalFormCycle {
     /// Radius `r` (in); the amplitude of `x` and of `y`.
@@ -57,10 +58,10 @@ pub struct NormalFormCycle {
     pub multiplier: f64,
 }
 
-impl HopfNormalForm {
+impl Bautin {
     /// The periodic orbits at `p`: every positive root `r²` of `μ + l r² + c5 r⁴ = 0`, smallest
     /// first.
-    pub fn cycles(p: &HopfNormalFormParams) -> Vec<NormalFormCycle> {
+    pub fn cycles(p: &BautinParams) -> Vec<NormalFormCycle> {
         let roots: Vec<f64> = if p.c5 == 0.0 {
             if p.l == 0.0 {
                 Vec::new()

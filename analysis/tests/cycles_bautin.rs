@@ -4,10 +4,10 @@
 
 use squeal_analysis::cycles::{CycleBranch, CyclePoint, SpecialKind};
 use squeal_analysis::{CycleRequest, CycleStart, HopfStart, Silent, Study};
-use squeal_testkit::models::{HopfNormalForm, HopfNormalFormParams};
+use squeal_testkit::models::{Bautin, BautinParams};
 
-fn params(l: f64, c5: f64) -> HopfNormalFormParams {
-    HopfNormalFormParams {
+fn params(l: f64, c5: f64) -> BautinParams {
+    BautinParams {
         mu: 0.0,
         omega: 2.0,
         l,
@@ -16,7 +16,7 @@ fn params(l: f64, c5: f64) -> HopfNormalFormParams {
     }
 }
 
-fn hopf(p: &HopfNormalFormParams) -> CycleStart {
+fn hopf(p: &BautinParams) -> CycleStart {
     CycleStart::Hopf {
         point: HopfStart {
             value: 0.0,
@@ -29,23 +29,23 @@ fn hopf(p: &HopfNormalFormParams) -> CycleStart {
     }
 }
 
-fn run(p: &HopfNormalFormParams, start: f64, stop: f64) -> CycleBranch {
+fn run(p: &BautinParams, start: f64, stop: f64) -> CycleBranch {
     run_with(p, CycleRequest::new("mu", start, stop))
 }
 
-fn run_with(p: &HopfNormalFormParams, mut req: CycleRequest) -> CycleBranch {
-    let study = Study::<HopfNormalForm>::new(p.clone()).unwrap();
+fn run_with(p: &BautinParams, mut req: CycleRequest) -> CycleBranch {
+    let study = Study::<Bautin>::new(p.clone()).unwrap();
     req.max_points = 400;
     study.cycles(&hopf(p), &req, &Silent).unwrap()
 }
 
 /// The closed-form cycle at the point's μ nearest in radius (at the fold the two coincide).
-fn exact(p: &HopfNormalFormParams, c: &CyclePoint) -> squeal_testkit::models::NormalFormCycle {
-    let q = HopfNormalFormParams {
+fn exact(p: &BautinParams, c: &CyclePoint) -> squeal_testkit::models::NormalFormCycle {
+    let q = BautinParams {
         mu: c.value,
         ..p.clone()
     };
-    HopfNormalForm::cycles(&q)
+    Bautin::cycles(&q)
         .into_iter()
         .min_by(|a, b| {
             (a.radius - c.amplitude)
@@ -62,7 +62,7 @@ fn exact(p: &HopfNormalFormParams, c: &CyclePoint) -> squeal_testkit::models::No
 /// fold: `r |∂F/∂r| ≥ 1e-2` for `F = μ + l r² + c5 r⁴`, so that the relative radius error
 /// `Δμ / (r |∂F/∂r|)` is below 1e-6) the radius itself within a relative 1e-6; the period and
 /// the multiplier within a relative 1e-6.
-fn check_closed_form(p: &HopfNormalFormParams, b: &CycleBranch) {
+fn check_closed_form(p: &BautinParams, b: &CycleBranch) {
     assert!(b.points.len() > 5, "{} points: {}", b.points.len(), b.stop);
     let width = b.range.1 - b.range.0;
     for c in &b.points {
