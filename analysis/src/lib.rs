@@ -48,13 +48,20 @@
 //! # }
 //! ```
 
+pub mod arclength;
 pub mod axis;
+pub mod branch;
 pub mod continuation;
+pub mod dense;
+pub mod derivatives;
 pub mod diagnosis;
 pub mod dynamic;
 pub mod error;
 pub mod family;
+pub mod fold;
 pub mod grid_point;
+pub mod hopf;
+pub mod lyapunov;
 pub mod map;
 pub mod modes;
 pub mod operating_point;
@@ -73,11 +80,17 @@ use squeal_runtime::params::Catalog;
 use squeal_runtime::Model;
 
 pub use axis::{Axis, MAX_GRID_POINTS};
+pub use branch::{
+    Branch, BranchEnd, BranchPoint, ContinuationOptions, EndReason, ParamRange, Special,
+    SpecialPoint,
+};
 pub use continuation::Count;
 pub use dynamic::AnyStudy;
 pub use error::{Error, Message, Part, Ref, Result};
 pub use family::{Family, FamilyInfo, SharedLoad};
+pub use fold::FoldPoint;
 pub use grid_point::{GridPoint, GridSummary, PointSummary};
+pub use hopf::{HopfPoint, Onset};
 pub use map::{Map, MAP_METHOD};
 pub use modes::{Mode, ModeSet};
 pub use operating_point::OperatingPoint;
@@ -183,6 +196,17 @@ impl<M: Model> Study<M> {
     /// One-parameter sweep over `param`.
     pub fn sweep(&self, param: &Axis, progress: &dyn Progress) -> Result<Sweep> {
         sweep::sweep::<M>(&self.params, param, progress)
+    }
+
+    /// The branch of operating points from the primary one at `range.start` to `range.stop`,
+    /// with its folds and Hopf points ([`branch`]).
+    pub fn continuation(
+        &self,
+        range: &ParamRange,
+        opts: &ContinuationOptions,
+        progress: &dyn Progress,
+    ) -> Result<Branch> {
+        branch::continuation::<M>(&self.params, range, opts, progress)
     }
 
     /// One time history, its rows streamed into `sink`.
