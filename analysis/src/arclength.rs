@@ -240,11 +240,7 @@ pub fn tangent(jac: &[f64], prev: &[f64], w: &[f64]) -> Option<Vec<f64>> {
 
 /// `‖a‖_w`.
 pub fn wnorm(a: &[f64], w: &[f64]) -> f64 {
-    a.iter()
-        .zip(w)
-        .map(|(x, w)| w * x * x)
-        .sum::<f64>()
-        .sqrt()
+    a.iter().zip(w).map(|(x, w)| w * x * x).sum::<f64>().sqrt()
 }
 
 /// Options of a traced curve's steps.
@@ -362,8 +358,7 @@ impl Tracer {
                     None => {
                         return Ok(Err(StepError {
                             ds,
-                            failure: "the tangent is undefined (singular bordered Jacobian)"
-                                .into(),
+                            failure: "the tangent is undefined (singular bordered Jacobian)".into(),
                         }))
                     }
                 },

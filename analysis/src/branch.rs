@@ -393,10 +393,7 @@ fn spectrum<M: Model>(
         max_real: best.map_or(f64::NAN, |e| e.re),
         freq_hz: best.map_or(f64::NAN, |e| e.freq_hz),
         stable: verdict(&eigs).stable(),
-        n_unstable: values
-            .iter()
-            .filter(|z| z.re > STABILITY_TOL * rho)
-            .count(),
+        n_unstable: values.iter().filter(|z| z.re > STABILITY_TOL * rho).count(),
         compressive: mcc.is_none_or(|c| c >= 0.0),
         residual: p.rel_residual,
     };
@@ -484,8 +481,8 @@ pub fn continuation<M: Model>(
     // the start as a solved point of the curve, then its parameter tangent dx/dp
     let mut e0 = vec![0.0; m + 1];
     e0[m] = 1.0;
-    let start = crate::arclength::correct(&mut curve, &u0, &e0, range.start, &corrector)?
-        .map_err(|f| {
+    let start =
+        crate::arclength::correct(&mut curve, &u0, &e0, range.start, &corrector)?.map_err(|f| {
             Error::analysis(format!(
                 "{}: the operating point at {name}={} does not solve the branch equations: {f}",
                 M::NAME,
@@ -677,9 +674,7 @@ pub fn continuation<M: Model>(
                 reason,
                 message: match reason {
                     EndReason::Stop => format!("the branch reached STOP, {name}={pv}"),
-                    _ => format!(
-                        "the branch turned back and reached START, {name}={pv}"
-                    ),
+                    _ => format!("the branch turned back and reached START, {name}={pv}"),
                 },
             };
         }
@@ -743,7 +738,9 @@ fn locate_fold<M: Model>(
         Ok(tangent(&p.jac, &t0, &w).map_or(f64::NAN, |t| t[m]))
     };
     let Some((p, _)) = prev.locate(curve, (prev.tangent[m], ds1, tp1), 0.0, 8, &mut test)? else {
-        return Ok(Err("the branch could not be corrected inside the bracket".into()));
+        return Ok(Err(
+            "the branch could not be corrected inside the bracket".into()
+        ));
     };
     let t = tangent(&p.jac, &prev.tangent, &prev.weights).unwrap_or_else(|| prev.tangent.clone());
     let v0: Vec<f64> = t[..m].to_vec();
@@ -783,7 +780,9 @@ fn locate_hopf<M: Model>(
     let mut last = la;
     let mut test = |c: &mut EquilibriumCurve<M>, p: &Solved| -> Result<f64> {
         let (spec, _) = spectrum(c, eig, p)?;
-        let t = ((p.u.iter()
+        let t = ((p
+            .u
+            .iter()
             .zip(&prev.point.u)
             .zip(prev.tangent.iter().zip(&prev.weights))
             .map(|((b, a), (t, w))| t * w * (b - a))
@@ -801,7 +800,9 @@ fn locate_hopf<M: Model>(
     };
     let ftol = 1e-8 * la.norm().max(lb.norm());
     let Some((p, _)) = prev.locate(curve, (la.re, ds1, lb.re), ftol, 8, &mut test)? else {
-        return Ok(Err("the branch could not be corrected inside the bracket".into()));
+        return Ok(Err(
+            "the branch could not be corrected inside the bracket".into()
+        ));
     };
     let omega = last.im;
     curve.at(p.u[m])?;

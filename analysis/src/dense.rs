@@ -231,9 +231,18 @@ mod tests {
             assert!((u - v).abs() <= 1e-13 * v.abs(), "{u} vs {v}");
         }
         // det of [[0, 1], [1, 0]] is −1, of [[2, 0], [0, −3]] is −6
-        assert_eq!(Lu::factor(&[0.0, 1.0, 1.0, 0.0], 2).unwrap().det_sign(), -1.0);
-        assert_eq!(Lu::factor(&[2.0, 0.0, 0.0, -3.0], 2).unwrap().det_sign(), -1.0);
-        assert_eq!(Lu::factor(&[2.0, 1.0, 1.0, 3.0], 2).unwrap().det_sign(), 1.0);
+        assert_eq!(
+            Lu::factor(&[0.0, 1.0, 1.0, 0.0], 2).unwrap().det_sign(),
+            -1.0
+        );
+        assert_eq!(
+            Lu::factor(&[2.0, 0.0, 0.0, -3.0], 2).unwrap().det_sign(),
+            -1.0
+        );
+        assert_eq!(
+            Lu::factor(&[2.0, 1.0, 1.0, 3.0], 2).unwrap().det_sign(),
+            1.0
+        );
         assert!(Lu::factor(&[1.0, 2.0, 2.0, 4.0], 2).is_none());
         assert!(Lu::factor(&[f64::NAN, 0.0, 0.0, 1.0], 2).is_none());
     }

@@ -148,13 +148,20 @@ impl<M: Model> Curve for FoldSystem<M> {
         expand_unknowns::<M>(v, &mut self.vfull);
         let (s, vf) = (self.s.clone(), self.vfull.clone());
         self.jets.residual(&s, &mut self.rfull);
-        self.jets.jac_and_bilinear(&s, &vf, &mut self.jac, &mut self.h);
+        self.jets
+            .jac_and_bilinear(&s, &vf, &mut self.jac, &mut self.h);
         jac.fill(0.0);
         let col = |c: usize| if c < n2 { c } else { c + n2 };
         for k in 0..np {
             let name = self.params[k].clone();
-            self.jets
-                .param_derivatives(&name, &s, &[&vf], &mut self.rp, &mut self.jp, &mut self.ep)?;
+            self.jets.param_derivatives(
+                &name,
+                &s,
+                &[&vf],
+                &mut self.rp,
+                &mut self.jp,
+                &mut self.ep,
+            )?;
             for i in 0..m {
                 jac[i * nu + m + k] = self.rp[n2 + i];
                 jac[(m + i) * nu + m + k] = self.jp[0][n2 + i];

@@ -249,8 +249,10 @@ impl<M: Model> Curve for HopfSystem<M> {
         expand_unknowns::<M>(&u[..m], &mut self.s);
         let s = self.s.clone();
         self.jets.residual(&s, &mut self.rfull);
-        self.jets.jac_and_bilinear(&s, &vr, &mut self.jac, &mut self.hr);
-        self.jets.jac_and_bilinear(&s, &vi, &mut self.jac, &mut self.hi);
+        self.jets
+            .jac_and_bilinear(&s, &vr, &mut self.jac, &mut self.hr);
+        self.jets
+            .jac_and_bilinear(&s, &vi, &mut self.jac, &mut self.hi);
         self.jets.mass_full(&mut self.e);
         self.jets.mass_times(&vr, &mut self.evr);
         self.jets.mass_times(&vi, &mut self.evi);

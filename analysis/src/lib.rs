@@ -87,7 +87,7 @@ pub use branch::{
     SpecialPoint,
 };
 pub use continuation::Count;
-pub use cycles::{CycleBranch, CycleRequest, CycleStart, HopfStart, OrbitStart};
+pub use cycles::{CycleBranch, CycleRequest, CycleStart, OrbitStart};
 pub use dynamic::AnyStudy;
 pub use error::{Error, Message, Part, Ref, Result};
 pub use family::{Family, FamilyInfo, SharedLoad};

@@ -1,9 +1,13 @@
-//! Limit-cycle branches of the Hopf normal form against its closed form: radius √(−μ/l),
-//! period 2π/(ω + b r²), multiplier exp(T (μ + 3 l r² + 5 c5 r⁴)), the √distance growth from
-//! the first Lyapunov coefficient, a subcritical (unstable) branch and its fold.
+//! Limit-cycle branches of the Bautin normal form against its closed form: radius √(−μ/l),
+//! period 2π/(ω + b r²), multiplier exp(T (μ + 3 l r² + 5 c5 r⁴)), the √distance growth with
+//! the coefficient of the first Lyapunov coefficient that the operating-point continuation
+//! computes, a subcritical (unstable) branch and its fold. The branches start at the Hopf point
+//! that continuation finds.
 
 use squeal_analysis::cycles::{CycleBranch, CyclePoint, SpecialKind};
-use squeal_analysis::{CycleRequest, CycleStart, HopfStart, Silent, Study};
+use squeal_analysis::{
+    ContinuationOptions, CycleRequest, CycleStart, HopfPoint, ParamRange, Silent, Study,
+};
 use squeal_testkit::models::{Bautin, BautinParams};
 
 fn params(l: f64, c5: f64) -> BautinParams {
@@ -16,15 +20,25 @@ fn params(l: f64, c5: f64) -> BautinParams {
     }
 }
 
+/// The Hopf point at μ = 0 as the operating-point continuation finds it.
+fn hopf_point(p: &BautinParams) -> HopfPoint {
+    let study = Study::<Bautin>::new(p.clone()).unwrap();
+    let br = study
+        .continuation(
+            &ParamRange::new("mu", -0.3, 0.3),
+            &ContinuationOptions::default(),
+            &Silent,
+        )
+        .unwrap();
+    let h: Vec<&HopfPoint> = br.hopf_points().collect();
+    assert_eq!(h.len(), 1, "{:?}", br.special);
+    assert!(h[0].value().abs() < 1e-8, "{}", h[0].value());
+    h[0].clone()
+}
+
 fn hopf(p: &BautinParams) -> CycleStart {
     CycleStart::Hopf {
-        point: HopfStart {
-            value: 0.0,
-            state: vec![0.0, 0.0],
-            omega: p.omega,
-            eigenvector_re: vec![1.0, 0.0],
-            eigenvector_im: vec![0.0, -1.0],
-        },
+        point: hopf_point(p),
         amplitude: 1e-3,
     }
 }
@@ -113,7 +127,7 @@ fn supercritical_branch_is_the_closed_form_and_stable() {
     check_closed_form(&p, &b);
     assert!(b.points.iter().all(|c| c.stable == Some(true)));
     assert_eq!(b.special_points[0].kind, SpecialKind::Hopf);
-    assert_eq!(b.special_points[0].point.value, 0.0);
+    assert!(b.special_points[0].point.value.abs() < 1e-12);
     assert_eq!(b.special_points.len(), 1, "{:?}", b.special_points);
     let last = b.points.last().unwrap();
     assert_eq!(last.value, 0.2, "{}", b.stop);
@@ -131,24 +145,26 @@ fn supercritical_branch_is_the_closed_form_and_stable() {
 
 #[test]
 fn amplitude_grows_as_the_root_of_the_distance_with_the_lyapunov_coefficient() {
-    // ż = (μ + iω) z + (l + ib) z|z|²: Kuznetsov's first Lyapunov coefficient l₁ = l/ω, the
-    // eigenvalue's real part grows as dα/dμ = 1, so r ≈ √(−α'(μ)·μ / (ω l₁))
-    // (1024 RK4 steps per period: the map's cycle within 1e-13 of the exact μ, so that r/√μ is
-    // resolved to 1e-6 down to μ = 1e-6)
+    // ż = (μ + iω) z + (l + ib) z|z|²: the continuation's l₁ (Kuznetsov, ⟨q, q⟩ = 1) is
+    // 2l/ω, and its normal-form amplitude |w| = √(−α' μ / (ω l₁)) gives the amplitude
+    // 2|w||q_x| of x. (1024 RK4 steps per period: the map's cycle within 1e-13 of the exact μ,
+    // so that r/√μ is resolved to 1e-6 down to μ = 1e-6.)
     let p = params(-0.7, 0.0);
+    let h = hopf_point(&p);
+    assert!((h.l1 - 2.0 * p.l / p.omega).abs() < 1e-9, "l1 = {}", h.l1);
+    let qx = h.eigenvector_re[0].hypot(h.eigenvector_im[0]);
     let mut req = CycleRequest::new("mu", 0.0, 0.01);
     req.min_steps_per_period = 1024;
     let b = run_with(&p, req);
-    let l1 = p.l / p.omega;
-    let coefficient = (-1.0 / (p.omega * l1)).sqrt();
     let near: Vec<&CyclePoint> = b.points.iter().filter(|c| c.value < 1e-3).collect();
     assert!(near.len() >= 3, "{} points near the Hopf point", near.len());
     for c in near {
-        let r = c.amplitude / c.value.sqrt();
+        let predicted = 2.0 * h.cycle_amplitude(c.value).unwrap() * qx;
         assert!(
-            (r - coefficient).abs() <= 1e-6 * coefficient,
-            "μ = {}: r/√μ = {r} vs {coefficient}",
-            c.value
+            (c.amplitude - predicted).abs() <= 1e-6 * predicted,
+            "μ = {}: amplitude {} vs {predicted} from l1",
+            c.value,
+            c.amplitude
         );
     }
 }

@@ -178,6 +178,34 @@ pub fn branch<M: Model>(
         ]));
     }
     let (sig, sig_name, sig_unit) = signal::<M>()?;
+    // a Hopf point carries the values of the parameters it was solved in: the continued one
+    // first (it must be the branch's), then those of a boundary curve's point
+    let mut base = base.clone();
+    if let CycleStart::Hopf { point, .. } = start {
+        match point.params.first() {
+            Some((name, _)) if *name == req.param => {}
+            other => {
+                return Err(Error::request(msg![
+                    Ref::Param,
+                    format!(
+                        " `{}`: the Hopf point was located in `{}`, not in the branch's \
+                         parameter",
+                        req.param,
+                        other.map_or("nothing", |o| o.0.as_str())
+                    )
+                ]))
+            }
+        }
+        for (name, v) in &point.params[1..] {
+            set_param(
+                &mut base,
+                name,
+                *v,
+                msg![format!("the Hopf point's `{name}`")],
+            )?;
+        }
+    }
+    let base = &base;
     let mut p0 = base.clone();
     set_param(&mut p0, &req.param, v0, msg![Ref::Param])?;
     validate(&p0)?;
@@ -801,7 +829,7 @@ impl CyclePoint {
     fn at_hopf<M: Model>(
         value: f64,
         period: f64,
-        h: &crate::cycles::start::HopfStart,
+        h: &crate::hopf::HopfPoint,
         ws: &Workspace<M>,
         sig: Col,
     ) -> CyclePoint {

@@ -26,4 +26,4 @@ pub use branch::branch;
 pub use floquet::{Floquet, Multiplier, FLOQUET_TOL};
 pub use request::CycleRequest;
 pub use result::{CycleBranch, CyclePoint, EquilibriumPoint, SpecialKind, SpecialPoint};
-pub use start::{orbit_from_simulation, CycleStart, HopfStart, OrbitStart};
+pub use start::{orbit_from_simulation, CycleStart, OrbitStart};

@@ -7,26 +7,12 @@ use squeal_runtime::jacobian::Workspace;
 use squeal_runtime::{Model, Regime};
 
 use crate::error::{Error, Ref, Result};
+use crate::hopf::HopfPoint;
 use crate::msg;
 use crate::progress::Progress;
 use crate::ser::number_text;
 use crate::simulate::{RowSink, SimRequest, Start};
 use crate::state_names::state_names;
-
-/// A Hopf point: the operating point where a pair of eigenvalues `±iω` of the Jacobian crosses
-/// the imaginary axis as the continuation parameter passes `value`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct HopfStart {
-    /// The parameter value of the Hopf point.
-    pub value: f64,
-    /// The operating point there (full state, `N_STATE`).
-    pub state: Vec<f64>,
-    /// The critical frequency ω (rad/s).
-    pub omega: f64,
-    /// Real and imaginary parts of a right eigenvector of the Jacobian for `iω`.
-    pub eigenvector_re: Vec<f64>,
-    pub eigenvector_im: Vec<f64>,
-}
 
 /// A point on a periodic orbit and its period, at a parameter value.
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -42,10 +28,12 @@ pub struct OrbitStart {
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum CycleStart {
-    /// At a Hopf point, with the orbit `x_e + a (v_re cos θ − v_im sin θ)` of the critical mode
-    /// scaled so that its largest displacement component (second-order DOFs; the states of a
-    /// model without them) has the amplitude `a` (in or rad), as `simulate`'s mode start.
-    Hopf { point: HopfStart, amplitude: f64 },
+    /// At a Hopf point of the operating-point branch ([`crate::hopf`]; the point's first
+    /// parameter is the continued one), with the orbit `x_e + a (q_re cos θ − q_im sin θ)` of
+    /// the critical mode `q` scaled so that its largest displacement component (second-order
+    /// DOFs; the states of a model without them) has the amplitude `a` (in or rad), as
+    /// `simulate`'s mode start.
+    Hopf { point: HopfPoint, amplitude: f64 },
     /// On a known orbit; the branch is followed from there toward the range's `stop`.
     Orbit(OrbitStart),
 }
@@ -54,7 +42,7 @@ impl CycleStart {
     /// The parameter value the branch starts at.
     pub fn value(&self) -> f64 {
         match self {
-            CycleStart::Hopf { point, .. } => point.value,
+            CycleStart::Hopf { point, .. } => point.value(),
             CycleStart::Orbit(o) => o.value,
         }
     }
@@ -94,7 +82,7 @@ fn eigen_residual(a: &[f64], n: usize, omega: f64, re: &[f64], im: &[f64]) -> f6
 /// the time-integrated ones is refused with the rows in which the two Jacobians differ.
 pub fn hopf_orbit_shape<M: Model>(
     p: &M::Params,
-    h: &HopfStart,
+    h: &HopfPoint,
     name: &str,
     amplitude: f64,
 ) -> Result<(Vec<f64>, Vec<f64>)> {
@@ -142,7 +130,7 @@ pub fn hopf_orbit_shape<M: Model>(
         let at = format!(
             "{}: the Hopf point at {name} = {} (ω = {} rad/s, {:.4} Hz)",
             M::NAME,
-            number_text(h.value),
+            number_text(h.value()),
             number_text(h.omega),
             h.omega / (2.0 * std::f64::consts::PI)
         );
