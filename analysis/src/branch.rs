@@ -404,7 +404,7 @@ fn spectrum<M: Model>(
 /// the imaginary axis, at least one of the two beyond the stability tolerance (a point of the
 /// branch may land on the crossing; eigenvalues on the axis at both ends, as of an undamped
 /// model, do not cross): `(λ_a, λ_b)` pairs.
-fn crossings(a: &[C64], b: &[C64]) -> Vec<(C64, C64)> {
+pub(crate) fn complex_crossings(a: &[C64], b: &[C64]) -> Vec<(C64, C64)> {
     let rho = a.iter().chain(b).map(|z| z.norm()).fold(0.0, f64::max);
     let tol = STABILITY_TOL * rho;
     let class = |z: &C64| {
@@ -618,7 +618,7 @@ pub fn continuation<M: Model>(
                 )),
             }
         }
-        for (la, lb) in crossings(&spectra.values, &spec.values) {
+        for (la, lb) in complex_crossings(&spectra.values, &spec.values) {
             match locate_hopf(&mut curve, &mut eig, &prev, ds1, (la, lb))? {
                 Ok(h) => {
                     let dup = special.iter().any(|s| match &s.point {
@@ -753,7 +753,7 @@ fn locate_fold<M: Model>(
     let mut sys = FoldSystem::new(jets, vec![curve.name.clone()], c);
     let mut u = p.u.clone();
     u.extend_from_slice(&v0);
-    let Ok(sol) = newton(&mut sys, &u, &prev.steps.corrector)? else {
+    let Ok(sol) = newton(&mut sys, &u, &Corrector::polished())? else {
         return Ok(Err("the fold system did not converge".into()));
     };
     let (a, b) = (prev.point.u[m], p.u[m]);
@@ -812,7 +812,7 @@ fn locate_hopf<M: Model>(
         params: vec![p.u[m]],
         omega,
     };
-    let (sol, mut sys) = solve_hopf(jets, &curve.name, &guess, &prev.steps.corrector)?;
+    let (sol, mut sys) = solve_hopf(jets, &curve.name, &guess, &Corrector::polished())?;
     let Some(sol) = sol else {
         return Ok(Err("the Hopf system did not converge".into()));
     };
@@ -828,5 +828,6 @@ fn locate_hopf<M: Model>(
             sol.u[l.omega()]
         )));
     }
-    Ok(Ok(hopf_point(&mut sys, &sol)?))
+    let name = curve.name.clone();
+    Ok(Ok(hopf_point(&mut sys, &sol, &name)?))
 }

@@ -29,6 +29,15 @@ use crate::error::Result;
 use crate::ser::ser_f64;
 use crate::state_names::state_names;
 
+/// `max_j |a_j u_j|`: the largest term of a linearized row `a` at `u` — the change of the row
+/// when one unknown changes by 100 % (floored at the smallest positive normal).
+pub(crate) fn largest_term(a: &[f64], u: &[f64]) -> f64 {
+    a.iter()
+        .zip(u)
+        .map(|(a, u)| (a * u).abs())
+        .fold(f64::MIN_POSITIVE, f64::max)
+}
+
 /// A located fold of operating points.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FoldPoint {
@@ -187,6 +196,12 @@ impl<M: Model> Curve for FoldSystem<M> {
         g[row] = self.c.iter().zip(v).map(|(a, b)| a * b).sum::<f64>() - 1.0;
         for c in 0..m {
             jac[row * nu + m + np + c] = self.c[c];
+        }
+        // the null-vector rows: the largest linearized term over every unknown (a row whose one
+        // term must vanish has no other scale)
+        for i in m..2 * m {
+            let t = largest_term(&jac[i * nu..(i + 1) * nu], u);
+            self.scales[i] = self.scales[i].max(t);
         }
         self.scales[row] = 1.0;
         M::stiffness_matrix(self.jets.params(), &mut self.k);
