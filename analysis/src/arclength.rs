@@ -58,6 +58,9 @@ pub struct Corrector {
     pub tol: f64,
     /// Newton iterations before the corrector gives up.
     pub max_iter: usize,
+    /// Further iterations after convergence, each kept while it lowers the relative residual
+    /// (located special points: the last digits of a quadratically converging Newton).
+    pub polish: usize,
 }
 
 impl Default for Corrector {
@@ -65,6 +68,17 @@ impl Default for Corrector {
         Corrector {
             tol: 1e-10,
             max_iter: 10,
+            polish: 0,
+        }
+    }
+}
+
+impl Corrector {
+    /// The corrector of located special points: the default with two polishing iterations.
+    pub fn polished() -> Corrector {
+        Corrector {
+            polish: 2,
+            ..Corrector::default()
         }
     }
 }
@@ -145,9 +159,11 @@ fn iterate<C: Curve>(
     let mut lu = Lu::default();
     let mut rhs = vec![0.0; m];
     let mut it = 0;
+    let mut best: Option<Solved> = None;
+    let mut polished = 0usize;
     loop {
         if u.iter().any(|v| !v.is_finite()) {
-            return Ok(Err(Failure {
+            return Ok(best.take().ok_or(Failure {
                 iterations: it,
                 rel_residual: f64::NAN,
                 reason: "the iterate became non-finite",
@@ -167,20 +183,31 @@ fn iterate<C: Curve>(
             None => (0.0, 1.0),
         };
         if !rel.is_finite() {
-            return Ok(Err(Failure {
+            return Ok(best.take().ok_or(Failure {
                 iterations: it,
                 rel_residual: f64::NAN,
                 reason: "the residual became non-finite",
             }));
         }
-        if rel <= opts.tol && cres.abs() <= 1e3 * f64::EPSILON * cscale {
-            return Ok(Ok(Solved {
-                u,
-                g,
-                jac,
-                iterations: it,
-                rel_residual: rel,
-            }));
+        let converged = rel <= opts.tol && cres.abs() <= 1e3 * f64::EPSILON * cscale;
+        if converged {
+            let better = best.as_ref().is_none_or(|b| rel < b.rel_residual);
+            if better {
+                best = Some(Solved {
+                    u: u.clone(),
+                    g: g.clone(),
+                    jac: jac.clone(),
+                    iterations: it,
+                    rel_residual: rel,
+                });
+            }
+            if !better || rel == 0.0 || polished >= opts.polish || it >= opts.max_iter {
+                return Ok(Ok(best.take().expect("set above")));
+            }
+            polished += 1;
+        } else if let Some(b) = best.take() {
+            // a polishing iterate that lost convergence: the converged point stands
+            return Ok(Ok(b));
         }
         if it >= opts.max_iter {
             return Ok(Err(Failure {
@@ -240,11 +267,7 @@ pub fn tangent(jac: &[f64], prev: &[f64], w: &[f64]) -> Option<Vec<f64>> {
 
 /// `‖a‖_w`.
 pub fn wnorm(a: &[f64], w: &[f64]) -> f64 {
-    a.iter()
-        .zip(w)
-        .map(|(x, w)| w * x * x)
-        .sum::<f64>()
-        .sqrt()
+    a.iter().zip(w).map(|(x, w)| w * x * x).sum::<f64>().sqrt()
 }
 
 /// Options of a traced curve's steps.
@@ -362,8 +385,7 @@ impl Tracer {
                     None => {
                         return Ok(Err(StepError {
                             ds,
-                            failure: "the tangent is undefined (singular bordered Jacobian)"
-                                .into(),
+                            failure: "the tangent is undefined (singular bordered Jacobian)".into(),
                         }))
                     }
                 },

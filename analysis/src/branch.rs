@@ -393,10 +393,7 @@ fn spectrum<M: Model>(
         max_real: best.map_or(f64::NAN, |e| e.re),
         freq_hz: best.map_or(f64::NAN, |e| e.freq_hz),
         stable: verdict(&eigs).stable(),
-        n_unstable: values
-            .iter()
-            .filter(|z| z.re > STABILITY_TOL * rho)
-            .count(),
+        n_unstable: values.iter().filter(|z| z.re > STABILITY_TOL * rho).count(),
         compressive: mcc.is_none_or(|c| c >= 0.0),
         residual: p.rel_residual,
     };
@@ -407,7 +404,7 @@ fn spectrum<M: Model>(
 /// the imaginary axis, at least one of the two beyond the stability tolerance (a point of the
 /// branch may land on the crossing; eigenvalues on the axis at both ends, as of an undamped
 /// model, do not cross): `(λ_a, λ_b)` pairs.
-fn crossings(a: &[C64], b: &[C64]) -> Vec<(C64, C64)> {
+pub(crate) fn complex_crossings(a: &[C64], b: &[C64]) -> Vec<(C64, C64)> {
     let rho = a.iter().chain(b).map(|z| z.norm()).fold(0.0, f64::max);
     let tol = STABILITY_TOL * rho;
     let class = |z: &C64| {
@@ -484,8 +481,8 @@ pub fn continuation<M: Model>(
     // the start as a solved point of the curve, then its parameter tangent dx/dp
     let mut e0 = vec![0.0; m + 1];
     e0[m] = 1.0;
-    let start = crate::arclength::correct(&mut curve, &u0, &e0, range.start, &corrector)?
-        .map_err(|f| {
+    let start =
+        crate::arclength::correct(&mut curve, &u0, &e0, range.start, &corrector)?.map_err(|f| {
             Error::analysis(format!(
                 "{}: the operating point at {name}={} does not solve the branch equations: {f}",
                 M::NAME,
@@ -621,7 +618,7 @@ pub fn continuation<M: Model>(
                 )),
             }
         }
-        for (la, lb) in crossings(&spectra.values, &spec.values) {
+        for (la, lb) in complex_crossings(&spectra.values, &spec.values) {
             match locate_hopf(&mut curve, &mut eig, &prev, ds1, (la, lb))? {
                 Ok(h) => {
                     let dup = special.iter().any(|s| match &s.point {
@@ -677,9 +674,7 @@ pub fn continuation<M: Model>(
                 reason,
                 message: match reason {
                     EndReason::Stop => format!("the branch reached STOP, {name}={pv}"),
-                    _ => format!(
-                        "the branch turned back and reached START, {name}={pv}"
-                    ),
+                    _ => format!("the branch turned back and reached START, {name}={pv}"),
                 },
             };
         }
@@ -743,7 +738,9 @@ fn locate_fold<M: Model>(
         Ok(tangent(&p.jac, &t0, &w).map_or(f64::NAN, |t| t[m]))
     };
     let Some((p, _)) = prev.locate(curve, (prev.tangent[m], ds1, tp1), 0.0, 8, &mut test)? else {
-        return Ok(Err("the branch could not be corrected inside the bracket".into()));
+        return Ok(Err(
+            "the branch could not be corrected inside the bracket".into()
+        ));
     };
     let t = tangent(&p.jac, &prev.tangent, &prev.weights).unwrap_or_else(|| prev.tangent.clone());
     let v0: Vec<f64> = t[..m].to_vec();
@@ -756,7 +753,7 @@ fn locate_fold<M: Model>(
     let mut sys = FoldSystem::new(jets, vec![curve.name.clone()], c);
     let mut u = p.u.clone();
     u.extend_from_slice(&v0);
-    let Ok(sol) = newton(&mut sys, &u, &prev.steps.corrector)? else {
+    let Ok(sol) = newton(&mut sys, &u, &Corrector::polished())? else {
         return Ok(Err("the fold system did not converge".into()));
     };
     let (a, b) = (prev.point.u[m], p.u[m]);
@@ -783,7 +780,9 @@ fn locate_hopf<M: Model>(
     let mut last = la;
     let mut test = |c: &mut EquilibriumCurve<M>, p: &Solved| -> Result<f64> {
         let (spec, _) = spectrum(c, eig, p)?;
-        let t = ((p.u.iter()
+        let t = ((p
+            .u
+            .iter()
             .zip(&prev.point.u)
             .zip(prev.tangent.iter().zip(&prev.weights))
             .map(|((b, a), (t, w))| t * w * (b - a))
@@ -801,7 +800,9 @@ fn locate_hopf<M: Model>(
     };
     let ftol = 1e-8 * la.norm().max(lb.norm());
     let Some((p, _)) = prev.locate(curve, (la.re, ds1, lb.re), ftol, 8, &mut test)? else {
-        return Ok(Err("the branch could not be corrected inside the bracket".into()));
+        return Ok(Err(
+            "the branch could not be corrected inside the bracket".into()
+        ));
     };
     let omega = last.im;
     curve.at(p.u[m])?;
@@ -811,7 +812,7 @@ fn locate_hopf<M: Model>(
         params: vec![p.u[m]],
         omega,
     };
-    let (sol, mut sys) = solve_hopf(jets, &curve.name, &guess, &prev.steps.corrector)?;
+    let (sol, mut sys) = solve_hopf(jets, &curve.name, &guess, &Corrector::polished())?;
     let Some(sol) = sol else {
         return Ok(Err("the Hopf system did not converge".into()));
     };
@@ -827,5 +828,6 @@ fn locate_hopf<M: Model>(
             sol.u[l.omega()]
         )));
     }
-    Ok(Ok(hopf_point(&mut sys, &sol)?))
+    let name = curve.name.clone();
+    Ok(Ok(hopf_point(&mut sys, &sol, &name)?))
 }

@@ -10,10 +10,13 @@
 
 use squeal_runtime::eigen::C64;
 
-/// The nearest power of two to `1/x` (x > 0 finite), 1 otherwise: an exact scaling factor.
+/// A power of two within a factor 2 of `1/x` (x > 0 finite and normal), 1 otherwise: an exact
+/// scaling factor (from the exponent bits: 2^(−e) for x = 1.m · 2^e).
 fn inv_pow2(x: f64) -> f64 {
-    if x.is_finite() && x > 0.0 {
-        (2.0f64).powi(-(x.log2().round() as i32))
+    if x.is_finite() && x >= f64::MIN_POSITIVE {
+        let e = ((x.to_bits() >> 52) & 0x7ff) as i64 - 1023;
+        let k = (-e).clamp(-1022, 1023);
+        f64::from_bits(((k + 1023) as u64) << 52)
     } else {
         1.0
     }
@@ -85,12 +88,14 @@ impl Lu {
                 }
             }
             let d = lu[k * n + k];
-            for i in k + 1..n {
-                let l = lu[i * n + k] / d;
-                lu[i * n + k] = l;
+            let (top, bottom) = lu.split_at_mut((k + 1) * n);
+            let pivot_row = &top[k * n + k + 1..(k + 1) * n];
+            for row in bottom.chunks_exact_mut(n) {
+                let l = row[k] / d;
+                row[k] = l;
                 if l != 0.0 {
-                    for j in k + 1..n {
-                        lu[i * n + j] -= l * lu[k * n + j];
+                    for (x, p) in row[k + 1..].iter_mut().zip(pivot_row) {
+                        *x -= l * p;
                     }
                 }
             }
@@ -109,18 +114,14 @@ impl Lu {
             b.swap(k, self.piv[k]);
         }
         for i in 0..n {
-            let mut s = b[i];
-            for j in 0..i {
-                s -= self.lu[i * n + j] * b[j];
-            }
-            b[i] = s;
+            let row = &self.lu[i * n..i * n + i];
+            let s: f64 = row.iter().zip(&b[..i]).map(|(a, x)| a * x).sum();
+            b[i] -= s;
         }
         for i in (0..n).rev() {
-            let mut s = b[i];
-            for j in i + 1..n {
-                s -= self.lu[i * n + j] * b[j];
-            }
-            b[i] = s / self.lu[i * n + i];
+            let row = &self.lu[i * n + i + 1..(i + 1) * n];
+            let s: f64 = row.iter().zip(&b[i + 1..]).map(|(a, x)| a * x).sum();
+            b[i] = (b[i] - s) / self.lu[i * n + i];
         }
         for (v, s) in b.iter_mut().zip(&self.col) {
             *v *= s;
@@ -231,9 +232,18 @@ mod tests {
             assert!((u - v).abs() <= 1e-13 * v.abs(), "{u} vs {v}");
         }
         // det of [[0, 1], [1, 0]] is −1, of [[2, 0], [0, −3]] is −6
-        assert_eq!(Lu::factor(&[0.0, 1.0, 1.0, 0.0], 2).unwrap().det_sign(), -1.0);
-        assert_eq!(Lu::factor(&[2.0, 0.0, 0.0, -3.0], 2).unwrap().det_sign(), -1.0);
-        assert_eq!(Lu::factor(&[2.0, 1.0, 1.0, 3.0], 2).unwrap().det_sign(), 1.0);
+        assert_eq!(
+            Lu::factor(&[0.0, 1.0, 1.0, 0.0], 2).unwrap().det_sign(),
+            -1.0
+        );
+        assert_eq!(
+            Lu::factor(&[2.0, 0.0, 0.0, -3.0], 2).unwrap().det_sign(),
+            -1.0
+        );
+        assert_eq!(
+            Lu::factor(&[2.0, 1.0, 1.0, 3.0], 2).unwrap().det_sign(),
+            1.0
+        );
         assert!(Lu::factor(&[1.0, 2.0, 2.0, 4.0], 2).is_none());
         assert!(Lu::factor(&[f64::NAN, 0.0, 0.0, 1.0], 2).is_none());
     }

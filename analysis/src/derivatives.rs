@@ -95,9 +95,7 @@ impl<M: Model> Jets<M> {
     pub fn set_param(&mut self, name: &str, value: f64) -> Result<()> {
         let mut p = self.ws.params().clone();
         if squeal_runtime::params::set_value(&mut p, name, value) == 0 {
-            return Err(Error::input(format!(
-                "the model has no parameter `{name}`"
-            )));
+            return Err(Error::input(format!("the model has no parameter `{name}`")));
         }
         self.set_params(p)
     }

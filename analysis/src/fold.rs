@@ -29,6 +29,15 @@ use crate::error::Result;
 use crate::ser::ser_f64;
 use crate::state_names::state_names;
 
+/// `max_j |a_j u_j|`: the largest term of a linearized row `a` at `u` — the change of the row
+/// when one unknown changes by 100 % (floored at the smallest positive normal).
+pub(crate) fn largest_term(a: &[f64], u: &[f64]) -> f64 {
+    a.iter()
+        .zip(u)
+        .map(|(a, u)| (a * u).abs())
+        .fold(f64::MIN_POSITIVE, f64::max)
+}
+
 /// A located fold of operating points.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct FoldPoint {
@@ -148,13 +157,20 @@ impl<M: Model> Curve for FoldSystem<M> {
         expand_unknowns::<M>(v, &mut self.vfull);
         let (s, vf) = (self.s.clone(), self.vfull.clone());
         self.jets.residual(&s, &mut self.rfull);
-        self.jets.jac_and_bilinear(&s, &vf, &mut self.jac, &mut self.h);
+        self.jets
+            .jac_and_bilinear(&s, &vf, &mut self.jac, &mut self.h);
         jac.fill(0.0);
         let col = |c: usize| if c < n2 { c } else { c + n2 };
         for k in 0..np {
             let name = self.params[k].clone();
-            self.jets
-                .param_derivatives(&name, &s, &[&vf], &mut self.rp, &mut self.jp, &mut self.ep)?;
+            self.jets.param_derivatives(
+                &name,
+                &s,
+                &[&vf],
+                &mut self.rp,
+                &mut self.jp,
+                &mut self.ep,
+            )?;
             for i in 0..m {
                 jac[i * nu + m + k] = self.rp[n2 + i];
                 jac[(m + i) * nu + m + k] = self.jp[0][n2 + i];
@@ -180,6 +196,12 @@ impl<M: Model> Curve for FoldSystem<M> {
         g[row] = self.c.iter().zip(v).map(|(a, b)| a * b).sum::<f64>() - 1.0;
         for c in 0..m {
             jac[row * nu + m + np + c] = self.c[c];
+        }
+        // the null-vector rows: the largest linearized term over every unknown (a row whose one
+        // term must vanish has no other scale)
+        for i in m..2 * m {
+            let t = largest_term(&jac[i * nu..(i + 1) * nu], u);
+            self.scales[i] = self.scales[i].max(t);
         }
         self.scales[row] = 1.0;
         M::stiffness_matrix(self.jets.params(), &mut self.k);

@@ -29,6 +29,7 @@ use squeal_runtime::Model;
 use crate::arclength::{newton, Corrector, Curve, Solved};
 use crate::derivatives::Jets;
 use crate::error::{Error, Result};
+use crate::fold::largest_term;
 use crate::lyapunov::{eigenvalue_slope, first_lyapunov};
 use crate::ser::ser_f64;
 use crate::state_names::state_names;
@@ -94,7 +95,7 @@ pub struct HopfPoint {
     /// The onset from the sign of l₁.
     pub onset: Onset,
     /// `d Re λ / dp` of the critical pair along the branch of operating points in the first
-    /// parameter (1/s per unit of it): the speed at which the pair crosses the axis, nonzero
+    /// parameter, the others held (1/s per unit of it): the speed at which the pair crosses the axis, nonzero
     /// at a regular Hopf point. NaN (null) where the operating point's Jacobian is singular.
     #[serde(serialize_with = "ser_f64")]
     pub re_lambda_slope: f64,
@@ -228,6 +229,46 @@ impl<M: Model> HopfSystem<M> {
         self.cr = vr.iter().map(|v| v / nn).collect();
         self.ci = vi.iter().map(|v| v / nn).collect();
     }
+
+    /// The tangent `t` of the curve at `u` after [`Self::renormalize`] at `u`: its eigenvector
+    /// part loses its component along v, `δv ← δv − ⟨c, δv⟩ v`, which satisfies the new
+    /// normalization rows and leaves every other row satisfied (`(J − iωE) v = 0`).
+    pub fn project_tangent(&self, u: &[f64], t: &mut [f64]) {
+        let l = self.layout();
+        let n = l.n;
+        let (mut a, mut b) = (0.0, 0.0);
+        for j in 0..n {
+            let (dr, di) = (t[l.vr() + j], t[l.vi() + j]);
+            a += self.cr[j] * dr + self.ci[j] * di;
+            b += self.cr[j] * di - self.ci[j] * dr;
+        }
+        for j in 0..n {
+            let (vr, vi) = (u[l.vr() + j], u[l.vi() + j]);
+            t[l.vr() + j] -= a * vr - b * vi;
+            t[l.vi() + j] -= a * vi + b * vr;
+        }
+    }
+
+    /// [`Self::renormalize`] at the solved point `p`, whose normalization rows of `G` and `DG`
+    /// are rewritten for the new reference (the point still solves the system exactly).
+    pub fn renormalize_point(&mut self, p: &mut Solved) {
+        self.renormalize(&p.u);
+        let l = self.layout();
+        let (n, nu) = (l.n, l.unknowns());
+        let (nr, ni) = (l.m + 2 * n, l.m + 2 * n + 1);
+        let (vr, vi) = (&p.u[l.vr()..l.vi()], &p.u[l.vi()..l.vi() + n]);
+        let (mut re, mut im) = (-1.0, 0.0);
+        for j in 0..n {
+            re += self.cr[j] * vr[j] + self.ci[j] * vi[j];
+            im += self.cr[j] * vi[j] - self.ci[j] * vr[j];
+            p.jac[nr * nu + l.vr() + j] = self.cr[j];
+            p.jac[nr * nu + l.vi() + j] = self.ci[j];
+            p.jac[ni * nu + l.vr() + j] = -self.ci[j];
+            p.jac[ni * nu + l.vi() + j] = self.cr[j];
+        }
+        p.g[nr] = re;
+        p.g[ni] = im;
+    }
 }
 
 impl<M: Model> Curve for HopfSystem<M> {
@@ -249,8 +290,10 @@ impl<M: Model> Curve for HopfSystem<M> {
         expand_unknowns::<M>(&u[..m], &mut self.s);
         let s = self.s.clone();
         self.jets.residual(&s, &mut self.rfull);
-        self.jets.jac_and_bilinear(&s, &vr, &mut self.jac, &mut self.hr);
-        self.jets.jac_and_bilinear(&s, &vi, &mut self.jac, &mut self.hi);
+        self.jets
+            .jac_and_bilinear(&s, &vr, &mut self.jac, &mut self.hr);
+        self.jets
+            .jac_and_bilinear(&s, &vi, &mut self.jac, &mut self.hi);
         self.jets.mass_full(&mut self.e);
         self.jets.mass_times(&vr, &mut self.evr);
         self.jets.mass_times(&vi, &mut self.evi);
@@ -331,6 +374,11 @@ impl<M: Model> Curve for HopfSystem<M> {
         g[ni] = im;
         self.scales[nr] = 1.0;
         self.scales[ni] = 1.0;
+        // every linearized term of the eigenvector rows, those of x and p included
+        for i in m..m + 2 * n {
+            let t = largest_term(&jac[i * nu..(i + 1) * nu], u);
+            self.scales[i] = self.scales[i].max(t);
+        }
         // equilibrium scales (docs of squeal_runtime::equilibrium)
         M::stiffness_matrix(self.jets.params(), &mut self.k);
         residual_scales::<M>(&self.k, &u[..m], &g[..m], &self.jr, &mut self.scales[..m]);
@@ -413,8 +461,13 @@ pub(crate) fn critical_vector<M: Model>(
     ))
 }
 
-/// The [`HopfPoint`] of a solved Hopf system: l₁, onset, slope, normalised eigenvectors.
-pub(crate) fn hopf_point<M: Model>(sys: &mut HopfSystem<M>, p: &Solved) -> Result<HopfPoint> {
+/// The [`HopfPoint`] of a solved Hopf system: l₁, onset, the slope along the operating points
+/// in the parameter `slope_param`, normalised eigenvectors.
+pub(crate) fn hopf_point<M: Model>(
+    sys: &mut HopfSystem<M>,
+    p: &Solved,
+    slope_param: &str,
+) -> Result<HopfPoint> {
     let l = sys.layout();
     let n = l.n;
     sys.apply_params(&p.u)?;
@@ -433,17 +486,9 @@ pub(crate) fn hopf_point<M: Model>(sys: &mut HopfSystem<M>, p: &Solved) -> Resul
     let qr: Vec<f64> = q.iter().map(|z| z.re).collect();
     let qi: Vec<f64> = q.iter().map(|z| z.im).collect();
     let nf = first_lyapunov(&mut sys.jets, &s, omega, &qr, &qi)?;
-    let slope = eigenvalue_slope(
-        &mut sys.jets,
-        &sys.params[0].clone(),
-        &x,
-        omega,
-        &qr,
-        &qi,
-        &nf.y,
-    )
-    .map(|z| z.re)
-    .unwrap_or(f64::NAN);
+    let slope = eigenvalue_slope(&mut sys.jets, slope_param, &x, omega, &qr, &qi, &nf.y)
+        .map(|z| z.re)
+        .unwrap_or(f64::NAN);
     // p = conj(E y)
     let yr: Vec<f64> = nf.y.iter().map(|z| z.re).collect();
     let yi: Vec<f64> = nf.y.iter().map(|z| z.im).collect();

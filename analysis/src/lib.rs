@@ -50,6 +50,7 @@
 
 pub mod arclength;
 pub mod axis;
+pub mod boundary;
 pub mod branch;
 pub mod continuation;
 pub mod dense;
@@ -80,6 +81,10 @@ use squeal_runtime::params::Catalog;
 use squeal_runtime::Model;
 
 pub use axis::{Axis, MAX_GRID_POINTS};
+pub use boundary::{
+    Boundary, BoundaryCurve, BoundaryOptions, Codim2Kind, Codim2Point, CurveEnd, CurvePoint, Edge,
+    EdgeCrossing,
+};
 pub use branch::{
     Branch, BranchEnd, BranchPoint, ContinuationOptions, EndReason, ParamRange, Special,
     SpecialPoint,
@@ -207,6 +212,18 @@ impl<M: Model> Study<M> {
         progress: &dyn Progress,
     ) -> Result<Branch> {
         branch::continuation::<M>(&self.params, range, opts, progress)
+    }
+
+    /// The stability boundary in the box `x × y` traced directly: the Hopf curves from the
+    /// crossings of its edges, with l₁, frequency and codimension-2 points ([`boundary`]).
+    pub fn boundary(
+        &self,
+        x: &ParamRange,
+        y: &ParamRange,
+        opts: &BoundaryOptions,
+        progress: &dyn Progress,
+    ) -> Result<Boundary> {
+        boundary::boundary::<M>(&self.params, x, y, opts, progress)
     }
 
     /// One time history, its rows streamed into `sink`.

@@ -90,12 +90,7 @@ pub fn first_lyapunov<M: Model>(
     qi: &[f64],
 ) -> Result<NormalForm> {
     let n = M::N_STATE;
-    let norm = qr
-        .iter()
-        .chain(qi)
-        .map(|v| v * v)
-        .sum::<f64>()
-        .sqrt();
+    let norm = qr.iter().chain(qi).map(|v| v * v).sum::<f64>().sqrt();
     if !(norm.is_finite() && norm > 0.0 && omega.is_finite() && omega > 0.0) {
         return Err(Error::analysis(format!(
             "first Lyapunov coefficient: the eigenvector (norm {norm:e}) or ω = {omega:e} rad/s \
@@ -142,9 +137,7 @@ pub fn first_lyapunov<M: Model>(
     let bri = b(&qr, &qi);
     // B(q, q̄) = B(qr,qr) + B(qi,qi) (real); B(q, q) = B(qr,qr) − B(qi,qi) + 2i B(qr,qi)
     let b11: Vec<f64> = brr.iter().zip(&bii).map(|(a, b)| a + b).collect();
-    let b20: Vec<C64> = (0..n)
-        .map(|i| c(brr[i] - bii[i], 2.0 * bri[i]))
-        .collect();
+    let b20: Vec<C64> = (0..n).map(|i| c(brr[i] - bii[i], 2.0 * bri[i])).collect();
     // h11 = J⁻¹ B(q, q̄)
     let lu = Lu::factor(&jac, n).ok_or_else(|| {
         Error::analysis(
@@ -162,9 +155,7 @@ pub fn first_lyapunov<M: Model>(
         }
     }
     let h20 = solve_complex(&a20, n, &b20).ok_or_else(|| {
-        Error::analysis(
-            "first Lyapunov coefficient: 2iω is an eigenvalue as well (1:2 resonance)",
-        )
+        Error::analysis("first Lyapunov coefficient: 2iω is an eigenvalue as well (1:2 resonance)")
     })?;
     let h20r: Vec<f64> = h20.iter().map(|z| z.re).collect();
     let h20i: Vec<f64> = h20.iter().map(|z| z.im).collect();
@@ -221,12 +212,7 @@ pub fn eigenvalue_slope<M: Model>(
     let m = M::N2 + M::N1;
     let mut s = vec![0.0; n];
     expand_unknowns::<M>(x, &mut s);
-    let norm = qr
-        .iter()
-        .chain(qi)
-        .map(|v| v * v)
-        .sum::<f64>()
-        .sqrt();
+    let norm = qr.iter().chain(qi).map(|v| v * v).sum::<f64>().sqrt();
     let qr: Vec<f64> = qr.iter().map(|v| v / norm).collect();
     let qi: Vec<f64> = qi.iter().map(|v| v / norm).collect();
     let mut rp = vec![0.0; n];

@@ -35,7 +35,11 @@ fn the_normal_form_has_its_hopf_point_at_mu_zero_with_the_closed_form_l1() {
         let h: Vec<_> = br.hopf_points().collect();
         assert_eq!(h.len(), 1, "{:?}", br.special);
         let h = h[0];
-        assert!(h.value().abs() <= 1e-8, "mu at the Hopf point {}", h.value());
+        assert!(
+            h.value().abs() <= 1e-8,
+            "mu at the Hopf point {}",
+            h.value()
+        );
         assert!((h.omega - p.omega).abs() <= 1e-10 * p.omega);
         let l1 = HopfNormalForm::l1(&p);
         assert!(
@@ -169,4 +173,3 @@ fn the_damped_mode_coupling_oscillator_flutters_at_the_closed_form_friction() {
     assert_eq!(h[0].onset, Onset::Degenerate, "a linear model: l1 = 0");
     assert!(h[0].re_lambda_slope > 0.0);
 }
-
