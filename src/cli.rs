@@ -10,6 +10,7 @@
 
 use std::path::PathBuf;
 
+use clap::builder::TypedValueParser as _;
 use clap::{Args, Parser, Subcommand};
 
 pub use squeal_models::DEFAULT_MODEL;
@@ -33,6 +34,10 @@ Examples:
   squeal simulate --set P_net=800 --t-end 1 --dt 1e-5 --json
   squeal simulate --set contact_mode=partial --t-end 0.5 --mode-amplitude 1e-2
                                            compression-only contact (docs/contact.md)
+  squeal continue --param P_net=100:3000 --set mu_brk=0.4
+                                           operating points along P_net, Hopf points and l1
+  squeal boundary --x P_net=100:3000 --y mu_brk=0.1:0.7 --map-from squeal-out/map
+                                           the stability boundary traced over a finished map
 
 Bounds (every input that scales work, memory or disk): --jobs 1 to 256; map grids and --ensemble
 at most 1000000 values; a time history at most 1e8 steps; simulations and ensembles at most
@@ -42,7 +47,8 @@ only, `base` chains at most 8 deep. A refusal prints the estimate and the flag t
 
 Exit codes: 0 success, 1 analysis or output failure, 2 usage or input error.
 CSV files are plain (header row first); the provenance (model, software, parameters, grid) is in
-the JSON file written beside each (map.json, sweep.json, modes.json, simulate.json, ensemble.json).";
+the JSON file written beside each (map.json, sweep.json, modes.json, simulate.json, ensemble.json,
+continuation.json, boundary.json).";
 
 /// squeal — aircraft brake-squeal analysis (Liu, Gordon & Özbek, J. Aircraft 1998).
 ///
@@ -149,6 +155,13 @@ pub enum Command {
     /// frequency, amplitude and limit cycle of the signal the model declares; CSV, JSON and
     /// plots
     Simulate(SimulateArgs),
+    /// Continue the operating point along one parameter: its stability, folds (an operating
+    /// point is born or dies) and Hopf points (squeal starts) with the first Lyapunov
+    /// coefficient (soft or hard onset); CSV, JSON and plots
+    Continue(ContinueArgs),
+    /// Trace the stability boundary (Hopf curves) in a box of two parameters directly, with the
+    /// onset (soft/hard), frequency and codimension-2 points along it; CSV, JSON and plots
+    Boundary(BoundaryArgs),
 }
 
 #[derive(Debug, Clone, Default, Args)]
@@ -338,6 +351,104 @@ impl Default for SimulateArgs {
     }
 }
 
+#[derive(Debug, Clone, Args)]
+pub struct ContinueArgs {
+    /// Continued parameter: NAME from START to STOP, in the parameter's unit; the branch starts
+    /// at the primary operating point at START [default: the ends of the sweep the model
+    /// declares; single_wheel: P_net=100:3000]
+    #[arg(long, value_name = "NAME=START:STOP")]
+    pub param: Option<String>,
+    /// Quantity plotted along the branch and written as a column: a model output, DOF or
+    /// first-order state [default: the signal the model declares; single_wheel: F_rod]
+    #[arg(long, value_name = "NAME")]
+    pub output: Option<String>,
+    /// The branch ends after N continuation steps, 1 to 100000
+    #[arg(long, value_name = "N", default_value_t = squeal_analysis::branch::DEFAULT_MAX_STEPS,
+          value_parser = clap::value_parser!(u32).range(1..=100_000).map(|v| v as usize))]
+    pub max_points: usize,
+    /// The parameter moves by at most 1/N of |STOP − START| per step, 1 to 10000
+    #[arg(long, value_name = "N", default_value_t = squeal_analysis::branch::DEFAULT_RESOLUTION,
+          value_parser = clap::value_parser!(u32).range(1..=10_000).map(|v| v as usize))]
+    pub resolution: usize,
+    /// Output directory: continuation.csv (one row per branch point), continuation.json (the
+    /// special points: kind, parameter, frequency, l1, onset), continuation.png/.svg
+    /// [default: squeal-out/continue]
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Also print the summary (stamp, special points, output files) as JSON on stdout
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub common: GlobalArgs,
+}
+
+impl Default for ContinueArgs {
+    fn default() -> Self {
+        ContinueArgs {
+            param: None,
+            output: None,
+            max_points: squeal_analysis::branch::DEFAULT_MAX_STEPS,
+            resolution: squeal_analysis::branch::DEFAULT_RESOLUTION,
+            out: None,
+            json: false,
+            common: GlobalArgs::default(),
+        }
+    }
+}
+
+#[derive(Debug, Clone, Args)]
+pub struct BoundaryArgs {
+    /// Horizontal side of the box: parameter NAME from START to STOP [default: the ends of the
+    /// x axis the model declares; single_wheel: P_net=100:3000]
+    #[arg(long, value_name = "NAME=START:STOP")]
+    pub x: Option<String>,
+    /// Vertical side of the box, same syntax as --x [default: the ends of the y axis the model
+    /// declares; single_wheel: mu_brk=0.1:0.7]
+    #[arg(long, value_name = "NAME=START:STOP")]
+    pub y: Option<String>,
+    /// A finished `squeal map` output directory over the same two parameters: its max Re λ is
+    /// drawn under the traced boundary [default: the boundary alone]
+    #[arg(long, value_name = "DIR")]
+    pub map_from: Option<PathBuf>,
+    /// Points of one traced curve at most, 1 to 100000
+    #[arg(long, value_name = "N", default_value_t = squeal_analysis::boundary::DEFAULT_MAX_POINTS,
+          value_parser = clap::value_parser!(u32).range(1..=100_000).map(|v| v as usize))]
+    pub max_points: usize,
+    /// A curve step covers at most 1/N of the box, 1 to 10000
+    #[arg(long, value_name = "N", default_value_t = squeal_analysis::boundary::DEFAULT_CURVE_RESOLUTION,
+          value_parser = clap::value_parser!(u32).range(1..=10_000).map(|v| v as usize))]
+    pub resolution: usize,
+    /// The edge scans move by at most 1/N of an edge per step, 1 to 10000
+    #[arg(long, value_name = "N", default_value_t = squeal_analysis::boundary::DEFAULT_EDGE_RESOLUTION,
+          value_parser = clap::value_parser!(u32).range(1..=10_000).map(|v| v as usize))]
+    pub edge_resolution: usize,
+    /// Output directory: boundary.csv (one row per curve point), boundary.json (edge crossings,
+    /// curves, codimension-2 points), boundary.png/.svg [default: squeal-out/boundary]
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Also print the summary as JSON on stdout
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub common: GlobalArgs,
+}
+
+impl Default for BoundaryArgs {
+    fn default() -> Self {
+        BoundaryArgs {
+            x: None,
+            y: None,
+            map_from: None,
+            max_points: squeal_analysis::boundary::DEFAULT_MAX_POINTS,
+            resolution: squeal_analysis::boundary::DEFAULT_CURVE_RESOLUTION,
+            edge_resolution: squeal_analysis::boundary::DEFAULT_EDGE_RESOLUTION,
+            out: None,
+            json: false,
+            common: GlobalArgs::default(),
+        }
+    }
+}
+
 impl Command {
     /// The common options given after this subcommand's name.
     pub fn common(&self) -> &GlobalArgs {
@@ -358,6 +469,8 @@ impl Command {
             Command::Map(a) => &a.common,
             Command::Sweep(a) => &a.common,
             Command::Simulate(a) => &a.common,
+            Command::Continue(a) => &a.common,
+            Command::Boundary(a) => &a.common,
         }
     }
 }
@@ -462,6 +575,20 @@ mod tests {
             panic!()
         };
         assert_eq!(m.count, ModesArgs::default().count);
+        let Some(Command::Continue(m)) = parse(&["continue"]).command else {
+            panic!()
+        };
+        let d = ContinueArgs::default();
+        assert_eq!((m.max_points, m.resolution), (d.max_points, d.resolution));
+        let Some(Command::Boundary(m)) = parse(&["boundary"]).command else {
+            panic!()
+        };
+        let d = BoundaryArgs::default();
+        assert_eq!(
+            (m.max_points, m.resolution, m.edge_resolution),
+            (d.max_points, d.resolution, d.edge_resolution)
+        );
+        assert!(Cli::try_parse_from(["squeal", "continue", "--max-points", "0"]).is_err());
     }
 
     #[test]

@@ -2,6 +2,7 @@
 //!
 //! * grid axes `NAME=START:STOP:COUNT` (`--x`, `--y`, `--param`): COUNT ≥ 1 linearly spaced
 //!   values from START to STOP inclusive; COUNT = 1 means START only;
+//! * continuation intervals `NAME=START:STOP` (`continue --param`, `boundary --x`/`--y`);
 //! * parameter overrides `name=value` (`--set`, `--perturb`);
 //! * the state file of `simulate --from-state`: a JSON object `{"name": value, ...}`.
 //!
@@ -199,6 +200,75 @@ pub fn parse_range(flag: &str, text: &str) -> Result<RangeSpec, SpecError> {
     })
 }
 
+/// One continuation interval: parameter `name` from `start` to `stop`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IntervalSpec {
+    pub name: String,
+    pub start: f64,
+    pub stop: f64,
+}
+
+impl IntervalSpec {
+    /// The interval of the analyses.
+    pub fn to_range(&self) -> squeal_analysis::ParamRange {
+        squeal_analysis::ParamRange::new(self.name.clone(), self.start, self.stop)
+    }
+
+    /// The interval of an axis a model declares (its ends).
+    pub fn from_default(d: &AxisDefault) -> IntervalSpec {
+        IntervalSpec {
+            name: d.name.to_string(),
+            start: d.start,
+            stop: d.stop,
+        }
+    }
+
+    /// JSON description used in output stamps: `{"name", "start", "stop"}`.
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::json!({ "name": self.name, "start": self.start, "stop": self.stop })
+    }
+}
+
+impl fmt::Display for IntervalSpec {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}={}:{}",
+            self.name,
+            number_text(self.start),
+            number_text(self.stop)
+        )
+    }
+}
+
+/// Parse `NAME=START:STOP` given to `flag` (used in messages); START and STOP must differ.
+pub fn parse_interval(flag: &str, text: &str) -> Result<IntervalSpec, SpecError> {
+    const EXPECTED: &str = "NAME=START:STOP";
+    let (name, rest) = split_name(flag, text, EXPECTED)?;
+    let fields: Vec<&str> = rest.split(':').collect();
+    if fields.len() != 2 {
+        return Err(err(
+            flag,
+            text,
+            format!(
+                "expected {EXPECTED}, got {} field{} after `=`",
+                fields.len(),
+                if fields.len() == 1 { "" } else { "s" }
+            ),
+        ));
+    }
+    let start = parse_number(flag, text, "START", fields[0])?;
+    let stop = parse_number(flag, text, "STOP", fields[1])?;
+    if start == stop {
+        return Err(err(flag, text, "START and STOP must differ"));
+    }
+    Ok(IntervalSpec {
+        name: name.to_string(),
+        start,
+        stop,
+    })
+}
+
 /// Parse `name=value` given to `flag` (used in messages).
 pub fn parse_assignment(flag: &str, text: &str) -> Result<Assignment, SpecError> {
     let (name, rest) = split_name(flag, text, "name=value")?;
@@ -316,6 +386,29 @@ mod tests {
         ] {
             assert!(parse_range("--x", bad).is_err(), "{bad}");
         }
+    }
+
+    #[test]
+    fn parses_intervals() {
+        let r = parse_interval("--param", "P_net=100:3000").unwrap();
+        assert_eq!((r.name.as_str(), r.start, r.stop), ("P_net", 100.0, 3000.0));
+        assert_eq!(r.to_string(), "P_net=100:3000");
+        let r = parse_interval("--x", " mu_brk = 0.7 : 1e-1 ").unwrap();
+        assert_eq!((r.start, r.stop), (0.7, 0.1));
+        let e = parse_interval("--param", "P_net=100:3000:5").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "--param `P_net=100:3000:5`: expected NAME=START:STOP, got 3 fields after `=`"
+        );
+        let e = parse_interval("--param", "P_net=1:1").unwrap_err();
+        assert!(e.to_string().contains("must differ"), "{e}");
+        let e = parse_interval("--param", "P_net=a:1").unwrap_err();
+        assert!(e.to_string().contains("START `a` is not a number"), "{e}");
+        assert!(parse_interval("--param", "100:3000").is_err());
+        assert_eq!(
+            parse_interval("--x", "aft.d_e=5:8").unwrap().name,
+            "aft.d_e"
+        );
     }
 
     #[test]

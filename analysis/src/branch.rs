@@ -92,6 +92,21 @@ impl ParamRange {
     /// and distinct ends.
     pub fn check<P: ParamSet>(&self, input: Ref) -> Result<()> {
         crate::params::check_name::<P>(&self.name, input)?;
+        let discrete = !P::named_values(&self.name).is_empty()
+            || squeal_runtime::params::targets::<P>(&self.name)
+                .iter()
+                .flatten()
+                .any(|t| !P::named_values(t).is_empty());
+        if discrete {
+            return Err(Error::request(msg![
+                input,
+                format!(
+                    ": `{}` is a discrete selector (it takes named values): it cannot be \
+                     continued; set it with --set and continue another parameter",
+                    self.name
+                )
+            ]));
+        }
         for (what, v) in [("START", self.start), ("STOP", self.stop)] {
             if !v.is_finite() {
                 return Err(Error::request(msg![
@@ -275,6 +290,35 @@ impl Branch {
             _ => None,
         })
     }
+}
+
+/// The quantity `name` — a model output, DOF or first-order state
+/// ([`crate::simulate::columns::resolve`]), the model's declared signal when `None` — at every
+/// point of `branch`, on top of `base`: `(name, unit, values)`. Rates and accelerations are 0
+/// at operating points.
+pub fn branch_quantity<M: Model>(
+    base: &M::Params,
+    branch: &Branch,
+    name: Option<&str>,
+) -> Result<(String, String, Vec<f64>)> {
+    use crate::simulate::columns::{parse_columns, signal, Col};
+    let (col, name, unit) = match name {
+        Some(n) => parse_columns::<M>(&[n.to_string()])?.remove(0),
+        None => signal::<M>()?,
+    };
+    let mut p = base.clone();
+    let mut s = vec![0.0; M::N_STATE];
+    let mut values = Vec::with_capacity(branch.points.len());
+    for bp in &branch.points {
+        set_param(&mut p, &branch.param.name, bp.value, msg![Ref::Param])?;
+        expand_unknowns::<M>(&bp.x, &mut s);
+        values.push(match col {
+            Col::State(i) => s[i],
+            Col::Deriv(_) => 0.0,
+            Col::Output(j) => crate::operating_point::outputs::<M>(&p, &s)[j].1,
+        });
+    }
+    Ok((name, unit, values))
 }
 
 /// Names of the operating-point unknowns `[q, z]`.

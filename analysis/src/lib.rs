@@ -214,6 +214,16 @@ impl<M: Model> Study<M> {
         branch::continuation::<M>(&self.params, range, opts, progress)
     }
 
+    /// The quantity `name` (an output, DOF or state; the model's signal when `None`) along a
+    /// branch of this study: `(name, unit, values)` ([`branch::branch_quantity`]).
+    pub fn branch_quantity(
+        &self,
+        branch: &Branch,
+        name: Option<&str>,
+    ) -> Result<(String, String, Vec<f64>)> {
+        branch::branch_quantity::<M>(&self.params, branch, name)
+    }
+
     /// The stability boundary in the box `x × y` traced directly: the Hopf curves from the
     /// crossings of its edges, with l₁, frequency and codimension-2 points ([`boundary`]).
     pub fn boundary(

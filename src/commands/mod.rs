@@ -17,6 +17,8 @@ use crate::plot::PlotError;
 use crate::spec::parse_assignments;
 use crate::stamp::{json_text, Stamp};
 
+pub mod boundary;
+pub mod continuation;
 pub mod map;
 pub mod models;
 pub mod modes;
@@ -41,6 +43,8 @@ pub fn run<M: Model>(cli: &Cli, global: &GlobalArgs, out: &mut dyn Write) -> Res
         Some(Command::Map(a)) => map::run::<M>(global, a, out).map(|_| ()),
         Some(Command::Sweep(a)) => sweep::run::<M>(global, a, out).map(|_| ()),
         Some(Command::Simulate(a)) => simulate::run::<M>(global, a, out).map(|_| ()),
+        Some(Command::Continue(a)) => continuation::run::<M>(global, a, out).map(|_| ()),
+        Some(Command::Boundary(a)) => boundary::run::<M>(global, a, out).map(|_| ()),
     }
 }
 

@@ -13,7 +13,10 @@
 //! * [`mode_shape`] — normalized amplitude and phase per DOF of one mode;
 //! * [`time_history`] — several signals vs time, one panel each;
 //! * [`spectrum`] — amplitude spectrum with the dominant peak marked;
-//! * [`ensemble`] — summaries of an ensemble of time histories against its parameter.
+//! * [`ensemble`] — summaries of an ensemble of time histories against its parameter;
+//! * [`branch`] — a branch of operating points against its parameter, stability and special
+//!   points;
+//! * [`boundary`] — the traced stability boundary, by onset and by frequency.
 //!
 //! This module holds what they share: the one embedded font, the backend choice by extension,
 //! errors, axis labels, colour scales, ranges and decimation.
@@ -25,6 +28,8 @@ use std::sync::OnceLock;
 
 use plotters::prelude::*;
 
+pub mod boundary;
+pub mod branch;
 pub mod ensemble;
 pub mod mode_shape;
 pub mod root_locus;

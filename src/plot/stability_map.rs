@@ -273,7 +273,7 @@ where
     Ok(())
 }
 
-fn draw_color_bar<DB: DrawingBackend>(
+pub(crate) fn draw_color_bar<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     title: &str,
     (lo, hi): (f64, f64),

@@ -1,6 +1,8 @@
 //! Rendering of the analyses' results as the command line writes them: text tables, CSV
 //! tables, JSON bodies and the data of the figures. Nothing here computes physics.
 
+pub mod boundary;
+pub mod continuation;
 pub mod ensemble;
 pub mod map;
 pub mod models;
