@@ -24,6 +24,8 @@
 //! curve ends with the reason ([`StepError`]). Convergence is judged by the curve's own relative
 //! residual ([`Curve::rel_residual`]) against a tolerance.
 
+use squeal_runtime::eigen::C64;
+
 use crate::dense::Lu;
 use crate::error::Result;
 
@@ -430,20 +432,24 @@ impl Tracer {
         correct(curve, &u0, &c, target, &self.steps.corrector)
     }
 
-    /// A zero of the scalar `test` along the curve between the current point (value `f0`) and
-    /// the point at arclength `ds1` (value `f1` of opposite sign): regula falsi (Illinois) on
-    /// the step length, each iterate corrected with the arclength condition of the current
-    /// tangent. Returns the point and the value of `test` there, after at most `max_iter`
-    /// corrections or once `|f| ≤ ftol`; `None` if a corrector fails.
+    /// A zero of the scalar `test` along the curve between the points at arclength `s0` and
+    /// `s1` from the current point (values `f0`, `f1` of opposite signs; arclength measured
+    /// along the current tangent): regula falsi (Illinois) on the step length, each iterate
+    /// corrected with the arclength condition of the current tangent. Returns the point and the
+    /// value of `test` there, after at most `max_iter` corrections or once `|f| ≤ ftol`;
+    /// `None` if a corrector fails.
+    #[allow(clippy::type_complexity)]
     pub fn locate<C: Curve>(
         &self,
         curve: &mut C,
-        (f0, ds1, f1): (f64, f64, f64),
+        (s0, f0): (f64, f64),
+        (s1, f1): (f64, f64),
         ftol: f64,
         max_iter: usize,
         test: &mut dyn FnMut(&mut C, &Solved) -> Result<f64>,
     ) -> Result<Option<(Solved, f64)>> {
-        let (mut a, mut fa, mut b, mut fb) = (0.0, f0, ds1, f1);
+        let (mut a, mut fa, mut b, mut fb) = (s0, f0, s1, f1);
+        let width = (s1 - s0).abs();
         let mut side = 0i8;
         let mut best: Option<(Solved, f64)> = None;
         for _ in 0..max_iter {
@@ -453,7 +459,7 @@ impl Tracer {
                 return Ok(best);
             };
             let f = test(curve, &p)?;
-            let done = f.abs() <= ftol || (b - a).abs() <= 1e-12 * ds1.abs();
+            let done = f.abs() <= ftol || (b - a).abs() <= 1e-12 * width;
             best = Some((p, f));
             if done || f == 0.0 {
                 break;
@@ -475,6 +481,86 @@ impl Tracer {
             }
         }
         Ok(best)
+    }
+
+    /// The eigenvalue crossings within the step of arclength `ds1` from the current point to a
+    /// point with eigenvalues `b` (`a` those of the current point): brackets
+    /// `((s, λ), (s', λ'))`, arclengths from the current point, of the eigenvalues that `pairs`
+    /// matches across an interval with a crossing. Across a whole step two eigenvalues may be
+    /// swapped by the matching, hiding one crossing behind a false one; so when `pairs` sees a
+    /// crossing or `count` (the eigenvalues on the unstable side; `None` when one lies on the
+    /// axis within the stability tolerance, which a crossing at an end of the step explains)
+    /// changes, the step is
+    /// divided into `subs` sub-steps (`eigs` at each corrected point) and each sub-interval
+    /// matched on its own, a sub-interval whose count changes without a matched crossing once
+    /// more. The flag is true when a count changed without any crossing found (or a corrector
+    /// failed inside the step, when the whole step's matching is used).
+    #[allow(clippy::type_complexity)]
+    pub fn crossings_within<C: Curve>(
+        &self,
+        curve: &mut C,
+        ds1: f64,
+        (a, b): (&[C64], &[C64]),
+        subs: usize,
+        eigs: &mut dyn FnMut(&mut C, &Solved) -> Result<Vec<C64>>,
+        pairs: &dyn Fn(&[C64], &[C64]) -> Vec<(C64, C64)>,
+        count: &dyn Fn(&[C64]) -> Option<usize>,
+    ) -> Result<(Vec<((f64, C64), (f64, C64))>, bool)> {
+        type Bracket = ((f64, C64), (f64, C64));
+        let coarse: Vec<Bracket> = pairs(a, b)
+            .into_iter()
+            .map(|(x, y)| ((0.0, x), (ds1, y)))
+            .collect();
+        let differ =
+            |x: &[C64], y: &[C64]| matches!((count(x), count(y)), (Some(i), Some(j)) if i != j);
+        if coarse.is_empty() && !differ(a, b) {
+            return Ok((Vec::new(), false));
+        }
+        // the sub-points of [s0, s1], its ends included
+        let mut points = |curve: &mut C,
+                          s0: f64,
+                          s1: f64,
+                          e0: &[C64],
+                          e1: &[C64]|
+         -> Result<Option<Vec<(f64, Vec<C64>)>>> {
+            let mut v = vec![(s0, e0.to_vec())];
+            for k in 1..subs {
+                let s = s0 + (s1 - s0) * k as f64 / subs as f64;
+                let Ok(p) = self.try_step(curve, s)? else {
+                    return Ok(None);
+                };
+                v.push((s, eigs(curve, &p)?));
+            }
+            v.push((s1, e1.to_vec()));
+            Ok(Some(v))
+        };
+        let Some(level1) = points(curve, 0.0, ds1, a, b)? else {
+            return Ok((coarse, true));
+        };
+        let mut out: Vec<Bracket> = Vec::new();
+        let mut unresolved = false;
+        for w in level1.windows(2) {
+            let ((s0, e0), (s1, e1)) = (&w[0], &w[1]);
+            let found = pairs(e0, e1);
+            if !found.is_empty() {
+                out.extend(found.into_iter().map(|(x, y)| ((*s0, x), (*s1, y))));
+                continue;
+            }
+            if !differ(e0, e1) {
+                continue;
+            }
+            let Some(level2) = points(curve, *s0, *s1, e0, e1)? else {
+                unresolved = true;
+                continue;
+            };
+            let before = out.len();
+            for v in level2.windows(2) {
+                let ((t0, f0), (t1, f1)) = (&v[0], &v[1]);
+                out.extend(pairs(f0, f1).into_iter().map(|(x, y)| ((*t0, x), (*t1, y))));
+            }
+            unresolved |= out.len() == before;
+        }
+        Ok((out, unresolved))
     }
 }
 
@@ -559,7 +645,7 @@ mod tests {
         let f1 = p1.u[0] - p1.u[1];
         assert!(f1 < 0.0);
         let (p, v) = t
-            .locate(&mut c, (1.0, 1.2, f1), 1e-13, 30, &mut f)
+            .locate(&mut c, (0.0, 1.0), (1.2, f1), 1e-13, 30, &mut f)
             .unwrap()
             .unwrap();
         assert!(v.abs() <= 1e-13, "{v}");

@@ -312,6 +312,18 @@ fn others(values: &[C64], omega: f64) -> Vec<C64> {
     v
 }
 
+/// The number of real eigenvalues above the stability tolerance; `None` when one lies at zero
+/// within it.
+fn unstable_reals(values: &[C64]) -> Option<usize> {
+    let rho = values.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    let tol = STABILITY_TOL * rho;
+    let real = values.iter().filter(|z| z.im.abs() <= tol);
+    if real.clone().any(|z| z.re.abs() <= tol) {
+        return None;
+    }
+    Some(real.filter(|z| z.re > tol).count())
+}
+
 /// Real eigenvalues of `b` whose nearest real eigenvalue of `a` has the other sign (one of the
 /// two resolved): `(λ_a, λ_b)`.
 fn real_crossings(a: &[C64], b: &[C64]) -> Vec<(f64, f64)> {
@@ -715,7 +727,8 @@ fn trace_curve<M: Model>(
                 |s: &mut HopfSystem<M>, p: &Solved| -> Result<f64> { Ok(l1_at(s, p)?.0) };
             if let Some((q, f)) = prev.locate(
                 &mut tr.sys,
-                (lp.l1, ds1, cp.l1),
+                (0.0, lp.l1),
+                (ds1, cp.l1),
                 1e-9 * lp.l1.abs().max(cp.l1.abs()),
                 12,
                 &mut test,
@@ -731,51 +744,72 @@ fn trace_curve<M: Model>(
             }
         }
         let (oa, ob) = (others(&spectrum, lp.omega), others(&spec, cp.omega));
-        for (za, zb) in crate::branch::complex_crossings(&oa, &ob) {
-            let omega_now = cp.omega;
-            let mut test = |s: &mut HopfSystem<M>, p: &Solved| -> Result<f64> {
+        // another eigenvalue crossing the axis ([`Tracer::crossings_within`]), then located
+        let complex = |x: &[C64], y: &[C64]| crate::branch::complex_crossings(x, y);
+        let real = |x: &[C64], y: &[C64]| -> Vec<(C64, C64)> {
+            real_crossings(x, y)
+                .into_iter()
+                .map(|(a, b)| (C64::new(a, 0.0), C64::new(b, 0.0)))
+                .collect()
+        };
+        let kinds: [(
+            Codim2Kind,
+            &dyn Fn(&[C64], &[C64]) -> Vec<(C64, C64)>,
+            fn(&[C64]) -> Option<usize>,
+        ); 2] = [
+            (
+                Codim2Kind::DoubleHopf,
+                &complex,
+                crate::branch::unstable_pairs,
+            ),
+            (Codim2Kind::FoldHopf, &real, unstable_reals),
+        ];
+        for (kind, pairs, count) in kinds {
+            let mut eigs = |s: &mut HopfSystem<M>, p: &Solved| -> Result<Vec<C64>> {
                 let v = eigenvalues(s, &mut eig, p)?;
-                let rest = others(&v, p.u[l.omega()]);
-                let target = (za + zb) * 0.5;
-                Ok(rest
-                    .iter()
-                    .filter(|z| z.im > 0.0)
-                    .min_by(|a, b| (*a - target).norm().total_cmp(&(*b - target).norm()))
-                    .map_or(f64::NAN, |z| z.re))
+                Ok(others(&v, p.u[l.omega()]))
             };
-            if let Some((q, f)) = prev.locate(
+            let (brackets, _) = prev.crossings_within(
                 &mut tr.sys,
-                (za.re, ds1, zb.re),
-                1e-8 * za.norm(),
-                10,
-                &mut test,
-            )? {
-                let _ = omega_now;
-                codim2.push(codim2_at(
-                    Codim2Kind::DoubleHopf,
-                    index,
-                    &q,
-                    l,
-                    f,
-                    Some(zb.im),
-                ));
-            }
-        }
-        for (za, zb) in real_crossings(&oa, &ob) {
-            let mut test = |s: &mut HopfSystem<M>, p: &Solved| -> Result<f64> {
-                let v = eigenvalues(s, &mut eig, p)?;
-                let rest = others(&v, p.u[l.omega()]);
-                let target = 0.5 * (za + zb);
-                Ok(rest
-                    .iter()
-                    .filter(|z| z.im.abs() <= STABILITY_TOL * z.norm().max(1.0))
-                    .min_by(|a, b| (a.re - target).abs().total_cmp(&(b.re - target).abs()))
-                    .map_or(f64::NAN, |z| z.re))
-            };
-            if let Some((q, f)) =
-                prev.locate(&mut tr.sys, (za, ds1, zb), 1e-10 * za.abs(), 10, &mut test)?
-            {
-                codim2.push(codim2_at(Codim2Kind::FoldHopf, index, &q, l, f, None));
+                ds1,
+                (&oa, &ob),
+                crate::branch::SUB_STEPS,
+                &mut eigs,
+                pairs,
+                &count,
+            )?;
+            for ((sa, a), (sb, b)) in brackets {
+                let mut second = a;
+                let mut test = |s: &mut HopfSystem<M>, p: &Solved| -> Result<f64> {
+                    let v = eigenvalues(s, &mut eig, p)?;
+                    let rest = others(&v, p.u[l.omega()]);
+                    let at: f64 =
+                        p.u.iter()
+                            .zip(&prev.point.u)
+                            .zip(prev.tangent.iter().zip(&prev.weights))
+                            .map(|((b, a), (t, w))| t * w * (b - a))
+                            .sum();
+                    let target = a + (b - a) * ((at - sa) / (sb - sa)).clamp(0.0, 1.0);
+                    Ok(rest
+                        .iter()
+                        .filter(|z| if a.im == 0.0 { z.im == 0.0 } else { z.im > 0.0 })
+                        .min_by(|x, y| (*x - target).norm().total_cmp(&(*y - target).norm()))
+                        .map_or(f64::NAN, |z| {
+                            second = *z;
+                            z.re
+                        }))
+                };
+                if let Some((q, f)) = prev.locate(
+                    &mut tr.sys,
+                    (sa, a.re),
+                    (sb, b.re),
+                    1e-8 * a.norm().max(b.norm()),
+                    10,
+                    &mut test,
+                )? {
+                    let w2 = (kind == Codim2Kind::DoubleHopf).then_some(second.im);
+                    codim2.push(codim2_at(kind, index, &q, l, f, w2));
+                }
             }
         }
         points.push(cp);

@@ -50,6 +50,8 @@ use crate::progress::{advance, Progress};
 use crate::ser::{number_text, ser_f64};
 use crate::stability::{least_stable, pairs_once, spectral_radius, verdict, STABILITY_TOL};
 
+/// Sub-steps in which a crossing eigenvalue is followed before it is located.
+pub const SUB_STEPS: usize = 4;
 /// Default bound on the number of continuation steps.
 pub const DEFAULT_MAX_STEPS: usize = 2000;
 /// Largest bound on the number of steps a request may set.
@@ -481,6 +483,18 @@ pub(crate) fn complex_crossings(a: &[C64], b: &[C64]) -> Vec<(C64, C64)> {
     out
 }
 
+/// The number of complex pairs (upper members) with a real part above the stability
+/// tolerance; `None` when one lies on the axis within it.
+pub(crate) fn unstable_pairs(values: &[C64]) -> Option<usize> {
+    let rho = values.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    let tol = STABILITY_TOL * rho;
+    let upper = values.iter().filter(|z| z.im > tol);
+    if upper.clone().any(|z| z.re.abs() <= tol) {
+        return None;
+    }
+    Some(upper.filter(|z| z.re > tol).count())
+}
+
 /// The complex eigenvalue of `values` nearest `target`.
 fn nearest(values: &[C64], target: C64) -> Option<C64> {
     values
@@ -662,9 +676,30 @@ pub fn continuation<M: Model>(
                 )),
             }
         }
-        for (la, lb) in complex_crossings(&spectra.values, &spec.values) {
-            match locate_hopf(&mut curve, &mut eig, &prev, ds1, (la, lb))? {
-                Ok(h) => {
+        let mut eigs = |c: &mut EquilibriumCurve<M>, p: &Solved| -> Result<Vec<C64>> {
+            Ok(spectrum(c, &mut eig, p)?.0.values)
+        };
+        let (brackets, unresolved) = prev.crossings_within(
+            &mut curve,
+            ds1,
+            (&spectra.values, &spec.values),
+            SUB_STEPS,
+            &mut eigs,
+            &complex_crossings,
+            &unstable_pairs,
+        )?;
+        if unresolved {
+            notes.push(format!(
+                "the number of unstable complex pairs changes between {name}={} and {} but the \
+                 crossing eigenvalue could not be followed",
+                number_text(prev.point.u[m]),
+                number_text(tracer.point.u[m])
+            ));
+        }
+        for bracket in brackets {
+            let lb = bracket.1 .1;
+            match locate_hopf(&mut curve, &mut eig, &prev, bracket)? {
+                Some(Ok(h)) => {
                     let dup = special.iter().any(|s| match &s.point {
                         Special::Hopf(o) => {
                             (o.value() - h.value()).abs() <= 1e-9 * len
@@ -679,13 +714,14 @@ pub fn continuation<M: Model>(
                         });
                     }
                 }
-                Err(why) => notes.push(format!(
+                Some(Err(why)) => notes.push(format!(
                     "a complex pair at {:.4} Hz crosses the imaginary axis between {name}={} and \
                      {} but the Hopf point was not located: {why}",
                     lb.im / (2.0 * std::f64::consts::PI),
                     number_text(prev.point.u[m]),
                     number_text(tracer.point.u[m])
                 )),
+                None => {}
             }
         }
         points.push(point);
@@ -781,7 +817,8 @@ fn locate_fold<M: Model>(
     let mut test = |_: &mut EquilibriumCurve<M>, p: &Solved| -> Result<f64> {
         Ok(tangent(&p.jac, &t0, &w).map_or(f64::NAN, |t| t[m]))
     };
-    let Some((p, _)) = prev.locate(curve, (prev.tangent[m], ds1, tp1), 0.0, 8, &mut test)? else {
+    let Some((p, _)) = prev.locate(curve, (0.0, prev.tangent[m]), (ds1, tp1), 0.0, 8, &mut test)?
+    else {
         return Ok(Err(
             "the branch could not be corrected inside the bracket".into()
         ));
@@ -811,29 +848,29 @@ fn locate_fold<M: Model>(
     Ok(Ok(sys.point(&sol)))
 }
 
-/// Locate the Hopf point of the crossing `(λ_a, λ_b)` between the tracer state `prev` and the
-/// point at arclength `ds1`.
+/// Locate the Hopf point of the crossing bracketed by `(s_a, λ_a)` and `(s_b, λ_b)`
+/// (arclengths from the tracer state `prev`, [`Tracer::crossings_within`]): regula falsi on the
+/// real part of the eigenvalue, then the Hopf system solved from there. `Ok(None)` is not
+/// returned by the present rules (every bracket is a crossing) but kept for brackets a caller
+/// finds to be none.
 fn locate_hopf<M: Model>(
     curve: &mut EquilibriumCurve<M>,
     eig: &mut EigenWorkspace,
     prev: &Tracer,
-    ds1: f64,
-    (la, lb): (C64, C64),
-) -> Result<std::result::Result<HopfPoint, String>> {
+    ((sa, za), (sb, zb)): ((f64, C64), (f64, C64)),
+) -> Result<Option<std::result::Result<HopfPoint, String>>> {
     let m = M::N2 + M::N1;
-    let mut last = la;
+    let mut last = za;
     let mut test = |c: &mut EquilibriumCurve<M>, p: &Solved| -> Result<f64> {
         let (spec, _) = spectrum(c, eig, p)?;
-        let t = ((p
-            .u
-            .iter()
-            .zip(&prev.point.u)
-            .zip(prev.tangent.iter().zip(&prev.weights))
-            .map(|((b, a), (t, w))| t * w * (b - a))
-            .sum::<f64>())
-            / ds1)
-            .clamp(0.0, 1.0);
-        let target = la + (lb - la) * t;
+        let s: f64 =
+            p.u.iter()
+                .zip(&prev.point.u)
+                .zip(prev.tangent.iter().zip(&prev.weights))
+                .map(|((b, a), (t, w))| t * w * (b - a))
+                .sum();
+        let t = ((s - sa) / (sb - sa)).clamp(0.0, 1.0);
+        let target = za + (zb - za) * t;
         match nearest(&spec.values, target) {
             Some(z) => {
                 last = z;
@@ -842,11 +879,11 @@ fn locate_hopf<M: Model>(
             None => Ok(f64::NAN),
         }
     };
-    let ftol = 1e-8 * la.norm().max(lb.norm());
-    let Some((p, _)) = prev.locate(curve, (la.re, ds1, lb.re), ftol, 8, &mut test)? else {
-        return Ok(Err(
-            "the branch could not be corrected inside the bracket".into()
-        ));
+    let ftol = 1e-8 * za.norm().max(zb.norm());
+    let Some((p, _)) = prev.locate(curve, (sa, za.re), (sb, zb.re), ftol, 8, &mut test)? else {
+        return Ok(Some(Err(
+            "the branch could not be corrected inside the bracket".into(),
+        )));
     };
     let omega = last.im;
     curve.at(p.u[m])?;
@@ -858,7 +895,7 @@ fn locate_hopf<M: Model>(
     };
     let (sol, mut sys) = solve_hopf(jets, &curve.name, &guess, &Corrector::polished())?;
     let Some(sol) = sol else {
-        return Ok(Err("the Hopf system did not converge".into()));
+        return Ok(Some(Err("the Hopf system did not converge".into())));
     };
     let l = sys.layout();
     let (a, b) = (prev.point.u[m], p.u[m]);
@@ -866,12 +903,12 @@ fn locate_hopf<M: Model>(
     if (sol.u[m] - p.u[m]).abs() > 10.0 * span + 1e-9 * p.u[m].abs()
         || (sol.u[l.omega()] - omega).abs() > 0.1 * omega
     {
-        return Ok(Err(format!(
+        return Ok(Some(Err(format!(
             "the Hopf system converged away from the crossing ({}, ω = {:.4e} rad/s)",
             number_text(sol.u[m]),
             sol.u[l.omega()]
-        )));
+        ))));
     }
     let name = curve.name.clone();
-    Ok(Ok(hopf_point(&mut sys, &sol, &name)?))
+    Ok(Some(Ok(hopf_point(&mut sys, &sol, &name)?)))
 }
