@@ -38,6 +38,8 @@ Examples:
                                            operating points along P_net, Hopf points and l1
   squeal boundary --x P_net=100:3000 --y mu_brk=0.1:0.7 --map-from squeal-out/map
                                            the stability boundary traced over a finished map
+  squeal cycles --param mu_brk=0.3:0.4 --set mu_s=0 --set mu_ph=0 --set mu_r=0
+                                           limit cycles from the Hopf point (bifurcation diagram)
 
 Bounds (every input that scales work, memory or disk): --jobs 1 to 256; map grids and --ensemble
 at most 1000000 values; a time history at most 1e8 steps; simulations and ensembles at most
@@ -48,7 +50,7 @@ only, `base` chains at most 8 deep. A refusal prints the estimate and the flag t
 Exit codes: 0 success, 1 analysis or output failure, 2 usage or input error.
 CSV files are plain (header row first); the provenance (model, software, parameters, grid) is in
 the JSON file written beside each (map.json, sweep.json, modes.json, simulate.json, ensemble.json,
-continuation.json, boundary.json).";
+continuation.json, boundary.json, cycles.json).";
 
 /// squeal — aircraft brake-squeal analysis (Liu, Gordon & Özbek, J. Aircraft 1998).
 ///
@@ -162,6 +164,10 @@ pub enum Command {
     /// Trace the stability boundary (Hopf curves) in a box of two parameters directly, with the
     /// onset (soft/hard), frequency and codimension-2 points along it; CSV, JSON and plots
     Boundary(BoundaryArgs),
+    /// Limit cycles of the nonlinear equations along one parameter (bifurcation diagram): the
+    /// branch from a Hopf point or from a time history's limit cycle, its amplitude, frequency
+    /// and Floquet stability, folds and period doublings; CSV, JSON and plots
+    Cycles(CyclesArgs),
 }
 
 #[derive(Debug, Clone, Default, Args)]
@@ -449,6 +455,83 @@ impl Default for BoundaryArgs {
     }
 }
 
+#[derive(Debug, Clone, Args)]
+pub struct CyclesArgs {
+    /// Continued parameter and its range NAME=START:STOP, in the parameter's unit; the branch is
+    /// followed while the parameter stays inside [default: the range of the sweep the model
+    /// declares; single_wheel: P_net=100:3000]
+    #[arg(long, value_name = "NAME=START:STOP")]
+    pub param: Option<String>,
+    /// Where the branch starts: `hopf` — the cycle born at a Hopf point of the operating
+    /// points in the range (found by their continuation; --hopf picks one), or `simulation` — the
+    /// limit cycle a time history reaches at --at, followed both ways. With regularized Coulomb
+    /// friction (single_wheel's default) no small cycle is born at the Hopf point of the
+    /// linearization, and `simulation` is the start
+    #[arg(long, value_name = "HOW", default_value = "hopf", value_parser = ["hopf", "simulation"])]
+    pub start: String,
+    /// With --start hopf: the K-th Hopf point met from START
+    #[arg(long, value_name = "K", default_value_t = 1)]
+    pub hopf: usize,
+    /// With --start simulation: the parameter value of the time history (inside the range)
+    #[arg(long, allow_hyphen_values = true, value_name = "VALUE")]
+    pub at: Option<f64>,
+    /// Amplitude of the start (in or rad, the largest displacement of the mode, as simulate's
+    /// --mode-amplitude): of the Hopf mode's orbit, or of the time history's mode start
+    /// [default: 1e-6 with --start hopf, 1e-2 with --start simulation]
+    #[arg(long, allow_hyphen_values = true, value_name = "A")]
+    pub amplitude: Option<f64>,
+    /// With --start simulation: duration of the time history (s)
+    #[arg(long, allow_hyphen_values = true, value_name = "SECONDS", default_value_t = DEFAULT_T_END)]
+    pub t_end: f64,
+    /// With --start simulation: RK4 step of the time history (s) [default: as simulate's]
+    #[arg(long, allow_hyphen_values = true, value_name = "SECONDS")]
+    pub dt: Option<f64>,
+    /// Shooting segments of a period (1 = single shooting)
+    #[arg(long, value_name = "M", default_value_t = squeal_analysis::cycles::request::DEFAULT_SEGMENTS)]
+    pub segments: usize,
+    /// Fewest RK4 steps per period of the shooting (accuracy); more are taken where the
+    /// stiffness along the orbit asks for them (h·ρ ≤ 1)
+    #[arg(long, value_name = "N", default_value_t = squeal_analysis::cycles::request::DEFAULT_STEPS_PER_PERIOD)]
+    pub steps_per_period: u64,
+    /// Most RK4 steps per period; a cycle that needs more is refused with its stiffness
+    #[arg(long, value_name = "N", default_value_t = squeal_analysis::cycles::request::DEFAULT_MAX_STEPS_PER_PERIOD)]
+    pub max_steps_per_period: u64,
+    /// Most points of the branch (1 to 10000)
+    #[arg(long, value_name = "N", default_value_t = squeal_analysis::cycles::request::DEFAULT_MAX_POINTS)]
+    pub max_points: usize,
+    /// Output directory: cycles.csv (one row per branch point), cycles.json, cycles.png/.svg
+    /// [default: squeal-out/cycles]
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Also print the summary (stamp, counts, special points, output files) as JSON on stdout
+    #[arg(long)]
+    pub json: bool,
+    #[command(flatten)]
+    pub common: GlobalArgs,
+}
+
+impl Default for CyclesArgs {
+    fn default() -> Self {
+        use squeal_analysis::cycles::request as r;
+        CyclesArgs {
+            param: None,
+            start: "hopf".to_string(),
+            hopf: 1,
+            at: None,
+            amplitude: None,
+            t_end: DEFAULT_T_END,
+            dt: None,
+            segments: r::DEFAULT_SEGMENTS,
+            steps_per_period: r::DEFAULT_STEPS_PER_PERIOD,
+            max_steps_per_period: r::DEFAULT_MAX_STEPS_PER_PERIOD,
+            max_points: r::DEFAULT_MAX_POINTS,
+            out: None,
+            json: false,
+            common: GlobalArgs::default(),
+        }
+    }
+}
+
 impl Command {
     /// The common options given after this subcommand's name.
     pub fn common(&self) -> &GlobalArgs {
@@ -471,6 +554,7 @@ impl Command {
             Command::Simulate(a) => &a.common,
             Command::Continue(a) => &a.common,
             Command::Boundary(a) => &a.common,
+            Command::Cycles(a) => &a.common,
         }
     }
 }
@@ -589,6 +673,18 @@ mod tests {
             (d.max_points, d.resolution, d.edge_resolution)
         );
         assert!(Cli::try_parse_from(["squeal", "continue", "--max-points", "0"]).is_err());
+        let Some(Command::Cycles(m)) = parse(&["cycles"]).command else {
+            panic!()
+        };
+        let d = CyclesArgs::default();
+        assert_eq!(
+            (m.start, m.hopf, m.t_end, m.segments, m.steps_per_period),
+            (d.start, d.hopf, d.t_end, d.segments, d.steps_per_period)
+        );
+        assert_eq!(
+            (m.max_steps_per_period, m.max_points),
+            (d.max_steps_per_period, d.max_points)
+        );
     }
 
     #[test]

@@ -19,6 +19,7 @@ use crate::stamp::{json_text, Stamp};
 
 pub mod boundary;
 pub mod continuation;
+pub mod cycles;
 pub mod map;
 pub mod models;
 pub mod modes;
@@ -45,6 +46,7 @@ pub fn run<M: Model>(cli: &Cli, global: &GlobalArgs, out: &mut dyn Write) -> Res
         Some(Command::Simulate(a)) => simulate::run::<M>(global, a, out).map(|_| ()),
         Some(Command::Continue(a)) => continuation::run::<M>(global, a, out).map(|_| ()),
         Some(Command::Boundary(a)) => boundary::run::<M>(global, a, out).map(|_| ()),
+        Some(Command::Cycles(a)) => cycles::run::<M>(global, a, out).map(|_| ()),
     }
 }
 

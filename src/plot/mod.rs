@@ -16,7 +16,8 @@
 //! * [`ensemble`] — summaries of an ensemble of time histories against its parameter;
 //! * [`branch`] — a branch of operating points against its parameter, stability and special
 //!   points;
-//! * [`boundary`] — the traced stability boundary, by onset and by frequency.
+//! * [`boundary`] — the traced stability boundary, by onset and by frequency;
+//! * [`cycle_diagram`] — a limit-cycle branch: amplitude and frequency against its parameter.
 //!
 //! This module holds what they share: the one embedded font, the backend choice by extension,
 //! errors, axis labels, colour scales, ranges and decimation.
@@ -30,6 +31,7 @@ use plotters::prelude::*;
 
 pub mod boundary;
 pub mod branch;
+pub mod cycle_diagram;
 pub mod ensemble;
 pub mod mode_shape;
 pub mod root_locus;

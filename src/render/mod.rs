@@ -3,6 +3,7 @@
 
 pub mod boundary;
 pub mod continuation;
+pub mod cycles;
 pub mod ensemble;
 pub mod map;
 pub mod models;

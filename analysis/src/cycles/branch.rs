@@ -4,7 +4,7 @@
 
 use squeal_runtime::eigen::EigenWorkspace;
 use squeal_runtime::jacobian::Workspace;
-use squeal_runtime::{Model, ParamSet, Regime};
+use squeal_runtime::{Model, Regime};
 
 use crate::axis::Axis;
 use crate::cycles::floquet::{multipliers, Floquet, Signature};
@@ -18,7 +18,7 @@ use crate::cycles::start::{hopf_orbit_shape, CycleStart};
 use crate::error::{Error, Ref, Result};
 use crate::msg;
 use crate::operating_point::Engine;
-use crate::params::{check_name, set_param, validate};
+use crate::params::{set_param, validate};
 use crate::progress::{advance, Progress};
 use crate::ser::number_text;
 use crate::simulate::columns::{signal, Col};
@@ -140,21 +140,7 @@ pub fn branch<M: Model>(
     req: &CycleRequest,
     progress: &dyn Progress,
 ) -> Result<CycleBranch> {
-    req.check()?;
-    check_name::<M::Params>(&req.param, Ref::Param)?;
-    let named = M::Params::named_values(&req.param);
-    if !named.is_empty() {
-        let names: Vec<&str> = named.iter().map(|(n, _)| *n).collect();
-        return Err(Error::request(msg![
-            Ref::Param,
-            format!(
-                " `{}`: a parameter with named values ({}) selects a law and cannot be \
-                 continued",
-                req.param,
-                names.join(", ")
-            )
-        ]));
-    }
+    req.check_for::<M::Params>()?;
     if M::N_STATE < 2 {
         return Err(Error::request(format!(
             "{}: a periodic orbit needs at least two state components",

@@ -3,6 +3,7 @@
 //! values. Every input that scales work is bounded.
 
 use serde::Serialize;
+use squeal_runtime::ParamSet;
 
 use crate::error::{Error, Ref, Result};
 use crate::msg;
@@ -23,9 +24,15 @@ pub const DEFAULT_SEGMENTS: usize = 4;
 pub const DEFAULT_STEPS_PER_PERIOD: u64 = 256;
 /// Default largest number of branch points.
 pub const DEFAULT_MAX_POINTS: usize = 200;
+/// Default most RK4 steps per period.
+pub const DEFAULT_MAX_STEPS_PER_PERIOD: u64 = 200_000;
 /// Default amplitude of the Hopf start (largest displacement component, in or rad), as
 /// `simulate`'s mode start measures it.
 pub const DEFAULT_HOPF_AMPLITUDE: f64 = 1e-6;
+/// Default mode amplitude of the time history of a start from a simulation (in or rad): large
+/// enough to leave the sticking that regularized Coulomb friction holds small motion in
+/// (docs/conventions.md, "Two regimes").
+pub const DEFAULT_SIMULATION_AMPLITUDE: f64 = 1e-2;
 
 /// How a limit-cycle branch is computed (module docs of [`crate::cycles`]).
 #[derive(Debug, Clone, PartialEq, Serialize)]
@@ -59,7 +66,7 @@ impl CycleRequest {
             stop,
             segments: DEFAULT_SEGMENTS,
             min_steps_per_period: DEFAULT_STEPS_PER_PERIOD,
-            max_steps_per_period: 200_000,
+            max_steps_per_period: DEFAULT_MAX_STEPS_PER_PERIOD,
             max_points: DEFAULT_MAX_POINTS,
         }
     }
@@ -69,7 +76,34 @@ impl CycleRequest {
         (self.start.min(self.stop), self.start.max(self.stop))
     }
 
-    /// Check the values (not the parameter name, which needs the model).
+    /// [`Self::check`], and that the parameter is one of `P` (with "did you mean") that can be
+    /// continued: not one that selects a law by named values (a contact `mode`).
+    pub fn check_for<P: ParamSet>(&self) -> Result<()> {
+        self.check()?;
+        crate::params::check_name::<P>(&self.param, Ref::Param)?;
+        // the parameter itself, or (a shared name) its per-instance copies `inst.NAME`
+        let suffix = format!(".{}", self.param);
+        let named = std::iter::once(self.param.as_str())
+            .chain(P::info().iter().map(|i| i.name).filter(|n| n.ends_with(&suffix)))
+            .map(P::named_values)
+            .find(|v| !v.is_empty())
+            .unwrap_or(&[]);
+        if !named.is_empty() {
+            let names: Vec<&str> = named.iter().map(|(n, _)| *n).collect();
+            return Err(Error::request(msg![
+                Ref::Param,
+                format!(
+                    " `{}`: a parameter with named values ({}) selects a law and cannot be \
+                     continued",
+                    self.param,
+                    names.join(", ")
+                )
+            ]));
+        }
+        Ok(())
+    }
+
+    /// Check the values (not the parameter name, which needs the model: [`Self::check_for`]).
     pub fn check(&self) -> Result<()> {
         let (a, b) = (self.start, self.stop);
         if !(a.is_finite() && b.is_finite()) || a == b || !(b - a).is_finite() {

@@ -162,7 +162,7 @@ pub fn hopf_orbit_shape<M: Model>(
                     list.join(", ")
                 ),
                 Ref::CycleStart,
-                " `simulation`), or remove the regularized terms"
+                " simulation), or remove the regularized terms"
             ]));
         }
         return Err(Error::analysis(format!(
