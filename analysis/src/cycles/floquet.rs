@@ -4,17 +4,22 @@
 //!
 //! The monodromy matrix of the discrete map is the product of the segments' exact state
 //! Jacobians, `M = Φ_{m−1} ⋯ Φ_1 Φ_0` ([`squeal_runtime::flow_derivative`]). Its eigenvalues
-//! are the Floquet multipliers (of `M̂ = D⁻¹ M D` in the state scales `D`: a similarity, the same
-//! eigenvalues, a better balanced matrix). One of them belongs to the shift along the orbit:
-//! `M f(x0) = f(x0)` for the exact flow, so the multiplier is 1 — for the discrete map to its
-//! discretization error, which grows with the stiffness (0.02 on single_wheel's stick–slip
-//! cycles at `h ρ ≈ 1`). It is identified by its eigenvector, not by nearness to 1: at a fold of
-//! cycles a second multiplier passes through 1, and nearness cannot tell the two apart. Of the
-//! [`TRIVIAL_CANDIDATES`] real eigenvalues nearest 1, the trivial one is the one whose
-//! eigenvector (inverse iteration) is most nearly parallel to the scaled flow `D⁻¹ f(x0)`; it is
-//! reported and left out of the others. (Deflating `D⁻¹ f(x0)` by a reflector instead — exact
-//! when `M̂ f̂ = f̂` — shifts the other multipliers by the defect `‖M̂ f̂ − f̂‖`, which on the stiff
-//! cycles is not small.)
+//! are the Floquet multipliers (of `M̂ = D⁻¹ M D` in the state scales `D`: a similarity, the
+//! same eigenvalues, a better balanced matrix). One of them belongs to the shift along the
+//! orbit: `M f(x0) = f(x0)` for the exact flow, so the multiplier is 1 — for the discrete map to
+//! its discretization error, which grows with the stiffness. It is split off by deflation
+//! rather than by picking the multiplier nearest 1 — at a fold of cycles a second multiplier
+//! passes through 1 and nearness cannot tell the two apart: with a Householder reflector `H`
+//! that maps the scaled flow direction `f̂` to the first axis, `H M̂ H = [[μ₀, bᵀ], [ε, M̃]]`
+//! with `ε = O(‖M̂ f̂ − f̂‖)`; `μ₀ = f̂ᵀ M̂ f̂ / f̂ᵀ f̂` is reported as the trivial multiplier and the
+//! eigenvalues of `M̃` are the others. Where the discrete map's defect `ε` is not small (the
+//! stiff stick–slip cycles of single_wheel, `μ₀` up to 0.1 from 1 at `h ρ ≈ 1`) the reported
+//! `μ₀` shows it; the others keep their meaning there — the stability and the one fold of those
+//! branches are the same at 1176 and at 4096 RK4 steps per period (docs/analyses-cycles.md,
+//! "Stiffness"). Picking instead the eigenvalue of `M̂` whose eigenvector (inverse iteration)
+//! lies nearest the flow was tried: on those cycles inverse iteration fails for the eigenvalue
+//! near 1 often enough to pick a stiff multiplier near 0 as the trivial one, and the branch's
+//! stability flickers.
 //!
 //! A cycle is stable when every nontrivial multiplier lies inside the unit circle by more than
 //! [`FLOQUET_TOL`], unstable when one lies outside by more; within the tolerance it is
@@ -23,7 +28,7 @@
 //! unit circle a Neimark–Sacker (torus) bifurcation: [`Signature`] counts them.
 
 use serde::Serialize;
-use squeal_runtime::eigen::{eigenvector, EigenWorkspace, C64};
+use squeal_runtime::eigen::{EigenWorkspace, C64};
 
 use crate::error::{Error, Result};
 use crate::ser::ser_f64;
@@ -31,11 +36,6 @@ use crate::ser::ser_f64;
 /// Relative tolerance of the cycle stability decision: a nontrivial multiplier counts as
 /// outside (inside) the unit circle when `|μ| > 1 + FLOQUET_TOL` (`< 1 − FLOQUET_TOL`).
 pub const FLOQUET_TOL: f64 = 1e-6;
-
-/// Real eigenvalues nearest 1 whose eigenvectors are compared with the flow direction.
-pub const TRIVIAL_CANDIDATES: usize = 3;
-/// Relative residual accepted for those eigenvectors.
-const TRIVIAL_VECTOR_TOL: f64 = 1e-6;
 
 /// One Floquet multiplier μ = re + i·im.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -150,59 +150,48 @@ pub fn multipliers(blocks: &[&[f64]], g: &[f64], scales: &[f64], n: usize) -> Re
             m[i * n + j] *= scales[j] / scales[i];
         }
     }
-    let u: Vec<f64> = g.iter().zip(scales).map(|(gi, si)| gi / si).collect();
+    let mut u: Vec<f64> = g.iter().zip(scales).map(|(gi, si)| gi / si).collect();
     let norm = u.iter().map(|x| x * x).sum::<f64>().sqrt();
     if !(norm.is_finite() && norm > 0.0) {
         return Err(Error::analysis(
             "the orbit's flow direction f(x0) is zero: the orbit is an equilibrium",
         ));
     }
-    let mut eig = EigenWorkspace::new(n);
-    let vals: Vec<C64> = eig
-        .eigenvalues(&m, n)
-        .map_err(|e| Error::analysis(format!("Floquet multipliers: {e}")))?
-        .to_vec();
-    // the trivial multiplier: of the real eigenvalues nearest 1, the one whose eigenvector lies
-    // along the flow (module docs)
-    let mut real: Vec<usize> = (0..n).filter(|&k| vals[k].im == 0.0).collect();
-    real.sort_by(|&a, &b| (vals[a].re - 1.0).abs().total_cmp(&(vals[b].re - 1.0).abs()));
-    let alignment = |k: usize| -> f64 {
-        match eigenvector(&m, n, vals[k], TRIVIAL_VECTOR_TOL) {
-            Ok((v, _)) => {
-                let dot = v
-                    .iter()
-                    .zip(&u)
-                    .fold(C64::new(0.0, 0.0), |acc, (vi, ui)| acc + vi.conj() * *ui);
-                let vn = v.iter().map(|z| z.norm_sqr()).sum::<f64>().sqrt();
-                dot.norm() / (vn * norm)
+    // Householder w = u + sign(u0)|u| e0, H = I − 2 w wᵀ / wᵀw, H u ∥ e0
+    u[0] += if u[0] >= 0.0 { norm } else { -norm };
+    let ww: f64 = u.iter().map(|x| x * x).sum();
+    let reflect_rows = |a: &mut [f64]| {
+        for j in 0..n {
+            let d: f64 = (0..n).map(|k| u[k] * a[k * n + j]).sum::<f64>() * 2.0 / ww;
+            for k in 0..n {
+                a[k * n + j] -= d * u[k];
             }
-            Err(_) => 0.0,
         }
     };
-    let trivial = real
-        .iter()
-        .take(TRIVIAL_CANDIDATES)
-        .map(|&k| (k, alignment(k)))
-        .max_by(|a, b| a.1.total_cmp(&b.1))
-        .filter(|&(_, al)| al > 0.0)
-        .map(|(k, _)| k)
-        .or_else(|| real.first().copied())
-        .or_else(|| {
-            (0..n).min_by(|&a, &b| {
-                (vals[a] - C64::new(1.0, 0.0))
-                    .norm()
-                    .total_cmp(&(vals[b] - C64::new(1.0, 0.0)).norm())
-            })
-        })
-        .expect("n ≥ 2 eigenvalues");
-    let mut multipliers: Vec<Multiplier> = vals
-        .iter()
-        .enumerate()
-        .filter(|&(k, _)| k != trivial)
-        .map(|(_, z)| Multiplier::new(z.re, z.im))
+    let reflect_cols = |a: &mut [f64]| {
+        for i in 0..n {
+            let d: f64 = (0..n).map(|k| a[i * n + k] * u[k]).sum::<f64>() * 2.0 / ww;
+            for k in 0..n {
+                a[i * n + k] -= d * u[k];
+            }
+        }
+    };
+    reflect_rows(&mut m);
+    reflect_cols(&mut m);
+    let trivial = Multiplier::new(m[0], 0.0);
+    let k = n - 1;
+    let sub: Vec<f64> = (1..n)
+        .flat_map(|i| (1..n).map(move |j| (i, j)))
+        .map(|(i, j)| m[i * n + j])
         .collect();
+    let mut eig = EigenWorkspace::new(k);
+    let vals: Vec<C64> = eig
+        .eigenvalues(&sub, k)
+        .map_err(|e| Error::analysis(format!("Floquet multipliers: {e}")))?
+        .to_vec();
+    let mut multipliers: Vec<Multiplier> =
+        vals.iter().map(|z| Multiplier::new(z.re, z.im)).collect();
     multipliers.sort_by(|a, b| b.abs.total_cmp(&a.abs).then(b.im.total_cmp(&a.im)));
-    let trivial = Multiplier::new(vals[trivial].re, vals[trivial].im);
     Ok(Floquet {
         trivial,
         multipliers,
