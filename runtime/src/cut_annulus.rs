@@ -201,7 +201,7 @@ fn horner<D: DualNum<Primitive = f64> + Copy>(coef: &[f64], u: D) -> D {
 /// documentation.
 #[inline(always)]
 fn disk_cap<D: DualNum<Primitive = f64> + Copy, const N: usize>(
-    r: f64,
+    r: D,
     c: D,
     inv_c: D,
 ) -> (D, Option<D>, [D; N]) {
@@ -215,7 +215,7 @@ fn disk_cap<D: DualNum<Primitive = f64> + Copy, const N: usize>(
             // small cap: R²(β − sinβ cosβ) = R²(x − sin x)/2, x = 2β
             let x = t.atan() * 2.0;
             let x2 = x * x;
-            x2 * x * horner(&X_MINUS_SIN_SERIES, x2) * (0.5 * r * r)
+            x2 * x * horner(&X_MINUS_SIN_SERIES, x2) * (r * r * 0.5)
         }
         Some(t) => t.atan() * (r * r) - c * w,
         None => (-(c / w).atan() + 0.5 * PI) * (r * r) - c * w,
@@ -284,19 +284,7 @@ impl Annulus {
     /// `Z_k = ∫₀^{2π} sin^k θ dθ · (R_o^{k+3} − R_i^{k+3})/(k+3)` (zero for odd k).
     #[inline]
     pub fn full_moments<const N: usize>(&self) -> ([f64; N], [f64; N]) {
-        let k = const { &consts::<N>() };
-        let (ro, ri) = (self.r_out, self.r_in);
-        let (ro2, ri2) = (ro * ro, ri * ri);
-        let (mut po, mut pi) = (ro2, ri2); // R^{k+2}
-        let mut y = [0.0; N];
-        let mut z = [0.0; N];
-        for j in (0..N).step_by(2) {
-            y[j] = k.full_y[j] * (po - pi);
-            z[j] = k.full_z[j] * (po * ro - pi * ri);
-            po *= ro2;
-            pi *= ri2;
-        }
-        (y, z)
+        full_moments::<f64, N>(self.r_in, self.r_out)
     }
 
     /// The table of moments `∬_{x>0} y^k dA` and `∬_{x>0} y^k r dA` (`k < N`) at `(a, b)`, in
@@ -346,12 +334,13 @@ impl Annulus {
         a: D,
         b: D,
     ) -> ([D; N], [D; N]) {
+        let (ri, ro) = (self.r_in, self.r_out);
         if D::NDERIV == 0 {
-            let t = self.cut_table::<f64, N>(a.re(), b.re(), false);
+            let t = cut_table::<f64, N>(ri, ro, a.re(), b.re(), false);
             return (t.area.map(D::from), t.radial.map(D::from));
         }
         if D::NDERIV == 1 {
-            let t = self.cut_table::<f64, N>(a.re(), b.re(), true);
+            let t = cut_table::<f64, N>(ri, ro, a.re(), b.re(), true);
             // the infinitesimal part of h = a/|b|
             let q = a / if b.re() < 0.0 { -b } else { b };
             let dh = q - D::from(q.re());
@@ -359,144 +348,182 @@ impl Annulus {
                 |v: [f64; N], d: [f64; N]| -> [D; N] { std::array::from_fn(|k| dh * d[k] + v[k]) };
             return (lift(t.area, t.d_area), lift(t.radial, t.d_radial));
         }
-        let t = self.cut_table::<D, N>(a, b, false);
+        let t = cut_table::<D, N>(D::from(ri), D::from(ro), a, b, false);
         (t.area, t.radial)
     }
+}
 
-    /// The moments of the cut region in `D` arithmetic (any derivative order) and, with `deriv`,
-    /// their derivatives in the chord `h = a/|b|` (zeros without). `h ≥ 0` subtracts the cap
-    /// (`c = h`), `h < 0` is the mirrored cap (`c = −h`).
-    #[inline(always)]
-    fn cut_table<D: DualNum<Primitive = f64> + Copy, const N: usize>(
-        &self,
-        a: D,
-        b: D,
-        deriv: bool,
-    ) -> CutTable<D, N> {
-        let neg_b = b.re() < 0.0;
-        let h = chord(a, b);
-        // the cap {y' > c} is the smaller side; `lower`: the compressed region is the cap itself
-        let lower = h.re() < 0.0;
-        let c = if lower { -h } else { h };
-        let CutTable {
-            mut area,
-            mut radial,
-            d_area: mut da,
-            d_radial: mut dr,
-        } = self.cap_moments::<D, N>(c, deriv);
-        // y = s·y' (s = sign b); on the cap side y' = −y'' for h < 0
-        let odd_sign = if neg_b != lower { -1.0 } else { 1.0 };
-        if lower {
-            // Y_k = (−s)^k C_k(−h): dY_k/dh = −(−s)^k C_k'
-            for k in 0..N {
-                if k % 2 == 1 {
-                    area[k] *= odd_sign;
-                    radial[k] *= odd_sign;
-                    da[k] *= -odd_sign;
-                    dr[k] *= -odd_sign;
-                } else {
-                    da[k] = -da[k];
-                    dr[k] = -dr[k];
-                }
-            }
-        } else {
-            // Y_k = s^k (Y_k^full − C_k(h)): dY_k/dh = −s^k C_k'
-            let (fy, fz) = self.full_moments::<N>();
-            for k in 0..N {
-                if k % 2 == 0 {
-                    area[k] = -area[k] + fy[k];
-                    radial[k] = -radial[k] + fz[k];
-                    da[k] = -da[k];
-                    dr[k] = -dr[k];
-                } else {
-                    // full odd moments vanish
-                    area[k] *= -odd_sign;
-                    radial[k] *= -odd_sign;
-                    da[k] *= -odd_sign;
-                    dr[k] *= -odd_sign;
-                }
+/// Moments of the whole annulus `ri ≤ r ≤ ro` ([`Annulus::full_moments`]) in `D` arithmetic.
+#[inline(always)]
+fn full_moments<D: DualNum<Primitive = f64> + Copy, const N: usize>(
+    ri: D,
+    ro: D,
+) -> ([D; N], [D; N]) {
+    let k = const { &consts::<N>() };
+    let (ro2, ri2) = (ro * ro, ri * ri);
+    let (mut po, mut pi) = (ro2, ri2); // R^{k+2}
+    let mut y = [D::from(0.0); N];
+    let mut z = [D::from(0.0); N];
+    for j in (0..N).step_by(2) {
+        y[j] = (po - pi) * k.full_y[j];
+        z[j] = (po * ro - pi * ri) * k.full_z[j];
+        po *= ro2;
+        pi *= ri2;
+    }
+    (y, z)
+}
+
+/// The moments of the cut region of the annulus `ri ≤ r ≤ ro` in `D` arithmetic (any
+/// derivative order, the radii `D` values too) and, with `deriv`, their derivatives in the
+/// chord `h = a/|b|` (zeros without). `h ≥ 0` subtracts the cap (`c = h`), `h < 0` is the
+/// mirrored cap (`c = −h`).
+#[inline(always)]
+fn cut_table<D: DualNum<Primitive = f64> + Copy, const N: usize>(
+    ri: D,
+    ro: D,
+    a: D,
+    b: D,
+    deriv: bool,
+) -> CutTable<D, N> {
+    let neg_b = b.re() < 0.0;
+    let h = chord(a, b);
+    // the cap {y' > c} is the smaller side; `lower`: the compressed region is the cap itself
+    let lower = h.re() < 0.0;
+    let c = if lower { -h } else { h };
+    let CutTable {
+        mut area,
+        mut radial,
+        d_area: mut da,
+        d_radial: mut dr,
+    } = cap_moments::<D, N>(ri, ro, c, deriv);
+    // y = s·y' (s = sign b); on the cap side y' = −y'' for h < 0
+    let odd_sign = if neg_b != lower { -1.0 } else { 1.0 };
+    if lower {
+        // Y_k = (−s)^k C_k(−h): dY_k/dh = −(−s)^k C_k'
+        for k in 0..N {
+            if k % 2 == 1 {
+                area[k] *= odd_sign;
+                radial[k] *= odd_sign;
+                da[k] *= -odd_sign;
+                dr[k] *= -odd_sign;
+            } else {
+                da[k] = -da[k];
+                dr[k] = -dr[k];
             }
         }
-        CutTable {
-            area,
-            radial,
-            d_area: da,
-            d_radial: dr,
+    } else {
+        // Y_k = s^k (Y_k^full − C_k(h)): dY_k/dh = −s^k C_k'
+        let (fy, fz) = full_moments::<D, N>(ri, ro);
+        for k in 0..N {
+            if k % 2 == 0 {
+                area[k] = -area[k] + fy[k];
+                radial[k] = -radial[k] + fz[k];
+                da[k] = -da[k];
+                dr[k] = -dr[k];
+            } else {
+                // full odd moments vanish
+                area[k] *= -odd_sign;
+                radial[k] *= -odd_sign;
+                da[k] *= -odd_sign;
+                dr[k] *= -odd_sign;
+            }
         }
     }
+    CutTable {
+        area,
+        radial,
+        d_area: da,
+        d_radial: dr,
+    }
+}
 
-    /// Moments of the annulus cap `{y > c}`, `0 ≤ c < R_o`: the outer disk's cap minus, for
-    /// `c < R_i`, the inner disk's; with `deriv` also their derivatives in `c`.
-    ///
-    /// The derivative of a cap moment in `c` is minus its integrand integrated along the chord
-    /// (`|x| < w` at `y = c`, inside the annulus): `dCy_k/dc = −2 c^k (w_o − w_i)` and
-    /// `dCz_k/dc = −c^k ∫ √(x² + c²) dx = −c^k (R_o w_o − R_i w_i + c² L)`, with the logarithm of
-    /// E, `L = ln((R_o + w_o)/(R_i + w_i))` (`w_i = 0`, `R_i + w_i → c` for the outer circle
-    /// alone).
-    #[inline(always)]
-    fn cap_moments<D: DualNum<Primitive = f64> + Copy, const N: usize>(
-        &self,
-        c: D,
-        deriv: bool,
-    ) -> CutTable<D, N> {
-        let k = const { &consts::<N>() };
-        let (ro, ri) = (self.r_out, self.r_in);
-        let zero = D::from(0.0);
-        // 1/c, shared by t = w/c of both disks and the logarithm (unused when c = 0)
-        let inv_c = if c.re() > 0.0 { c.recip() } else { c };
-        let (wo, to, mut cy) = disk_cap::<D, N>(ro, c, inv_c);
-        // R_o Cy_k^o − R_i Cy_k^i
-        let mut weighted = cy.map(|v| v * ro);
-        // E, and for the derivative w_i and the chord integral R_o w_o − R_i w_i + c² L
-        let (e, wi, chord_r) = if c.re() < ri {
-            let (wi, _, cyi) = disk_cap::<D, N>(ri, c, inv_c);
-            for j in 0..N {
-                cy[j] -= cyi[j];
-                weighted[j] -= cyi[j] * ri;
-            }
-            let rw = wo * ro - wi * ri;
-            let c2l = c * c * ((wo + ro) / (wi + ri)).ln();
-            (rw - c2l, wi, rw + c2l)
-        } else if c.re() == 0.0 {
-            // only with r_in = 0: c² ln(·/c) → 0 (value and two derivatives)
-            (wo * ro, zero, wo * ro)
-        } else {
-            let c2l = || c * c * ((wo + ro) * inv_c).ln();
-            match to {
-                Some(t) if t.re() < SMALL_CAP => {
-                    let t2 = t * t;
-                    let e = c * c * t2 * t * horner(&E_SERIES, t2);
-                    (e, zero, if deriv { wo * ro + c2l() } else { zero })
-                }
-                _ => {
-                    let c2l = c2l();
-                    (wo * ro - c2l, zero, wo * ro + c2l)
-                }
-            }
-        };
-        // Cz_k = [(k+2)(R_o Cy_k^o − R_i Cy_k^i) + c^{k+1} E]/(k+3)
-        let mut cz = [zero; N];
-        let mut ce = c * e;
+/// Moments of the annulus cap `{y > c}`, `0 ≤ c < R_o`: the outer disk's cap minus, for
+/// `c < R_i`, the inner disk's; with `deriv` also their derivatives in `c`.
+///
+/// The derivative of a cap moment in `c` is minus its integrand integrated along the chord
+/// (`|x| < w` at `y = c`, inside the annulus): `dCy_k/dc = −2 c^k (w_o − w_i)` and
+/// `dCz_k/dc = −c^k ∫ √(x² + c²) dx = −c^k (R_o w_o − R_i w_i + c² L)`, with the logarithm of
+/// E, `L = ln((R_o + w_o)/(R_i + w_i))` (`w_i = 0`, `R_i + w_i → c` for the outer circle
+/// alone).
+#[inline(always)]
+fn cap_moments<D: DualNum<Primitive = f64> + Copy, const N: usize>(
+    ri: D,
+    ro: D,
+    c: D,
+    deriv: bool,
+) -> CutTable<D, N> {
+    let k = const { &consts::<N>() };
+    let zero = D::from(0.0);
+    // 1/c, shared by t = w/c of both disks and the logarithm (unused when c = 0)
+    let inv_c = if c.re() > 0.0 { c.recip() } else { c };
+    let (wo, to, mut cy) = disk_cap::<D, N>(ro, c, inv_c);
+    // R_o Cy_k^o − R_i Cy_k^i
+    let mut weighted = cy.map(|v| v * ro);
+    // E, and for the derivative w_i and the chord integral R_o w_o − R_i w_i + c² L
+    let (e, wi, chord_r) = if c.re() < ri.re() {
+        let (wi, _, cyi) = disk_cap::<D, N>(ri, c, inv_c);
         for j in 0..N {
-            cz[j] = weighted[j] * k.cz_cy[j] + ce * k.cz_e[j];
-            ce *= c;
+            cy[j] -= cyi[j];
+            weighted[j] -= cyi[j] * ri;
         }
-        let (mut dcy, mut dcz) = ([zero; N], [zero; N]);
-        if deriv {
-            let (chord_y, mut ck) = ((wo - wi) * -2.0, D::from(1.0));
-            for j in 0..N {
-                dcy[j] = chord_y * ck;
-                dcz[j] = -chord_r * ck;
-                ck *= c;
+        let rw = wo * ro - wi * ri;
+        let c2l = c * c * ((wo + ro) / (wi + ri)).ln();
+        (rw - c2l, wi, rw + c2l)
+    } else if c.re() == 0.0 {
+        // only with r_in = 0: c² ln(·/c) → 0 (value and two derivatives)
+        (wo * ro, zero, wo * ro)
+    } else {
+        let c2l = || c * c * ((wo + ro) * inv_c).ln();
+        match to {
+            Some(t) if t.re() < SMALL_CAP => {
+                let t2 = t * t;
+                let e = c * c * t2 * t * horner(&E_SERIES, t2);
+                (e, zero, if deriv { wo * ro + c2l() } else { zero })
+            }
+            _ => {
+                let c2l = c2l();
+                (wo * ro - c2l, zero, wo * ro + c2l)
             }
         }
-        CutTable {
-            area: cy,
-            radial: cz,
-            d_area: dcy,
-            d_radial: dcz,
+    };
+    // Cz_k = [(k+2)(R_o Cy_k^o − R_i Cy_k^i) + c^{k+1} E]/(k+3)
+    let mut cz = [zero; N];
+    let mut ce = c * e;
+    for j in 0..N {
+        cz[j] = weighted[j] * k.cz_cy[j] + ce * k.cz_e[j];
+        ce *= c;
+    }
+    let (mut dcy, mut dcz) = ([zero; N], [zero; N]);
+    if deriv {
+        let (chord_y, mut ck) = ((wo - wi) * -2.0, D::from(1.0));
+        for j in 0..N {
+            dcy[j] = chord_y * ck;
+            dcz[j] = -chord_r * ck;
+            ck *= c;
         }
     }
+    CutTable {
+        area: cy,
+        radial: cz,
+        d_area: dcy,
+        d_radial: dcz,
+    }
+}
+
+/// In partial contact: the area of the annulus cap `{y' > c}` beyond the chord and whether the
+/// compressed region is the cap itself (`h < 0`) or the rest of the annulus.
+#[inline(always)]
+fn compressed_cap<D: DualNum<Primitive = f64> + Copy>(ri: D, ro: D, a: D, b: D) -> (D, bool) {
+    let h = chord(a, b);
+    let lower = h.re() < 0.0;
+    let c = if lower { -h } else { h };
+    let inv_c = if c.re() > 0.0 { c.recip() } else { c };
+    let (_, _, [mut cap]) = disk_cap::<D, 1>(ro, c, inv_c);
+    if c.re() < ri.re() {
+        let (_, _, [inner]) = disk_cap::<D, 1>(ri, c, inv_c);
+        cap -= inner;
+    }
+    (cap, lower)
 }
 
 impl Annulus {
@@ -509,15 +536,72 @@ impl Annulus {
             ContactState::Full => D::from(1.0),
             ContactState::Separated => D::from(0.0),
             ContactState::Partial => {
-                let h = chord(a, b);
-                let lower = h.re() < 0.0;
-                let c = if lower { -h } else { h };
-                let inv_c = if c.re() > 0.0 { c.recip() } else { c };
-                let (_, _, [mut cap]) = disk_cap::<D, 1>(self.r_out, c, inv_c);
-                if c.re() < self.r_in {
-                    let (_, _, [inner]) = disk_cap::<D, 1>(self.r_in, c, inv_c);
-                    cap -= inner;
+                let (cap, lower) = compressed_cap(D::from(self.r_in), D::from(self.r_out), a, b);
+                let total = self.area();
+                if lower {
+                    cap / total
+                } else {
+                    (-cap + total) / total
                 }
+            }
+        }
+    }
+}
+
+/// A friction annulus whose radii are dual numbers: the moments and the contact fraction with
+/// their derivatives in the radii as well as in `a` and `b` (parameter derivatives,
+/// `Model::forces_params`). The values are [`Annulus`]'s of the radii's real parts, bit for
+/// bit; the derivatives come from the `D` arithmetic of the same closed forms.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct DualAnnulus<D> {
+    pub r_in: D,
+    pub r_out: D,
+}
+
+impl<D: DualNum<Primitive = f64> + Copy> DualAnnulus<D> {
+    /// The annulus `r_in ≤ r ≤ r_out` (see [`Annulus::new`]).
+    pub fn new(r_in: D, r_out: D) -> Self {
+        DualAnnulus { r_in, r_out }
+    }
+
+    /// The annulus of the radii's real parts.
+    pub fn re(&self) -> Annulus {
+        Annulus::new(self.r_in.re(), self.r_out.re())
+    }
+
+    /// Area π(R_o² − R_i²).
+    pub fn area(&self) -> D {
+        (self.r_out * self.r_out - self.r_in * self.r_in) * PI
+    }
+
+    /// [`Annulus::state`] of the radii's real parts.
+    #[inline]
+    pub fn state(&self, a: f64, b: f64) -> ContactState {
+        self.re().state(a, b)
+    }
+
+    /// [`Annulus::full_moments`] with the radii's derivatives.
+    pub fn full_moments<const N: usize>(&self) -> ([D; N], [D; N]) {
+        full_moments::<D, N>(self.r_in, self.r_out)
+    }
+
+    /// [`Annulus::partial_moments`] with the radii's derivatives; requires
+    /// [`DualAnnulus::state`]`(a.re(), b.re()) == Partial`. Evaluated in `D` arithmetic for
+    /// every derivative order.
+    #[inline]
+    pub fn partial_moments<const N: usize>(&self, a: D, b: D) -> ([D; N], [D; N]) {
+        let t = cut_table::<D, N>(self.r_in, self.r_out, a, b, false);
+        (t.area, t.radial)
+    }
+
+    /// [`Annulus::compressed_fraction`] with the radii's derivatives.
+    #[inline]
+    pub fn compressed_fraction(&self, a: D, b: D) -> D {
+        match self.state(a.re(), b.re()) {
+            ContactState::Full => D::from(1.0),
+            ContactState::Separated => D::from(0.0),
+            ContactState::Partial => {
+                let (cap, lower) = compressed_cap(self.r_in, self.r_out, a, b);
                 let total = self.area();
                 if lower {
                     cap / total
@@ -590,7 +674,8 @@ mod tests {
                 assert_eq!(ann.state(a, b), ContactState::Partial);
                 let (ad, bd) = (Dual64::new(a, 0.7), Dual64::new(b, -1.3));
                 let (y, z) = ann.partial_moments::<Dual64, 7>(ad, bd);
-                let g = ann.cut_table::<Dual64, 7>(ad, bd, false);
+                let (ri, ro) = (Dual64::from(ann.r_in), Dual64::from(ann.r_out));
+                let g = cut_table::<Dual64, 7>(ri, ro, ad, bd, false);
                 let (yg, zg) = (g.area, g.radial);
                 for k in 0..7 {
                     for (u, v) in [(y[k], yg[k]), (z[k], zg[k])] {

@@ -164,6 +164,23 @@ pub fn sgnpow_d<D: DualNum<Primitive = f64> + Copy>(u: D, p: f64) -> D {
     })
 }
 
+/// The signed power `sgn(u)·|u|^p` with an exponent `p` that is itself a dual number (the
+/// parameter derivatives of `Model::forces_params`): the derivatives in `u` and `p` alike come
+/// from `sgn(u)·exp(p ln|u|)` in the `D` arithmetic (`∂/∂p = sgn(u)|u|^p ln|u|`); the value is
+/// [`sgnpow_d`]'s, bit for bit. At `u = 0` the value and every first derivative are 0 (`p > 1`),
+/// and so is the result.
+#[inline]
+pub fn sgnpow_dp<D: DualNum<Primitive = f64> + Copy>(u: D, p: D) -> D {
+    let x = u.re();
+    if x == 0.0 {
+        return D::from(0.0);
+    }
+    let au = if x < 0.0 { -u } else { u };
+    let r = (p * au.ln()).exp();
+    let r = if x < 0.0 { -r } else { r };
+    r - D::from(r.re()) + sgnpow_d::<f64>(x, p.re())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

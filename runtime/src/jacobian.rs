@@ -12,9 +12,12 @@
 //! evaluated with `num_dual::Dual64` scalars, one directional pass per column (`s + ε e_j`).
 //! [`Workspace`] owns every buffer, so neither [`Workspace::rhs`] nor the Jacobians allocate.
 
-use crate::model::{Model, Regime};
+use crate::model::{Model, ParamSet, Regime};
 use num_dual::Dual64;
 use std::marker::PhantomData;
+
+mod param_derivative;
+pub use param_derivative::{MIXED_PARAM_CHUNK, PARAM_CHUNK};
 
 /// A parameter set the runtime cannot evaluate, or a state of the wrong length.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -43,6 +46,9 @@ pub struct Workspace<M: Model> {
     params: M::Params,
     /// `M::prepare(&params)`, refreshed with the parameters.
     prepared: Vec<f64>,
+    /// `params.values()` (`ParamSet::info` order), refreshed with the parameters: the `pv` of
+    /// the parameter derivatives (jacobian/param_derivative.rs).
+    param_values: Vec<f64>,
     inv_mass: Vec<f64>,
     /// Cholesky factor of M (row-major n2 × n2, lower) when M is not diagonal; empty otherwise.
     mass_factor: Vec<f64>,
@@ -62,6 +68,7 @@ impl<M: Model> Clone for Workspace<M> {
         Workspace {
             params: self.params.clone(),
             prepared: self.prepared.clone(),
+            param_values: self.param_values.clone(),
             inv_mass: self.inv_mass.clone(),
             mass_factor: self.mass_factor.clone(),
             mass_col: self.mass_col.clone(),
@@ -91,6 +98,7 @@ impl<M: Model> Workspace<M> {
         let (n2, n1, n) = (M::N2, M::N1, M::N_STATE);
         let mut ws = Workspace {
             prepared: M::prepare(&params),
+            param_values: params.values(),
             params,
             inv_mass: vec![0.0; n2],
             mass_factor: if M::MASS_DIAGONAL {
@@ -154,6 +162,7 @@ impl<M: Model> Workspace<M> {
     pub fn set_params(&mut self, params: M::Params) -> Result<(), EvalError> {
         self.params = params;
         self.prepared = M::prepare(&self.params);
+        self.param_values = self.params.values();
         self.refresh_mass()
     }
 

@@ -7,14 +7,21 @@
 //!   directories and CSV rows;
 //! * [`quadrature`] — the independent 2-D adaptive quadrature over the compressed part of an
 //!   annulus that the compression-only contact is checked against;
+//! * `derivatives` (feature `models`) — exact parameter derivatives of a model against its own
+//!   f64 code and against finite differences;
+//! * `random` (feature `models`) — random parameter sets and states of any compiled model;
 //! * `models` (feature `models`) — small fixture models with known analytic results, written in
 //!   the model DSL, for the runtime's tests and benchmarks.
 
 pub mod cli;
+#[cfg(feature = "models")]
+pub mod derivatives;
 pub mod fd;
 #[cfg(feature = "models")]
 pub mod models;
 pub mod quadrature;
+#[cfg(feature = "models")]
+pub mod random;
 mod rng;
 
 pub use rng::Rng;

@@ -54,6 +54,26 @@ impl Emitter<'_> {
         let id = ci;
         let ri = format_ident!("__ri_{}", id);
         let ro = format_ident!("__ro_{}", id);
+        if self.is_params_dual() {
+            // the same constants as `D` values of the parameters (derivatives in the radii
+            // and the stress coefficients)
+            let dual = dual_path();
+            let (eri, ero) = (self.dyn_expr(&c.r_in), self.dyn_expr(&c.r_out));
+            let mut out = quote!(let #ri: D = #eri; let #ro: D = #ero;);
+            for k in integ.areas() {
+                let a = format_ident!("__A{}_{}", k, id);
+                let kk = Literal::i32_suffixed(k as i32);
+                out.extend(quote!(
+                    let #a: D = (#dual::powi(&#ro, #kk) - #dual::powi(&#ri, #kk)) * ::core::f64::consts::PI;
+                ));
+            }
+            for (j, e) in atoms.exprs.iter().enumerate() {
+                let n = format_ident!("__k{}_{}", j, id);
+                let t = self.dyn_expr(e);
+                out.extend(quote!(let #n: D = #t;));
+            }
+            return out;
+        }
         let (eri, ero) = (self.expr(&c.r_in), self.expr(&c.r_out));
         let mut out = quote!(let #ri: f64 = #eri; let #ro: f64 = #ero;);
         // annulus constants A_k = π (R_o^k − R_i^k), each once
@@ -138,6 +158,7 @@ impl Emitter<'_> {
             let #ad: D = #va0 - #va1;
             let #bd: D = #vb0 - #vb1;
         ));
+        let params_dual = self.is_params_dual();
         let coef = |cf: &Coef| -> TokenStream {
             let terms: Vec<(bool, TokenStream)> = cf
                 .terms
@@ -161,11 +182,33 @@ impl Emitter<'_> {
                             }
                         });
                     }
+                    if params_dual {
+                        // the atoms are `D` values: a rational factor second (`r·k = k·r`
+                        // exactly), a rational alone lifted
+                        if atoms_k.is_empty() {
+                            let r = product(fs);
+                            return (neg, quote!(D::from(#r)));
+                        }
+                        if fs.len() > 1 && mag != Rational::one() {
+                            fs.swap(0, 1);
+                        }
+                    }
                     (neg, product(fs))
                 })
                 .collect();
+            if params_dual {
+                return signed_sum(terms, quote!(D::from(0.0f64)));
+            }
             let plain = signed_sum(terms, quote!(0.0f64));
             self.slot(format!("contact {id}: {plain}"), plain)
+        };
+        // a coefficient as a `D` value
+        let coef_d = |c: TokenStream| -> TokenStream {
+            if params_dual {
+                c
+            } else {
+                quote!(D::from(#c))
+            }
         };
         let poly_d = |p: &Poly<4>| -> TokenStream {
             let terms: Vec<(bool, TokenStream)> = p
@@ -185,7 +228,7 @@ impl Emitter<'_> {
                         }
                     }
                     if fs.is_empty() {
-                        (false, quote!(D::from(#c)))
+                        (false, coef_d(c))
                     } else {
                         {
                             let prod = product(fs);
@@ -280,8 +323,13 @@ impl Emitter<'_> {
             } else {
                 quote!()
             };
+            let moments = if params_dual {
+                quote!(partial_moments::<#nt>)
+            } else {
+                quote!(partial_moments::<D, #nt>)
+            };
             quote!({
-                let (#ys, #zs) = #ann.partial_moments::<D, #nt>(#a, #b);
+                let (#ys, #zs) = #ann.#moments(#a, #b);
                 #(#defs)*
                 (#sf, #sm, #st_ #frac)
             })
@@ -301,8 +349,14 @@ impl Emitter<'_> {
             }
             _ => quote!(),
         };
+        // in the parameter-derivative code the radii are `D` values (derivatives in them)
+        let annulus = if params_dual {
+            quote!(#rt::cut_annulus::DualAnnulus::<D>::new(#ri, #ro))
+        } else {
+            quote!(#rt::cut_annulus::Annulus::new(#ri, #ro))
+        };
         out.extend(quote!(
-            let #ann = #rt::cut_annulus::Annulus::new(#ri, #ro);
+            let #ann = #annulus;
             let #st = #ann.state(#a.re(), #b.re());
             let (#on, #om, #tq #frac_bind) = match (#compression_only, #st) {
                 (true, #rt::cut_annulus::ContactState::Separated) => {

@@ -61,6 +61,16 @@ fn has_call(e: &TExpr) -> bool {
     }
 }
 
+/// Whether an expression refers to any name (parameter, `let`, DOF, state, contact output).
+fn has_ref(e: &TExpr) -> bool {
+    match &e.kind {
+        TKind::Num(_) => false,
+        TKind::Ref(_) => true,
+        TKind::Call(_, a) | TKind::Neg(a) | TKind::Pow(a, _) => has_ref(a),
+        TKind::Bin(_, a, b) | TKind::Regime(a, b) | TKind::SgnPow(a, b) => has_ref(a) || has_ref(b),
+    }
+}
+
 const DUAL: &str = "::squeal_runtime::num_dual::DualNum";
 
 pub(crate) fn dual_path() -> TokenStream {
@@ -76,12 +86,19 @@ pub(crate) fn dual_path() -> TokenStream {
 pub struct Emitter<'a> {
     pub m: &'a Model,
     slots: Option<RefCell<Vec<(String, TokenStream)>>>,
+    /// The emitter of `forces_params` and `mass_matrix_params` ([`Emitter::params_dual`]):
+    /// parameters are read from `pv` as `D` values.
+    params_dual: bool,
 }
 
 impl<'a> Emitter<'a> {
     /// The plain emitter: parameter-only expressions are computed where they are used.
     pub fn new(m: &'a Model) -> Self {
-        Emitter { m, slots: None }
+        Emitter {
+            m,
+            slots: None,
+            params_dual: false,
+        }
     }
 
     /// The emitter of `forces_prepared`: parameter-only compound expressions become slots.
@@ -89,6 +106,37 @@ impl<'a> Emitter<'a> {
         Emitter {
             m,
             slots: Some(RefCell::new(Vec::new())),
+            params_dual: false,
+        }
+    }
+
+    /// The emitter of the parameter-derivative code (`forces_params`, `mass_matrix_params`,
+    /// [`crate::emit::param_derivatives`]): parameter `k` is read as `pv[k]` of the dual type
+    /// `D`, so every expression that depends on a parameter is a `D` value; the code has the
+    /// structure of [`Emitter::new`]'s, operation for operation, so that its values are those
+    /// of `forces`.
+    pub fn params_dual(m: &'a Model) -> Self {
+        Emitter {
+            m,
+            slots: None,
+            params_dual: true,
+        }
+    }
+
+    /// Whether this is the parameter-derivative emitter ([`Emitter::params_dual`]).
+    pub(crate) fn is_params_dual(&self) -> bool {
+        self.params_dual
+    }
+
+    /// The type an expression has in the emitted code: its IR type, except that in the
+    /// parameter-derivative emitter every parameter-only expression that refers to a name
+    /// (a parameter or a parameter-only `let`) is a `D` value; only literal arithmetic stays
+    /// `f64`.
+    pub(crate) fn ty(&self, e: &TExpr) -> Ty {
+        if self.params_dual && e.ty == Ty::Const && has_ref(e) {
+            Ty::Dyn
+        } else {
+            e.ty
         }
     }
 
@@ -119,6 +167,7 @@ impl<'a> Emitter<'a> {
     pub(crate) fn ref_tokens(&self, r: Ref) -> TokenStream {
         let m = self.m;
         match r {
+            Ref::Param(i) if self.params_dual => quote!(pv[#i]),
             Ref::Param(i) => {
                 let n = &m.params[i].name;
                 quote!(p.#n)
@@ -158,7 +207,8 @@ impl<'a> Emitter<'a> {
         }
     }
 
-    /// The expression in its own type (`f64` if parameter-only, `D` otherwise).
+    /// The expression in its own type ([`Emitter::ty`]: `f64` if parameter-only, `D`
+    /// otherwise).
     pub fn expr(&self, e: &TExpr) -> TokenStream {
         if self.slots.is_some()
             && e.ty == Ty::Const
@@ -177,7 +227,7 @@ impl<'a> Emitter<'a> {
             TKind::Pow(a, n) => {
                 let ea = self.expr(a);
                 let n = Literal::i32_suffixed(*n);
-                match a.ty {
+                match self.ty(a) {
                     Ty::Const => quote!(f64::powi(#ea, #n)),
                     Ty::Dyn => quote!(#dual::powi(&#ea, #n)),
                 }
@@ -185,7 +235,7 @@ impl<'a> Emitter<'a> {
             TKind::Call(f, a) => {
                 let ea = self.expr(a);
                 let mname = format_ident!("{}", f.method());
-                match (a.ty, f) {
+                match (self.ty(a), f) {
                     (Ty::Const, _) => quote!(f64::#mname(#ea)),
                     (Ty::Dyn, Func::Abs) => {
                         quote!({ let __t: D = #ea; if __t < 0.0 { -__t } else { __t } })
@@ -199,17 +249,7 @@ impl<'a> Emitter<'a> {
                     (Ty::Dyn, _) => quote!(#dual::#mname(&#ea)),
                 }
             }
-            TKind::SgnPow(a, p) => {
-                let (ea, ep) = (self.expr(a), self.expr(p));
-                match a.ty {
-                    Ty::Const => quote!({
-                        let __u: f64 = #ea;
-                        let __p: f64 = #ep;
-                        if __u < 0.0 { -f64::powf(-__u, __p) } else { f64::powf(__u, __p) }
-                    }),
-                    Ty::Dyn => quote!(::squeal_runtime::elementary::sgnpow_d::<D>(#ea, #ep)),
-                }
-            }
+            TKind::SgnPow(a, p) => self.sgnpow(a, p),
             TKind::Regime(a, b) => {
                 let (ea, eb) = (self.dyn_expr(a), self.dyn_expr(b));
                 quote!(match regime {
@@ -227,8 +267,10 @@ impl<'a> Emitter<'a> {
                     BinOp::Rem => unreachable!("`%` is evaluated when unrolling"),
                 };
                 // A parameter-only factor that is zero (e.g. the tire curvature factor E = 0 of
-                // Eq. 19) skips the transcendental functions of the other factor.
-                if *op == BinOp::Mul {
+                // Eq. 19) skips the transcendental functions of the other factor. Not in the
+                // parameter-derivative code: there the product's derivative in that parameter
+                // is the other factor, which must be evaluated.
+                if *op == BinOp::Mul && !self.params_dual {
                     let (c, d) = match (a.ty, b.ty) {
                         (Ty::Const, Ty::Dyn) => (Some(&ea), &eb),
                         (Ty::Dyn, Ty::Const) => (Some(&eb), &ea),
@@ -243,7 +285,7 @@ impl<'a> Emitter<'a> {
                         }
                     }
                 }
-                match (a.ty, b.ty) {
+                match (self.ty(a), self.ty(b)) {
                     // f64 op D does not compile: commute + and *, lift otherwise
                     (Ty::Const, Ty::Dyn) if matches!(op, BinOp::Add | BinOp::Mul) => {
                         quote!((#eb #o #ea))
@@ -251,8 +293,9 @@ impl<'a> Emitter<'a> {
                     (Ty::Const, Ty::Dyn) => quote!((D::from(#ea) #o #eb)),
                     // state / parameter: multiply by the reciprocal (a prepared constant in
                     // `forces_prepared`), ≤ 1 ulp from the quotient and no division on the
-                    // critical path
-                    (Ty::Dyn, Ty::Const) if *op == BinOp::Div => {
+                    // critical path; decided by the IR types, so that the parameter-derivative
+                    // code divides where `forces` divides
+                    (Ty::Dyn, _) if *op == BinOp::Div && a.ty == Ty::Dyn && b.ty == Ty::Const => {
                         let inv = self.recip(b);
                         quote!((#ea * #inv))
                     }
@@ -260,6 +303,48 @@ impl<'a> Emitter<'a> {
                 }
             }
         }
+    }
+
+    /// `sgnpow(u, p)` = sgn(u)·|u|^p (model-dsl/README.md, "Expressions"): `powf` where both
+    /// are parameter-only, `squeal_runtime::elementary::sgnpow_d` otherwise; in the
+    /// parameter-derivative code with the same values and, where the exponent depends on a
+    /// parameter, its derivative in the exponent (`elementary::sgnpow_dp`).
+    fn sgnpow(&self, a: &TExpr, p: &TExpr) -> TokenStream {
+        let (ea, ep) = (self.expr(a), self.expr(p));
+        let rt = quote!(::squeal_runtime::elementary);
+        let (ta, tp) = (self.ty(a), self.ty(p));
+        if ta == Ty::Const && tp == Ty::Const {
+            return quote!({
+                let __u: f64 = #ea;
+                let __p: f64 = #ep;
+                if __u < 0.0 { -f64::powf(-__u, __p) } else { f64::powf(__u, __p) }
+            });
+        }
+        if !self.params_dual {
+            // the IR: `u` depends on the state, `p` is parameter-only
+            return quote!(#rt::sgnpow_d::<D>(#ea, #ep));
+        }
+        let (da, dp) = (self.dyn_expr(a), self.dyn_expr(p));
+        // the value `forces` computes, with the derivatives of the D arithmetic
+        let value = if a.ty == Ty::Const {
+            quote!(if __ur < 0.0 {
+                -f64::powf(-__ur, __pr)
+            } else {
+                f64::powf(__ur, __pr)
+            })
+        } else {
+            quote!(#rt::sgnpow_d::<f64>(__ur, __pr))
+        };
+        if a.ty == Ty::Dyn && tp == Ty::Const {
+            return quote!(#rt::sgnpow_d::<D>(#ea, #ep));
+        }
+        quote!({
+            let __u: D = #da;
+            let __p: D = #dp;
+            let (__ur, __pr) = (__u.re(), __p.re());
+            let __r: D = #rt::sgnpow_dp::<D>(__u, __p);
+            __r - __r.re() + (#value)
+        })
     }
 
     /// `1 / e` of a parameter-only expression (a prepared constant in prepared mode).
@@ -279,13 +364,26 @@ impl<'a> Emitter<'a> {
     /// The expression as a `D` value.
     pub fn dyn_expr(&self, e: &TExpr) -> TokenStream {
         let t = self.expr(e);
-        match e.ty {
+        match self.ty(e) {
             Ty::Const => quote!(D::from(#t)),
             Ty::Dyn => t,
         }
     }
 
-    /// `let`s that depend on parameters only, as f64 locals (dependency order).
+    /// The binding of a parameter-only `let`: an `f64` local, or in the parameter-derivative
+    /// code a `D` local (a reference to a `let` is a `D` value there, [`Emitter::ty`]).
+    fn const_let(&self, n: proc_macro2::Ident, e: &TExpr) -> TokenStream {
+        if self.params_dual {
+            let e = self.dyn_expr(e);
+            quote!(let #n: D = #e;)
+        } else {
+            let e = self.expr(e);
+            quote!(let #n: f64 = #e;)
+        }
+    }
+
+    /// `let`s that depend on parameters only, as f64 locals (dependency order; `D` locals in
+    /// the parameter-derivative code).
     pub fn const_prelude(&self) -> TokenStream {
         let m = self.m;
         let mut out = TokenStream::new();
@@ -294,8 +392,7 @@ impl<'a> Emitter<'a> {
                 let l = &m.lets[*i];
                 if l.expr.ty == Ty::Const {
                     let n = format_ident!("__l_{}", l.name);
-                    let e = self.expr(&l.expr);
-                    out.extend(quote!(let #n: f64 = #e;));
+                    out.extend(self.const_let(n, &l.expr));
                 }
             }
         }
@@ -325,10 +422,12 @@ impl<'a> Emitter<'a> {
                 Quantity::Let(i) => {
                     let l = &m.lets[*i];
                     let n = format_ident!("__l_{}", l.name);
-                    let e = self.expr(&l.expr);
                     out.extend(match l.expr.ty {
-                        Ty::Const => quote!(let #n: f64 = #e;),
-                        Ty::Dyn => quote!(let #n: D = #e;),
+                        Ty::Const => self.const_let(n, &l.expr),
+                        Ty::Dyn => {
+                            let e = self.expr(&l.expr);
+                            quote!(let #n: D = #e;)
+                        }
                     });
                 }
                 Quantity::Contact(c) => {

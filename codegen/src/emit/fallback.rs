@@ -121,6 +121,19 @@ impl Stub {
                     out: &mut [D],
                 ) { #never }
                 fn min_contact_compression(p: &Self::Params, state: &[f64]) -> ::core::option::Option<f64> { #never }
+                fn forces_params<D: #dual<Primitive = f64> + Copy>(
+                    p: &Self::Params,
+                    pv: &[D],
+                    regime: #rt::Regime,
+                    state: &[D],
+                    force: &mut [D],
+                    rate: &mut [D],
+                ) { #never }
+                fn mass_matrix_params<D: #dual<Primitive = f64> + Copy>(
+                    p: &Self::Params,
+                    pv: &[D],
+                    out: &mut [D],
+                ) { #never }
             }
 
             #export

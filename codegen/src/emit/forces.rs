@@ -7,13 +7,20 @@ use proc_macro2::TokenStream;
 use quote::{format_ident, quote};
 
 impl Emitter<'_> {
-    fn forces_body(&self) -> TokenStream {
+    /// The body shared by `forces`, `forces_prepared` and `forces_params`
+    /// ([`crate::emit::param_derivatives`]).
+    pub(crate) fn forces_body(&self) -> TokenStream {
         let m = self.m;
         let pre = self.dyn_prelude(false);
         let mut body = TokenStream::new();
         for (name, mat) in [("K", &m.stiffness), ("C", &m.damping)] {
             for ((i, j), t) in &mat.entries {
                 let n = format_ident!("__{}_{}_{}", name, i, j);
+                if self.is_params_dual() {
+                    let e = self.matrix_entry(t);
+                    body.extend(quote!(let #n: D = #e;));
+                    continue;
+                }
                 let plain = Emitter::new(self.m).matrix_entry(t);
                 let e = self.slot(format!("{name} {plain}"), plain);
                 body.extend(quote!(let #n: f64 = #e;));

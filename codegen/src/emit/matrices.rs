@@ -10,11 +10,32 @@ use quote::quote;
 
 impl Emitter<'_> {
     /// A matrix entry `±e₁ ± e₂ …` as `f64` code.
+    /// In the parameter-derivative code a `D` value (every term lifted to `D`).
     pub(crate) fn matrix_entry(&self, terms: &[(bool, TExpr)]) -> TokenStream {
+        if self.is_params_dual() {
+            return signed_sum(
+                terms.iter().map(|(n, e)| (*n, self.dyn_expr(e))).collect(),
+                quote!(D::from(0.0f64)),
+            );
+        }
         signed_sum(
             terms.iter().map(|(n, e)| (*n, self.expr(e))).collect(),
             quote!(0.0f64),
         )
+    }
+
+    /// The whole mass matrix M: the `mass` lines on the diagonal (first in each diagonal sum,
+    /// the order of `mass_diag`) plus the beams' consistent mass matrices.
+    pub(crate) fn full_mass(&self) -> Matrix {
+        let m = self.m;
+        let mut full = m.beam_mass.clone();
+        for (i, e) in m.mass.iter().enumerate() {
+            full.entries
+                .entry((i, i))
+                .or_default()
+                .insert(0, (false, e.clone()));
+        }
+        full
     }
 
     fn matrix_fn(&self, mat: &Matrix) -> TokenStream {
@@ -72,14 +93,7 @@ impl Emitter<'_> {
         let kfn = self.matrix_fn(&m.stiffness);
         let cfn = self.matrix_fn(&m.damping);
         let full_mass = (!m.beam_mass.entries.is_empty()).then(|| {
-            let mut full = m.beam_mass.clone();
-            for (i, e) in m.mass.iter().enumerate() {
-                full.entries
-                    .entry((i, i))
-                    .or_default()
-                    .insert(0, (false, e.clone()));
-            }
-            let mfn = self.matrix_fn(&full);
+            let mfn = self.matrix_fn(&self.full_mass());
             quote! {
                 const MASS_DIAGONAL: bool = false;
                 fn mass_matrix(p: &Self::Params, out: &mut [f64]) {

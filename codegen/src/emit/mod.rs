@@ -7,6 +7,7 @@
 //! * [`forces`] — `forces`, `prepare`, `forces_prepared`;
 //! * [`contact`] — the contact integrals and `min_contact_compression`;
 //! * [`outputs`] — `outputs`;
+//! * [`param_derivatives`] — `forces_params`, `mass_matrix_params` (parameters as dual numbers);
 //! * [`analysis`] — `analysis`, `hint_sides`;
 //! * [`fallback`] — the stub items emitted when the model text has errors.
 //!
@@ -19,6 +20,7 @@ pub mod fallback;
 pub mod forces;
 pub mod matrices;
 pub mod outputs;
+pub mod param_derivatives;
 pub mod params;
 pub mod tables;
 
@@ -67,6 +69,7 @@ impl Emitter<'_> {
         let mcc = self.min_contact_compression_fn();
         let contact_state = self.contact_state_fns();
         let analysis = self.analysis_fns();
+        let param_derivatives = self.param_derivative_fns();
         let lints = lints();
         quote! {
             #lints
@@ -84,6 +87,7 @@ impl Emitter<'_> {
                 #mcc
                 #contact_state
                 #analysis
+                #param_derivatives
             }
         }
     }

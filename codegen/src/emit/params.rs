@@ -76,6 +76,7 @@ impl Emitter<'_> {
             let s = public_name(&n.to_string());
             quote!(#s => ::core::option::Option::Some(&mut self.#n),)
         });
+        let fields_in_order: Vec<&proc_macro2::Ident> = m.params.iter().map(|p| &p.name).collect();
         let validate = self.validate_body();
         // contact-law parameters (`mode` of a contact): named values full = 0, partial = 1
         let mut mode_params: Vec<usize> = m.contacts.iter().filter_map(|c| c.mode).collect();
@@ -97,6 +98,9 @@ impl Emitter<'_> {
                 }
                 fn named_values(name: &str) -> &'static [(&'static str, f64)] {
                     match name { #(#named)* _ => &[] }
+                }
+                fn values(&self) -> ::std::vec::Vec<f64> {
+                    ::std::vec![#(self.#fields_in_order),*]
                 }
                 fn info() -> &'static [#rt::ParamInfo] {
                     const INFO: &[#rt::ParamInfo] = &[#(#infos)*];

@@ -134,6 +134,23 @@ impl Model for TwoRoot {
     ) {
         E::forces_prepared(p, prepared, regime, state, force, rate)
     }
+    fn forces_params<D: DualNum<Primitive = f64> + Copy>(
+        p: &TwoRootParams,
+        pv: &[D],
+        regime: Regime,
+        state: &[D],
+        force: &mut [D],
+        rate: &mut [D],
+    ) {
+        E::forces_params(p, pv, regime, state, force, rate)
+    }
+    fn mass_matrix_params<D: DualNum<Primitive = f64> + Copy>(
+        p: &TwoRootParams,
+        pv: &[D],
+        out: &mut [D],
+    ) {
+        E::mass_matrix_params(p, pv, out)
+    }
     fn outputs<D: DualNum<Primitive = f64> + Copy>(
         p: &TwoRootParams,
         regime: Regime,
