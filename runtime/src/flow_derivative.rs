@@ -25,7 +25,8 @@
 //! The parameter is not a dual number in the force code (parameters are `f64`): its direction
 //! gets `∂f/∂p` at the stage state added to its lane after each stage evaluation,
 //! `f(s + ε ṡ_p, p + ε) = f(s, p) + ε (∂f/∂s · ṡ_p + ∂f/∂p)`, which is again the exact chain
-//! rule of the step. The caller supplies `∂f/∂p` at a state.
+//! rule of the step. The caller supplies `∂f/∂p` at a state (the analyses:
+//! [`crate::jacobian::Workspace::param_jacobian`]).
 //!
 //! The arithmetic is that of `integrate::Rk4Buffers::step` operation for operation, so the
 //! values are those of `squeal simulate`'s RK4 run of the same step (tested).

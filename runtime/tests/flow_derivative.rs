@@ -1,5 +1,6 @@
-//! The exact derivatives of the discrete RK4 flow map (dual numbers through the step) against
-//! finite differences of the f64 RK4 map, and its values against `integrate`'s RK4 step.
+//! The exact derivatives of the discrete RK4 flow map (dual numbers through the step, the
+//! parameter's lane fed by `Workspace::param_derivative`) against finite differences of the f64
+//! RK4 map, and its values against `integrate`'s RK4 step.
 
 use squeal_runtime::flow_derivative::{FlowDerivative, FlowJacobian};
 use squeal_runtime::integrate::Rk4Buffers;
@@ -19,34 +20,19 @@ fn rk4_map<M: Model>(p: &M::Params, s0: &[f64], h: f64, steps: u64) -> Vec<f64> 
     s
 }
 
-/// `∂f/∂p` of parameter `name` by central differences of the right-hand side (test reference).
-fn rhs_param_fd<M: Model>(p: &M::Params, name: &str, s: &[f64], out: &mut [f64]) {
-    let v = p.get(name).unwrap();
-    let d = 1e-6 * v.abs().max(1.0);
-    let mut plus = p.clone();
-    *plus.get_mut(name).unwrap() = v + d;
-    let mut minus = p.clone();
-    *minus.get_mut(name).unwrap() = v - d;
-    let n = M::N_STATE;
-    let (mut fp, mut fm) = (vec![0.0; n], vec![0.0; n]);
-    Workspace::<M>::new(plus)
-        .unwrap()
-        .rhs(Regime::Nonlinear, s, &mut fp);
-    Workspace::<M>::new(minus)
-        .unwrap()
-        .rhs(Regime::Nonlinear, s, &mut fm);
-    for i in 0..n {
-        out[i] = (fp[i] - fm[i]) / (2.0 * d);
-    }
-}
-
 /// Check `jac` against finite differences of the f64 RK4 map in the state, the step and the
 /// parameter `name`.
 fn check_against_fd<M: Model>(p: &M::Params, name: &str, s0: &[f64], h: f64, steps: u64) {
     let n = M::N_STATE;
     let mut flow = FlowDerivative::<M>::new(p.clone()).unwrap();
     let mut jac = FlowJacobian::default();
-    let mut dfdp = |s: &[f64], out: &mut [f64]| rhs_param_fd::<M>(p, name, s, out);
+    // ∂f/∂p at the stage states: the compiler's exact parameter derivative
+    let k = <M::Params as ParamSet>::info()
+        .iter()
+        .position(|i| i.name == name)
+        .unwrap();
+    let mut ws = Workspace::<M>::new(p.clone()).unwrap();
+    let mut dfdp = |s: &[f64], out: &mut [f64]| ws.param_derivative(Regime::Nonlinear, s, k, out);
     flow.flow_jacobian(Regime::Nonlinear, s0, h, steps, Some(&mut dfdp), &mut jac)
         .unwrap();
 

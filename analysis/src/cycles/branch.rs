@@ -201,7 +201,7 @@ pub fn branch<M: Model>(
     let at = |v: f64| format!("{}: {} = {}", M::NAME, req.param, number_text(v));
     progress.begin("cycles", req.max_points as u64);
 
-    let mut sh = Shooting::<M>::new(&p0, &req.param, v0, m, 1, width)?;
+    let mut sh = Shooting::<M>::new(&p0, &req.param, v0, m, 1)?;
     let newton = NewtonSettings::default();
     let mut notes = Vec::new();
     let mut special = Vec::new();

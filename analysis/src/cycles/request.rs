@@ -81,15 +81,14 @@ impl CycleRequest {
     pub fn check_for<P: ParamSet>(&self) -> Result<()> {
         self.check()?;
         crate::params::check_name::<P>(&self.param, Ref::Param)?;
-        // the parameter itself, or (a shared name) its per-instance copies `inst.NAME`
-        let suffix = format!(".{}", self.param);
-        let named = std::iter::once(self.param.as_str())
-            .chain(P::info().iter().map(|i| i.name).filter(|n| n.ends_with(&suffix)))
-            .map(P::named_values)
-            .find(|v| !v.is_empty())
-            .unwrap_or(&[]);
-        if !named.is_empty() {
-            let names: Vec<&str> = named.iter().map(|(n, _)| *n).collect();
+        // a law selector (named values, a contact `mode`) has no derivative, whether the name
+        // is the parameter's own or that of its per-instance copies
+        let targets: Vec<&str> = squeal_runtime::params::targets::<P>(&self.param)
+            .into_iter()
+            .flatten()
+            .collect();
+        if let Some(t) = targets.iter().find(|t| !P::is_differentiable(t)) {
+            let names: Vec<&str> = P::named_values(t).iter().map(|(n, _)| *n).collect();
             return Err(Error::request(msg![
                 Ref::Param,
                 format!(

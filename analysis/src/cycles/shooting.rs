@@ -20,7 +20,7 @@
 use squeal_runtime::flow_derivative::{FlowDerivative, FlowJacobian};
 use squeal_runtime::jacobian::Workspace;
 use squeal_runtime::lu::{lu_factor, lu_solve};
-use squeal_runtime::{Model, Regime};
+use squeal_runtime::{Model, ParamSet, Regime};
 
 use crate::error::{Error, Result};
 use crate::msg;
@@ -205,27 +205,38 @@ pub struct Shooting<M: Model> {
     /// The f64 workspace at the current parameter value.
     pub ws: Workspace<M>,
     value: f64,
-    /// Half width of the parameter difference of [`param_rhs_derivative`].
-    delta: f64,
-    side: Option<(Workspace<M>, Workspace<M>)>,
+    /// The continued parameter's indices in `ParamSet::info` order: itself, or every element
+    /// or per-instance copy its name sets (`squeal_runtime::params::targets`).
+    ks: Vec<usize>,
+    /// Their `∂f/∂p_k` columns at a state (row-major `N_STATE × ks.len()`).
+    cols: Vec<f64>,
     jac: FlowJacobian,
-    fp: Vec<f64>,
-    fm: Vec<f64>,
 }
 
 impl<M: Model> Shooting<M> {
     /// For the parameter `name` of `base` (already set to `value` and validated), `m` segments
-    /// of `steps` RK4 steps; `param_scale` the width of the parameter range.
+    /// of `steps` RK4 steps.
     pub fn new(
         base: &M::Params,
         name: &str,
         value: f64,
         m: usize,
         steps: u64,
-        param_scale: f64,
     ) -> Result<Self> {
         let n = M::N_STATE;
         let eval = |e: squeal_runtime::jacobian::EvalError| Error::analysis(e.to_string());
+        let info = <M::Params as ParamSet>::info();
+        let ks: Vec<usize> = squeal_runtime::params::targets::<M::Params>(name)
+            .into_iter()
+            .flatten()
+            .filter_map(|t| info.iter().position(|i| i.name == t))
+            .collect();
+        if ks.is_empty() {
+            return Err(Error::analysis(format!(
+                "{}: no parameter `{name}` to continue",
+                M::NAME
+            )));
+        }
         let mut s = Shooting {
             base: base.clone(),
             name: name.to_string(),
@@ -234,11 +245,9 @@ impl<M: Model> Shooting<M> {
             flow: FlowDerivative::new(base.clone()).map_err(eval)?,
             ws: Workspace::new(base.clone()).map_err(eval)?,
             value: f64::NAN,
-            delta: 1e-6 * value.abs().max(param_scale.abs()),
-            side: None,
+            cols: vec![0.0; n * ks.len()],
+            ks,
             jac: FlowJacobian::default(),
-            fp: vec![0.0; n],
-            fm: vec![0.0; n],
         };
         s.set_value(value)?;
         Ok(s)
@@ -261,7 +270,6 @@ impl<M: Model> Shooting<M> {
         let p = self.params_at(value)?;
         self.flow = FlowDerivative::new(p.clone()).map_err(eval)?;
         self.ws.set_params(p).map_err(eval)?;
-        self.side = None;
         self.value = value;
         Ok(())
     }
@@ -297,7 +305,6 @@ impl<M: Model> Shooting<M> {
             )));
         }
         self.set_value(z[l.param()])?;
-        self.ensure_sides()?;
         let h = self.step(period);
         let per_t = 1.0 / (m as u64 * self.steps) as f64;
         for i in 0..m {
@@ -305,16 +312,20 @@ impl<M: Model> Shooting<M> {
             let Self {
                 flow,
                 jac,
-                side,
-                delta,
-                fp,
-                fm,
+                ws,
+                ks,
+                cols,
                 steps,
                 ..
             } = self;
-            let (plus, minus) = side.as_mut().expect("ensured");
+            // ∂f/∂p at a stage state: the exact parameter derivative of the right-hand side,
+            // summed over every copy the parameter's name sets
             let mut dfdp = |s: &[f64], out: &mut [f64]| {
-                param_rhs_derivative(plus, minus, *delta, s, out, fp, fm);
+                ws.param_jacobian(Regime::Nonlinear, s, ks, cols);
+                let nc = ks.len();
+                for (i, o) in out.iter_mut().enumerate() {
+                    *o = cols[i * nc..(i + 1) * nc].iter().sum();
+                }
             };
             flow.flow_jacobian(Regime::Nonlinear, &x, h, *steps, Some(&mut dfdp), jac)
                 .map_err(|e| Error::analysis(format!("segment {i} of the trial orbit: {e}")))?;
@@ -327,19 +338,6 @@ impl<M: Model> Shooting<M> {
                 d_period[i][a] = jac.d_step[a] * per_t;
             }
             d_param[i].copy_from_slice(&jac.d_param);
-        }
-        Ok(())
-    }
-
-    fn ensure_sides(&mut self) -> Result<()> {
-        if self.side.is_none() {
-            let eval = |e: squeal_runtime::jacobian::EvalError| Error::analysis(e.to_string());
-            let plus = self.params_at(self.value + self.delta)?;
-            let minus = self.params_at(self.value - self.delta)?;
-            self.side = Some((
-                Workspace::new(plus).map_err(eval)?,
-                Workspace::new(minus).map_err(eval)?,
-            ));
         }
         Ok(())
     }
@@ -459,26 +457,6 @@ impl<M: Model> Shooting<M> {
             "Newton did not converge in {} iterations",
             newton.max_iterations
         ))
-    }
-}
-
-/// `∂f/∂p` at `state` by a central difference of the right-hand side at `p ± delta`
-/// (`plus`, `minus` the workspaces there).
-// TODO(sens): replace by `Workspace::param_derivative` once that exact parameter derivative
-// exists; this is the one finite difference of the cycle continuation.
-fn param_rhs_derivative<M: Model>(
-    plus: &mut Workspace<M>,
-    minus: &mut Workspace<M>,
-    delta: f64,
-    state: &[f64],
-    out: &mut [f64],
-    fp: &mut [f64],
-    fm: &mut [f64],
-) {
-    plus.rhs(Regime::Nonlinear, state, fp);
-    minus.rhs(Regime::Nonlinear, state, fm);
-    for ((o, a), b) in out.iter_mut().zip(fp.iter()).zip(fm.iter()) {
-        *o = (a - b) / (2.0 * delta);
     }
 }
 
