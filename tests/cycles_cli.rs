@@ -65,16 +65,29 @@ fn hopf_start_writes_the_branch_its_fold_and_the_diagram() {
         "one CSV row per branch point"
     );
     let p0 = &doc["points"][0];
-    for k in ["multipliers", "trivial_multiplier", "state", "stiffness", "condition"] {
+    for k in [
+        "multipliers",
+        "trivial_multiplier",
+        "state",
+        "stiffness",
+        "condition",
+    ] {
         assert!(!p0[k].is_null(), "{k}");
     }
-    assert!(text(&o.stderr).contains("fold at mu_brk = 0.30"), "{}", text(&o.stderr));
+    assert!(
+        text(&o.stderr).contains("fold at mu_brk = 0.30"),
+        "{}",
+        text(&o.stderr)
+    );
 }
 
 #[test]
 fn regularized_friction_refuses_the_hopf_start_and_names_the_simulation_start() {
     let root = scratch("coulomb");
-    let o = squeal!(&["cycles", "--param", "mu_brk=0.2:0.5", "--out", "c"], &root);
+    let o = squeal!(
+        &["cycles", "--param", "mu_brk=0.2:0.5", "--out", "c"],
+        &root
+    );
     assert_eq!(o.status.code(), Some(1), "{}", text(&o.stderr));
     let e = text(&o.stderr);
     assert!(e.contains("--start simulation"), "{e}");
@@ -98,7 +111,10 @@ fn regularized_friction_refuses_the_hopf_start_and_names_the_simulation_start() 
     );
     assert!(o.status.success(), "{}", text(&o.stderr));
     let s = text(&o.stdout);
-    assert!(s.contains("from a time history's limit cycle at mu_brk = 0.42"), "{s}");
+    assert!(
+        s.contains("from a time history's limit cycle at mu_brk = 0.42"),
+        "{s}"
+    );
     assert!(s.contains("fold at mu_brk = 0.38"), "{s}");
 }
 
@@ -106,11 +122,23 @@ fn regularized_friction_refuses_the_hopf_start_and_names_the_simulation_start() 
 fn bad_input_is_a_one_line_error() {
     let root = scratch("bad");
     let cases: [(&[&str], i32, &str); 7] = [
-        (&["--param", "mu_brk=0.3:0.4:5"], 2, "expected NAME=START:STOP"),
+        (
+            &["--param", "mu_brk=0.3:0.4:5"],
+            2,
+            "expected NAME=START:STOP",
+        ),
         (&["--param", "mu_brkk=0.3:0.4"], 2, "did you mean"),
         (&["--param", "contact_mode=0:1"], 2, "selects a law"),
-        (&["--param", "mu_brk=0.3:0.3"], 2, "START and STOP must differ"),
-        (&["--start", "simulation"], 2, "--start simulation needs --at"),
+        (
+            &["--param", "mu_brk=0.3:0.3"],
+            2,
+            "START and STOP must differ",
+        ),
+        (
+            &["--start", "simulation"],
+            2,
+            "--start simulation needs --at",
+        ),
         (&["--segments", "0"], 2, "--segments `0`"),
         (&["--param", "mu_brk=0.1:0.3"], 1, "no Hopf point"),
     ];

@@ -229,7 +229,12 @@ mod tests {
             stable: s,
         };
         let s = segments(
-            &[p(0.0, None), p(1.0, Some(false)), p(2.0, Some(true)), p(3.0, Some(true))],
+            &[
+                p(0.0, None),
+                p(1.0, Some(false)),
+                p(2.0, Some(true)),
+                p(3.0, Some(true)),
+            ],
             |p| p.amplitude,
         );
         assert_eq!(

@@ -215,8 +215,8 @@ pub fn branch<M: Model>(
             let sc = Scales::from_ranges(&ranges, &point.state, &state_units::<M>(), period, width);
             let rho = stiffness_at(&mut sh.ws, &point.state)?;
             sh.steps = steps_per_segment(period, rho, req, m, None, &at(v0))?;
-            let mut z = Vec::with_capacity(layout.len());
-            let mut base_z = Vec::with_capacity(layout.len());
+            let mut z = Vec::with_capacity(layout.unknowns());
+            let mut base_z = Vec::with_capacity(layout.unknowns());
             for i in 0..m {
                 let th = 2.0 * std::f64::consts::PI * i as f64 / m as f64;
                 z.extend((0..n).map(|k| point.state[k] + vr[k] * th.cos() - vi[k] * th.sin()));
@@ -257,7 +257,7 @@ pub fn branch<M: Model>(
             z.extend([o.period, v0]);
             let sc = scales_of::<M>(&o1, o.period, width);
             let g = sh.rhs(&o.state);
-            let mut t = vec![0.0; layout.len()];
+            let mut t = vec![0.0; layout.unknowns()];
             t[layout.param()] = (req.stop - req.start).signum() * sc.param;
             (
                 z,
@@ -669,7 +669,7 @@ impl Recorder {
             steps_per_period: total,
             stiffness: orbit.stiffness,
             newton_iterations: sol.iterations,
-            condition: condition(&sol.jac, l.len()),
+            condition: condition(&sol.jac, l.unknowns()),
             defect,
             rim_separation: orbit.rim_separation,
             full_separation: orbit.full_separation,

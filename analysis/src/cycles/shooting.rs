@@ -34,8 +34,8 @@ pub struct Layout {
 }
 
 impl Layout {
-    /// Length of `z`: `m n + 2`.
-    pub fn len(&self) -> usize {
+    /// The number of unknowns, the length of `z`: `m n + 2`.
+    pub fn unknowns(&self) -> usize {
         self.m * self.n + 2
     }
     /// Index of the period.
@@ -123,7 +123,7 @@ impl Scales {
 
     /// `⟨a, b⟩_W = Σ w_k a_k b_k / s_k²`.
     pub fn dot(&self, l: &Layout, a: &[f64], b: &[f64]) -> f64 {
-        (0..l.len())
+        (0..l.unknowns())
             .map(|k| {
                 let s = self.of(l, k);
                 self.weight(l, k) * (a[k] / s) * (b[k] / s)
@@ -216,13 +216,7 @@ pub struct Shooting<M: Model> {
 impl<M: Model> Shooting<M> {
     /// For the parameter `name` of `base` (already set to `value` and validated), `m` segments
     /// of `steps` RK4 steps.
-    pub fn new(
-        base: &M::Params,
-        name: &str,
-        value: f64,
-        m: usize,
-        steps: u64,
-    ) -> Result<Self> {
+    pub fn new(base: &M::Params, name: &str, value: f64, m: usize, steps: u64) -> Result<Self> {
         let n = M::N_STATE;
         let eval = |e: squeal_runtime::jacobian::EvalError| Error::analysis(e.to_string());
         let info = <M::Params as ParamSet>::info();
@@ -334,8 +328,8 @@ impl<M: Model> Shooting<M> {
                 r[i * n + a] = jac.end[a] - next[a];
             }
             blocks[i].copy_from_slice(&jac.d_state);
-            for a in 0..n {
-                d_period[i][a] = jac.d_step[a] * per_t;
+            for (d, &ds) in d_period[i].iter_mut().zip(&jac.d_step) {
+                *d = ds * per_t;
             }
             d_param[i].copy_from_slice(&jac.d_param);
         }
@@ -353,7 +347,7 @@ impl<M: Model> Shooting<M> {
         newton: &NewtonSettings,
     ) -> std::result::Result<Solution, String> {
         let l = self.layout;
-        let (n, m, len) = (l.n, l.m, l.len());
+        let (n, m, len) = (l.n, l.m, l.unknowns());
         let mut r = vec![0.0; m * n];
         let mut blocks = vec![vec![0.0; n * n]; m];
         let mut d_period = vec![vec![0.0; n]; m];
@@ -463,7 +457,7 @@ impl<M: Model> Shooting<M> {
 /// The unit tangent of the branch at a solution: the null vector of the shooting and phase
 /// rows of `sol.jac`, oriented along `previous` (`⟨t, previous⟩_W > 0`), `‖t‖_W = 1`.
 pub fn tangent(l: &Layout, sol: &Solution, previous: &[f64], sc: &Scales) -> Result<Vec<f64>> {
-    let len = l.len();
+    let len = l.unknowns();
     let mut a = sol.jac.clone();
     let crow = len - 1;
     for k in 0..len {

@@ -177,7 +177,7 @@ pub fn hopf_orbit_shape<M: Model>(
         .max_by(|&i, &j| re[i].hypot(im[i]).total_cmp(&re[j].hypot(im[j])))
         .expect("n ≥ 1");
     let modulus = re[k].hypot(im[k]);
-    if !(modulus > 0.0) {
+    if !(modulus.is_finite() && modulus > 0.0) {
         return Err(Error::analysis(format!(
             "{}: the Hopf mode has no displacement component",
             M::NAME
