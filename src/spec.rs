@@ -8,6 +8,8 @@
 //!   such as a named value (`contact_mode=partial`), which the analyses check against the
 //!   parameter after its name;
 //! * number assignments `NAME=SIZE` (`--perturb`);
+//! * continuation intervals `NAME=START:STOP` (`continue --param`, `cycles --param`,
+//!   `boundary --x`/`--y`) into an [`IntervalSpec`];
 //! * the state file of `simulate --from-state`: a JSON object `{"name": value, ...}`.
 //!
 //! Errors quote the flag and the offending text (at most 80 characters of it, `squeal_input::echo`)
@@ -16,9 +18,11 @@
 
 use std::fmt;
 
+use squeal_analysis::ser::number_text;
 use squeal_analysis::{msg, Assignment, Linspace, Ref};
 use squeal_input::assign::{parse_assignment, split_name, AssignSyntax};
 use squeal_input::{echo, parse_number, NumberError};
+use squeal_runtime::AxisDefault;
 
 /// A malformed command-line value. Its `Display` is the complete one-line message.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -105,6 +109,75 @@ pub fn parse_range(flag: &str, text: &str) -> Result<Linspace, SpecError> {
         return Err(err(flag, text, "COUNT must be an integer ≥ 1, got 0"));
     }
     Ok(Linspace::new(name, start, stop, count))
+}
+
+/// One continuation interval: parameter `name` from `start` to `stop`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct IntervalSpec {
+    pub name: String,
+    pub start: f64,
+    pub stop: f64,
+}
+
+impl IntervalSpec {
+    /// The interval of the analyses.
+    pub fn to_range(&self) -> squeal_analysis::ParamRange {
+        squeal_analysis::ParamRange::new(self.name.clone(), self.start, self.stop)
+    }
+
+    /// The interval of an axis a model declares (its ends).
+    pub fn from_default(d: &AxisDefault) -> IntervalSpec {
+        IntervalSpec {
+            name: d.name.to_string(),
+            start: d.start,
+            stop: d.stop,
+        }
+    }
+
+    /// JSON description used in output stamps: `{"name", "start", "stop"}`.
+    pub fn to_json(&self) -> serde_json::Value {
+        serde_json::json!({ "name": self.name, "start": self.start, "stop": self.stop })
+    }
+}
+
+impl fmt::Display for IntervalSpec {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(
+            f,
+            "{}={}:{}",
+            self.name,
+            number_text(self.start),
+            number_text(self.stop)
+        )
+    }
+}
+
+/// Parse `NAME=START:STOP` given to `flag` (used in messages); START and STOP must differ.
+pub fn parse_interval(flag: &str, text: &str) -> Result<IntervalSpec, SpecError> {
+    const EXPECTED: &str = "NAME=START:STOP";
+    let (name, rest) = name_of(flag, text, EXPECTED)?;
+    let fields: Vec<&str> = rest.split(':').collect();
+    if fields.len() != 2 {
+        return Err(err(
+            flag,
+            text,
+            format!(
+                "expected {EXPECTED}, got {} field{} after `=`",
+                fields.len(),
+                if fields.len() == 1 { "" } else { "s" }
+            ),
+        ));
+    }
+    let start = number(flag, text, "START", fields[0])?;
+    let stop = number(flag, text, "STOP", fields[1])?;
+    if start == stop {
+        return Err(err(flag, text, "START and STOP must differ"));
+    }
+    Ok(IntervalSpec {
+        name: name.to_string(),
+        start,
+        stop,
+    })
 }
 
 /// Parse one `--set NAME=VALUE`: the name's syntax here, the name and the value against the
@@ -233,6 +306,29 @@ mod tests {
         ] {
             assert!(parse_range("--x", bad).is_err(), "{bad}");
         }
+    }
+
+    #[test]
+    fn parses_intervals() {
+        let r = parse_interval("--param", "P_net=100:3000").unwrap();
+        assert_eq!((r.name.as_str(), r.start, r.stop), ("P_net", 100.0, 3000.0));
+        assert_eq!(r.to_string(), "P_net=100:3000");
+        let r = parse_interval("--x", " mu_brk = 0.7 : 1e-1 ").unwrap();
+        assert_eq!((r.start, r.stop), (0.7, 0.1));
+        let e = parse_interval("--param", "P_net=100:3000:5").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "--param `P_net=100:3000:5`: expected NAME=START:STOP, got 3 fields after `=`"
+        );
+        let e = parse_interval("--param", "P_net=1:1").unwrap_err();
+        assert!(e.to_string().contains("must differ"), "{e}");
+        let e = parse_interval("--param", "P_net=a:1").unwrap_err();
+        assert!(e.to_string().contains("START `a` is not a number"), "{e}");
+        assert!(parse_interval("--param", "100:3000").is_err());
+        assert_eq!(
+            parse_interval("--x", "aft.d_e=5:8").unwrap().name,
+            "aft.d_e"
+        );
     }
 
     /// A count is parsed as typed, however large (beyond u64: u64::MAX); its bound is checked

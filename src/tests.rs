@@ -562,9 +562,12 @@ fn sweep_modes_simulate_outputs() {
     let (code, text) = run(&argv.iter().map(String::as_str).collect::<Vec<_>>());
     assert_eq!(code, 0, "{text}");
     let j: Value = serde_json::from_str(&text).unwrap();
-    for k in ["growth_rate", "dominant_freq_hz", "rod_load_amplitude"] {
+    for k in ["growth_rate", "dominant_freq_hz", "signal_amplitude"] {
         assert!(!j[k].is_null(), "{k}");
     }
+    // negative_damping's declared signal is the torsion angle, not a rod load
+    assert_eq!(j["signal"], "theta");
+    assert!(j["rod_load_amplitude"].is_null());
     assert_eq!(
         j["spectrum_signal"], "theta",
         "the signal the model declares"

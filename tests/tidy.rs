@@ -56,11 +56,7 @@ fn texts(rel: &str) -> Vec<(String, Vec<String>)> {
         .into_iter()
         .filter_map(|p| {
             let text = std::fs::read_to_string(&p).ok()?;
-            let shown = p
-                .strip_prefix(root())
-                .unwrap_or(&p)
-                .display()
-                .to_string();
+            let shown = p.strip_prefix(root()).unwrap_or(&p).display().to_string();
             Some((shown, text.lines().map(str::to_owned).collect()))
         })
         .collect()
@@ -125,9 +121,11 @@ fn the_rules_see_what_they_look_for() {
     assert!(!cites_an_issue("issue9"));
     assert!(uses_identifier("p.P_net = 1.0", "P_net"));
     assert!(!uses_identifier("p.P_net2 = 1.0", "P_net"));
-    assert!(non_test_code(&["a // P_net".into(), "#[cfg(test)]".into(), "P_net".into()])
-        .iter()
-        .all(|(_, c)| !uses_identifier(c, "P_net")));
+    assert!(
+        non_test_code(&["a // P_net".into(), "#[cfg(test)]".into(), "P_net".into()])
+            .iter()
+            .all(|(_, c)| !uses_identifier(c, "P_net"))
+    );
 }
 
 /// Comments and docs cite the repository's docs and the paper, never an issue number: an issue
@@ -145,7 +143,10 @@ fn no_text_cites_an_issue_number() {
             }
         }
     }
-    report("an issue number cited (cite docs/ or the paper instead)", hits);
+    report(
+        "an issue number cited (cite docs/ or the paper instead)",
+        hits,
+    );
 }
 
 /// The repository stands on its own: no file refers to inputs outside it.

@@ -1,7 +1,8 @@
 //! The analyses of squeal as a library, generic over any model the DSL compiles
 //! ([`squeal_runtime::Model`]): operating points (paper Eq. 35), eigenvalues and modes of the
 //! linearization (Eqs. 39–42) with mode families, stability maps and one-parameter sweeps
-//! (Fig. 4), time histories of the nonlinear equations (Sec. IV.C) and ensembles of them.
+//! (Fig. 4), time histories of the nonlinear equations (Sec. IV.C) and ensembles of them, and
+//! limit-cycle branches of those equations with their stability ([`cycles`]).
 //!
 //! A [`Study`] is a model with a resolved parameter set; every analysis is one method call that
 //! returns plain result types (serde-serializable). What the analyses need to know about a model
@@ -48,13 +49,22 @@
 //! # }
 //! ```
 
+pub mod arclength;
 pub mod axis;
+pub mod boundary;
+pub mod branch;
+pub mod cycles;
+pub mod dense;
+pub mod derivatives;
 pub mod diagnosis;
 pub mod dynamic;
 pub mod error;
 pub mod family;
+pub mod fold;
 pub mod grid_continuation;
 pub mod grid_point;
+pub mod hopf;
+pub mod lyapunov;
 pub mod map;
 pub mod mode_shape;
 pub mod modes;
@@ -74,16 +84,27 @@ use std::path::Path;
 use squeal_runtime::Model;
 
 pub use axis::{Axis, Linspace, MAX_GRID_POINTS};
+pub use boundary::{
+    Boundary, BoundaryCurve, BoundaryOptions, Codim2Kind, Codim2Point, CurveEnd, CurvePoint, Edge,
+    EdgeCrossing,
+};
+pub use branch::{
+    Branch, BranchEnd, BranchPoint, ContinuationOptions, EndReason, ParamRange, Special,
+    SpecialPoint,
+};
+pub use cycles::{CycleBranch, CycleRequest, CycleStart, OrbitStart};
 pub use dynamic::AnyStudy;
 pub use error::{Error, Message, Part, Ref, Result};
 pub use family::{Family, FamilyInfo, SharedLoad};
+pub use fold::FoldPoint;
 pub use grid_continuation::Count;
 pub use grid_point::{GridPoint, GridSummary, PointSummary};
+pub use hopf::{HopfPoint, Onset};
 pub use map::{Map, MAP_METHOD};
 pub use modes::{Mode, ModeSet};
 pub use operating_point::OperatingPoint;
-pub use point_report::PointReport;
 pub use params::{Assignment, Catalog, Value};
+pub use point_report::PointReport;
 pub use progress::{Progress, Silent};
 pub use simulate::{
     Ensemble, EnsembleMember, Method, NullSink, RowSink, SimRequest, SimSummary, Simulation, Start,
@@ -211,6 +232,39 @@ impl<M: Model> Study<M> {
         req.check()
     }
 
+    /// The branch of operating points from the primary one at `range.start` to `range.stop`,
+    /// with its folds and Hopf points ([`branch`]).
+    pub fn continuation(
+        &self,
+        range: &ParamRange,
+        opts: &ContinuationOptions,
+        progress: &dyn Progress,
+    ) -> Result<Branch> {
+        branch::continuation::<M>(&self.params, range, opts, progress)
+    }
+
+    /// The quantity `name` (an output, DOF or state; the model's signal when `None`) along a
+    /// branch of this study: `(name, unit, values)` ([`branch::branch_quantity`]).
+    pub fn branch_quantity(
+        &self,
+        branch: &Branch,
+        name: Option<&str>,
+    ) -> Result<(String, String, Vec<f64>)> {
+        branch::branch_quantity::<M>(&self.params, branch, name)
+    }
+
+    /// The stability boundary in the box `x × y` traced directly: the Hopf curves from the
+    /// crossings of its edges, with l₁, frequency and codimension-2 points ([`boundary`]).
+    pub fn boundary(
+        &self,
+        x: &ParamRange,
+        y: &ParamRange,
+        opts: &BoundaryOptions,
+        progress: &dyn Progress,
+    ) -> Result<Boundary> {
+        boundary::boundary::<M>(&self.params, x, y, opts, progress)
+    }
+
     /// One time history, its rows streamed into `sink`.
     pub fn simulate(
         &self,
@@ -219,6 +273,16 @@ impl<M: Model> Study<M> {
         progress: &dyn Progress,
     ) -> Result<Simulation> {
         simulate::simulate::<M>(&self.params, req, sink, progress, true)
+    }
+
+    /// The limit-cycle branch from `start` over `req`'s parameter range ([`cycles`]).
+    pub fn cycles(
+        &self,
+        start: &CycleStart,
+        req: &CycleRequest,
+        progress: &dyn Progress,
+    ) -> Result<CycleBranch> {
+        cycles::branch::<M>(&self.params, start, req, progress)
     }
 
     /// One time history (summary only) per value of `over`.

@@ -193,11 +193,23 @@ fn target_of(schema: &Schema, name: &str, input: Message) -> Result<Target> {
 /// of a per-instance parameter), in declaration order. `Err` names `input` when it sets none.
 pub fn targets<P: ParamSet>(name: &str, input: Message) -> Result<Vec<&'static str>> {
     let t = target_of(&schema::<P>(), name, input)?;
-    Ok(P::info()
+    Ok(names_in::<P>(&t))
+}
+
+/// The parameters `name` sets in `P`, in declaration order, as [`targets`]; empty where it sets
+/// none (for names already checked).
+pub fn targets_or_none<P: ParamSet>(name: &str) -> Vec<&'static str> {
+    schema::<P>()
+        .target(name)
+        .map_or_else(Vec::new, |t| names_in::<P>(&t))
+}
+
+fn names_in<P: ParamSet>(t: &Target) -> Vec<&'static str> {
+    P::info()
         .iter()
         .map(|i| i.name)
         .filter(|n| t.names().any(|m| m == *n))
-        .collect())
+        .collect()
 }
 
 /// Set parameter `name` (a parameter, a family, or the plain name of a per-instance parameter

@@ -5,8 +5,8 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use serde_json::json;
-use squeal_analysis::ser::number_text;
 use squeal_analysis::axis::{check_against, check_count};
+use squeal_analysis::ser::number_text;
 use squeal_analysis::Ref;
 use squeal_input::echo;
 use squeal_runtime::Model;

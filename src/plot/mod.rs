@@ -13,7 +13,11 @@
 //! * [`mode_shape`] — normalized amplitude and phase per DOF of one mode;
 //! * [`time_history`] — several signals vs time, one panel each;
 //! * [`spectrum`] — amplitude spectrum with the dominant peak marked;
-//! * [`ensemble`] — summaries of an ensemble of time histories against its parameter.
+//! * [`ensemble`] — summaries of an ensemble of time histories against its parameter;
+//! * [`branch`] — a branch of operating points against its parameter, stability and special
+//!   points;
+//! * [`boundary`] — the traced stability boundary, by onset and by frequency;
+//! * [`cycle_diagram`] — a limit-cycle branch: amplitude and frequency against its parameter.
 //!
 //! This module holds what they share: the one embedded font, the backend choice by extension,
 //! errors, axis labels, colour scales, ranges and decimation. Every axis range goes through
@@ -28,6 +32,9 @@ use std::sync::OnceLock;
 
 use plotters::prelude::*;
 
+pub mod boundary;
+pub mod branch;
+pub mod cycle_diagram;
 pub mod ensemble;
 pub mod mode_shape;
 pub mod root_locus;

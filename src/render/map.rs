@@ -176,7 +176,10 @@ mod tests {
         assert_eq!(t.rows[4][1], Cell::Num(0.2));
         assert_eq!(t.rows[4][2], Cell::Int(0));
         // no operating point: no verdict, `unstable` empty as `max_real` is (not 0, "stable")
-        assert_eq!((&t.rows[4][6], &t.rows[4][9]), (&Cell::Empty, &Cell::Int(0)));
+        assert_eq!(
+            (&t.rows[4][6], &t.rows[4][9]),
+            (&Cell::Empty, &Cell::Int(0))
+        );
         assert_eq!(t.rows[0][6], Cell::Int(0));
         assert_eq!(t.rows[3][6], Cell::Int(1));
         assert_eq!(t.to_text().lines().nth(5).unwrap(), "200,0.2,0,,,,,,,0");

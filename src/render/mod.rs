@@ -4,6 +4,9 @@
 //! Numbers in text meant for people (summaries, notes, titles, listings) go through [`number`];
 //! data files keep every digit (`crate::csv::format_number`, JSON).
 
+pub mod boundary;
+pub mod continuation;
+pub mod cycles;
 pub mod ensemble;
 pub mod map;
 pub mod models;

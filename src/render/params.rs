@@ -68,7 +68,7 @@ pub fn params_json(model: &str, info: &[ParamInfo]) -> serde_json::Value {
 /// per parameter (values in shortest round-trip form, so the file reproduces every default bit
 /// for bit), the per-instance ones of a composite model in their instance's table (`[fore]`).
 pub fn params_toml<P: ParamSet>(model: &str) -> String {
-    let instances = squeal_runtime::params::instance_prefixes::<P>();
+    let instances = squeal_input::params::instance_prefixes::<P>();
     let mut s = format!(
         "# The defaults of model `{model}` as its model text declares them (it has no \
          parameter file of its own).\nmodel = \"{model}\"\n"
@@ -181,7 +181,7 @@ mod tests {
             for i in P::info() {
                 *p.get_mut(i.name).unwrap() = 2.0 * i.default + 1.0;
             }
-            squeal_runtime::params::apply_toml_text(&mut p, &text, "generated", None)
+            squeal_input::params::apply_toml_text(&mut p, &text, "generated", None)
                 .unwrap_or_else(|e| panic!("{model}: {e}\n{text}"));
             for i in P::info() {
                 assert_eq!(
