@@ -19,7 +19,9 @@
 //! numbers (ε₁ along a, ε₂ along b: the ε₁ε₂ part), the trilinear form
 //! `C(a, b, c) = Σ ∂³R/∂s_j∂s_k∂s_l a_j b_k c_l` from hyper-hyper-dual numbers (the ε₁ε₂ε₃
 //! part). The elementary functions of the force code carry closed-form derivatives up to third
-//! order (`squeal_runtime::elementary`), so all three are exact.
+//! order (`squeal_runtime::elementary`), so all three are exact. The parameter derivatives come
+//! the same way from the force and mass code with the parameters as dual numbers
+//! (`Model::forces_params`, `Model::mass_matrix_params`).
 
 use squeal_runtime::jacobian::{EvalError, Workspace};
 use squeal_runtime::num_dual::{Dual64, HyperDual64, HyperHyperDual64};
@@ -53,12 +55,18 @@ pub struct Jets<M: Model> {
     d3r: Vec<HyperHyperDual64>,
     fbuf: Vec<f64>,
     rbuf: Vec<f64>,
+    /// The parameters as duals for `Model::forces_params` / `mass_matrix_params`.
+    p1: Vec<Dual64>,
+    p2: Vec<HyperDual64>,
+    mass_d: Vec<Dual64>,
+    target_cache: Vec<(String, Vec<usize>)>,
 }
 
 impl<M: Model> Jets<M> {
     /// Derivatives for the parameter set `p` (validated by the caller).
     pub fn new(p: M::Params) -> Result<Self> {
         let (n, n2, n1) = (M::N_STATE, M::N2, M::N1);
+        let np = <M::Params as ParamSet>::info().len();
         let mut mass = vec![0.0; n2 * n2];
         M::mass_matrix(&p, &mut mass);
         Ok(Jets {
@@ -76,6 +84,10 @@ impl<M: Model> Jets<M> {
             d3r: vec![HyperHyperDual64::from(0.0); n1],
             fbuf: vec![0.0; n2],
             rbuf: vec![0.0; n1],
+            p1: vec![Dual64::from(0.0); np],
+            p2: vec![HyperDual64::from(0.0); np],
+            mass_d: vec![Dual64::from(0.0); n2 * n2],
+            target_cache: Vec::new(),
         })
     }
 
@@ -275,6 +287,11 @@ impl<M: Model> Jets<M> {
     /// direction `d` of `dirs`, `(J d)_p` into `jp[k]` and `E_p d` into `ep[k]` (all length
     /// N_STATE). A name with several copies (per-instance, family) moves them together: the
     /// sum of their partial derivatives.
+    ///
+    /// Exact: the model's force code with the parameters as dual numbers
+    /// (`Model::forces_params`; ε₁ on every copy of the parameter, ε₂ along `d` in the state —
+    /// the ε₁ part is `R_p`, the ε₁ε₂ part `(J d)_p`) and its mass matrix likewise
+    /// (`Model::mass_matrix_params`).
     pub fn param_derivatives(
         &mut self,
         name: &str,
@@ -284,52 +301,116 @@ impl<M: Model> Jets<M> {
         jp: &mut [Vec<f64>],
         ep: &mut [Vec<f64>],
     ) -> Result<()> {
-        self.param_central_difference(name, s, dirs, rp, jp, ep)
-    }
-
-    // TODO(replace): central difference until `Workspace::param_derivative` /
-    // `Model::forces_params` are available; the one place parameter derivatives are taken.
-    fn param_central_difference(
-        &mut self,
-        name: &str,
-        s: &[f64],
-        dirs: &[&[f64]],
-        rp: &mut [f64],
-        jp: &mut [Vec<f64>],
-        ep: &mut [Vec<f64>],
-    ) -> Result<()> {
-        let n = M::N_STATE;
-        let p0 = self.ws.params().clone();
-        let v = param_value(&p0, name);
-        let h = 1e-6 * v.abs().max(1e-2);
-        let mut rplus = vec![0.0; n];
-        let mut rminus = vec![0.0; n];
-        let mut plus: Vec<Vec<f64>> = vec![vec![0.0; n]; dirs.len()];
-        let mut minus: Vec<Vec<f64>> = vec![vec![0.0; n]; dirs.len()];
-        let mut eplus: Vec<Vec<f64>> = vec![vec![0.0; n]; dirs.len()];
-        let mut eminus: Vec<Vec<f64>> = vec![vec![0.0; n]; dirs.len()];
-        for (sign, r, jd, ed) in [
-            (1.0, &mut rplus, &mut plus, &mut eplus),
-            (-1.0, &mut rminus, &mut minus, &mut eminus),
-        ] {
-            self.set_param(name, v + sign * h)?;
-            self.residual(s, r);
-            for (k, d) in dirs.iter().enumerate() {
-                self.jac_times(s, d, &mut jd[k]);
-                self.mass_times(d, &mut ed[k]);
+        let (n, n2) = (M::N_STATE, M::N2);
+        let targets = self.targets(name)?;
+        let values = self.ws.param_values();
+        rp[..n2].fill(0.0);
+        if dirs.is_empty() {
+            for (d, &v) in self.p1.iter_mut().zip(values) {
+                *d = Dual64::from(v);
+            }
+            for &k in &targets {
+                self.p1[k].eps = 1.0;
+            }
+            for (d, &x) in self.d1.iter_mut().zip(s) {
+                *d = Dual64::from(x);
+            }
+            M::forces_params(
+                self.ws.params(),
+                &self.p1,
+                REGIME,
+                &self.d1,
+                &mut self.d1f,
+                &mut self.d1r,
+            );
+            for (o, f) in rp[n2..2 * n2].iter_mut().zip(&self.d1f) {
+                *o = f.eps;
+            }
+            for (o, g) in rp[2 * n2..].iter_mut().zip(&self.d1r) {
+                *o = g.eps;
+            }
+            return Ok(());
+        }
+        for (d, &v) in self.p2.iter_mut().zip(values) {
+            *d = HyperDual64::from(v);
+        }
+        for &k in &targets {
+            self.p2[k].eps1 = 1.0;
+        }
+        for (k, dir) in dirs.iter().enumerate() {
+            for ((h, &x), &e) in self.d2.iter_mut().zip(s).zip(dir.iter()) {
+                *h = HyperDual64::new(x, 0.0, e, 0.0);
+            }
+            M::forces_params(
+                self.ws.params(),
+                &self.p2,
+                REGIME,
+                &self.d2,
+                &mut self.d2f,
+                &mut self.d2r,
+            );
+            jp[k][..n2].fill(0.0);
+            for (i, f) in self.d2f.iter().enumerate() {
+                if k == 0 {
+                    rp[n2 + i] = f.eps1;
+                }
+                jp[k][n2 + i] = f.eps1eps2;
+            }
+            for (i, g) in self.d2r.iter().enumerate() {
+                if k == 0 {
+                    rp[2 * n2 + i] = g.eps1;
+                }
+                jp[k][2 * n2 + i] = g.eps1eps2;
             }
         }
-        self.set_params(p0)?;
-        for i in 0..n {
-            rp[i] = (rplus[i] - rminus[i]) / (2.0 * h);
+        // E_p d = [0, M_p d_v, 0]
+        for (d, &v) in self.p1.iter_mut().zip(values) {
+            *d = Dual64::from(v);
         }
-        for k in 0..dirs.len() {
-            for i in 0..n {
-                jp[k][i] = (plus[k][i] - minus[k][i]) / (2.0 * h);
-                ep[k][i] = (eplus[k][i] - eminus[k][i]) / (2.0 * h);
+        for &k in &targets {
+            self.p1[k].eps = 1.0;
+        }
+        M::mass_matrix_params(self.ws.params(), &self.p1, &mut self.mass_d);
+        for (k, dir) in dirs.iter().enumerate() {
+            ep[k][..n].fill(0.0);
+            for i in 0..n2 {
+                ep[k][n2 + i] = (0..n2)
+                    .map(|j| self.mass_d[i * n2 + j].eps * dir[n2 + j])
+                    .sum();
             }
         }
         Ok(())
+    }
+
+    /// The indices (`ParamSet::info` order) of the parameters `name` sets, cached.
+    fn targets(&mut self, name: &str) -> Result<Vec<usize>> {
+        if let Some((_, t)) = self.target_cache.iter().find(|(n, _)| n == name) {
+            return Ok(t.clone());
+        }
+        let info = <M::Params as ParamSet>::info();
+        let idx: Vec<usize> = if let Some(k) = info.iter().position(|i| i.name == name) {
+            vec![k]
+        } else {
+            squeal_runtime::params::targets::<M::Params>(name)
+                .into_iter()
+                .flatten()
+                .filter_map(|t| info.iter().position(|i| i.name == t))
+                .collect()
+        };
+        if idx.is_empty() {
+            return Err(Error::input(format!("the model has no parameter `{name}`")));
+        }
+        if let Some(&k) = idx
+            .iter()
+            .find(|&&k| !<M::Params as ParamSet>::is_differentiable(info[k].name))
+        {
+            return Err(Error::input(format!(
+                "`{}` is a discrete selector: it has no derivative",
+                info[k].name
+            )));
+        }
+        self.target_cache.push((name.to_string(), idx.clone()));
+        Ok(idx)
     }
 }
 
