@@ -21,8 +21,10 @@
 //! Step control: the step grows by [`GROW`] after a corrector that converged within
 //! [`FAST_ITERATIONS`], shrinks by [`SHRINK`] after one that needed more than
 //! [`SLOW_ITERATIONS`], and is halved and retried after a failure, down to `ds_min`, where the
-//! curve ends with the reason ([`StepError`]). Convergence is judged by the curve's own relative
-//! residual ([`Curve::rel_residual`]) against a tolerance.
+//! curve ends with the reason ([`StepError`]). With a bound on the turn of the tangent
+//! ([`Steps::max_angle`]) the step also shortens where the curve bends (the step length from
+//! the angle between consecutive tangents, Allgower & Georg §6.1). Convergence is judged by the
+//! curve's own relative residual ([`Curve::rel_residual`]) against a tolerance.
 
 use squeal_runtime::eigen::C64;
 
@@ -281,6 +283,12 @@ pub struct Steps {
     pub ds_max: f64,
     /// Smallest step length: a corrector failing at this length ends the curve.
     pub ds_min: f64,
+    /// Largest angle (rad, weighted inner product) between the tangents of two consecutive
+    /// points: the next step is at most the length expected to turn by it (the turn taken as
+    /// proportional to the step; no less than half the step just taken), and a step that turns
+    /// more than twice as much is taken again at half the length, so a curve gets its points
+    /// where it bends. `f64::INFINITY`: no bound.
+    pub max_angle: f64,
     pub corrector: Corrector,
 }
 
@@ -371,16 +379,34 @@ impl Tracer {
             match self.try_step(curve, ds)? {
                 Ok(p) => match tangent(&p.jac, &self.tangent, &self.weights) {
                     Some(t) => {
+                        let cos: f64 = t
+                            .iter()
+                            .zip(&self.tangent)
+                            .zip(&self.weights)
+                            .map(|((a, b), w)| a * b * w)
+                            .sum();
+                        let angle = cos.clamp(-1.0, 1.0).acos();
+                        if angle > 2.0 * self.steps.max_angle && ds * 0.5 >= self.steps.ds_min {
+                            ds *= 0.5;
+                            continue;
+                        }
                         let it = p.iterations;
                         self.point = p;
                         self.tangent = t;
-                        self.ds = if it <= FAST_ITERATIONS {
-                            (ds * GROW).min(self.steps.ds_max)
+                        let next = if it <= FAST_ITERATIONS {
+                            ds * GROW
                         } else if it > SLOW_ITERATIONS {
-                            (ds * SHRINK).max(self.steps.ds_min)
+                            ds * SHRINK
                         } else {
                             ds
                         };
+                        // the length expected to turn by max_angle (turn ∝ step)
+                        let bend = if angle > 0.0 {
+                            (ds * self.steps.max_angle / angle).max(0.5 * ds)
+                        } else {
+                            f64::INFINITY
+                        };
+                        self.ds = next.min(bend).clamp(self.steps.ds_min, self.steps.ds_max);
                         return Ok(Ok(()));
                     }
                     None if ds * 0.5 >= self.steps.ds_min => ds *= 0.5,
@@ -594,6 +620,7 @@ mod tests {
             ds0: 0.05,
             ds_max: 0.2,
             ds_min: 1e-6,
+            max_angle: f64::INFINITY,
             corrector: Corrector::default(),
         };
         let mut c = Circle;
@@ -608,7 +635,8 @@ mod tests {
         for _ in 0..200 {
             let tx = t.tangent[0];
             t.step(&mut c, None).unwrap().unwrap();
-            if (t.tangent[0] < 0.0) != (tx < 0.0) {
+            // (the start at the fold has tx = 0: no sign to change)
+            if tx != 0.0 && (t.tangent[0] < 0.0) != (tx < 0.0) {
                 x_sign_changes += 1;
             }
             length += ((t.point.u[0] - prev[0]).powi(2) + (t.point.u[1] - prev[1]).powi(2)).sqrt();
@@ -632,6 +660,7 @@ mod tests {
             ds0: 0.3,
             ds_max: 0.3,
             ds_min: 1e-6,
+            max_angle: 0.1,
             corrector: Corrector::default(),
         };
         let mut c = Circle;
@@ -639,16 +668,61 @@ mod tests {
             .unwrap()
             .unwrap();
         let t = Tracer::new(start, &[0.0, 1.0], vec![1.0, 1.0], steps).unwrap();
-        // x − y changes sign at (1/√2, 1/√2), arclength π/4 ≈ 0.785 from (1, 0)
+        // x − y changes sign at (1/√2, 1/√2): y = 1/√2, the pseudo-arclength along the start's
+        // tangent (0, 1) from (1, 0)
         let mut f = |_: &mut Circle, p: &Solved| Ok(p.u[0] - p.u[1]);
-        let p1 = t.try_step(&mut c, 1.2).unwrap().unwrap();
+        let p1 = t.try_step(&mut c, 0.9).unwrap().unwrap();
         let f1 = p1.u[0] - p1.u[1];
         assert!(f1 < 0.0);
         let (p, v) = t
-            .locate(&mut c, (0.0, 1.0), (1.2, f1), 1e-13, 30, &mut f)
+            .locate(&mut c, (0.0, 1.0), (0.9, f1), 1e-13, 30, &mut f)
             .unwrap()
             .unwrap();
         assert!(v.abs() <= 1e-13, "{v}");
         assert!((p.u[0] - 0.5f64.sqrt()).abs() < 1e-12);
+    }
+
+    /// Once round the unit circle from (1, 0): the turns of the tangent between points (rad).
+    fn turns_once_round(steps: Steps) -> Vec<f64> {
+        let mut c = Circle;
+        let start = correct(&mut c, &[1.0, 0.0], &[0.0, 1.0], 0.0, &steps.corrector)
+            .unwrap()
+            .unwrap();
+        let mut t = Tracer::new(start, &[0.0, 1.0], vec![1.0, 1.0], steps).unwrap();
+        let mut turns: Vec<f64> = Vec::new();
+        while turns.iter().sum::<f64>() < 2.0 * std::f64::consts::PI {
+            let before = t.tangent.clone();
+            t.step(&mut c, None).unwrap().unwrap();
+            let cos = before[0] * t.tangent[0] + before[1] * t.tangent[1];
+            turns.push(cos.clamp(-1.0, 1.0).acos());
+            assert!((t.point.u[0].hypot(t.point.u[1]) - 1.0).abs() < 1e-10);
+            assert!(turns.len() < 1000);
+        }
+        turns
+    }
+
+    #[test]
+    fn steps_shorten_where_the_tangent_turns() {
+        // on the unit circle a step of length ds turns the tangent by asin(ds): from steps of
+        // 0.5 (a turn of 0.52, taken again at 0.25 and 0.125) and turns of at most 0.1 the
+        // circle takes about 2π/0.1 ≈ 63 steps, without the bound about 2π/asin(0.5) = 12
+        let mut steps = Steps {
+            ds0: 0.5,
+            ds_max: 0.5,
+            ds_min: 1e-6,
+            max_angle: 0.1,
+            corrector: Corrector::default(),
+        };
+        let turns = turns_once_round(steps);
+        assert!(turns.iter().all(|&a| a <= 0.2), "{turns:?}");
+        assert!(
+            turns[2..].iter().all(|&a| (a - 0.1).abs() < 1e-3),
+            "{turns:?}"
+        );
+        assert!((60..=70).contains(&turns.len()), "{}", turns.len());
+        steps.max_angle = f64::INFINITY;
+        let free = turns_once_round(steps);
+        assert!(free.len() < 25, "{}", free.len());
+        assert!(free.iter().any(|&a| a > 0.3), "{free:?}");
     }
 }

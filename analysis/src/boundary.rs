@@ -12,7 +12,8 @@
 //!    is followed into the box by pseudo-arclength continuation ([`crate::arclength`]) of the
 //!    standard Hopf system in both parameters ([`crate::hopf`]: `m + 2N + 2` equations in
 //!    `m + 2N + 3` unknowns), the step measured in the two parameters scaled by the box (at
-//!    most 1/[`BoundaryOptions::curve_resolution`] of it per step), the eigenvector's reference
+//!    most 1/[`BoundaryOptions::curve_resolution`] of it per step, shorter where the curve
+//!    turns by more than [`MAX_TURN`] between two points), the eigenvector's reference
 //!    renewed at every point. A curve ends where it leaves the box — on the edge crossing it
 //!    meets there, which is then done — after [`BoundaryOptions::max_points`] points, or where
 //!    the corrector fails. Every branch of the boundary that crosses the box is found this
@@ -48,10 +49,14 @@ use crate::stability::STABILITY_TOL;
 pub const DEFAULT_MAX_POINTS: usize = 1000;
 /// Largest bound on the points of one curve a request may set.
 pub const MAX_POINTS: usize = 100_000;
-/// Default curve resolution: a step covers at most 1/50 of the box.
-pub const DEFAULT_CURVE_RESOLUTION: usize = 50;
+/// Default curve resolution: a step covers at most 1/25 of the box (less where the curve bends,
+/// [`MAX_TURN`]).
+pub const DEFAULT_CURVE_RESOLUTION: usize = 25;
 /// Default resolution of the edge scans (1/25 of an edge per step).
 pub const DEFAULT_EDGE_RESOLUTION: usize = 25;
+/// Largest turn of a traced curve's tangent in the box-scaled plane between two points (rad):
+/// the curve gets its points where it bends ([`crate::arclength::Steps::max_angle`]).
+pub const MAX_TURN: f64 = 0.25;
 /// Largest number of curves traced (each starts at an edge crossing).
 pub const MAX_CURVES: usize = 64;
 /// A curve whose ω falls below this fraction of the largest ω along it approaches a
@@ -583,6 +588,7 @@ fn trace_curve<M: Model>(
         ds0: 0.25 * ds_max,
         ds_max,
         ds_min: 1e-6 * ds_max,
+        max_angle: MAX_TURN,
         corrector,
     };
     let tracer = match Tracer::new(first, &inward, w, steps) {
@@ -725,14 +731,15 @@ fn trace_curve<M: Model>(
         {
             let mut test =
                 |s: &mut HopfSystem<M>, p: &Solved| -> Result<f64> { Ok(l1_at(s, p)?.0) };
-            if let Some((q, f)) = prev.locate(
+            let r = prev.locate(
                 &mut tr.sys,
                 (0.0, lp.l1),
                 (ds1, cp.l1),
                 1e-9 * lp.l1.abs().max(cp.l1.abs()),
                 12,
                 &mut test,
-            )? {
+            )?;
+            if let Some((q, f)) = r {
                 codim2.push(codim2_at(
                     Codim2Kind::GeneralizedHopf,
                     index,

@@ -581,6 +581,7 @@ pub fn continuation<M: Model>(
         ds0: 0.25 * ds_max,
         ds_max,
         ds_min: 1e-7 * ds_max,
+        max_angle: f64::INFINITY,
         corrector,
     };
     let dp_max = len / opts.resolution as f64;
