@@ -156,7 +156,7 @@ pub fn solve_complex(a: &[C64], n: usize, b: &[C64]) -> Option<Vec<C64>> {
     for i in 0..n {
         let m = lu[i * n..(i + 1) * n]
             .iter()
-            .fold(0.0f64, |m, v| m.max(v.norm()));
+            .fold(0.0f64, |m, v| m.max(v.re.abs() + v.im.abs()));
         let s = inv_pow2(m);
         for v in &mut lu[i * n..(i + 1) * n] {
             *v *= s;
@@ -164,16 +164,20 @@ pub fn solve_complex(a: &[C64], n: usize, b: &[C64]) -> Option<Vec<C64>> {
         x[i] *= s;
     }
     for (j, c) in col.iter_mut().enumerate() {
-        let m = (0..n).fold(0.0f64, |m, i| m.max(lu[i * n + j].norm()));
+        let m = (0..n).fold(0.0f64, |m, i| {
+            m.max(lu[i * n + j].re.abs() + lu[i * n + j].im.abs())
+        });
         *c = inv_pow2(m);
         for i in 0..n {
             lu[i * n + j] *= *c;
         }
     }
     for k in 0..n {
-        let (mut p, mut best) = (k, lu[k * n + k].norm());
+        // pivot by the 1-norm |re| + |im| (within √2 of the modulus, no hypot)
+        let l1 = |z: C64| z.re.abs() + z.im.abs();
+        let (mut p, mut best) = (k, l1(lu[k * n + k]));
         for i in k + 1..n {
-            let v = lu[i * n + k].norm();
+            let v = l1(lu[i * n + k]);
             if v > best {
                 p = i;
                 best = v;
