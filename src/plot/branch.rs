@@ -203,11 +203,10 @@ where
                 }
             }
             if !zero {
-                chart.draw_series(std::iter::once(Text::new(
-                    m.label.clone(),
-                    (m.value, y),
-                    (FAMILY, 13).into_font(),
-                )))?;
+                chart.draw_series(std::iter::once(
+                    EmptyElement::at((m.value, y))
+                        + Text::new(m.label.clone(), (10, -20), (FAMILY, 14).into_font()),
+                ))?;
             }
         }
     }
