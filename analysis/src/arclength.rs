@@ -521,7 +521,7 @@ impl Tracer {
     /// matched on its own, a sub-interval whose count changes without a matched crossing once
     /// more. The flag is true when a count changed without any crossing found (or a corrector
     /// failed inside the step, when the whole step's matching is used).
-    #[allow(clippy::type_complexity)]
+    #[allow(clippy::type_complexity, clippy::too_many_arguments)]
     pub fn crossings_within<C: Curve>(
         &self,
         curve: &mut C,

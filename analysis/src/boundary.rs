@@ -759,11 +759,8 @@ fn trace_curve<M: Model>(
                 .map(|(a, b)| (C64::new(a, 0.0), C64::new(b, 0.0)))
                 .collect()
         };
-        let kinds: [(
-            Codim2Kind,
-            &dyn Fn(&[C64], &[C64]) -> Vec<(C64, C64)>,
-            fn(&[C64]) -> Option<usize>,
-        ); 2] = [
+        type Matcher<'a> = &'a dyn Fn(&[C64], &[C64]) -> Vec<(C64, C64)>;
+        let kinds: [(Codim2Kind, Matcher<'_>, fn(&[C64]) -> Option<usize>); 2] = [
             (
                 Codim2Kind::DoubleHopf,
                 &complex,

@@ -63,7 +63,11 @@ pub struct NormalForm {
 impl NormalForm {
     /// Whether l₁ is 0 to rounding.
     pub fn degenerate(&self) -> bool {
-        !(self.l1.abs() * 2.0 > L1_ZERO_TOL * self.term_scale)
+        // NaN counts as degenerate
+        !matches!(
+            (self.l1.abs() * 2.0).partial_cmp(&(L1_ZERO_TOL * self.term_scale)),
+            Some(std::cmp::Ordering::Greater)
+        )
     }
 }
 
