@@ -391,9 +391,8 @@ impl<M: Model> Jets<M> {
         let idx: Vec<usize> = if let Some(k) = info.iter().position(|i| i.name == name) {
             vec![k]
         } else {
-            squeal_runtime::params::targets::<M::Params>(name)
+            crate::params::targets_or_none::<M::Params>(name)
                 .into_iter()
-                .flatten()
                 .filter_map(|t| info.iter().position(|i| i.name == t))
                 .collect()
         };

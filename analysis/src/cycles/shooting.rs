@@ -206,7 +206,7 @@ pub struct Shooting<M: Model> {
     pub ws: Workspace<M>,
     value: f64,
     /// The continued parameter's indices in `ParamSet::info` order: itself, or every element
-    /// or per-instance copy its name sets (`squeal_runtime::params::targets`).
+    /// or per-instance copy its name sets (`crate::params::targets_or_none`).
     ks: Vec<usize>,
     /// Their `∂f/∂p_k` columns at a state (row-major `N_STATE × ks.len()`).
     cols: Vec<f64>,
