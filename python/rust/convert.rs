@@ -8,7 +8,10 @@ use pyo3::prelude::*;
 use pyo3::types::{PyByteArray, PyDict};
 use serde_json::{json, Value};
 use squeal_analysis::stability::{least_stable, verdict};
-use squeal_analysis::{GridPoint, GridSummary, ModeSet, OperatingPoint};
+use squeal_analysis::{
+    Boundary, Branch, Codim2Kind, CycleBranch, EdgeCrossing, GridPoint, GridSummary, HopfPoint,
+    ModeSet, Onset, OperatingPoint, Special, SpecialPoint,
+};
 
 /// A Python `dict` of named arrays.
 pub struct Arrays<'py> {
@@ -148,4 +151,193 @@ pub fn mode_set(s: &ModeSet) -> Value {
         "modes": modes,
         "normalization": s.normalization,
     })
+}
+
+/// One special point of an operating-point branch, as the CLI's continuation.json writes it:
+/// `kind`, `param`, `value`, `after` (the branch point before it), for a Hopf point
+/// `freq_hz`, `omega`, `l1`, `onset`, `re_lambda_slope`, `residual`, the parameters, the state
+/// and the eigenvector (`[re, im]` pairs); for a fold `residual`, the state and the null vector.
+pub fn special_point(param: &str, s: &SpecialPoint) -> Value {
+    match &s.point {
+        Special::Hopf(h) => json!({
+            "kind": "hopf",
+            "param": param,
+            "value": h.value(),
+            "after": s.after,
+            "freq_hz": h.freq_hz,
+            "omega": h.omega,
+            "l1": h.l1,
+            "onset": h.onset.word(),
+            "re_lambda_slope": h.re_lambda_slope,
+            "residual": h.residual,
+            "params": h.params.iter().map(|(n, v)| json!({ "name": n, "value": v }))
+                .collect::<Vec<_>>(),
+            "state": named(&h.state_names, &h.state),
+            "eigenvector": h.eigenvector_re.iter().zip(&h.eigenvector_im)
+                .map(|(a, b)| json!([a, b])).collect::<Vec<_>>(),
+        }),
+        Special::Fold(f) => json!({
+            "kind": "fold",
+            "param": param,
+            "value": f.value(),
+            "after": s.after,
+            "residual": f.residual,
+            "state": named(&f.state_names, &f.state),
+            "null_vector": f.null_vector,
+        }),
+    }
+}
+
+/// `{name: value}` in the order of `names`.
+fn named(names: &[String], values: &[f64]) -> Value {
+    Value::Object(
+        names
+            .iter()
+            .zip(values)
+            .map(|(n, v)| (n.clone(), json!(v)))
+            .collect(),
+    )
+}
+
+/// The keys of the CLI's continuation.json after its stamp: the parameter with its unit and
+/// interval, the plotted quantity, the counts, the end of the branch, the special points and
+/// the notes. (serde_json writes a non-finite number as `null`, as the CLI does.)
+pub fn continuation_body(b: &Branch, unit: &str, quantity: (&str, &str)) -> Value {
+    let (n_stable, n_unstable) = (
+        b.points.iter().filter(|p| p.stable == Some(true)).count(),
+        b.points.iter().filter(|p| p.stable == Some(false)).count(),
+    );
+    json!({
+        "param": { "name": b.param.name, "unit": unit, "start": b.param.start,
+                   "stop": b.param.stop },
+        "quantity": { "name": quantity.0, "unit": quantity.1 },
+        "n_points": b.points.len(),
+        "n_stable": n_stable,
+        "n_unstable": n_unstable,
+        "end": { "reason": b.end.reason, "message": b.end.message },
+        "special_points": b.special.iter().map(|s| special_point(&b.param.name, s))
+            .collect::<Vec<_>>(),
+        "notes": b.notes,
+    })
+}
+
+/// `Some(true)` as 1, `Some(false)` as 0, `None` (undetermined) as NaN.
+fn tri(s: Option<bool>) -> f64 {
+    s.map_or(f64::NAN, |s| f64::from(u8::from(s)))
+}
+
+/// The rows of continuation.csv as arrays: `values` (the parameter), `x` (the unknowns, row
+/// by row), `quantity`, `max_real`, `freq_hz`, `stable` (1, 0, NaN: undetermined),
+/// `n_unstable`, `compressive`, `residual`.
+pub fn branch_points(a: &Arrays<'_>, b: &Branch, quantity: &[f64]) -> PyResult<()> {
+    let p = &b.points;
+    a.f64("values", p.iter().map(|p| p.value))?;
+    a.f64("x", p.iter().flat_map(|p| p.x.iter().copied()))?;
+    a.f64("quantity", quantity.iter().copied())?;
+    a.f64("max_real", p.iter().map(|p| p.max_real))?;
+    a.f64("freq_hz", p.iter().map(|p| p.freq_hz))?;
+    a.f64("stable", p.iter().map(|p| tri(p.stable)))?;
+    a.i64("n_unstable", p.iter().map(|p| p.n_unstable as i64))?;
+    a.u8("compressive", p.iter().map(|p| u8::from(p.compressive)))?;
+    a.f64("residual", p.iter().map(|p| p.residual))
+}
+
+/// Short name of a codimension-2 kind: GH, DH, ZH, BT (the CLI's `label`).
+fn codim2_label(k: Codim2Kind) -> &'static str {
+    match k {
+        Codim2Kind::GeneralizedHopf => "GH",
+        Codim2Kind::DoubleHopf => "DH",
+        Codim2Kind::FoldHopf => "ZH",
+        Codim2Kind::BogdanovTakens => "BT",
+    }
+}
+
+/// The (x, y) of an edge crossing's Hopf point.
+fn crossing_xy(b: &Boundary, c: &EdgeCrossing) -> (f64, f64) {
+    let get = |name: &str| {
+        c.hopf
+            .params
+            .iter()
+            .find(|(n, _)| n == name)
+            .map_or(f64::NAN, |(_, v)| *v)
+    };
+    (get(&b.x.name), get(&b.y.name))
+}
+
+/// The keys of the CLI's boundary.json after its stamp: the box with units, the edge
+/// crossings, the curves (without their points: [`boundary_points`] has them), the
+/// codimension-2 points, the notes and `map_from` (the map the CLI draws under the curves;
+/// `null` here, where nothing is drawn).
+pub fn boundary_body(b: &Boundary, units: (&str, &str)) -> Value {
+    json!({
+        "x": { "name": b.x.name, "unit": units.0, "start": b.x.start, "stop": b.x.stop },
+        "y": { "name": b.y.name, "unit": units.1, "start": b.y.start, "stop": b.y.stop },
+        "edge_crossings": b.edge_crossings.iter().map(|c| {
+            let (x, y) = crossing_xy(b, c);
+            json!({
+                "edge": c.edge,
+                "x": x,
+                "y": y,
+                "freq_hz": c.hopf.freq_hz,
+                "l1": c.hopf.l1,
+                "onset": c.hopf.onset.word(),
+                "found_by_trace": c.found_by_trace,
+            })
+        }).collect::<Vec<_>>(),
+        "curves": b.curves.iter().map(|c| json!({
+            "start_crossing": c.start,
+            "end_crossing": c.end_crossing,
+            "n_points": c.points.len(),
+            "end": c.end,
+            "message": c.message,
+            "n_soft": c.points.iter().filter(|p| p.onset == Onset::Soft).count(),
+            "n_hard": c.points.iter().filter(|p| p.onset == Onset::Hard).count(),
+        })).collect::<Vec<_>>(),
+        "codim2_points": b.codim2.iter().map(|c| json!({
+            "kind": c.kind,
+            "label": codim2_label(c.kind),
+            "curve": c.curve,
+            "x": c.x,
+            "y": c.y,
+            "freq_hz": c.freq_hz,
+            "second_freq_hz": c.second_freq_hz,
+        })).collect::<Vec<_>>(),
+        "notes": b.notes,
+        "map_from": Value::Null,
+    })
+}
+
+/// The rows of boundary.csv as arrays: `curve` (index of the traced curve), `x`, `y`,
+/// `freq_hz`, `omega`, `l1`; the onset words are returned (`soft`, `hard`, `degenerate`).
+pub fn boundary_points(a: &Arrays<'_>, b: &Boundary) -> PyResult<Vec<&'static str>> {
+    let rows = || {
+        b.curves
+            .iter()
+            .enumerate()
+            .flat_map(|(i, c)| c.points.iter().map(move |p| (i, p)))
+    };
+    a.i64("curve", rows().map(|(i, _)| i as i64))?;
+    a.f64("x", rows().map(|(_, p)| p.x))?;
+    a.f64("y", rows().map(|(_, p)| p.y))?;
+    a.f64("freq_hz", rows().map(|(_, p)| p.freq_hz))?;
+    a.f64("omega", rows().map(|(_, p)| p.omega))?;
+    a.f64("l1", rows().map(|(_, p)| p.l1))?;
+    Ok(rows().map(|(_, p)| p.onset.word()).collect())
+}
+
+/// The keys of the CLI's cycles.json after its stamp: the branch (points, special points,
+/// operating points, why it ended), the parameter's unit, the counts and the Hopf point it
+/// started from (`null` for a start from a time history).
+pub fn cycles_body(b: &CycleBranch, unit: &str, hopf: Option<&HopfPoint>) -> Value {
+    let mut j = serde_json::to_value(b).expect("cycle branches serialize");
+    let (n, stable, unstable) = b.counts();
+    j["param_unit"] = json!(unit);
+    j["n_points"] = json!(n);
+    j["n_stable"] = json!(stable);
+    j["n_unstable"] = json!(unstable);
+    j["hopf_point"] = match hopf {
+        Some(h) => serde_json::to_value(h).expect("Hopf points serialize"),
+        None => Value::Null,
+    };
+    j
 }

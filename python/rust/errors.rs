@@ -15,6 +15,8 @@ pub fn name(r: Ref, model: &str) -> String {
         Ref::Ensemble => "param".into(),
         Ref::Output => "outputs".into(),
         Ref::Perturb => "perturb".into(),
+        // `start` of the branch analyses is the interval's start
+        Ref::CycleStart => "start_from".into(),
         Ref::ParamList => format!("`squeal.Model({model:?}).params`"),
         r => r.name().into(),
     }
@@ -52,4 +54,16 @@ pub fn class(e: &Error) -> &'static str {
 /// An analysis error of model `model` as a Python exception.
 pub fn to_py(py: Python<'_>, e: &Error, model: &str) -> PyErr {
     raise(py, class(e), render(&e.message(), model))
+}
+
+/// [`to_py`] with the inputs `renamed` named otherwise: `(Ref::Output, "output")` where an
+/// analysis takes one quantity where `simulate` takes the list `outputs`.
+pub fn to_py_renamed(py: Python<'_>, e: &Error, model: &str, renamed: &[(Ref, &str)]) -> PyErr {
+    let msg = e.message().render(&|r| {
+        renamed
+            .iter()
+            .find(|(k, _)| *k == r)
+            .map_or_else(|| name(r, model), |(_, n)| n.to_string())
+    });
+    raise(py, class(e), msg)
 }

@@ -19,9 +19,12 @@ use std::time::Instant;
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 use serde_json::{json, Value};
+use squeal_analysis::cycles::request::{DEFAULT_HOPF_AMPLITUDE, DEFAULT_SIMULATION_AMPLITUDE};
+use squeal_analysis::ser::number_text;
 use squeal_analysis::suggest::did_you_mean;
 use squeal_analysis::{
-    msg, AnyStudy, Axis, Count, Error, Message, Method, Ref, RowSink, Silent, SimRequest, Start,
+    msg, Axis, BoundaryOptions, ContinuationOptions, Count, CycleRequest, CycleStart, Error,
+    HopfPoint, Message, Method, ParamRange, Ref, RowSink, Silent, SimRequest, Start,
     MAX_GRID_POINTS,
 };
 use squeal_models::MODELS;
@@ -29,6 +32,7 @@ use squeal_runtime::{Constraint, DofKind};
 
 use crate::convert::Arrays;
 use crate::run::Stop;
+use crate::study::Analyses;
 
 /// Largest number of values (rows × (1 + columns)) of a time history held in memory: 2²⁵
 /// `f64`, 256 MiB.
@@ -37,7 +41,7 @@ pub const MAX_HISTORY_VALUES: usize = 1 << 25;
 /// A model with a resolved, validated parameter set (`squeal.Model` wraps it).
 #[pyclass(frozen, module = "squeal._squeal", name = "Study")]
 struct PyStudy {
-    inner: Box<dyn AnyStudy>,
+    inner: Box<dyn Analyses>,
 }
 
 /// An axis as Python receives it: `(name, values)`.
@@ -96,6 +100,58 @@ impl PyStudy {
                 ],
             )),
         }
+    }
+
+    /// The interval `given` (`(name, start, stop)`), else the ends of the axis the model
+    /// declares (`default`, `what` names it in the error), checked against the model's
+    /// parameters as the input `input`.
+    fn interval(
+        &self,
+        py: Python<'_>,
+        given: Option<(String, f64, f64)>,
+        default: Option<squeal_runtime::AxisDefault>,
+        input: Ref,
+        what: &str,
+    ) -> PyResult<ParamRange> {
+        let range = match (given, default) {
+            (Some((name, start, stop)), _) => ParamRange::new(name, start, stop),
+            (None, Some(d)) => ParamRange::new(d.name, d.start, d.stop),
+            (None, None) => {
+                return Err(self.request(
+                    py,
+                    msg![
+                        input,
+                        format!(
+                            ": model `{}` declares no default {what}; give it as (name, start, \
+                             stop)",
+                            self.inner.model()
+                        )
+                    ],
+                ))
+            }
+        };
+        Ok(range)
+    }
+
+    /// `value` of the keyword argument `name`, else `default` (the library's); `Err` naming
+    /// the argument unless it is from `lo` to `hi`.
+    fn bounded<T: PartialOrd + Copy + std::fmt::Display>(
+        &self,
+        py: Python<'_>,
+        name: &str,
+        value: Option<T>,
+        default: T,
+        (lo, hi): (T, T),
+    ) -> PyResult<T> {
+        let v = value.unwrap_or(default);
+        if v < lo || v > hi {
+            return Err(errors::raise(
+                py,
+                "RequestError",
+                format!("{name} `{v}`: expected an integer from {lo} to {hi}"),
+            ));
+        }
+        Ok(v)
     }
 
     /// The simulation request of [`PyStudy::simulate`]'s arguments, checked.
@@ -318,7 +374,7 @@ impl PyStudy {
         params: Vec<(String, Bound<'_, PyAny>)>,
     ) -> PyResult<Self> {
         let params = overrides(py, self.inner.model(), params)?;
-        match self.inner.with(&params) {
+        match self.inner.with_sets(&params) {
             Ok(inner) => Ok(PyStudy { inner }),
             Err(e) => Err(self.err(py, &e)),
         }
@@ -556,6 +612,268 @@ impl PyStudy {
             }
         }
         Ok(json_text(&j))
+    }
+    /// The branch of operating points along `param` (`(name, start, stop)`, default: the ends
+    /// of the declared sweep), as `squeal continue`: `(meta JSON, arrays)`; the meta's `body` is
+    /// continuation.json's keys after the stamp.
+    #[pyo3(signature = (param, output, max_points, resolution, progress))]
+    fn continuation<'py>(
+        &self,
+        py: Python<'py>,
+        param: Option<(String, f64, f64)>,
+        output: Option<String>,
+        max_points: Option<usize>,
+        resolution: Option<usize>,
+        progress: Option<Py<PyAny>>,
+    ) -> PyResult<(String, Named<'py>)> {
+        let declared = self.inner.analysis_info().sweep;
+        let range = self.interval(py, param, declared, Ref::Param, "sweep")?;
+        self.inner
+            .check_range(&range, Ref::Param)
+            .map_err(|e| self.err(py, &e))?;
+        let d = ContinuationOptions::default();
+        let opts = ContinuationOptions {
+            max_steps: self.bounded(
+                py,
+                "max_points",
+                max_points,
+                d.max_steps,
+                (1, squeal_analysis::branch::MAX_STEPS),
+            )?,
+            resolution: self.bounded(
+                py,
+                "resolution",
+                resolution,
+                d.resolution,
+                (1, squeal_analysis::branch::MAX_RESOLUTION),
+            )?,
+        };
+        let (branch, (qname, qunit, qvalues)) = run::run(py, progress.as_ref(), None, |p| {
+            self.inner.continuation(&range, &opts, output.as_deref(), p)
+        })
+        .map_err(|s| match s {
+            Stop::Analysis(e) => {
+                errors::to_py_renamed(py, &e, self.inner.model(), &[(Ref::Output, "output")])
+            }
+            Stop::Python(e) => e,
+        })?;
+        let unit = self.inner.unit_of(&range.name);
+        let a = Arrays::new(py);
+        convert::branch_points(&a, &branch, &qvalues)?;
+        let meta = json!({
+            "body": convert::continuation_body(&branch, &unit, (&qname, &qunit)),
+            "unknowns": branch.unknowns,
+            "max_points": opts.max_steps,
+            "resolution": opts.resolution,
+        });
+        Ok((json_text(&meta), a.dict))
+    }
+
+    /// The stability boundary in the box `x × y` (each `(name, start, stop)`, default: the
+    /// ends of the declared map axes), as `squeal boundary`: `(meta JSON, arrays)`; the meta's
+    /// `body` is boundary.json's keys after the stamp.
+    #[pyo3(signature = (x, y, max_points, resolution, edge_resolution, progress))]
+    #[allow(clippy::too_many_arguments)]
+    fn boundary<'py>(
+        &self,
+        py: Python<'py>,
+        x: Option<(String, f64, f64)>,
+        y: Option<(String, f64, f64)>,
+        max_points: Option<usize>,
+        resolution: Option<usize>,
+        edge_resolution: Option<usize>,
+        progress: Option<Py<PyAny>>,
+    ) -> PyResult<(String, Named<'py>)> {
+        let declared = self.inner.analysis_info().map;
+        let x = self.interval(py, x, declared.map(|a| a[0]), Ref::X, "map axes")?;
+        let y = self.interval(py, y, declared.map(|a| a[1]), Ref::Y, "map axes")?;
+        self.inner.check_box(&x, &y).map_err(|e| self.err(py, &e))?;
+        let d = BoundaryOptions::default();
+        let res = (1, squeal_analysis::branch::MAX_RESOLUTION);
+        let opts = BoundaryOptions {
+            max_points: self.bounded(
+                py,
+                "max_points",
+                max_points,
+                d.max_points,
+                (1, squeal_analysis::boundary::MAX_POINTS),
+            )?,
+            curve_resolution: self.bounded(
+                py,
+                "resolution",
+                resolution,
+                d.curve_resolution,
+                res,
+            )?,
+            edge_resolution: self.bounded(
+                py,
+                "edge_resolution",
+                edge_resolution,
+                d.edge_resolution,
+                res,
+            )?,
+        };
+        let b = run::run(py, progress.as_ref(), None, |p| {
+            self.inner.boundary(&x, &y, &opts, p)
+        })
+        .map_err(|s| self.stop(py, s))?;
+        let units = (self.inner.unit_of(&x.name), self.inner.unit_of(&y.name));
+        let a = Arrays::new(py);
+        let onset = convert::boundary_points(&a, &b)?;
+        let meta = json!({
+            "body": convert::boundary_body(&b, (&units.0, &units.1)),
+            "onset": onset,
+            "max_points": opts.max_points,
+            "resolution": opts.curve_resolution,
+            "edge_resolution": opts.edge_resolution,
+        });
+        Ok((json_text(&meta), a.dict))
+    }
+
+    /// The limit-cycle branch along `param` (`(name, start, stop)`, default: the declared
+    /// sweep's range), as `squeal cycles`: its meta JSON, whose `body` is cycles.json's keys
+    /// after the stamp.
+    #[pyo3(signature = (param, start_from, hopf, at, amplitude, t_end, dt, segments, steps_per_period, max_steps_per_period, max_points, progress))]
+    #[allow(clippy::too_many_arguments)]
+    fn cycles(
+        &self,
+        py: Python<'_>,
+        param: Option<(String, f64, f64)>,
+        start_from: &str,
+        hopf: usize,
+        at: Option<f64>,
+        amplitude: Option<f64>,
+        t_end: Option<f64>,
+        dt: Option<f64>,
+        segments: Option<usize>,
+        steps_per_period: Option<u64>,
+        max_steps_per_period: Option<u64>,
+        max_points: Option<usize>,
+        progress: Option<Py<PyAny>>,
+    ) -> PyResult<String> {
+        let declared = self.inner.analysis_info().sweep;
+        let range = self.interval(py, param, declared, Ref::Param, "sweep")?;
+        let mut req = CycleRequest::new(&range.name, range.start, range.stop);
+        req.segments = segments.unwrap_or(req.segments);
+        req.min_steps_per_period = steps_per_period.unwrap_or(req.min_steps_per_period);
+        req.max_steps_per_period = max_steps_per_period.unwrap_or(req.max_steps_per_period);
+        req.max_points = max_points.unwrap_or(req.max_points);
+        self.inner
+            .check_cycles(&req)
+            .map_err(|e| self.err(py, &e))?;
+        let simulation = match start_from {
+            "hopf" => false,
+            "simulation" => true,
+            s => {
+                return Err(self.request(
+                    py,
+                    msg![
+                        Ref::CycleStart,
+                        format!(" `{s}`: expected \"hopf\" or \"simulation\"")
+                    ],
+                ))
+            }
+        };
+        let bad = |m: String| errors::raise(py, "RequestError", m);
+        let amplitude = amplitude.unwrap_or(if simulation {
+            DEFAULT_SIMULATION_AMPLITUDE
+        } else {
+            DEFAULT_HOPF_AMPLITUDE
+        });
+        if !(amplitude.is_finite() && amplitude > 0.0) {
+            return Err(bad(format!(
+                "amplitude `{amplitude}`: expected an amplitude > 0 (in or rad)"
+            )));
+        }
+        let sim = if simulation {
+            let (Some(at), Some(t_end), Some(dt)) = (at, t_end, dt) else {
+                return Err(bad(
+                    "start_from=\"simulation\" needs at (the parameter value of the time history), \
+                     t_end and dt (its duration and RK4 step, s)"
+                        .into(),
+                ));
+            };
+            let mut sim = SimRequest::new(t_end, dt);
+            sim.start = Start::ModeAmplitude(amplitude);
+            sim.check().map_err(|e| self.err(py, &e))?;
+            Some((at, sim))
+        } else {
+            if let Some(name) = [("at", at), ("t_end", t_end), ("dt", dt)]
+                .iter()
+                .find_map(|(n, v)| v.map(|_| *n))
+            {
+                return Err(bad(format!(
+                    "{name}: a setting of start_from=\"simulation\"'s time history; start_from=\"hopf\" \
+                     starts at a Hopf point"
+                )));
+            }
+            None
+        };
+        let name = range.name.clone();
+        let model = self.inner.model();
+        let (branch, hopf_point) = run::run(py, progress.as_ref(), None, |p| {
+            let (start, h): (CycleStart, Option<HopfPoint>) = match &sim {
+                Some((at, sim)) => {
+                    let o = self.inner.orbit_from_simulation(&req, *at, sim, p)?;
+                    (CycleStart::Orbit(o), None)
+                }
+                None => {
+                    let branch = self
+                        .inner
+                        .continuation(&range, &ContinuationOptions::default(), None, p)?
+                        .0;
+                    let hopfs: Vec<HopfPoint> = branch.hopf_points().cloned().collect();
+                    if hopfs.is_empty() {
+                        return Err(Error::analysis(format!(
+                            "{model}: the operating points over {name} = {}..{} have no Hopf \
+                             point (their branch: {}), so no cycle is born in the range; \
+                             start_from=\"simulation\" with at=VALUE starts from a time history's \
+                             limit cycle",
+                            number_text(range.start),
+                            number_text(range.stop),
+                            branch.end.message
+                        )));
+                    }
+                    if hopf == 0 || hopf > hopfs.len() {
+                        let at: Vec<String> =
+                            hopfs.iter().map(|h| number_text(h.value())).collect();
+                        return Err(Error::request(format!(
+                            "hopf `{hopf}`: the range has {} Hopf point(s), at {name} = {}",
+                            hopfs.len(),
+                            at.join(", ")
+                        )));
+                    }
+                    let h = hopfs[hopf - 1].clone();
+                    (
+                        CycleStart::Hopf {
+                            point: h.clone(),
+                            amplitude,
+                        },
+                        Some(h),
+                    )
+                }
+            };
+            let branch = self.inner.cycles(&start, &req, p)?;
+            Ok((branch, h))
+        })
+        .map_err(|s| self.stop(py, s))?;
+        let unit = self.inner.unit_of(&range.name);
+        let meta = json!({
+            "body": convert::cycles_body(&branch, &unit, hopf_point.as_ref()),
+            "request": {
+                "start": start_from,
+                "hopf": (!simulation).then_some(hopf),
+                "at": at,
+                "amplitude": amplitude,
+                "t_end": t_end,
+                "dt": dt,
+                "segments": req.segments,
+                "steps_per_period": req.min_steps_per_period,
+                "max_steps_per_period": req.max_steps_per_period,
+                "max_points": req.max_points,
+            },
+        });
+        Ok(json_text(&meta))
     }
 }
 

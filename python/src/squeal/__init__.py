@@ -15,6 +15,10 @@ same Rust code, so the numbers are bit for bit the command line's::
     fig4.to_pandas(), fig4.to_xarray()                # if pandas / xarray are installed
     sim = m.with_params(mu_brk=0.7).simulate(t_end=0.5, dt=1e-5)
     sim["F_rod"], sim.summary.limit_cycle
+    br = m.continuation("P_net", 100, 3000)          # operating points, folds, Hopf points
+    br.hopf_points[0].freq_hz, br.hopf_points[0].l1
+    b = m.boundary(x=("P_net", 100, 700), y=("mu_brk", 0.1, 0.7))   # Hopf curves
+    cyc = m.cycles("mu_brk", 0.3, 0.4)               # limit-cycle branch from a Hopf point
 
 Units are the paper's: lb, in, s, rad (pressure psi, frequency Hz). Errors are
 :class:`SquealError` subclasses carrying the command line's messages; Ctrl-C interrupts a
@@ -34,7 +38,18 @@ from ._errors import (
     SquealError,
     SquealWarning,
 )
-from ._model import AxisLike, Model, Progress, models
+from ._branches import (
+    Boundary,
+    BoundaryCurve,
+    Codim2Point,
+    Continuation,
+    CycleBranch,
+    CycleSpecialPoint,
+    EdgeCrossing,
+    FoldPoint,
+    HopfPoint,
+)
+from ._model import AxisLike, IntervalLike, Model, Progress, models
 from ._results import (
     Axis,
     Dof,
@@ -75,6 +90,7 @@ __all__ = [
     "models",
     "Model",
     "AxisLike",
+    "IntervalLike",
     "Progress",
     "SquealError",
     "RequestError",
@@ -104,4 +120,13 @@ __all__ = [
     "Spectrum",
     "StabilityMap",
     "Sweep",
+    "Continuation",
+    "HopfPoint",
+    "FoldPoint",
+    "Boundary",
+    "BoundaryCurve",
+    "EdgeCrossing",
+    "Codim2Point",
+    "CycleBranch",
+    "CycleSpecialPoint",
 ]

@@ -13,6 +13,7 @@ from typing import Any, Callable, Mapping, Optional, Sequence, Tuple, Union
 import numpy as np
 
 from . import _squeal
+from ._branches import Boundary, Continuation, CycleBranch
 from ._errors import RequestError, SquealWarning
 from ._results import (
     Axis,
@@ -32,17 +33,23 @@ from ._results import (
     Sweep,
 )
 
-__all__ = ["Model", "models", "AxisLike", "Progress"]
+__all__ = ["Model", "models", "AxisLike", "IntervalLike", "Progress"]
 
 #: A map, sweep or ensemble axis: ``(name, start, stop, count)`` — ``count`` linearly spaced
 #: values from ``start`` to ``stop`` inclusive, exactly as the command line's
 #: ``NAME=START:STOP:COUNT`` — or ``(name, values)``, or an :class:`~squeal.Axis`.
 AxisLike = Union[Tuple[str, float, float, int], Tuple[str, Sequence[float]], Axis]
 
+#: A parameter interval of the branch analyses: ``(name, start, stop)``, as the command line's
+#: ``NAME=START:STOP``.
+IntervalLike = Tuple[str, float, float]
+
 #: A progress callback ``progress(what, done, total)``: called from the calling thread about
 #: every 50 ms while an analysis runs and once when it has finished, with ``what`` one of
-#: ``"map"``, ``"sweep"``, ``"simulate"``, ``"ensemble"`` and ``done`` of ``total`` steps
-#: (grid points, values, integration steps, runs). Returning ``False`` cancels the analysis
+#: ``"map"``, ``"sweep"``, ``"simulate"``, ``"ensemble"``, ``"continuation"``, ``"boundary"``,
+#: ``"cycles"`` and ``done`` of ``total`` steps (grid points, values, integration steps, runs;
+#: for the branch analyses the library's own measure of their progress). Returning ``False``
+#: cancels the analysis
 #: (:class:`~squeal.CancelledError`); an exception it raises is raised by the analysis.
 Progress = Callable[[str, int, int], Optional[bool]]
 
@@ -83,6 +90,25 @@ def _pairs(params: Mapping[str, float | str] | None, what: str) -> list[tuple[st
     if not isinstance(params, Mapping):
         raise TypeError(f"{what}: expected a mapping name -> value, got {type(params).__name__}")
     return [(str(k), v) for k, v in params.items()]
+
+
+def _interval(arg: Any, what: str) -> tuple[str, float, float] | None:
+    """`arg` (an :data:`IntervalLike` or None) as the native layer takes it."""
+    if arg is None:
+        return None
+    if isinstance(arg, (tuple, list)) and len(arg) == 3 and isinstance(arg[0], str):
+        name, start, stop = arg
+        if all(isinstance(v, numbers.Real) and not isinstance(v, bool) for v in (start, stop)):
+            return (name, float(start), float(stop))
+    raise RequestError(f"{what}: expected (name, start, stop), got {arg!r}")
+
+
+def _real(v: Any, what: str) -> float | None:
+    if v is None:
+        return None
+    if not isinstance(v, numbers.Real) or isinstance(v, bool):
+        raise RequestError(f"{what} `{v!r}`: expected a number")
+    return float(v)
 
 
 def _count(v: Any, what: str) -> int | None:
@@ -410,3 +436,144 @@ class Model:
                 for m in j["members"]
             ],
         )
+
+    def continuation(
+        self,
+        param: str | None = None,
+        start: float | None = None,
+        stop: float | None = None,
+        *,
+        output: str | None = None,
+        max_points: int | None = None,
+        resolution: int | None = None,
+        progress: Progress | None = None,
+    ) -> Continuation:
+        """The branch of operating points (Eq. 35) along ``param`` from the primary operating
+        point at ``start`` to ``stop``, by pseudo-arclength continuation through folds, with
+        its folds and Hopf points (frequency, first Lyapunov coefficient l1, onset), as
+        ``squeal continue --param NAME=START:STOP``.
+
+        Without ``param`` (and ``start``, ``stop``) the ends of the sweep the model declares
+        (single_wheel: P_net from 100 to 3000). ``output``: the quantity the branch is drawn in
+        (:attr:`Continuation.quantity_values`; a model output, DOF or first-order state,
+        default the model's signal), as ``--output``. ``max_points``: the branch ends after
+        that many steps; ``resolution``: the parameter moves by at most 1/resolution of
+        ``|stop − start|`` per step (``--max-points``, ``--resolution``; the defaults are the
+        library's, :class:`Continuation` does not depend on who calls it).
+        """
+        if param is None:
+            if start is not None or stop is not None:
+                raise RequestError("param: give the parameter's name with start and stop")
+            interval = None
+        else:
+            if start is None or stop is None:
+                raise RequestError(
+                    f"param `{param}`: give start and stop, the interval to continue over"
+                )
+            interval = _interval((param, start, stop), "param")
+        meta, arrays = self._study.continuation(
+            interval,
+            None if output is None else str(output),
+            _count(max_points, "max_points"),
+            _count(resolution, "resolution"),
+            progress,
+        )
+        return Continuation._from_native(self.name, json.loads(meta), arrays)
+
+    def boundary(
+        self,
+        x: IntervalLike | None = None,
+        y: IntervalLike | None = None,
+        *,
+        max_points: int | None = None,
+        resolution: int | None = None,
+        edge_resolution: int | None = None,
+        progress: Progress | None = None,
+    ) -> Boundary:
+        """The stability boundary in the box ``x × y`` (each ``(name, start, stop)``) traced
+        directly as curves of Hopf points from the crossings of the box's edges, with the
+        frequency, l1 and onset along them and the codimension-2 points on them, as
+        ``squeal boundary --x NAME=START:STOP --y NAME=START:STOP``.
+
+        ``x`` and ``y`` default to the ends of the map axes the model declares (single_wheel:
+        P_net 100–3000 × mu_brk 0.1–0.7). ``max_points``: points of one curve at most;
+        ``resolution``: a curve step covers at most 1/resolution of the box;
+        ``edge_resolution``: the edge scans move by at most 1/edge_resolution of an edge
+        (``--max-points``, ``--resolution``, ``--edge-resolution``; defaults the library's).
+        """
+        meta, arrays = self._study.boundary(
+            _interval(x, "x"),
+            _interval(y, "y"),
+            _count(max_points, "max_points"),
+            _count(resolution, "resolution"),
+            _count(edge_resolution, "edge_resolution"),
+            progress,
+        )
+        return Boundary._from_native(self.name, json.loads(meta), arrays)
+
+    def cycles(
+        self,
+        param: str | None = None,
+        start: float | None = None,
+        stop: float | None = None,
+        *,
+        start_from: str = "hopf",
+        hopf: int = 1,
+        at: float | None = None,
+        amplitude: float | None = None,
+        t_end: float | None = None,
+        dt: float | None = None,
+        segments: int | None = None,
+        steps_per_period: int | None = None,
+        max_steps_per_period: int | None = None,
+        max_points: int | None = None,
+        progress: Progress | None = None,
+    ) -> CycleBranch:
+        """The branch of limit cycles of the nonlinear equations along ``param`` in
+        ``[start, stop]``, by multiple shooting and pseudo-arclength continuation, with their
+        Floquet stability, folds and period doublings, as ``squeal cycles --param
+        NAME=START:STOP``.
+
+        Without ``param`` (and ``start``, ``stop``) the range of the sweep the model declares.
+        ``start_from`` is where the branch starts (the command line's ``--start``): ``"hopf"`` — the cycle born at the
+        ``hopf``-th Hopf point met from ``start`` of the operating points' continuation (a
+        small orbit of the critical mode of ``amplitude``) — or ``"simulation"`` — the limit
+        cycle a time history at ``param = at`` reaches (RK4 for ``t_end`` s with the step
+        ``dt``, from the most unstable mode shape of ``amplitude``), followed both ways.
+        ``amplitude`` defaults to the library's for the start (in or rad). ``segments``,
+        ``steps_per_period``, ``max_steps_per_period``, ``max_points``: the shooting segments
+        per period, the fewest and most RK4 steps per period, the most branch points (as the
+        command line's flags of the same names; defaults the library's
+        ``CycleRequest``'s).
+        """
+        if param is None:
+            if start is not None or stop is not None:
+                raise RequestError("param: give the parameter's name with start and stop")
+            interval = None
+        else:
+            if start is None or stop is None:
+                raise RequestError(
+                    f"param `{param}`: give start and stop, the range to follow the branch in"
+                )
+            interval = _interval((param, start, stop), "param")
+        if not isinstance(start_from, str):
+            raise RequestError(
+                f"start_from `{start_from!r}`: expected \"hopf\" or \"simulation\""
+            )
+        j = json.loads(
+            self._study.cycles(
+                interval,
+                start_from,
+                _count(hopf, "hopf"),
+                _real(at, "at"),
+                _real(amplitude, "amplitude"),
+                _real(t_end, "t_end"),
+                _real(dt, "dt"),
+                _count(segments, "segments"),
+                _count(steps_per_period, "steps_per_period"),
+                _count(max_steps_per_period, "max_steps_per_period"),
+                _count(max_points, "max_points"),
+                progress,
+            )
+        )
+        return CycleBranch._from_native(self.name, j)

@@ -4,6 +4,7 @@ native-endian numbers that :mod:`squeal` turns into result classes and NumPy arr
 
 from typing import Callable, Optional, Sequence, Tuple, Union
 
+_Interval = Optional[Tuple[str, float, float]]
 _Axis = Union[Tuple[str, float, float, int], Tuple[str, Sequence[float]]]
 _Progress = Optional[Callable[[str, int, int], Optional[bool]]]
 _Arrays = dict[str, bytearray]
@@ -85,4 +86,45 @@ class Study:
         threads: Optional[int],
         progress: _Progress,
     ) -> str: ...
-
+    def continuation(
+        self,
+        param: _Interval,
+        output: Optional[str],
+        max_points: Optional[int],
+        resolution: Optional[int],
+        progress: _Progress,
+    ) -> Tuple[str, _Arrays]:
+        """``(meta JSON, arrays)``: the meta's ``body`` is continuation.json's keys after the
+        stamp, ``unknowns`` the names of the columns of ``x``; the arrays are continuation.csv's
+        rows (``values``, ``x``, ``quantity``, ``max_real``, ``freq_hz``, ``stable``,
+        ``n_unstable``, ``compressive``, ``residual``). ``None`` options: the library's
+        defaults."""
+    def boundary(
+        self,
+        x: _Interval,
+        y: _Interval,
+        max_points: Optional[int],
+        resolution: Optional[int],
+        edge_resolution: Optional[int],
+        progress: _Progress,
+    ) -> Tuple[str, _Arrays]:
+        """``(meta JSON, arrays)``: the meta's ``body`` is boundary.json's keys after the stamp,
+        ``onset`` the onset per curve point; the arrays are boundary.csv's rows (``curve``,
+        ``x``, ``y``, ``freq_hz``, ``omega``, ``l1``)."""
+    def cycles(
+        self,
+        param: _Interval,
+        start_from: str,
+        hopf: int,
+        at: Optional[float],
+        amplitude: Optional[float],
+        t_end: Optional[float],
+        dt: Optional[float],
+        segments: Optional[int],
+        steps_per_period: Optional[int],
+        max_steps_per_period: Optional[int],
+        max_points: Optional[int],
+        progress: _Progress,
+    ) -> str:
+        """Meta JSON: ``body`` is cycles.json's keys after the stamp, ``request`` the settings
+        used."""
