@@ -70,6 +70,10 @@ pub fn open(
     with_model(name, Open { file, sets })
 }
 
+/// A quantity along a branch: `(name, unit, value per branch point)`
+/// ([`Study::branch_quantity`]).
+pub type Quantity = (String, String, Vec<f64>);
+
 /// The analyses of a study that [`AnyStudy`] does not carry: the continuation of operating
 /// points, the traced stability boundary and limit-cycle branches, with the checks that need
 /// the model's parameter set. Implemented for every [`Study`], held by the Python class as a
@@ -89,7 +93,7 @@ pub trait Analyses: AnyStudy {
         opts: &ContinuationOptions,
         quantity: Option<&str>,
         progress: &dyn Progress,
-    ) -> Result<(Branch, (String, String, Vec<f64>))>;
+    ) -> Result<(Branch, Quantity)>;
     /// [`boundary::check_box`] against the model's parameters.
     fn check_box(&self, x: &ParamRange, y: &ParamRange) -> Result<()>;
     /// [`Study::boundary`].
@@ -146,7 +150,7 @@ impl<M: Model> Analyses for Study<M> {
         opts: &ContinuationOptions,
         quantity: Option<&str>,
         progress: &dyn Progress,
-    ) -> Result<(Branch, (String, String, Vec<f64>))> {
+    ) -> Result<(Branch, Quantity)> {
         // a misspelt quantity is refused before the work
         if let Some(q) = quantity {
             squeal_analysis::simulate::columns::parse_columns::<M>(&[q.to_string()])?;

@@ -132,10 +132,11 @@ def test_cycles_same_as_cli(cli, tmp_path, cycles_from_hopf):
               "start", "start_value", "segments", "param_unit", "n_points", "n_stable",
               "n_unstable", "stop", "notes"):  # fmt: skip
         assert ours[k] == theirs[k], k
-    # The orbits agree to 1e-7 relative, not to the bit: the shooting's Newton matrix has a
-    # condition number near 1e10 (cycles.json's `condition`), so a last-bit difference of the
-    # compiled model's powi between the two builds (the extension and the command line) moves
-    # the converged orbit by about 1e-10.
+    # The orbits agree to 1e-7 relative, not to the bit (measured 1e-10 for the amplitude,
+    # 3e-9 for the largest multiplier): the shooting's Newton matrix has a condition number
+    # near 1e10 (cycles.json's `condition`), which amplifies a last-bit difference between the
+    # two builds of the same source (the extension, the command line; LLVM's powi, used by the
+    # compiled models, has unspecified rounding) to that size.
     header, rows = read_csv(out / "cycles.csv")
     np.testing.assert_allclose(c.values, column(rows, header, "mu_brk"), rtol=1e-7)
     for f in ("period", "freq_hz", "amplitude", "max_multiplier", "signal_mean"):
@@ -218,3 +219,24 @@ def test_cancel_from_progress():
     m = squeal.Model("negative_damping")
     with pytest.raises(squeal.CancelledError, match="continuation"):
         m.continuation(resolution=10000, max_points=100000, progress=lambda *a: False)
+
+
+def test_to_pandas_has_the_csv_columns(cli, tmp_path, cycles_from_hopf):
+    pd = pytest.importorskip("pandas")
+    m = squeal.Model("negative_damping")
+    cli("continue", "--quiet", "--model", "negative_damping", "--out", str(tmp_path / "c"))
+    cli("boundary", "--quiet", "--model", "negative_damping", "--out", str(tmp_path / "b"))
+    for result, csv in [
+        (m.continuation(), tmp_path / "c" / "continuation.csv"),
+        (m.boundary(), tmp_path / "b" / "boundary.csv"),
+    ]:
+        df = result.to_pandas()
+        header, rows = read_csv(csv)
+        assert isinstance(df, pd.DataFrame) and list(df.columns) == header and len(df) == len(rows)
+    c, _ = cycles_from_hopf
+    df = c.to_pandas()
+    assert list(df.columns) == [
+        "mu_brk", "period", "freq_hz", "amplitude", "max_multiplier", "stable", "signal_mean",
+        "steps_per_period", "rim_separation",
+    ]  # fmt: skip
+    assert len(df) == c.n_points

@@ -34,3 +34,17 @@ def test_fig4_example(tmp_path, monkeypatch):
     share = unstable.mean(axis=1)  # unstable share per mu_brk row
     assert share[-1] > share[0]
     assert np.all(scope["growth"] >= 0)
+
+
+def test_branch_examples():
+    # the first example of each branch section runs and finds what its comments say
+    scope: dict = {}
+    exec(compile(_example("Continuation of operating points"), "docs/python.md", "exec"), scope)
+    h = scope["h"]
+    assert h.onset == "hard" and 140 < h.freq_hz < 250
+    exec(compile(_example("Stability boundary"), "docs/python.md", "exec"), scope)
+    assert [c.label for c in scope["b"].codim2_points] == ["GH"]
+    exec(compile(_example("Limit cycles"), "docs/python.md", "exec"), scope)
+    cyc = scope["cyc"]
+    assert cyc.hopf_point.l1 > 0
+    assert [s.kind for s in cyc.special_points] == ["hopf", "fold"]
