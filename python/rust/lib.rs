@@ -103,8 +103,8 @@ impl PyStudy {
     }
 
     /// The interval `given` (`(name, start, stop)`), else the ends of the axis the model
-    /// declares (`default`, `what` names it in the error), checked against the model's
-    /// parameters as the input `input`.
+    /// declares (`default`; `input` and `what` name them in the error). The caller checks it
+    /// against the model's parameters.
     fn interval(
         &self,
         py: Python<'_>,

@@ -116,6 +116,8 @@ def _count(v: Any, what: str) -> int | None:
         return None
     if not isinstance(v, numbers.Integral) or isinstance(v, bool) or v < 1:
         raise RequestError(f"{what} `{v!r}`: expected an integer ≥ 1")
+    if v >= 2**63:  # beyond every bound the analyses set, and beyond the native integers
+        raise RequestError(f"{what} `{v!r}`: too large")
     return int(v)
 
 
@@ -518,7 +520,7 @@ class Model:
         stop: float | None = None,
         *,
         start_from: str = "hopf",
-        hopf: int = 1,
+        hopf: int | None = 1,
         at: float | None = None,
         amplitude: float | None = None,
         t_end: float | None = None,
@@ -564,7 +566,7 @@ class Model:
             self._study.cycles(
                 interval,
                 start_from,
-                _count(hopf, "hopf"),
+                _count(1 if hopf is None else hopf, "hopf"),
                 _real(at, "at"),
                 _real(amplitude, "amplitude"),
                 _real(t_end, "t_end"),
