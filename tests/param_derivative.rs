@@ -178,7 +178,7 @@ squeal_model_dsl::model! {
 
 #[test]
 fn fixture_parameter_derivatives_equal_finite_differences() {
-    assert!(!SensFixture::MASS_DIAGONAL);
+    const { assert!(!SensFixture::MASS_DIAGONAL) };
     let (compared, worst) = Check { seed: 99, sets: 30 }.visit::<SensFixture>();
     assert!(compared > 200, "{compared}");
     assert!(worst <= 1e-6, "{worst:e}");

@@ -760,7 +760,8 @@ fn trace_curve<M: Model>(
                 .collect()
         };
         type Matcher<'a> = &'a dyn Fn(&[C64], &[C64]) -> Vec<(C64, C64)>;
-        let kinds: [(Codim2Kind, Matcher<'_>, fn(&[C64]) -> Option<usize>); 2] = [
+        type Count = fn(&[C64]) -> Option<usize>;
+        let kinds: [(Codim2Kind, Matcher<'_>, Count); 2] = [
             (
                 Codim2Kind::DoubleHopf,
                 &complex,
