@@ -11,9 +11,12 @@
 //! writes the equation (e.g. Eq. 28 with both rod loads).
 //!
 //! A component's `ports { .. }` are DOFs it reads but does not own; the composite connects every
-//! port to one of its DOFs (`connect x_p = x_s;`, `connect h.x_p = b.x_s;`). `replace let` gives
-//! a part's `let` a new expression, `extend eq` adds lines to a part's equation.
+//! port to one of its DOFs (`connect x_p = x_s;`, `connect h.x_p = b.x_s;`) or to `ground`; a
+//! component's `eq PORT { force ..; }` lines act on that DOF, always with their reactions
+//! ([`ports`]). `replace let` gives a part's `let` a new expression, `extend eq` adds lines to a
+//! part's equation.
 
+mod ports;
 mod rename;
 
 use crate::ast::{
@@ -221,6 +224,18 @@ pub fn flatten(input: &Input, cx: &Ctxt) -> Option<ModelDecl> {
         return None;
     }
     let m = &m_flat;
+    let mut checked: Vec<String> = Vec::new();
+    let mut applied: Vec<(String, String)> = Vec::new();
+    for part in &parts {
+        if !checked.contains(&part.component.to_string()) {
+            checked.push(part.component.to_string());
+            ports::check_component_ports(&part.decl, cx);
+        }
+        for l in ports::port_force_lets(&part.decl) {
+            applied.push((format!("{}{l}", part.prefix()), part.component.to_string()));
+        }
+    }
+    ports::check_reapplied(m, &applied, cx);
     check_instances(m, &parts, cx);
     check_includes(m, &parts, cx);
     let connects = connections(m, &parts, cx);
@@ -246,18 +261,27 @@ pub fn check_component(c: &ModelDecl, cx: &Ctxt) {
     if cx.has_errors() {
         return;
     }
+    ports::check_component_ports(&d, cx);
     for port in std::mem::take(&mut d.ports) {
         let at = port.name.span();
         let one = crate::ast::Expr {
             kind: crate::ast::ExprKind::Num(1.0),
             sp: crate::ast::Sp::one(at),
         };
-        d.eqs.push(EqDecl {
-            name: Name::plain(port.name.clone()),
-            fam: None,
-            lines: vec![crate::ast::EqLine::Mass(Ident::new("mass", at), one)],
-            conds: vec![None],
-        });
+        let mass = crate::ast::EqLine::Mass(Ident::new("mass", at), one);
+        // a port's own equation (its force lines) gets the stand-in mass
+        match d.eqs.iter_mut().find(|e| e.name.to_string() == port.name.to_string()) {
+            Some(e) => {
+                e.lines.push(mass);
+                e.conds.push(None);
+            }
+            None => d.eqs.push(EqDecl {
+                name: Name::plain(port.name.clone()),
+                fam: None,
+                lines: vec![mass],
+                conds: vec![None],
+            }),
+        }
         d.dofs.push(port);
     }
     if d.name.is_none() {
@@ -560,6 +584,9 @@ fn check_connected_dofs(
             let Some((target, at)) = map.get(&port.name.to_string()) else {
                 continue;
             };
+            if target == ports::GROUND {
+                continue;
+            }
             match out.dofs.iter().find(|d| d.name == *target) {
                 Some(d) if d.kind != port.kind => cx.error_spanned_by(
                     at,
@@ -614,8 +641,13 @@ fn assemble(
         .zip(connects)
         .map(|(part, conn)| {
             let mut map = HashMap::new();
+            let mut ground = Vec::new();
             for (port, (target, _)) in conn {
-                map.insert(port.clone(), target.clone());
+                if target == ports::GROUND {
+                    ground.push(port.clone());
+                } else {
+                    map.insert(port.clone(), target.clone());
+                }
             }
             if let Some(inst) = part.inst {
                 let c = &part.decl;
@@ -648,7 +680,7 @@ fn assemble(
                     }
                 }
             }
-            Renamer { map }
+            Renamer { map, ground }
         })
         .collect();
     let me = Renamer::identity();
@@ -748,20 +780,47 @@ fn assemble(
 
     // equations (an instance's equation of a shared DOF is replaced by the composite's),
     // blocks and beams
-    for (part, rn) in parts.iter().zip(&renamers) {
+    // a port's equation (force lines only, ports.rs) is added to the equation of the DOF the
+    // port connects to, or dropped for a port connected to `ground`
+    let mut port_lines: Vec<(String, EqDecl, &Name)> = Vec::new();
+    for ((part, rn), conn) in parts.iter().zip(&renamers).zip(connects) {
         let c = &part.decl;
         out.eqs.extend(
             c.eqs
                 .iter()
                 .filter(|e| !(part.inst.is_some() && is_shared(&e.name)))
+                .filter(|e| !ports::is_port_eq(c, &e.name))
                 .map(|e| rn.eq(e)),
         );
+        for e in c.eqs.iter().filter(|e| ports::is_port_eq(c, &e.name)) {
+            if let Some((target, _)) = conn.get(&e.name.to_string()) {
+                if target != ports::GROUND {
+                    port_lines.push((target.clone(), rn.eq(e), &e.name));
+                }
+            }
+        }
         out.blocks.extend(c.blocks.iter().map(|b| rn.block(b)));
         out.beams.extend(c.beams.iter().map(|b| rn.beam(b)));
     }
     out.eqs.extend(m.eqs.iter().map(|e| me.eq(e)));
     out.blocks.extend(m.blocks.iter().map(|b| me.block(b)));
     out.beams.extend(m.beams.iter().map(|b| me.beam(b)));
+    for (target, e, at) in port_lines {
+        match out.eqs.iter_mut().find(|x| x.name.head == target) {
+            Some(x) => {
+                x.conds.extend(e.lines.iter().map(|_| None));
+                x.lines.extend(e.lines);
+            }
+            None => cx.error_spanned_by(
+                at,
+                format!(
+                    "port `{}` is connected to `{}`, which has no equation for its forces",
+                    public_name(&at.to_string()),
+                    public_name(&target)
+                ),
+            ),
+        }
+    }
     out
 }
 

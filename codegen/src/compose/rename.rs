@@ -14,12 +14,15 @@ use std::collections::HashMap;
 /// Old name → new name; names not in the map keep their spelling.
 pub(super) struct Renamer {
     pub(super) map: HashMap<String, String>,
+    /// Ports connected to `ground`: their displacement and velocity are 0.
+    pub(super) ground: Vec<String>,
 }
 
 impl Renamer {
     pub(super) fn identity() -> Self {
         Renamer {
             map: HashMap::new(),
+            ground: Vec::new(),
         }
     }
 
@@ -47,6 +50,9 @@ impl Renamer {
                     subs: Vec::new(),
                     sp: i.sp,
                 })
+            }
+            ExprKind::Name(i) | ExprKind::Der(i) if self.ground.contains(&i.to_string()) => {
+                ExprKind::Num(0.0)
             }
             ExprKind::Name(i) => ExprKind::Name(self.name(i)),
             ExprKind::Der(i) => ExprKind::Der(self.name(i)),
