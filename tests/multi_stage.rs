@@ -74,7 +74,7 @@ fn every_face_carries_the_hydraulic_force_and_the_torque_is_their_sum() {
 #[test]
 fn mass_matrix_is_symmetric_positive_definite_and_not_diagonal() {
     const { assert!(!MultiStage::MASS_DIAGONAL) };
-    assert_eq!((MultiStage::N2, MultiStage::N1), (40, 1));
+    assert_eq!((MultiStage::N2, MultiStage::N1), (41, 1));
     let p = <MultiStage as Model>::Params::default();
     let n = MultiStage::N2;
     let mut m = vec![0.0; n * n];
@@ -91,6 +91,181 @@ fn mass_matrix_is_symmetric_positive_definite_and_not_diagonal() {
     }
     assert!(off > 0);
     squeal_runtime::jacobian::Workspace::<MultiStage>::new(p).expect("M is positive definite");
+}
+
+/// An output of multi_stage at `s` (parameter-only ones at any state).
+fn out_of(p: &<MultiStage as Model>::Params, s: &[f64], name: &str) -> f64 {
+    let mut out = vec![0.0; MultiStage::output_info().len()];
+    MultiStage::outputs(p, Regime::Linearized, s, &mut out);
+    out[output(name)]
+}
+
+/// Mass properties from the parts (docs/multi_stage.md §3, "Mass properties"): the assembled
+/// mass matrix's rigid-body fore-aft mass and yaw inertia of the non-rotating brake — tube,
+/// what its nodes carry, the pressure plate, the stators and the backing plate, each disc at its
+/// own position along the axle from the element thicknesses — equal the sums over the parts, at
+/// the defaults and at random thicknesses and masses; the defaults' disc masses and inertias are
+/// those of carbon discs of their thickness, and I_θ is the sum of the non-rotating parts' polar
+/// inertias. Fails if the stack's fore-aft masses or their parallel-axis inertia are left out of
+/// the tube nodes (as with the tube's node 4 at 0.05 lb·in·s² beside Σ m (z − z₄)²) or put at
+/// the wrong node.
+#[test]
+fn lumped_inertias_are_the_sums_of_the_parts() {
+    let n = MultiStage::N2;
+    let mut rng = Rng(0x6d61_7373);
+    for case in 0..5 {
+        let mut p = <MultiStage as Model>::Params::default();
+        if case > 0 {
+            for (name, lo, hi) in [
+                ("t_pp", 0.7, 1.0),
+                ("t_sta", 1.0, 1.4),
+                ("t_rot", 1.0, 1.5),
+                ("t_bp", 0.7, 1.1),
+                ("m_pp", 0.02, 0.04),
+                ("m_sta", 0.03, 0.05),
+                ("m_bp", 0.02, 0.05),
+            ] {
+                *p.get_mut(name).unwrap() = rng.range(lo, hi);
+            }
+        }
+        let s0 = vec![0.0; MultiStage::N_STATE];
+        // tube node 5 at the backing plate's centre (the model checks it lies in the plate)
+        let z_bp_4 = out_of(&p, &s0, "z_bp_4");
+        *p.get_mut("L_tt[4]").unwrap() = z_bp_4;
+        p.validate().unwrap();
+        let mut m = vec![0.0; n * n];
+        MultiStage::mass_matrix(&p, &mut m);
+        let g = |k: &str| p.get(k).unwrap();
+        let l: Vec<f64> = (1..=4).map(|k| g(&format!("L_tt[{k}]"))).collect();
+        let z: Vec<f64> = (0..5).map(|k| l[..k].iter().sum()).collect();
+        let quad = |r: &[f64]| -> f64 {
+            (0..n)
+                .map(|i| r[i] * (0..n).map(|j| m[i * n + j] * r[j]).sum::<f64>())
+                .sum()
+        };
+        // the parts, (mass, position z from the rod node, own yaw inertia)
+        let n_rot = 5;
+        let (t_pp, t_sta, t_rot, t_bp) = (g("t_pp"), g("t_sta"), g("t_rot"), g("t_bp"));
+        let mut discs: Vec<(f64, f64, f64)> = vec![(g("m_pp"), t_pp / 2.0, g("I_pp"))];
+        for k in 1..n_rot {
+            let c = t_pp + k as f64 * t_rot + (k as f64 - 0.5) * t_sta;
+            discs.push((g("m_sta"), c, g("I_sta")));
+        }
+        let m_spl: f64 = discs.iter().map(|d| d.0).sum();
+        let c_spl = discs.iter().map(|d| d.0 * d.1).sum::<f64>() / m_spl;
+        let c_bp = t_pp + n_rot as f64 * t_rot + (n_rot - 1) as f64 * t_sta + t_bp / 2.0;
+        assert!((c_bp - c_spl - z_bp_4).abs() <= 1e-12 * c_bp);
+        // discs placed along the axle: node 4 at the splined elements' centre of mass
+        let mut parts: Vec<(f64, f64, f64)> = discs
+            .iter()
+            .map(|&(mi, c, i)| (mi, z[3] + c - c_spl, i))
+            .collect();
+        parts.push((g("m_bp"), z[3] + z_bp_4, g("I_bp")));
+        for k in 0..5 {
+            parts.push((g(&format!("m_tt[{}]", k + 1)), z[k], g(&format!("I_tt[{}]", k + 1))));
+        }
+        let rho_a = g("rhoA_tt");
+        let tube_mass = rho_a * z[4];
+        let tube_yaw = rho_a * z[4].powi(3) / 3.0; // ∫ ρA z² dz about the rod node
+        // rigid fore-aft translation of the non-rotating brake: every tube node y = 1
+        let mut r = vec![0.0; n];
+        for k in 1..=5 {
+            r[dof(&format!("y_tt[{k}]"))] = 1.0;
+        }
+        let mass_m = quad(&r);
+        let mass_parts = parts.iter().map(|q| q.0).sum::<f64>() + tube_mass;
+        // rigid yaw about the rod node: y_tt[k] = z_k, s_tt[k] = 1, every non-rotating disc's φ = 1
+        let mut r = vec![0.0; n];
+        for k in 1..=5 {
+            r[dof(&format!("y_tt[{k}]"))] = z[k - 1];
+            r[dof(&format!("s_tt[{k}]"))] = 1.0;
+        }
+        for i in (1..=11).filter(|i| i % 2 == 1) {
+            r[dof(&format!("phi[{i}]"))] = 1.0;
+        }
+        let yaw_m = quad(&r);
+        let yaw_parts = parts.iter().map(|q| q.0 * q.1 * q.1 + q.2).sum::<f64>() + tube_yaw;
+        eprintln!(
+            "case {case}: fore-aft mass {mass_m:.6} (parts {mass_parts:.6}) lb s^2/in, yaw inertia about the rod node {yaw_m:.5} (parts {yaw_parts:.5}) lb in s^2; J_spl {:.4}",
+            out_of(&p, &s0, "J_spl")
+        );
+        assert!((mass_m - mass_parts).abs() <= 1e-12 * mass_parts, "case {case}");
+        assert!((yaw_m - yaw_parts).abs() <= 1e-10 * yaw_parts, "case {case}");
+        if case == 0 {
+            // the defaults: carbon discs of their thickness (0.065 lb/in^3, g = 386.09 in/s^2)
+            let rho_c = 0.065 / 386.09;
+            let a_stat = std::f64::consts::PI * (g("R_o").powi(2) - g("R_sp").powi(2));
+            let a_rot = std::f64::consts::PI * (g("R_w").powi(2) - g("R_i").powi(2));
+            for (mass, inertia, area, t, ro, ri) in [
+                ("m_pp", "I_pp", a_stat, t_pp, g("R_o"), g("R_sp")),
+                ("m_sta", "I_sta", a_stat, t_sta, g("R_o"), g("R_sp")),
+                ("m_bp", "I_bp", a_stat, t_bp, g("R_o"), g("R_sp")),
+                ("m_rot", "I_rot", a_rot, t_rot, g("R_w"), g("R_i")),
+            ] {
+                let mi = rho_c * area * t;
+                let ii = mi * ((ro * ro + ri * ri) / 4.0 + t * t / 12.0);
+                assert!((g(mass) - mi).abs() <= 2e-3 * mi, "{mass} = {} vs {mi}", g(mass));
+                assert!((g(inertia) - ii).abs() <= 2e-3 * ii, "{inertia} = {} vs {ii}", g(inertia));
+            }
+            // the stators' parallel-axis yaw inertia about node 4 is carried there
+            let j_spl: f64 = discs.iter().map(|d| d.0 * (d.1 - c_spl).powi(2)).sum();
+            assert!((out_of(&p, &s0, "J_spl") - j_spl).abs() <= 1e-12 * j_spl);
+            assert!(j_spl > 1.0, "J_spl = {j_spl}");
+            // I_θ: discs (annuli R_sp..R_o), the housing ring (radius of gyration 7.75 in, its
+            // polar inertia twice its diametral I_tt[1]), the tube (mean radius 5.325 in)
+            let i_theta = out_of(&p, &s0, "I_theta_stack")
+                + 2.0 * g("I_tt[1]")
+                + tube_mass * 5.325f64.powi(2);
+            assert!(
+                (g("I_theta") - i_theta).abs() <= 5e-3 * i_theta,
+                "I_theta = {} vs the parts' {i_theta}",
+                g("I_theta")
+            );
+            assert!((g("m_tt[1]") * 7.75f64.powi(2) - 2.0 * g("I_tt[1]")).abs() <= 0.01);
+        }
+    }
+}
+
+/// Momentum balance (docs/multi_stage.md §3): the heat stack's clamp load is reacted inside the
+/// brake — F_hyd pushes the pressure plate outboard and the piston housing inboard, the faces
+/// pass it to the backing plate, the torque tube (K_bx) back to the housing — so at any state at
+/// rest the axial forces of every element and the housing sum to the housing support's spring
+/// force −K_hx x_h alone, whatever the contact, the pressure and the friction.
+#[test]
+fn axial_forces_of_the_brake_sum_to_the_housing_support() {
+    let mut rng = Rng(0x6d6f_6d65);
+    let n = MultiStage::N2;
+    let axial: Vec<usize> = MultiStage::dofs()
+        .iter()
+        .enumerate()
+        .filter(|(_, d)| d.name.starts_with("x[") || d.name == "x_h")
+        .map(|(i, _)| i)
+        .collect();
+    assert_eq!(axial.len(), 12);
+    for case in 0..10 {
+        let mut p = <MultiStage as Model>::Params::default();
+        p.P_net = rng.range(50.0, 1500.0);
+        p.mu_brk = rng.range(0.1, 0.6);
+        let mut s = vec![0.0; MultiStage::N_STATE];
+        MultiStage::initial_state(&p, &mut s);
+        for x in s.iter_mut().take(n) {
+            *x = rng.range(-1e-3, 1e-3);
+        }
+        for (k, &i) in axial.iter().enumerate() {
+            s[i] -= 1e-3 * k as f64;
+        }
+        for regime in [Regime::Linearized, Regime::Nonlinear] {
+            let (mut f, mut r) = (vec![0.0; n], vec![0.0; MultiStage::N1]);
+            MultiStage::forces(&p, regime, &s, &mut f, &mut r);
+            let sum: f64 = axial.iter().map(|&i| f[i]).sum();
+            let support = -p.K_hx * s[dof("x_h")];
+            let scale = p.P_net * p.A_p;
+            assert!(
+                (sum - support).abs() <= 1e-9 * scale,
+                "case {case} {regime:?}: Σ axial forces {sum} vs the support's {support}"
+            );
+        }
+    }
 }
 
 /// The paper's primary squeal (Sec. IV.A, Fig. 4) at the embedded defaults
@@ -459,7 +634,7 @@ mod pair {
     type PairParams = <MultiStagePair as Model>::Params;
     type SingleParams = <MultiStage as Model>::Params;
 
-    const AT: [(&str, f64); 2] = [("P_net", 200.0), ("mu_brk", 0.4)];
+    const AT: [(&str, f64); 2] = [("P_net", 150.0), ("mu_brk", 0.5)];
 
     fn pair_params() -> PairParams {
         let mut p = PairParams::default();
@@ -554,8 +729,8 @@ mod pair {
     /// out-of-phase family — θ_s 180° apart, rod loads cancelling, lug at rest: the single brake
     /// with a rigid lug (K_lug = 10¹², its own lug mode left out). With identical brakes the
     /// swap symmetry makes this exact: every eigenvalue of the pair is one of the two. At
-    /// 200 psi, μ_brk 0.4 both families squeal: out of phase at ≈ 179 Hz (+60.7 1/s), in phase
-    /// at ≈ 165 Hz (+9.6 1/s; the compliant lug lowers it). (The families are told apart by
+    /// 150 psi, μ_brk 0.5 both families squeal: out of phase at ≈ 162 Hz (+59.5 1/s), in phase
+    /// at ≈ 146 Hz (+2.0 1/s; the compliant lug lowers it). (The families are told apart by
     /// eigenvalue here; the eigenvector labels are the next test's.)
     #[test]
     fn spectrum_splits_into_in_phase_and_out_of_phase_families() {
@@ -605,14 +780,14 @@ mod pair {
         assert_eq!(unstable.len(), 2, "{unstable:?}");
         assert!(unstable[0].1 && !unstable[1].1, "{unstable:?}");
         assert!(
-            (150.0..175.0).contains(&unstable[0].0) && (175.0..190.0).contains(&unstable[1].0),
+            (140.0..155.0).contains(&unstable[0].0) && (155.0..175.0).contains(&unstable[1].0),
             "{unstable:?}"
         );
     }
 
-    /// The families `squeal modes` prints come from the eigenvectors: at 200 psi, μ_brk 0.4 the
-    /// two unstable modes are labelled as their eigenvalues place them (the ≈ 165 Hz mode in
-    /// phase, the ≈ 179 Hz mode 180° out of phase with equal θ_s amplitudes). With inverse
+    /// The families `squeal modes` prints come from the eigenvectors: at 150 psi, μ_brk 0.5 the
+    /// two unstable modes are labelled as their eigenvalues place them (the ≈ 146 Hz mode in
+    /// phase, the ≈ 162 Hz mode 180° out of phase with equal θ_s amplitudes). With inverse
     /// iteration shifted by 1e-10·‖A‖∞ (≈ the mode spacing here) both came out "in-phase".
     #[test]
     fn mode_shapes_label_the_families_as_the_eigenvalues_do() {

@@ -3,14 +3,17 @@
 pub mod hydraulics;
 pub mod multi_stage;
 pub mod multi_stage_hydraulic;
+pub mod multi_stage_hydraulic_line;
 pub mod multi_stage_pair;
 pub mod negative_damping;
 pub mod single_wheel;
 pub mod single_wheel_hydraulic;
+pub mod supply_line;
 pub mod wheel_pair;
 
 pub use multi_stage::MultiStage;
 pub use multi_stage_hydraulic::MultiStageHydraulic;
+pub use multi_stage_hydraulic_line::MultiStageHydraulicLine;
 pub use multi_stage_pair::MultiStagePair;
 pub use negative_damping::NegativeDamping;
 pub use single_wheel::SingleWheel;
@@ -55,7 +58,8 @@ registry!(
     MultiStage,
     SingleWheelHydraulic,
     MultiStageHydraulic,
-    MultiStagePair
+    MultiStagePair,
+    MultiStageHydraulicLine
 );
 
 /// The model used when none is named.

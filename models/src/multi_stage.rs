@@ -4,7 +4,7 @@
 //! Derivation, every modelling choice and the paper misprints it corrects: docs/multi_stage.md.
 //!
 //! State order: x[1..N_el], phi[1..N_el], theta_s, y_tt[1..5], s_tt[1..5], y_ax[1..3], s_ax[1..3],
-//! y_lug (4 N_rot + 20 second-order DOFs: 40 for N_rot = 5), then omega_w.
+//! y_lug, x_h (4 N_rot + 21 second-order DOFs: 41 for N_rot = 5), then omega_w.
 //! Element numbering (Appendix B): i = 1 pressure plate, even i rotors, odd i = 3 … N_el − 2
 //! stators, i = N_el backing plate; friction face j lies between elements j and j + 1.
 
@@ -57,29 +57,43 @@ squeal_model_dsl::model! {
             A_p: "in^2" = 20.0 (positive),
             // [stack]
             /// Pressure-plate mass.
-            m_pp: "lb*s^2/in" = 0.04 (positive),
+            m_pp: "lb*s^2/in" = 0.02958 (positive),
             /// Pressure-plate yaw (diametral) inertia.
-            I_pp: "lb*in*s^2" = 1.2 (positive),
+            I_pp: "lb*in*s^2" = 0.877 (positive),
             /// Mass of each stator.
-            m_sta: "lb*s^2/in" = 0.04 (positive),
+            m_sta: "lb*s^2/in" = 0.03944 (positive),
             /// Yaw inertia of each stator.
-            I_sta: "lb*in*s^2" = 1.2 (positive),
+            I_sta: "lb*in*s^2" = 1.172 (positive),
             /// Mass of each rotor.
-            m_rot: "lb*s^2/in" = 0.06 (positive),
+            m_rot: "lb*s^2/in" = 0.05924 (positive),
             /// Yaw inertia of each rotor.
-            I_rot: "lb*in*s^2" = 2.1 (positive),
+            I_rot: "lb*in*s^2" = 2.090 (positive),
             /// Backing-plate mass.
-            m_bp: "lb*s^2/in" = 0.05 (positive),
+            m_bp: "lb*s^2/in" = 0.03288 (positive),
             /// Backing-plate yaw inertia.
-            I_bp: "lb*in*s^2" = 1.5 (positive),
+            I_bp: "lb*in*s^2" = 0.9755 (positive),
             /// Axial damping of the pressure plate and of each stator.
             C_xs: "lb*s/in" = 1.6 (nonneg),
             /// Axial damping of each rotor.
             C_xr: "lb*s/in" = 14.0 (nonneg),
             /// Backing-plate axial damping.
             C_xb: "lb*s/in" = 28.0 (nonneg),
-            /// Backing-plate axial support stiffness (torque-tube flange).
+            /// Axial stiffness of the torque tube and flange between the backing plate and the piston housing.
             K_bx: "lb/in" = 1.0e7 (positive),
+            /// Axial mass of the piston housing (with the torque tube's share), DOF x_h.
+            m_hx: "lb*s^2/in" = 0.18 (positive),
+            /// Axial support stiffness of the piston housing on the axle.
+            K_hx: "lb/in" = 2.0e7 (positive),
+            /// Axial damping of the piston housing on the axle.
+            C_hx: "lb*s/in" = 0.0 (nonneg),
+            /// Pressure-plate thickness (element positions, docs/multi_stage.md §3 "Mass properties").
+            t_pp: "in" = 0.9 (positive),
+            /// Stator thickness.
+            t_sta: "in" = 1.2 (positive),
+            /// Rotor thickness.
+            t_rot: "in" = 1.4 (positive),
+            /// Backing-plate thickness.
+            t_bp: "in" = 1.0 (positive),
             /// Spline yaw stiffness of the pressure plate and of each stator (B16).
             K_sp: "lb*in/rad" = 4.0e5 (nonneg),
             /// Spline yaw damping per element.
@@ -98,7 +112,7 @@ squeal_model_dsl::model! {
             mu_r: "-" = 0.10 (nonneg),
             // [torsion]
             /// Polar inertia of the non-rotating brake about the axle.
-            I_theta: "lb*in*s^2" = 15.5 (positive),
+            I_theta: "lb*in*s^2" = 21.2 (positive),
             /// Piston-housing torsional damping.
             C_theta: "lb*in*s/rad" = 850.0 (nonneg),
             /// Piston-housing bushing Coulomb friction coefficient.
@@ -114,14 +128,14 @@ squeal_model_dsl::model! {
             /// Torque-tube bending stiffness.
             EI_tt: "lb*in^2" = 2.7e9 (positive),
             /// Torque-tube element length between nodes k and k + 1.
-            L_tt[k in 1..=4]: "in" = [3.0, 2.5, 2.5, 6.5] (positive),
+            L_tt[k in 1..=4]: "in" = [3.0, 2.5, 2.5, 7.4] (positive),
             /// Torque-tube mass per length.
             rhoA_tt: "lb*s^2/in^2" = 5.0e-3 (nonneg),
             /// Stiffness-proportional damping of the torque-tube elements.
             beta_tt: "s" = 5.0e-6 (nonneg),
-            /// Fore-aft mass carried by tube node k (housing, stack, backing plate).
-            m_tt[k in 1..=5]: "lb*s^2/in" = [0.10, 0.01, 0.01, 0.20, 0.05] (positive),
-            /// Yaw inertia carried by tube node k.
+            /// Fore-aft mass carried by tube node k besides the stack's (housing at node 1, sleeves, collar, flange).
+            m_tt[k in 1..=5]: "lb*s^2/in" = [0.10, 0.01, 0.01, 0.01, 0.01] (positive),
+            /// Yaw inertia carried by tube node k besides the stack's (node 1: the piston housing).
             I_tt[k in 1..=5]: "lb*in*s^2" = [3.0, 0.05, 0.05, 0.05, 0.05] (positive),
             // [axle]
             /// Axle bending stiffness.
@@ -190,6 +204,8 @@ squeal_model_dsl::model! {
 
         check R_i < R_o, "the friction annulus needs R_i < R_o";
         check R_sp <= R_i, "the stator splines (R_sp) lie inside the friction annulus (R_i)";
+        check abs(z_bp_4 - L_tt[4]) <= t_bp / 2,
+            "torque-tube node 5 lies in the backing plate: |z_bp_4 - L_tt[4]| <= t_bp / 2 (z_bp_4: the backing plate's centre from node 4, set by the element thicknesses)";
 
         dofs {
             /// Heat-stack element axial displacement (outboard +; 1 pressure plate, even rotors, odd stators, N_el backing plate).
@@ -208,6 +224,8 @@ squeal_model_dsl::model! {
             s_ax[k in 1..=3]: rotation,
             /// Centre-lug fore-aft deflection.
             y_lug: translation,
+            /// Piston-housing axial displacement (outboard +): the body the pistons and, through the torque tube, the backing plate react against.
+            x_h: translation,
         }
 
         states {
@@ -215,8 +233,29 @@ squeal_model_dsl::model! {
             omega_w: "rad/s", init = v / R_r,
         }
 
-        /// Net hydraulic force on the pressure plate.
+        /// Net hydraulic force on the pressure plate (its reaction acts on the piston housing, x_h).
         let F_hyd: "lb" = P_net * A_p;                                            // Eq. 15
+
+        // ---- mass properties of the non-rotating stack (docs/multi_stage.md §3, "Mass
+        // properties"): the pressure plate and the N_rot − 1 stators move fore-aft with the
+        // splines of tube node 4, which sits at their centre of mass; the backing plate with
+        // node 5. Positions from the inboard face of the pressure plate; stator k (element
+        // 2k + 1) is centred at t_pp − t_sta/2 + k (t_rot + t_sta).
+        /// Fore-aft mass of the pressure plate and the stators (carried by tube node 4).
+        let m_spl: "lb*s^2/in" = m_pp + (N_rot - 1) * m_sta;
+        /// Centre of mass of the pressure plate and the stators, from the plate's inboard face.
+        let c_spl: "in" = (m_pp * t_pp / 2 + m_sta * ((N_rot - 1) * (t_pp - t_sta / 2)
+            + (t_rot + t_sta) * (N_rot - 1) * N_rot / 2)) / m_spl;
+        /// Their yaw inertia about their centre of mass from the fore-aft motion of their masses (parallel axis, Σ m (z − z_4)²).
+        let J_spl: "lb*in*s^2" = m_pp * (t_pp / 2)^2 + m_sta * ((N_rot - 1) * (t_pp - t_sta / 2)^2
+            + 2 * (t_pp - t_sta / 2) * (t_rot + t_sta) * (N_rot - 1) * N_rot / 2
+            + (t_rot + t_sta)^2 * (N_rot - 1) * N_rot * (2 * N_rot - 1) / 6) - m_spl * c_spl^2;
+        /// Centre of the backing plate from tube node 4.
+        let z_bp_4: "in" = t_pp + N_rot * t_rot + (N_rot - 1) * t_sta + t_bp / 2 - c_spl;
+        /// The backing plate's yaw inertia about tube node 5 from the fore-aft motion of its mass.
+        let J_bp: "lb*in*s^2" = m_bp * (z_bp_4 - L_tt[4])^2;
+        /// Polar inertia about the axle of the non-rotating discs (pressure plate, stators, backing plate; annuli R_sp..R_o).
+        let I_theta_stack: "lb*in*s^2" = (m_spl + m_bp) * (R_o^2 + R_sp^2) / 2;
         /// Brake-rod axial load (brake end at tube node 1; docs/multi_stage.md, "B7").
         let F_rod: "lb" = K_rod * (R_e * theta_s + y_tt[1] - y_lug);             // Eq. B7 (as used)
         /// Tire slip ratio (axle velocity of the wheel-centre node).
@@ -255,7 +294,7 @@ squeal_model_dsl::model! {
             damper C_xs if i % 2 == 1 && i < N_el;
             damper C_xr if i % 2 == 0;
             damper C_xb if i == N_el;
-            spring K_bx if i == N_el;
+            spring K_bx to x_h if i == N_el;                                       // the tube's axial path to the housing
             coulomb mu_s * abs(face[1].T) / R_sp, eps = v_eps, equiv = C_eq_xs if i == 1;          // Eq. 20, spline load
             coulomb mu_s * abs(T_el[i]) / R_sp, eps = v_eps, equiv = C_eq_xs if i % 2 == 1 && i > 1 && i < N_el;
             coulomb mu_r * abs(T_el[i]) / R_w, eps = v_eps, equiv = C_eq_xr if i % 2 == 0;          // Eq. 23, key load
@@ -295,7 +334,9 @@ squeal_model_dsl::model! {
             beam (y_tt[k], s_tt[k]) -- (y_tt[k + 1], s_tt[k + 1]) EI = EI_tt, L = L_tt[k], mass = rhoA_tt, damping = beta_tt; // Eq. B1
         }
         eq y_tt[k in 1..=5] {
-            mass m_tt[k];
+            mass m_tt[k] if k < 4;
+            mass m_tt[k] + m_spl if k == 4;                                         // pressure plate + stators on the splines
+            mass m_tt[k] + m_bp if k == 5;                                          // backing plate on the flange
             force -F_rod if k == 1;                                                 // Eq. B3 (−F_rod)
             spring K_FPH to y_ax[1] if k == 2;                                      // Eq. B10 (F_PH)
             damper beta_b * K_FPH to y_ax[1] if k == 2;
@@ -303,7 +344,9 @@ squeal_model_dsl::model! {
             damper beta_b * K_FTP to y_ax[2] if k == 3;
         }
         eq s_tt[k in 1..=5] {
-            mass I_tt[k];
+            mass I_tt[k] if k < 4;
+            mass I_tt[k] + J_spl if k == 4;                                         // their parallel-axis yaw inertia
+            mass I_tt[k] + J_bp if k == 5;
             spring K_pin if k == 1;                                                 // Eq. B9 (M_rod; K_pin = 0: B8)
             damper C_pin if k == 1;
             spring K_MPH to s_ax[1] if k == 2;                                      // Eq. B11 (M_PH)
@@ -340,6 +383,15 @@ squeal_model_dsl::model! {
             damper C_lug;
             spring K_lug;
             force F_rod;
+        }
+        // The piston housing axially: the pistons push it inboard with the reaction of F_hyd, the
+        // torque tube pulls it outboard with the backing plate's load (K_bx, from eq x), so the
+        // clamp load is reacted inside the brake; K_hx holds the brake on the axle.
+        eq x_h {
+            mass m_hx;
+            damper C_hx;
+            spring K_hx;
+            force -F_hyd;
         }
 
         analysis {
@@ -453,6 +505,11 @@ mod reduction {
         set(&mut p, "I_bp", sw.I_phi_r / 2.0);
         set(&mut p, "C_xb", 0.0);
         set(&mut p, "K_bx", sw.K_rr);
+        // the housing held axially by a stiff support: the backing plate's K_bx then rests on
+        // ground, as single_wheel's K_rr does
+        set(&mut p, "m_hx", 1.0);
+        set(&mut p, "K_hx", w2 * 1.0);
+        set(&mut p, "C_hx", 0.0);
         set(&mut p, "K_bk", sw.K_wk + sw.K_phi_r);
         set(&mut p, "C_bk", sw.C_wk + sw.C_phi_r);
         set(&mut p, "K_bp", 0.0);
@@ -460,7 +517,14 @@ mod reduction {
         // the rod-end pin is the stator's yaw spring; the tube, pinned at node 2, its yaw lever
         set(&mut p, "K_pin", sw.K_phi_s);
         set(&mut p, "C_pin", sw.C_phi_s);
-        let l_tt = [sw.d_e, 2.0, 2.0, 2.0];
+        // the short outer elements keep the yaw inertia J of the stack's fore-aft masses at nodes
+        // 4 and 5 (pressure plate m_s, backing plate m_r/2) below I_phi_s
+        let a = 1.0;
+        let l_tt = [sw.d_e, a, a, a];
+        // element thicknesses that centre the backing plate on node 5 (z_bp_4 = L_tt[4])
+        for name in ["t_pp", "t_rot", "t_bp"] {
+            set(&mut p, name, a / 2.0);
+        }
         for (k, l) in l_tt.iter().enumerate() {
             set(&mut p, &format!("L_tt[{}]", k + 1), *l);
         }
@@ -475,13 +539,15 @@ mod reduction {
         let (z_lo, z_hi) = (z[0] - z[1], z[4] - z[1]);
         let j = z.iter().map(|zk| m_node * (zk - z[1]).powi(2)).sum::<f64>()
             + 5.0 * i_node
-            + rho_a * (z_hi.powi(3) - z_lo.powi(3)) / 3.0;
+            + rho_a * (z_hi.powi(3) - z_lo.powi(3)) / 3.0
+            + sw.m_s * (z[3] - z[1]).powi(2)
+            + sw.m_r / 2.0 * (z[4] - z[1]).powi(2);
         let i_pp = sw.I_phi_s - j;
         assert!(i_pp > 0.0, "the tube's yaw inertia J = {j} exceeds I_phi_s");
         set(&mut p, "I_pp", i_pp);
         set(&mut p, "K_sp", w2 * i_pp);
         set(&mut p, "C_sp", 0.0);
-        let tube_mass = 5.0 * m_node + rho_a * z[4];
+        let tube_mass = 5.0 * m_node + rho_a * z[4] + sw.m_s + sw.m_r / 2.0;
         set(&mut p, "K_FPH", w2 * tube_mass);
         for name in ["K_MPH", "K_FTP", "K_MTP"] {
             set(&mut p, name, 0.0);
@@ -525,12 +591,13 @@ mod reduction {
     }
 
     /// Eigenvalues (im ≥ 0) of the state matrix at the nominal-start operating point. The Newton
-    /// tolerance is 10⁻⁸: with the stiff elements (10¹¹–10¹³ in K) the relative residual of the
-    /// one-stage model stalls at ≈ 10⁻⁹ in rounding, above the default 10⁻¹⁰.
+    /// tolerance is 5·10⁻⁸: with the stiff elements (10¹¹–10¹³ in K) the relative residual of the
+    /// one-stage model stalls at 10⁻⁹–2·10⁻⁸ in rounding (the largest at P_net = 3000 psi, where
+    /// the stiff housing support carries the clamp load's rounding), above the default 10⁻¹⁰.
     fn spectrum<M: Model>(p: &M::Params) -> Vec<C64> {
         let mut solver = EquilibriumSolver::<M>::from_params(p.clone()).unwrap();
         let opts = NewtonOptions {
-            tol: 1e-8,
+            tol: 5e-8,
             ..NewtonOptions::default()
         };
         let op = solver
@@ -583,7 +650,7 @@ mod reduction {
 
     #[test]
     fn one_stage_with_stiff_structure_reduces_to_single_wheel() {
-        assert_eq!((OneStage::N2, OneStage::N1), (24, 1));
+        assert_eq!((OneStage::N2, OneStage::N1), (25, 1));
         let base = SingleParams::default();
         // stable and unstable points, across the map's pressure and friction range
         for (p_net, mu) in [

@@ -7,11 +7,14 @@
 //!   directories and CSV rows;
 //! * [`quadrature`] — the independent 2-D adaptive quadrature over the compressed part of an
 //!   annulus that the compression-only contact is checked against;
+//! * [`line`] — Womersley's laminar pipe impedance and the uniform transmission line, the
+//!   closed forms the hydraulic models' unsteady friction and supply line are checked against;
 //! * `models` (feature `models`) — small fixture models with known analytic results, written in
 //!   the model DSL, for the runtime's tests and benchmarks.
 
 pub mod cli;
 pub mod fd;
+pub mod line;
 #[cfg(feature = "models")]
 pub mod models;
 pub mod quadrature;
