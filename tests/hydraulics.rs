@@ -39,7 +39,9 @@ const N_W: usize = 5;
 const FLOWS: [&str; 7] = ["V_01", "V[1]", "V[2]", "V[3]", "V[4]", "V[5]", "V_N0"];
 
 fn params_file(name: &str) -> std::path::PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("models/params").join(name)
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("models/params")
+        .join(name)
 }
 
 fn sets(p_net: f64, mu: f64) -> Vec<(String, f64)> {
@@ -262,7 +264,10 @@ fn is_friction_root<Q: ParamSet>(p: &Q, re: f64, im: f64) -> bool {
 #[test]
 fn reduces_to_single_wheel_eigenvalues_in_the_limit() {
     let file = params_file("single_wheel_hydraulic_limit.toml");
-    let lp: P = Study::<Swh>::resolve(Some(&file), &[]).unwrap().params().clone();
+    let lp: P = Study::<Swh>::resolve(Some(&file), &[])
+        .unwrap()
+        .params()
+        .clone();
     assert_eq!(lp.C_zk, 0.0);
     let circulation = -lp.C_lam * lp.nu_f / (2.0 * lp.D_L * lp.D_L);
     let mut worst: f64 = 0.0;
@@ -310,7 +315,10 @@ fn reduces_to_single_wheel_eigenvalues_in_the_limit() {
 #[test]
 fn multi_stage_composites_reduce_to_multi_stage_in_their_limits() {
     fn check<M: Model>(file: &Path) -> f64 {
-        let lp = Study::<M>::resolve(Some(file), &[]).unwrap().params().clone();
+        let lp = Study::<M>::resolve(Some(file), &[])
+            .unwrap()
+            .params()
+            .clone();
         let mut worst: f64 = 0.0;
         for (p_net, mu) in [
             (100.0, 0.45),
@@ -478,8 +486,7 @@ fn passage_losses_are_orifice_darcy_blasius_and_poiseuille() {
         let orifice = rho * q * q.abs() / (2.0 * (p.C_D * a_0).powi(2));
         let n_r = v.abs() * d / nu;
         let w = 0.5
-            + 0.5
-                * (6.0 * (n_r - (p.Re_lam + p.Re_turb) / 2.0) / (p.Re_turb - p.Re_lam)).tanh();
+            + 0.5 * (6.0 * (n_r - (p.Re_lam + p.Re_turb) / 2.0) / (p.Re_turb - p.Re_lam)).tanh();
         let blasius = p.C_f / n_r.powf(0.25) * (l / d) * rho / 2.0 * v * v.abs();
         let poiseuille = 32.0 * rho * nu * l * v / (d * d);
         let model = output(&p, Regime::Nonlinear, &s, "dp_ring[3]");
@@ -541,15 +548,24 @@ fn unsteady_friction_is_the_laminar_pipe_impedance() {
             model.re / pois
         );
         worst = (worst.0.max(e_re), worst.1.max(e_all));
-        assert!(e_re <= 0.04 && e_all <= 0.01, "Wo = {wo}: {model:?} vs {exact:?}");
+        assert!(
+            e_re <= 0.04 && e_all <= 0.01,
+            "Wo = {wo}: {model:?} vs {exact:?}"
+        );
     }
     let mut q = p.clone();
     set(&mut q, "C_zk", 0.0);
     let w = 34.0f64.powi(2) * nu / (r * r);
     let exact = womersley_impedance(Cx::new(0.0, w), r, nu);
     let steady = impedance(&q, w);
-    assert!(exact.re > 4.0 * steady.re, "{exact:?} vs quasi-steady {steady:?}");
-    eprintln!("worst relative error: friction {:.2e}, impedance {:.2e}", worst.0, worst.1);
+    assert!(
+        exact.re > 4.0 * steady.re,
+        "{exact:?} vs quasi-steady {steady:?}"
+    );
+    eprintln!(
+        "worst relative error: friction {:.2e}, impedance {:.2e}",
+        worst.0, worst.1
+    );
 }
 
 /// The stored energy of the fluid: cavities, passage inertance, and the inertance branches of
@@ -711,7 +727,13 @@ fn hydraulic_forces<C: Model, H: Model>(p: &C::Params, regime: Regime, s: &[f64]
 /// on the plate alone) fails (i) and (iii) on multi_stage_hydraulic and single_wheel_hydraulic.
 #[test]
 fn hydraulic_forces_balance_and_follow_the_housing() {
-    fn check<C: Model, H: Model>(case: usize, p: &C::Params, s: &[f64], plate: [&str; 2], housing: [Option<&str>; 2]) {
+    fn check<C: Model, H: Model>(
+        case: usize,
+        p: &C::Params,
+        s: &[f64],
+        plate: [&str; 2],
+        housing: [Option<&str>; 2],
+    ) {
         let dof = |n: &str| C::dofs().iter().position(|d| d.name == n).unwrap();
         let n2 = C::N2;
         for regime in [Regime::Linearized, Regime::Nonlinear] {
@@ -738,10 +760,18 @@ fn hydraulic_forces_balance_and_follow_the_housing() {
             }
             // (i) zero net work on rigid motions of plate + housing
             let yaw: f64 = g[dof(plate[1])] + g[dof(housing[1].unwrap())];
-            assert!(yaw.abs() <= 1e-9 * scale, "{} case {case}: rigid yaw {yaw}", C::NAME);
+            assert!(
+                yaw.abs() <= 1e-9 * scale,
+                "{} case {case}: rigid yaw {yaw}",
+                C::NAME
+            );
             if let Some(h) = housing[0] {
                 let ax = g[dof(plate[0])] + g[dof(h)];
-                assert!(ax.abs() <= 1e-9 * scale, "{} case {case}: rigid axial {ax}", C::NAME);
+                assert!(
+                    ax.abs() <= 1e-9 * scale,
+                    "{} case {case}: rigid axial {ax}",
+                    C::NAME
+                );
             }
             // (ii) power with strokes relative to the housing, from the geometry
             let v = |n: &str| s[n2 + dof(n)];
@@ -812,7 +842,13 @@ fn hydraulic_forces_balance_and_follow_the_housing() {
         for i in 1..=N_P {
             s[si::<Msh>(&format!("p[{i}]"))] += rng.range(-60.0, 60.0);
         }
-        check::<Msh, MultiStage>(case, &q, &s, ["x[1]", "phi[1]"], [Some("x_h"), Some("s_tt[1]")]);
+        check::<Msh, MultiStage>(
+            case,
+            &q,
+            &s,
+            ["x[1]", "phi[1]"],
+            [Some("x_h"), Some("s_tt[1]")],
+        );
     }
 }
 
@@ -835,7 +871,13 @@ fn composite_conserves_energy_without_friction_and_losses() {
         }
     }
     p.W = 1e-12;
-    for (name, v) in [("C_lam", 0.0), ("C_f", 0.0), ("C_zk", 0.0), ("C_D", 1e8), ("U_ring", 1.0)] {
+    for (name, v) in [
+        ("C_lam", 0.0),
+        ("C_f", 0.0),
+        ("C_zk", 0.0),
+        ("C_D", 1e8),
+        ("U_ring", 1.0),
+    ] {
         set(&mut p, name, v);
     }
     let n = Msh::N2;
@@ -873,12 +915,15 @@ fn composite_conserves_energy_without_friction_and_losses() {
         let supply: f64 = (1..=N_P)
             .map(|i| {
                 let th = out::<Msh>(&p, Regime::Nonlinear, s, &format!("theta_p[{i}]"));
-                (q[dof("x[1]")] - q[dof("x_h")]) - p.r_p * th.sin() * (q[dof("phi[1]")] - q[dof("s_tt[1]")])
+                (q[dof("x[1]")] - q[dof("x_h")])
+                    - p.r_p * th.sin() * (q[dof("phi[1]")] - q[dof("s_tt[1]")])
             })
             .sum::<f64>()
             * a_pist
             * p.P_net;
-        0.5 * quad(&m, qd) + 0.5 * quad(&k, q) + v_nl
+        0.5 * quad(&m, qd)
+            + 0.5 * quad(&k, q)
+            + v_nl
             + fluid_energy::<Msh>(&p, Regime::Nonlinear, s, p.P_net)
             - supply
     };
@@ -914,7 +959,13 @@ fn composite_conserves_energy_without_friction_and_losses() {
                 s0.iter()
                     .zip(&rhs)
                     .enumerate()
-                    .map(|(i, (a, b))| if k.is_none_or(|k| k == i) { a + sign * h * b } else { *a })
+                    .map(|(i, (a, b))| {
+                        if k.is_none_or(|k| k == i) {
+                            a + sign * h * b
+                        } else {
+                            *a
+                        }
+                    })
                     .collect()
             };
             (e(&shifted(1.0)) - e(&shifted(-1.0))) / (2.0 * h)
@@ -924,7 +975,10 @@ fn composite_conserves_energy_without_friction_and_losses() {
             .map(|k| along(&energy, Some(k)).abs())
             .fold(0.0, f64::max);
         eprintln!("case {case}: dH/dt = {dh:e}, largest term {largest:e}");
-        assert!(dh.abs() <= 1e-8 * largest, "case {case}: dH/dt = {dh:e} (terms up to {largest:e})");
+        assert!(
+            dh.abs() <= 1e-8 * largest,
+            "case {case}: dH/dt = {dh:e} (terms up to {largest:e})"
+        );
         // the same H with the strokes against a housing that does not move
         let fixed = |s: &[f64]| -> f64 {
             let q = &s[..n];
@@ -939,7 +993,10 @@ fn composite_conserves_energy_without_friction_and_losses() {
             energy(s) - wrong
         };
         let dw = along(&fixed, None);
-        assert!(dw.abs() >= 1e-3 * largest, "case {case}: {dw:e} vs {largest:e}");
+        assert!(
+            dw.abs() >= 1e-3 * largest,
+            "case {case}: {dw:e} vs {largest:e}"
+        );
     }
 }
 
@@ -964,8 +1021,7 @@ fn per_passage_orifices_and_per_cavity_volumes() {
             - output(&base, Regime::Nonlinear, &s, &format!("dp_ring[{i}]"));
         if i == 3 {
             let k = |d0: f64| {
-                p.rho_f * a_l * a_l
-                    / (2.0 * (p.C_D * std::f64::consts::PI * d0 * d0 / 4.0).powi(2))
+                p.rho_f * a_l * a_l / (2.0 * (p.C_D * std::f64::consts::PI * d0 * d0 / 4.0).powi(2))
             };
             let want = (k(0.05) - k(0.25)) * 30.0 * 30.0;
             assert!((d - want).abs() <= 1e-10 * want, "{d} vs {want}");
@@ -1002,8 +1058,14 @@ fn cavitation_floor_and_piston_contact_in_time_histories() {
     let p = P::default();
     let op = primary_operating_point::<Swh>(&p).unwrap();
     for i in 1..=N_P {
-        assert_eq!(output(&p, Regime::Nonlinear, &op, &format!("c_pist[{i}]")), 1.0);
-        assert_eq!(output(&p, Regime::Nonlinear, &op, &format!("s_cav[{i}]")), 1.0);
+        assert_eq!(
+            output(&p, Regime::Nonlinear, &op, &format!("c_pist[{i}]")),
+            1.0
+        );
+        assert_eq!(
+            output(&p, Regime::Nonlinear, &op, &format!("s_cav[{i}]")),
+            1.0
+        );
     }
     let mut s = op.clone();
     s[si::<Swh>("p[2]")] = -60.0;
@@ -1035,7 +1097,10 @@ fn cavitation_floor_and_piston_contact_in_time_histories() {
         ControlFlow::Continue(())
     })
     .unwrap();
-    eprintln!("lowest cavity pressure {p_min:.2} psi (floor {}), lowest piston force {f_min:.3} lb", p.p_vap);
+    eprintln!(
+        "lowest cavity pressure {p_min:.2} psi (floor {}), lowest piston force {f_min:.3} lb",
+        p.p_vap
+    );
     assert!(p_min < 0.0, "the start cavitates: {p_min}");
     assert!(p_min >= p.p_vap - 4.0 * p.dp_vap, "{p_min}");
     assert!(f_min >= -a_pist * p.dp_c, "{f_min}");
@@ -1103,7 +1168,10 @@ fn multi_stage_takes_the_same_hydraulics_on_its_pressure_plate() {
                 fm[k]
             );
         }
-        assert!(o(&s, "M_hyd").abs() > 1.0, "the perturbed pressures give a moment");
+        assert!(
+            o(&s, "M_hyd").abs() > 1.0,
+            "the perturbed pressures give a moment"
+        );
         assert_eq!(r[0], rm[0], "omega_w");
     }
 }
@@ -1172,4 +1240,3 @@ fn most_unstable(sets: &[ModeSet]) -> (&ModeSet, &squeal_analysis::modes::Mode) 
         .unwrap();
     (ps, m)
 }
-

@@ -161,13 +161,17 @@ fn lumped_inertias_are_the_sums_of_the_parts() {
             .map(|&(mi, c, i)| (mi, z[3] + c - c_spl, i))
             .collect();
         parts.push((g("m_bp"), z[3] + z_bp_4, g("I_bp")));
-        for k in 0..5 {
-            parts.push((g(&format!("m_tt[{}]", k + 1)), z[k], g(&format!("I_tt[{}]", k + 1))));
+        for (k, zk) in z.iter().enumerate() {
+            parts.push((
+                g(&format!("m_tt[{}]", k + 1)),
+                *zk,
+                g(&format!("I_tt[{}]", k + 1)),
+            ));
         }
         let rho_a = g("rhoA_tt");
         let tube_mass = rho_a * z[4];
         let tube_yaw = rho_a * z[4].powi(3) / 3.0; // ∫ ρA z² dz about the rod node
-        // rigid fore-aft translation of the non-rotating brake: every tube node y = 1
+                                                   // rigid fore-aft translation of the non-rotating brake: every tube node y = 1
         let mut r = vec![0.0; n];
         for k in 1..=5 {
             r[dof(&format!("y_tt[{k}]"))] = 1.0;
@@ -189,8 +193,14 @@ fn lumped_inertias_are_the_sums_of_the_parts() {
             "case {case}: fore-aft mass {mass_m:.6} (parts {mass_parts:.6}) lb s^2/in, yaw inertia about the rod node {yaw_m:.5} (parts {yaw_parts:.5}) lb in s^2; J_spl {:.4}",
             out_of(&p, &s0, "J_spl")
         );
-        assert!((mass_m - mass_parts).abs() <= 1e-12 * mass_parts, "case {case}");
-        assert!((yaw_m - yaw_parts).abs() <= 1e-10 * yaw_parts, "case {case}");
+        assert!(
+            (mass_m - mass_parts).abs() <= 1e-12 * mass_parts,
+            "case {case}"
+        );
+        assert!(
+            (yaw_m - yaw_parts).abs() <= 1e-10 * yaw_parts,
+            "case {case}"
+        );
         if case == 0 {
             // the defaults: carbon discs of their thickness (0.065 lb/in^3, g = 386.09 in/s^2)
             let rho_c = 0.065 / 386.09;
@@ -204,8 +214,16 @@ fn lumped_inertias_are_the_sums_of_the_parts() {
             ] {
                 let mi = rho_c * area * t;
                 let ii = mi * ((ro * ro + ri * ri) / 4.0 + t * t / 12.0);
-                assert!((g(mass) - mi).abs() <= 2e-3 * mi, "{mass} = {} vs {mi}", g(mass));
-                assert!((g(inertia) - ii).abs() <= 2e-3 * ii, "{inertia} = {} vs {ii}", g(inertia));
+                assert!(
+                    (g(mass) - mi).abs() <= 2e-3 * mi,
+                    "{mass} = {} vs {mi}",
+                    g(mass)
+                );
+                assert!(
+                    (g(inertia) - ii).abs() <= 2e-3 * ii,
+                    "{inertia} = {} vs {ii}",
+                    g(inertia)
+                );
             }
             // the stators' parallel-axis yaw inertia about node 4 is carried there
             let j_spl: f64 = discs.iter().map(|d| d.0 * (d.1 - c_spl).powi(2)).sum();
@@ -243,9 +261,12 @@ fn axial_forces_of_the_brake_sum_to_the_housing_support() {
         .collect();
     assert_eq!(axial.len(), 12);
     for case in 0..10 {
-        let mut p = <MultiStage as Model>::Params::default();
-        p.P_net = rng.range(50.0, 1500.0);
-        p.mu_brk = rng.range(0.1, 0.6);
+        type Ps = <MultiStage as Model>::Params;
+        let p = Ps {
+            P_net: rng.range(50.0, 1500.0),
+            mu_brk: rng.range(0.1, 0.6),
+            ..Default::default()
+        };
         let mut s = vec![0.0; MultiStage::N_STATE];
         MultiStage::initial_state(&p, &mut s);
         for x in s.iter_mut().take(n) {

@@ -153,11 +153,11 @@ mod line_test {
                 .max_by(|&x, &y| m[x][c].norm().total_cmp(&m[y][c].norm()))
                 .unwrap();
             m.swap(c, piv);
-            for r in c + 1..n {
-                let f = m[r][c] / m[c][c];
-                for k in c..=n {
-                    let t = m[c][k];
-                    m[r][k] = m[r][k] - f * t;
+            let pivot_row = m[c].clone();
+            for row in m.iter_mut().skip(c + 1) {
+                let f = row[c] / pivot_row[c];
+                for (x, t) in row.iter_mut().zip(&pivot_row).skip(c) {
+                    *x = *x - f * *t;
                 }
             }
         }

@@ -139,10 +139,18 @@ mod tests {
             }
             sum
         };
-        for z in [Cx::new(0.3, 0.1), Cx::new(2.0, -1.5), Cx::new(-3.5, 4.0), Cx::new(7.0, 7.0)] {
+        for z in [
+            Cx::new(0.3, 0.1),
+            Cx::new(2.0, -1.5),
+            Cx::new(-3.5, 4.0),
+            Cx::new(7.0, 7.0),
+        ] {
             let want = series(z, 1) / series(z, 0);
             let got = bessel_j1_over_j0(z);
-            assert!((got - want).norm() <= 1e-12 * want.norm(), "{z:?}: {got:?} vs {want:?}");
+            assert!(
+                (got - want).norm() <= 1e-12 * want.norm(),
+                "{z:?}: {got:?} vs {want:?}"
+            );
         }
         let (r, nu) = (0.125, 0.0171);
         // low frequency: Poiseuille + 4/3 of the plug-flow inertia
@@ -156,14 +164,17 @@ mod tests {
         let s = Cx::new(0.0, w);
         let z = womersley_impedance(s, r, nu);
         let want = s + Cx::real(2.0 / r) * (s * Cx::real(nu)).sqrt() + Cx::real(3.0 * nu / (r * r));
-        assert!((z - want).norm() <= 1e-3 * (z - s).norm(), "{z:?} vs {want:?}");
+        assert!(
+            (z - want).norm() <= 1e-3 * (z - s).norm(),
+            "{z:?} vs {want:?}"
+        );
     }
 
     /// A lossless line (real z = ρ s/A, y = A s/B) blocked at the far end has the admittance
     /// (A/(ρ c)) · i tan(ωL/c), infinite at the quarter-wave frequency c/(4L).
     #[test]
     fn lossless_blocked_line_is_the_quarter_wave_resonator() {
-        let (rho, a, b, len) = (9.357e-5, 0.0767, 5.0e4, 60.0);
+        let (rho, a, b, len): (f64, f64, f64, f64) = (9.357e-5, 0.0767, 5.0e4, 60.0);
         let c = (b / rho).sqrt();
         for f in [10.0, 50.0, 90.0] {
             let s = Cx::new(0.0, 2.0 * std::f64::consts::PI * f);
@@ -171,7 +182,10 @@ mod tests {
             let y = Cx::real(a / b) * s;
             let got = blocked_line_admittance(z, y, len);
             let want = Cx::new(0.0, a / (rho * c) * (s.im * len / c).tan());
-            assert!((got - want).norm() <= 1e-10 * want.norm(), "{f} Hz: {got:?} vs {want:?}");
+            assert!(
+                (got - want).norm() <= 1e-10 * want.norm(),
+                "{f} Hz: {got:?} vs {want:?}"
+            );
         }
     }
 }

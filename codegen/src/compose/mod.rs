@@ -270,7 +270,7 @@ pub fn check_component(c: &ModelDecl, cx: &Ctxt) {
         };
         let mass = crate::ast::EqLine::Mass(Ident::new("mass", at), one);
         // a port's own equation (its force lines) gets the stand-in mass
-        match d.eqs.iter_mut().find(|e| e.name.to_string() == port.name.to_string()) {
+        match d.eqs.iter_mut().find(|e| e.name == port.name) {
             Some(e) => {
                 e.lines.push(mass);
                 e.conds.push(None);

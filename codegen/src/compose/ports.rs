@@ -76,7 +76,11 @@ pub(super) fn check_component_ports(decl: &ModelDecl, cx: &Ctxt) {
         let (kind, _, sign, t) = &terms[a];
         let key = t.text();
         let partner = (0..terms.len()).find(|&b| {
-            !used[b] && b != a && terms[b].0 == *kind && terms[b].2 == -sign && terms[b].3.text() == key
+            !used[b]
+                && b != a
+                && terms[b].0 == *kind
+                && terms[b].2 == -sign
+                && terms[b].3.text() == key
         });
         if let Some(b) = partner {
             used[a] = true;
@@ -168,15 +172,18 @@ pub(super) fn check_reapplied(m: &ModelDecl, applied: &[(String, String)], cx: &
     for e in &m.extends {
         for line in &e.lines {
             match line {
-                EqLine::Mass(_, x) | EqLine::Force(_, x) | EqLine::Rate(_, x) => {
-                    report(x, &format!("`extend eq {}`", public_name(&e.name.to_string())))
-                }
-                EqLine::Damper(_, x, _) | EqLine::Spring(_, x, _) => {
-                    report(x, &format!("`extend eq {}`", public_name(&e.name.to_string())))
-                }
-                EqLine::Coulomb(c) => {
-                    report(&c.force, &format!("`extend eq {}`", public_name(&e.name.to_string())))
-                }
+                EqLine::Mass(_, x) | EqLine::Force(_, x) | EqLine::Rate(_, x) => report(
+                    x,
+                    &format!("`extend eq {}`", public_name(&e.name.to_string())),
+                ),
+                EqLine::Damper(_, x, _) | EqLine::Spring(_, x, _) => report(
+                    x,
+                    &format!("`extend eq {}`", public_name(&e.name.to_string())),
+                ),
+                EqLine::Coulomb(c) => report(
+                    &c.force,
+                    &format!("`extend eq {}`", public_name(&e.name.to_string())),
+                ),
             }
         }
     }

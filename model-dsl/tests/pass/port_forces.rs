@@ -120,7 +120,11 @@ fn port_forces_land_on_both_bodies_and_balance() {
         kt * (s[1] - s[3]) - kt * s[3] - mq,
     ];
     for (i, e) in expect.iter().enumerate() {
-        assert!((f[i] - e).abs() <= 1e-9 * e.abs().max(1.0), "row {i}: {} vs {e}", f[i]);
+        assert!(
+            (f[i] - e).abs() <= 1e-9 * e.abs().max(1.0),
+            "row {i}: {} vs {e}",
+            f[i]
+        );
     }
     // the cavity's generalised forces (F_q, M_q on the plate, −F_q, −M_q on the housing) do no
     // work on a rigid motion of plate and housing together
@@ -146,7 +150,11 @@ fn a_grounded_port_drops_its_reaction_and_reads_zero_motion() {
         kt * (s[1] - s[3]) - kt * s[3],
     ];
     for (i, e) in expect.iter().enumerate() {
-        assert!((f[i] - e).abs() <= 1e-9 * e.abs().max(1.0), "row {i}: {} vs {e}", f[i]);
+        assert!(
+            (f[i] - e).abs() <= 1e-9 * e.abs().max(1.0),
+            "row {i}: {} vs {e}",
+            f[i]
+        );
     }
     // the stroke reads x only: der(x_h) = 0 (ground), der(th_p) − der(th_h) = 0 (one DOF)
     assert!((r[0] - (300.0 - 310.0 - 1000.0 * 0.7)).abs() <= 1e-9);
