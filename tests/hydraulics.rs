@@ -1228,15 +1228,43 @@ fn default_mode_start_of_a_fluid_mode_is_bounded_and_runs() {
     );
 }
 
-/// The least stable mode of the primary point.
-#[allow(dead_code)]
-fn most_unstable(sets: &[ModeSet]) -> (&ModeSet, &squeal_analysis::modes::Mode) {
+/// The θ_s-led band modes (140–250 Hz, θ_s the largest kinetic-energy share) of the primary
+/// point, as (growth rate 1/s, frequency Hz, θ_s share).
+fn theta_band_modes(sets: &[ModeSet]) -> Vec<(f64, f64, f64)> {
     let ps = sets.iter().find(|s| s.point.primary).unwrap();
-    let m = ps
-        .modes
+    let it = ps.dofs.iter().position(|(n, _)| n == "theta_s").unwrap();
+    ps.modes
         .iter()
-        .filter(|m| m.eigen.im > 0.0)
-        .max_by(|a, b| a.eigen.re.total_cmp(&b.eigen.re))
-        .unwrap();
-    (ps, m)
+        .filter(|m| m.eigen.im > 0.0 && (140.0..=250.0).contains(&m.eigen.freq_hz))
+        .filter(|m| m.energy.iter().all(|e| *e <= m.energy[it]))
+        .map(|m| (m.eigen.re, m.eigen.freq_hz, m.energy[it]))
+        .collect()
+}
+
+/// The finding of docs/hydraulics.md §9 for the complete model: at its defaults
+/// multi_stage_hydraulic has its θ_s-led band mode at 180–190 Hz (θ_s > 0.75 of the kinetic
+/// energy), stable, with a growth rate within 1.5 1/s of the bare torsion damping −C_θ/(2 I_θ)
+/// at low and high pressure and at carbon–carbon friction (P_net 100–1000 psi, μ_brk 0.3 and
+/// 0.45) — the fluid decouples the housing torsion from the stack, through which the friction
+/// feeds back — while multi_stage, the same structure under Eq. 15's constant force, squeals
+/// in the band at 150 psi, μ_brk 0.45.
+#[test]
+fn complete_model_band_mode_is_the_damped_housing_torsion_at_the_defaults() {
+    let p = <Msh as Model>::Params::default();
+    let bare = -p.get("C_theta").unwrap() / (2.0 * p.get("I_theta").unwrap());
+    for (p_net, mu) in [(100.0, 0.3), (200.0, 0.45), (600.0, 0.45), (1000.0, 0.45)] {
+        let study = Study::<Msh>::resolve(None, &sets(p_net, mu)).unwrap();
+        let band = theta_band_modes(&study.modes().unwrap());
+        eprintln!(
+            "multi_stage_hydraulic {p_net} psi, mu {mu}: {band:?} (bare torsion {bare:.2} 1/s)"
+        );
+        assert_eq!(band.len(), 1, "{band:?}");
+        let (re, hz, share) = band[0];
+        assert!((180.0..190.0).contains(&hz) && share > 0.75, "{band:?}");
+        assert!(re < 0.0 && (re - bare).abs() < 1.5, "{re} vs {bare}");
+    }
+    let host = Study::<MultiStage>::resolve(None, &sets(150.0, 0.45)).unwrap();
+    let band = theta_band_modes(&host.modes().unwrap());
+    eprintln!("multi_stage 150 psi, mu 0.45: {band:?}");
+    assert!(band.iter().any(|(re, _, _)| *re > 10.0), "{band:?}");
 }
