@@ -6,7 +6,7 @@
 //!
 //! ```text
 //! cargo run --release --example calibrate -- probe MODEL [--params FILE] [--set NAME=VALUE]...
-//! cargo run --release --example calibrate -- search MODEL --samples N --seed S [--params FILE] [--set ..]
+//! cargo run --release --example calibrate -- search MODEL --samples N --seed S [--only K] [--params FILE] [--set ..]
 //! ```
 //!
 //! `probe` prints, at each operating point of the evaluation grid, every mode of 100–300 Hz
@@ -298,6 +298,7 @@ struct Args {
     samples: usize,
     seed: u64,
     keep: usize,
+    only: Option<usize>,
 }
 
 fn parse_args() -> Result<Args, String> {
@@ -314,6 +315,7 @@ fn parse_args() -> Result<Args, String> {
         samples: 200,
         seed: 1,
         keep: 5,
+        only: None,
     };
     while let Some(flag) = it.next() {
         let mut val = || it.next().ok_or(format!("{flag} needs a value"));
@@ -328,6 +330,7 @@ fn parse_args() -> Result<Args, String> {
             "--samples" => a.samples = val()?.parse().map_err(|e| format!("--samples: {e}"))?,
             "--seed" => a.seed = val()?.parse().map_err(|e| format!("--seed: {e}"))?,
             "--keep" => a.keep = val()?.parse().map_err(|e| format!("--keep: {e}"))?,
+            "--only" => a.only = Some(val()?.parse().map_err(|e| format!("--only: {e}"))?),
             other => return Err(format!("unknown option {other}")),
         }
     }
@@ -391,6 +394,7 @@ impl ModelVisitor for Run<'_> {
                 let mut results: Vec<(usize, (f64, f64, f64), M::Params)> = draws
                     .par_iter()
                     .enumerate()
+                    .filter(|(k, _)| a.only.is_none_or(|o| o == *k))
                     .filter_map(|(k, d)| {
                         let mut p = base.clone();
                         let mut rho_c = None;
@@ -421,12 +425,12 @@ impl ModelVisitor for Run<'_> {
                     println!(
                         "sample {k}: theta_s-led band growth at low pressure {low:+.2} 1/s, at 1000 psi {high:+.2}, largest growth of any mode {any:+.2}"
                     );
-                    let sets: Vec<String> = bx
+                    // every value the draw changed, the derived ones included
+                    let sets: Vec<String> = <M::Params as ParamSet>::info()
                         .iter()
-                        .filter(|(n, ..)| *n != "rho_c")
-                        .map(|(n, ..)| {
-                            let v = p.get(n).or_else(|| p.get(&format!("{n}[1]"))).unwrap();
-                            format!("--set {n}={v:.4e}")
+                        .filter_map(|info| {
+                            let (v, b) = (p.get(info.name)?, base.get(info.name)?);
+                            (v != b).then(|| format!("--set {}={v}", info.name))
                         })
                         .collect();
                     println!("    {}", sets.join(" "));

@@ -1268,3 +1268,43 @@ fn complete_model_band_mode_is_the_damped_housing_torsion_at_the_defaults() {
     eprintln!("multi_stage 150 psi, mu 0.45: {band:?}");
     assert!(band.iter().any(|(re, _, _)| *re > 10.0), "{band:?}");
 }
+
+/// The calibrated set models/params/multi_stage_hydraulic_squeal.toml (docs/hydraulics.md §9)
+/// shows the paper's primary squeal: the largest growth rate of its θ_s-led band modes
+/// (140–250 Hz) is positive at low pressure — (100, 0.3), (200, 0.3), (200, 0.45), (400, 0.45),
+/// at 225–240 Hz — falls with pressure at μ_brk 0.3 (100 → 200 → 400 → 600 psi) and is negative
+/// from 400 psi at μ_brk 0.3 and at 1000 psi for μ_brk 0.3 and 0.45.
+#[test]
+fn calibrated_complete_model_squeals_at_low_pressure_in_the_band() {
+    let file = params_file("multi_stage_hydraulic_squeal.toml");
+    let growth = |p_net: f64, mu: f64| -> (f64, f64) {
+        let study = Study::<Msh>::resolve(Some(&file), &sets(p_net, mu)).unwrap();
+        let band = theta_band_modes(&study.modes().unwrap());
+        let best = band
+            .iter()
+            .max_by(|a, b| a.0.total_cmp(&b.0))
+            .copied()
+            .unwrap_or((f64::NEG_INFINITY, 0.0, 0.0));
+        eprintln!(
+            "{p_net} psi, mu {mu}: theta_s-led band growth {:+.2} 1/s at {:.1} Hz (theta_s {:.2})",
+            best.0, best.1, best.2
+        );
+        (best.0, best.1)
+    };
+    for (p_net, mu) in [(100.0, 0.3), (200.0, 0.3), (200.0, 0.45), (400.0, 0.45)] {
+        let (re, hz) = growth(p_net, mu);
+        assert!(
+            re > 0.0 && (225.0..240.0).contains(&hz),
+            "{p_net}, {mu}: {re} at {hz} Hz"
+        );
+    }
+    let at_03: Vec<f64> = [100.0, 200.0, 400.0, 600.0]
+        .iter()
+        .map(|p| growth(*p, 0.3).0)
+        .collect();
+    assert!(at_03.windows(2).all(|w| w[1] < w[0]), "{at_03:?}");
+    assert!(at_03[2] < 0.0 && at_03[3] < 0.0, "{at_03:?}");
+    for mu in [0.3, 0.45] {
+        assert!(growth(1000.0, mu).0 < 0.0);
+    }
+}
