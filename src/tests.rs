@@ -254,7 +254,7 @@ fn input_and_usage_errors() {
         (
             &["point", "--model", "single_whel"],
             2,
-            "--model `single_whel`: no such model; did you mean `single_wheel`? (available: single_wheel, negative_damping, wheel_pair, multi_stage, single_wheel_hydraulic, multi_stage_hydraulic, multi_stage_pair)",
+            "--model `single_whel`: no such model; did you mean `single_wheel`? (available: single_wheel, negative_damping, wheel_pair, multi_stage, single_wheel_hydraulic, multi_stage_hydraulic, multi_stage_pair, multi_stage_hydraulic_line)",
         ),
         // issue 9: `params --set P_nett=1` exited 0, ignoring the bad --set
         (
@@ -828,7 +828,7 @@ fn every_command_applies_the_output_bound() {
     ]);
     assert_eq!(code, 2, "{e}");
     assert!(
-        e.contains("would be about 3.0 GB (1000000 grid points × 41 eigenvalues"),
+        e.contains("would be about 3.0 GB (1000000 grid points × 42 eigenvalues"),
         "{e}"
     );
     std::fs::remove_dir_all(&root).unwrap();
