@@ -22,6 +22,12 @@ pub struct Linearization {
     pub state: Vec<f64>,
     /// Most unstable eigenvalue λ (largest real part; the conjugate with im ≥ 0), 1/s.
     pub lambda: C64,
+    /// The eigenvalue whose mode a mode start excites: the least stable oscillatory one
+    /// (im > 0) where there is one, else [`Self::lambda`]. A time history looks for an
+    /// oscillation, and the least stable mode can be a real one that barely moves the structure
+    /// (a hydraulic ring's circulation, which moves only the passage flows: scaled by its
+    /// largest displacement it would start with flows of 10¹⁰ in/s).
+    pub start_lambda: C64,
     /// Spectral radius ρ = max |λ| (1/s).
     pub rho: f64,
     /// Whether some mode is unstable ([`crate::stability::is_unstable`]).
@@ -58,9 +64,12 @@ fn linearize_with<M: Model>(engine: &mut Engine<M>, state: &[f64]) -> Result<Lin
     let top = least_stable(&eigs)
         .map(|i| eigs[i])
         .ok_or_else(|| Error::analysis(format!("{}: model has no states", M::NAME)))?;
+    let oscillatory: Vec<_> = eigs.iter().copied().filter(|e| e.im > 0.0).collect();
+    let start = least_stable(&oscillatory).map_or(top, |i| oscillatory[i]);
     Ok(Linearization {
         state: state.to_vec(),
         lambda: C64::new(top.re, top.im),
+        start_lambda: C64::new(start.re, start.im),
         rho: spectral_radius(&eigs),
         unstable: is_unstable(&eigs),
         a: engine.a.clone(),
@@ -222,7 +231,7 @@ pub fn initial_state<M: Model>(
         }
         Start::ModeAmplitude(a) => {
             let l = lin.as_ref().expect("linearization exists for this start");
-            let mut d = mode_perturbation::<M>(&l.a, l.lambda, *a)?;
+            let mut d = mode_perturbation::<M>(&l.a, l.start_lambda, *a)?;
             let mut nominal = vec![0.0; M::N_STATE];
             M::initial_state(p, &mut nominal);
             if let Some(w) = bound_mode_start::<M>(&mut d, &nominal, *a) {
