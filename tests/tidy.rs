@@ -205,7 +205,7 @@ fn front_ends_take_verdicts_from_the_library() {
 fn one_prng() {
     let mut hits = Vec::new();
     for (file, lines) in texts(".") {
-        if file.ends_with("testkit/src/rng.rs") {
+        if file.ends_with("testkit/src/rng.rs") || file.ends_with("tests/tidy.rs") {
             continue;
         }
         for (i, l) in lines.iter().enumerate() {

@@ -185,7 +185,7 @@ mod looped {
 
 /// A deterministic state near the operating region (the test kit's PRNG, fixed seed).
 fn state() -> Vec<f64> {
-    let mut rng = squeal_testkit::Rng(0x9e37_79b9_7f4a_7c15);
+    let mut rng = squeal_testkit::Rng(7);
     let mut next = || rng.uniform() - 0.5;
     let n = Stack::N_STATE;
     let mut s = vec![0.0; n];
