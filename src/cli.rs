@@ -30,6 +30,7 @@ Examples:
   squeal point --set P_net=1500 --json     operating points and eigenvalues as JSON
   squeal map --x P_net=100:3000:30 --y mu_brk=0.1:0.7:25 --out fig4
   squeal sweep --param K3=1e5:2e6:40 --set mu_brk=0.5
+  squeal sensitivity --modes 2             which parameters move the two least stable modes
   squeal simulate --set P_net=800 --t-end 1 --dt 1e-5 --json
   squeal simulate --set contact_mode=partial --t-end 0.5 --mode-amplitude 1e-2
                                            compression-only contact (docs/contact.md)
@@ -42,7 +43,8 @@ only, `base` chains at most 8 deep. A refusal prints the estimate and the flag t
 
 Exit codes: 0 success, 1 analysis or output failure, 2 usage or input error.
 CSV files are plain (header row first); the provenance (model, software, parameters, grid) is in
-the JSON file written beside each (map.json, sweep.json, modes.json, simulate.json, ensemble.json).";
+the JSON file written beside each (map.json, sweep.json, modes.json, simulate.json, ensemble.json,
+sensitivity.json).";
 
 /// squeal — aircraft brake-squeal analysis (Liu, Gordon & Özbek, J. Aircraft 1998).
 ///
@@ -149,6 +151,9 @@ pub enum Command {
     /// frequency, amplitude and limit cycle of the signal the model declares; CSV, JSON and
     /// plots
     Simulate(SimulateArgs),
+    /// Eigenvalue sensitivities: dλ/dp of the least stable modes in every parameter (the
+    /// operating point's shift included), ranked by p·dRe λ/dp; CSV, JSON and a bar chart
+    Sensitivity(SensitivityArgs),
 }
 
 #[derive(Debug, Clone, Default, Args)]
@@ -242,6 +247,26 @@ pub struct SweepArgs {
     /// Also print the sweep summary as JSON on stdout
     #[arg(long)]
     pub json: bool,
+    #[command(flatten)]
+    pub common: GlobalArgs,
+}
+
+#[derive(Debug, Clone, Default, Args)]
+pub struct SensitivityArgs {
+    /// Differentiate the K least stable modes (one per conjugate pair) [default: every
+    /// unstable mode, or the least stable one when none is unstable]
+    #[arg(long, value_name = "K")]
+    pub modes: Option<usize>,
+    /// Print the sensitivities as JSON (operating point, per mode λ, condition number and the
+    /// ranked levers with d_re (1/s per unit), d_freq_hz (Hz per unit), p_d_re (1/s),
+    /// p_d_freq_hz (Hz); the operating point's shift dx*/dp) instead of the table
+    #[arg(long)]
+    pub json: bool,
+    /// Output directory: sensitivity.csv (one row per mode and parameter), sensitivity.json,
+    /// sensitivity.png/.svg (the 15 strongest levers of the least stable mode)
+    /// [default: squeal-out/sensitivity]
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
     #[command(flatten)]
     pub common: GlobalArgs,
 }
@@ -358,6 +383,7 @@ impl Command {
             Command::Map(a) => &a.common,
             Command::Sweep(a) => &a.common,
             Command::Simulate(a) => &a.common,
+            Command::Sensitivity(a) => &a.common,
         }
     }
 }
@@ -438,6 +464,13 @@ mod tests {
             }
             other => panic!("{other:?}"),
         }
+        match parse(&["sensitivity", "--modes", "3", "--json"]).command {
+            Some(Command::Sensitivity(s)) => {
+                assert_eq!((s.modes, s.json, s.out), (Some(3), true, None));
+            }
+            other => panic!("{other:?}"),
+        }
+        assert!(Cli::try_parse_from(["squeal", "sensitivity", "--modes", "-1"]).is_err());
         assert!(Cli::try_parse_from(["squeal", "map", "--bogus"]).is_err());
         assert!(Cli::try_parse_from(["squeal", "simulate", "--dt", "abc"]).is_err());
     }

@@ -152,6 +152,7 @@ pub fn flag(r: Ref) -> &'static str {
         Ref::ModeAmplitude => "--mode-amplitude",
         Ref::FitWindow => "--fit-window",
         Ref::Output => "--output",
+        Ref::Modes => "--modes",
         Ref::ParamList => "`squeal params`",
     }
 }

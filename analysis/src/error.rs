@@ -45,6 +45,8 @@ pub enum Ref {
     FitWindow,
     /// The time-history columns.
     Output,
+    /// How many modes to differentiate (eigenvalue sensitivities).
+    Modes,
     /// Where a user finds the list of a model's parameters.
     ParamList,
 }
@@ -69,6 +71,7 @@ impl Ref {
             Ref::ModeAmplitude => "mode_amplitude",
             Ref::FitWindow => "fit_window",
             Ref::Output => "output",
+            Ref::Modes => "modes",
             Ref::ParamList => "the model's parameter list",
         }
     }

@@ -60,6 +60,7 @@ pub mod modes;
 pub mod operating_point;
 pub mod params;
 pub mod progress;
+pub mod sensitivity;
 pub mod ser;
 pub mod simulate;
 pub mod stability;
@@ -82,6 +83,7 @@ pub use map::{Map, MAP_METHOD};
 pub use modes::{Mode, ModeSet};
 pub use operating_point::OperatingPoint;
 pub use progress::{Progress, Silent};
+pub use sensitivity::{Lever, ModeSelection, ModeSensitivity, PointShift, Sensitivities};
 pub use simulate::{
     Ensemble, EnsembleMember, Method, NullSink, RowSink, SimRequest, SimSummary, Simulation, Start,
     MIN_OSCILLATION_CYCLES,
@@ -161,6 +163,13 @@ impl<M: Model> Study<M> {
     /// Modes at the primary operating point, then at the further ones.
     pub fn modes(&self) -> Result<Vec<ModeSet>> {
         modes::modes::<M>(&self.params)
+    }
+
+    /// Eigenvalue sensitivities of the primary operating point's modes `modes` (by default
+    /// every unstable mode, else the least stable one) in every differentiable parameter,
+    /// including the operating point's own shift ([`sensitivity`]).
+    pub fn sensitivities(&self, modes: ModeSelection) -> Result<Sensitivities> {
+        sensitivity::sensitivities::<M>(&self.params, modes)
     }
 
     /// Stability map over `x × y` counting further operating points by the rate scan

@@ -22,6 +22,7 @@ pub mod models;
 pub mod modes;
 pub mod params;
 pub mod point;
+pub mod sensitivity;
 pub mod simulate;
 pub mod sweep;
 
@@ -41,6 +42,7 @@ pub fn run<M: Model>(cli: &Cli, global: &GlobalArgs, out: &mut dyn Write) -> Res
         Some(Command::Map(a)) => map::run::<M>(global, a, out).map(|_| ()),
         Some(Command::Sweep(a)) => sweep::run::<M>(global, a, out).map(|_| ()),
         Some(Command::Simulate(a)) => simulate::run::<M>(global, a, out).map(|_| ()),
+        Some(Command::Sensitivity(a)) => sensitivity::run::<M>(global, a, out).map(|_| ()),
     }
 }
 

@@ -13,7 +13,9 @@
 //! * [`mode_shape`] — normalized amplitude and phase per DOF of one mode;
 //! * [`time_history`] — several signals vs time, one panel each;
 //! * [`spectrum`] — amplitude spectrum with the dominant peak marked;
-//! * [`ensemble`] — summaries of an ensemble of time histories against its parameter.
+//! * [`ensemble`] — summaries of an ensemble of time histories against its parameter;
+//! * [`sensitivity`] — the strongest levers of a mode (change of Re λ per +1 % of each
+//!   parameter).
 //!
 //! This module holds what they share: the one embedded font, the backend choice by extension,
 //! errors, axis labels, colour scales, ranges and decimation.
@@ -28,6 +30,7 @@ use plotters::prelude::*;
 pub mod ensemble;
 pub mod mode_shape;
 pub mod root_locus;
+pub mod sensitivity;
 pub mod spectrum;
 pub mod stability_map;
 pub mod time_history;

@@ -7,5 +7,6 @@ pub mod models;
 pub mod modes;
 pub mod params;
 pub mod point;
+pub mod sensitivity;
 pub mod simulate;
 pub mod sweep;
