@@ -6,8 +6,8 @@
 //!   20 random parameter sets near the defaults (every differentiable parameter × a factor in
 //!   [0.95, 1.05]); relative error ≤ 1e-6 on every entry above the floor below. All
 //!   parameters are checked on the models of up to 32 states; on the 80- and 160-state models
-//!   (`multi_stage*`) [`PARAMS_PER_SET_LARGE`] random parameters per set, which keeps the test
-//!   to seconds;
+//!   (`multi_stage*`) the two strongest levers and [`PARAMS_PER_SET_LARGE`] random parameters
+//!   per set, which keeps the test to seconds (each parameter costs four eigen decompositions);
 //! * `negative_damping`: the derivatives of its closed form (Eqs. 1–2, derived in
 //!   docs/analyses-sensitivity.md) in every parameter;
 //! * a double eigenvalue (negative_damping at critical damping: defective) and two identical
@@ -15,9 +15,12 @@
 //!   reason.
 //!
 //! The floor: an entry is compared as `p̃ dλ/dp` (`p̃ = max(|p|, h)`, the change per relative
-//! change of p) and counts as above the floor when it exceeds 1e-6 of the mode's largest such
-//! entry and the eigenvalue's own accuracy (`1e-9 |λ|` per relative step, the difference
-//! quotient's share of the solver tolerances); below it the comparison is absolute against it.
+//! change of p) and counts as above the floor when it exceeds both 1e-6 of the mode's largest
+//! such entry and [`FLOOR`] `· |λ|`; below it the error must stay under 1e-6 of the floor
+//! (absolute). The recomputed eigenvalues carry rounding noise: the difference quotients of
+//! relative step 1e-3 scatter by up to ~2e-9 |λ| on multi_stage (~2e-12 |λ| on single_wheel),
+//! so 1e-6 relative is resolvable only on entries above ~1e-3 |λ|; 1e-2 |λ| leaves a margin of
+//! five.
 
 use squeal_analysis::operating_point::Engine;
 use squeal_analysis::sensitivity::{at_root, REPEATED_GAP};
@@ -29,8 +32,10 @@ use squeal_runtime::{Model, ParamSet};
 use squeal_testkit::fd;
 use squeal_testkit::Rng;
 
-/// Parameters checked per set on the multi_stage models.
+/// Random parameters checked per set on the multi_stage models (besides the two strongest).
 const PARAMS_PER_SET_LARGE: usize = 4;
+/// The floor on `p̃ dλ/dp` relative to `|λ|` (module docs).
+const FLOOR: f64 = 1e-2;
 /// Random parameter sets per model.
 const SETS: usize = 20;
 
@@ -117,9 +122,27 @@ impl ModelVisitor for FdCheck {
             let sens: Sensitivities = at_root(&mut e, &root, ModeSelection::LeastStable(2))
                 .unwrap_or_else(|err| panic!("{}: {err}", M::NAME));
             let check: Vec<usize> = if large {
-                (0..PARAMS_PER_SET_LARGE)
-                    .map(|_| ks[(rng.uniform() * ks.len() as f64) as usize])
-                    .collect()
+                // the two strongest levers of the least stable differentiated mode (entries
+                // above the floor in every set) and random ones
+                let mut c: Vec<usize> = sens
+                    .modes
+                    .iter()
+                    .find(|m| m.not_differentiated.is_none())
+                    .map(|m| {
+                        m.levers
+                            .iter()
+                            .take(2)
+                            .map(|l| ks[ks.iter().position(|&k| info[k].name == l.name).unwrap()])
+                            .collect()
+                    })
+                    .unwrap_or_default();
+                for _ in 0..PARAMS_PER_SET_LARGE {
+                    let k = ks[(rng.uniform() * ks.len() as f64) as usize];
+                    if !c.contains(&k) {
+                        c.push(k);
+                    }
+                }
+                c
             } else {
                 ks.clone()
             };
@@ -177,7 +200,7 @@ impl ModelVisitor for FdCheck {
                             (d * l.value.abs().max(step(l.value))).abs()
                         })
                         .fold(0.0, f64::max);
-                    let floor = (1e-6 * top).max(1e-9 * mag / 1e-3);
+                    let floor = (1e-6 * top).max(FLOOR * mag);
                     for c in 0..names.len() {
                         let s = x0[c].abs().max(step(x0[c]));
                         let (ex, fdv) = (exact(c), jfd.get(2 * j + part, c) * s);

@@ -9,13 +9,13 @@ use squeal_testkit::squeal;
 #[test]
 fn sensitivity_writes_the_table_json_and_figure() {
     let d = scratch("sensitivity");
-    let o = squeal!(
-        &["sensitivity", "--modes", "2", "--set", "mu_brk=0.5"],
-        &d
-    );
+    let o = squeal!(&["sensitivity", "--modes", "2", "--set", "mu_brk=0.5"], &d);
     assert!(o.status.success(), "{}", text(&o.stderr));
     let out = text(&o.stdout);
-    assert!(out.contains("single_wheel: eigenvalue sensitivities"), "{out}");
+    assert!(
+        out.contains("single_wheel: eigenvalue sensitivities"),
+        "{out}"
+    );
     assert!(out.contains("mode 1:") && out.contains("mode 2:"), "{out}");
     assert!(out.contains("p·dRe λ/dp"), "{out}");
     assert!(out.contains("contact_mode without"), "{out}");
@@ -61,7 +61,15 @@ fn sensitivity_writes_the_table_json_and_figure() {
     let modes = j["modes"].as_array().unwrap();
     assert_eq!(modes.len(), 2);
     let lever = &modes[0]["levers"][0];
-    for k in ["name", "unit", "value", "d_re", "d_freq_hz", "p_d_re", "p_d_freq_hz"] {
+    for k in [
+        "name",
+        "unit",
+        "value",
+        "d_re",
+        "d_freq_hz",
+        "p_d_re",
+        "p_d_freq_hz",
+    ] {
         assert!(!lever[k].is_null(), "{k} in {lever}");
     }
     assert_eq!(
@@ -86,7 +94,10 @@ fn sensitivity_writes_the_table_json_and_figure() {
 #[test]
 fn bad_modes_is_one_line_and_leaves_nothing() {
     let d = scratch("sensitivity-bad");
-    for (k, needle) in [("0", "--modes `0`"), ("99", "--modes `99`: expected 1 to 9")] {
+    for (k, needle) in [
+        ("0", "--modes `0`"),
+        ("99", "--modes `99`: expected 1 to 9"),
+    ] {
         let o = squeal!(&["sensitivity", "--modes", k], &d);
         assert_eq!(o.status.code(), Some(2), "{}", text(&o.stderr));
         let err = text(&o.stderr);

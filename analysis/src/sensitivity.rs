@@ -263,21 +263,26 @@ pub fn at_root<M: Model>(
         let norm = |z: &nalgebra::DVector<C64>| z.iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt();
         let condition = norm(&yb) * norm(&vb) / ybv.norm();
         let mag = lambda.norm();
+        // λ itself is one entry of the spectrum: leave out that one, not an exact twin of it
+        let own = all_eigs.iter().position(|z| *z == lambda);
         let gap = all_eigs
             .iter()
-            .filter(|z| **z != lambda)
-            .map(|z| (z - lambda).norm())
+            .enumerate()
+            .filter(|(i, _)| Some(*i) != own)
+            .map(|(_, z)| (z - lambda).norm())
             .fold(f64::INFINITY, f64::min)
             / mag.max(f64::MIN_POSITIVE);
-        let why = if !condition.is_finite() || condition > CONDITION_LIMIT {
-            Some(format!(
-                "nearly defective: eigenvalue condition number {condition:.3e} exceeds \
-                 {CONDITION_LIMIT:.0e}, the derivative is not defined at a defective eigenvalue"
-            ))
-        } else if gap < REPEATED_GAP {
+        // the gap first: at a repeated eigenvalue the eigenvectors inverse iteration returns
+        // are any vectors of the eigenspace, and their condition number means nothing
+        let why = if gap < REPEATED_GAP {
             Some(format!(
                 "nearly repeated: another eigenvalue lies within {gap:.3e}·|λ| \
                  (< {REPEATED_GAP:.0e}), where eigenvalues are not differentiable"
+            ))
+        } else if !condition.is_finite() || condition > CONDITION_LIMIT {
+            Some(format!(
+                "nearly defective: eigenvalue condition number {condition:.3e} exceeds \
+                 {CONDITION_LIMIT:.0e}, the derivative is not defined at a defective eigenvalue"
             ))
         } else {
             None
