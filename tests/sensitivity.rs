@@ -19,8 +19,8 @@
 //! such entry and [`FLOOR`] `· |λ|`; below it the error must stay under 1e-6 of the floor
 //! (absolute). The recomputed eigenvalues carry rounding noise: the difference quotients of
 //! relative step 1e-3 scatter by up to ~2e-9 |λ| on multi_stage (~2e-12 |λ| on single_wheel),
-//! so 1e-6 relative is resolvable only on entries above ~1e-3 |λ|; 1e-2 |λ| leaves a margin of
-//! five.
+//! ~1e-8 |λ| at the step [`H`], so 1e-6 relative is resolvable only on entries above ~1e-2 |λ|;
+//! 5e-2 |λ| leaves a margin of five.
 
 use squeal_analysis::operating_point::Engine;
 use squeal_analysis::sensitivity::{at_root, REPEATED_GAP};
@@ -35,15 +35,20 @@ use squeal_testkit::Rng;
 /// Random parameters checked per set on the multi_stage models (besides the two strongest).
 const PARAMS_PER_SET_LARGE: usize = 4;
 /// The floor on `p̃ dλ/dp` relative to `|λ|` (module docs).
-const FLOOR: f64 = 1e-2;
+const FLOOR: f64 = 5e-2;
 /// Random parameter sets per model.
 const SETS: usize = 20;
 
+/// Relative step of the differences: at 1e-3 the extrapolated quotient's truncation error
+/// reaches 3.5e-6 relative on single_wheel's strongly curved mode (R_e, near a coalescence);
+/// at 2e-4 it agrees with the exact derivative to 4e-11.
+const H: f64 = 2e-4;
+
 fn step(v: f64) -> f64 {
     if v == 0.0 {
-        1e-3
+        H
     } else {
-        1e-3 * v.abs()
+        H * v.abs()
     }
 }
 
