@@ -124,7 +124,9 @@ impl ModelVisitor for FdCheck {
                 .solve_from(&start, &tight())
                 .expect("Newton");
             let mut e = Engine::<M>::new(p.clone()).unwrap();
-            let sens: Sensitivities = at_root(&mut e, &root, ModeSelection::LeastStable(2))
+            // the two least stable modes, or the one a one-DOF model has
+            let k = e.eigenvalues(&root.state).unwrap().len().min(2);
+            let sens: Sensitivities = at_root(&mut e, &root, ModeSelection::LeastStable(k))
                 .unwrap_or_else(|err| panic!("{}: {err}", M::NAME));
             let check: Vec<usize> = if large {
                 // the two strongest levers of the least stable differentiated mode (entries
