@@ -72,6 +72,7 @@ pub mod operating_point;
 pub mod params;
 pub mod point_report;
 pub mod progress;
+pub mod sensitivity;
 pub mod ser;
 pub mod simulate;
 pub mod stability;
@@ -106,6 +107,7 @@ pub use operating_point::OperatingPoint;
 pub use params::{Assignment, Catalog, Value};
 pub use point_report::PointReport;
 pub use progress::{Progress, Silent};
+pub use sensitivity::{Lever, ModeSelection, ModeSensitivity, PointShift, Sensitivities};
 pub use simulate::{
     Ensemble, EnsembleMember, Method, NullSink, RowSink, SimRequest, SimSummary, Simulation, Start,
     StepChoice, MIN_OSCILLATION_CYCLES,
@@ -193,6 +195,13 @@ impl<M: Model> Study<M> {
     /// Modes at the primary operating point, then at the further ones.
     pub fn modes(&self) -> Result<Vec<ModeSet>> {
         modes::modes::<M>(&self.params)
+    }
+
+    /// Eigenvalue sensitivities of the primary operating point's modes `modes` (by default
+    /// every unstable mode, else the least stable one) in every differentiable parameter,
+    /// including the operating point's own shift ([`sensitivity`]).
+    pub fn sensitivities(&self, modes: ModeSelection) -> Result<Sensitivities> {
+        sensitivity::sensitivities::<M>(&self.params, modes)
     }
 
     /// Stability map over `x × y` counting further operating points by the rate scan

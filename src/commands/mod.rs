@@ -25,6 +25,7 @@ pub mod models;
 pub mod modes;
 pub mod params;
 pub mod point;
+pub mod sensitivity;
 pub mod simulate;
 pub mod sweep;
 
@@ -47,6 +48,7 @@ pub fn run<M: Model>(cli: &Cli, global: &GlobalArgs, out: &mut dyn Write) -> Res
         Some(Command::Continue(a)) => continuation::run::<M>(global, a, out).map(|_| ()),
         Some(Command::Boundary(a)) => boundary::run::<M>(global, a, out).map(|_| ()),
         Some(Command::Cycles(a)) => cycles::run::<M>(global, a, out).map(|_| ()),
+        Some(Command::Sensitivity(a)) => sensitivity::run::<M>(global, a, out).map(|_| ()),
     }
 }
 

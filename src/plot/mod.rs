@@ -18,6 +18,8 @@
 //!   points;
 //! * [`boundary`] — the traced stability boundary, by onset and by frequency;
 //! * [`cycle_diagram`] — a limit-cycle branch: amplitude and frequency against its parameter.
+//! * [`sensitivity`] — the strongest levers of a mode (change of Re λ per +1 % of each
+//!   parameter).
 //!
 //! This module holds what they share: the one embedded font, the backend choice by extension,
 //! errors, axis labels, colour scales, ranges and decimation. Every axis range goes through
@@ -38,6 +40,7 @@ pub mod cycle_diagram;
 pub mod ensemble;
 pub mod mode_shape;
 pub mod root_locus;
+pub mod sensitivity;
 pub mod spectrum;
 pub mod stability_map;
 pub mod time_history;

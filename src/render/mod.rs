@@ -13,6 +13,7 @@ pub mod models;
 pub mod modes;
 pub mod params;
 pub mod point;
+pub mod sensitivity;
 pub mod simulate;
 pub mod sweep;
 
