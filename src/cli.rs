@@ -314,7 +314,7 @@ pub struct SimulateArgs {
     #[arg(long, value_name = "TOL", default_value_t = squeal_analysis::simulate::DEFAULT_ATOL)]
     pub atol: f64,
     /// Start from the operating point with one state component changed by SIZE: a DOF (in its
-    /// unit), a rate <dof>_dot (unit/s) or a first-order state
+    /// unit), a rate `<dof>_dot` (unit/s) or a first-order state
     #[arg(long, value_name = "DOF=SIZE", conflicts_with_all = ["mode_amplitude", "from_state"])]
     pub perturb: Option<String>,
     /// Start from the operating point plus the most unstable mode shape, scaled so its largest
@@ -328,11 +328,11 @@ pub struct SimulateArgs {
         conflicts_with = "from_state"
     )]
     pub mode_amplitude: Option<f64>,
-    /// Start from the state in a JSON file {"name": value, ...} (DOFs, <dof>_dot rates,
+    /// Start from the state in a JSON file {"name": value, ...} (DOFs, `<dof>_dot` rates,
     /// first-order states; components not given are the operating point's)
     #[arg(long, value_name = "FILE.json")]
     pub from_state: Option<PathBuf>,
-    /// Time-history columns, comma separated: DOFs, <dof>_dot, <dof>_ddot (accelerations),
+    /// Time-history columns, comma separated: DOFs, `<dof>_dot`, `<dof>_ddot` (accelerations),
     /// model outputs [default: every DOF and first-order state, then the outputs the model
     /// declares for time histories, or all its outputs]
     #[arg(long, value_name = "NAME,...", value_delimiter = ',')]

@@ -60,7 +60,7 @@ impl Onset {
 }
 
 /// A located Hopf point. The start of a branch of limit cycles: near it the cycle is
-/// `x(t) ≈ state + 2 Re(w e^{iωt} q)` with `q` = [`HopfPoint::eigenvector`] and `|w|` from
+/// `x(t) ≈ state + 2 Re(w e^{iωt} q)` with `q` = [`HopfPoint::eigenvector_re`] + i [`HopfPoint::eigenvector_im`] and `|w|` from
 /// [`HopfPoint::cycle_amplitude`].
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct HopfPoint {

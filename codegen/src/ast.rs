@@ -1,6 +1,6 @@
 //! Syntax tree of the model text (parsed by [`crate::parse`]).
 //!
-//! Every declared name keeps its [`Ident`] (and so its span); every reference is a [`Name`]
+//! Every declared name keeps its [`struct@Ident`] (and so its span); every reference is a [`Name`]
 //! and every expression node keeps the span range [`Sp`] of the tokens it was parsed from, so
 //! later passes can point at the offending text.
 //!

@@ -143,10 +143,10 @@ pub enum ParamError {
     #[error("{}:{line}: unknown table `[{}]`{suggestion} ({known}; docs/conventions.md, \"Parameter files\")", echo(.origin), echo(.table))]
     UnknownTable {
         table: String,
-        /// What the model has: "model `pair` has the instance tables [a], [b] and the
-        /// grouping tables [geometry], [lug]" ([`known_tables`]).
+        /// What the model has: "model `pair` has the instance tables `[a]`, `[b]` and the
+        /// grouping tables `[geometry]`, `[lug]`" ([`known_tables`]).
         known: String,
-        /// `"; did you mean `[aft]`?"` or empty.
+        /// The suggestion, such as "; did you mean" and the table `aft` in brackets, or empty.
         suggestion: String,
         origin: String,
         line: usize,
@@ -245,7 +245,7 @@ fn in_line(source_line: &str) -> String {
     }
 }
 
-/// "model `MODEL` has the instance tables [a], [b] and the grouping tables [g], [h]", for
+/// "model `MODEL` has the instance tables `[a]`, `[b]` and the grouping tables `[g]`, `[h]`", for
 /// [`ParamError::UnknownTable`].
 pub fn known_tables(model: &str, instances: &[&str], groups: &[String]) -> String {
     let instances: Vec<String> = instances.iter().map(|s| s.to_string()).collect();

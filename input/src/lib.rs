@@ -2,7 +2,7 @@
 //! parameter files (TOML read with spans so every message names the file and line, `base`
 //! chains, regular files of bounded size, tables, families, instance tables, named values),
 //! `NAME=VALUE` assignments and typed [`Value`]s, which parameters a name sets
-//! ([`Schema::target`]), "did you mean" ([`suggest`]) and how messages quote input ([`echo`]).
+//! ([`Schema::target`]), "did you mean" ([`suggest`]) and how messages quote input ([`echo()`]).
 //!
 //! Why a crate of its own: the same rules run at two times. The model compiler
 //! (`squeal-codegen`, a proc-macro dependency built for the host) checks a model's defaults file
@@ -16,8 +16,8 @@
 //!
 //! Map: [`load`] (parameter files → the values they set, in the order they apply), [`schema`]
 //! (names → parameters, typed values → numbers), [`assign`] (`NAME=VALUE` text → name and
-//! [`Value`]), [`file`] (reading a file a user names), [`literal`] (numbers that survive
-//! conversion to `f64`), [`suggest`], [`echo`], [`error`] ([`ParamError`]).
+//! [`Value`]), [`mod@file`] (reading a file a user names), [`literal`] (numbers that survive
+//! conversion to `f64`), [`suggest`], [`mod@echo`], [`error`] ([`ParamError`]).
 
 pub mod assign;
 pub mod echo;

@@ -66,7 +66,7 @@ registry!(
 pub const DEFAULT_MODEL: &str = "single_wheel";
 
 /// Every model's instance names, `(model, instances)` (empty for a plain model): the
-/// parameter-file loader's [`squeal_input::params::Catalog`], so that a table named after an
+/// parameter-file loader's `squeal_input::params::Catalog`, so that a table named after an
 /// instance of another model (`[fore]` in a file loaded for `single_wheel`) is recognized.
 pub fn instance_catalog() -> Vec<(&'static str, &'static [&'static str])> {
     struct Instances;

@@ -1,7 +1,7 @@
 //! The multi-stage brake of Appendix B with the brake hydraulics of Appendix A: the pressure
-//! plate (element 1 of the heat stack, x[1], phi[1]) is pushed by the six pistons with
+//! plate (element 1 of the heat stack, `x[1]`, `phi[1]`) is pushed by the six pistons with
 //! F_pist = Σ p_i A_p / N_p (A9) instead of P_net A_p (Eq. 15) and the yaw moment M_hyd (A10),
-//! the piston housing (x_h, tube node 1's yaw s_tt[1]) takes their reactions, and the strokes
+//! the piston housing (x_h, tube node 1's yaw `s_tt[1]`) takes their reactions, and the strokes
 //! are relative to it. Neither text is copied: models/src/multi_stage.rs and
 //! models/src/hydraulics.rs.
 //! The hydraulic defaults are the component's (those of models/params/single_wheel_hydraulic.toml);

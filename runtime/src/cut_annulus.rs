@@ -106,7 +106,7 @@ pub struct CutMoments<D, const N: usize> {
     pub radial: [D; N],
 }
 
-/// The moments of the cut region ([`Annulus::cut_table`]) and, if asked for, their derivatives
+/// The moments of the cut region (`cut_table`) and, if asked for, their derivatives
 /// in the chord `h = a/|b|`.
 struct CutTable<D, const N: usize> {
     area: [D; N],
@@ -325,7 +325,7 @@ impl Annulus {
     /// (elsewhere the result is meaningless: use [`Annulus::moments`]).
     ///
     /// `f64` and first-order dual numbers (`Dual64`, gradients) evaluate the table in f64 and,
-    /// for a dual, its derivative in the chord `h` in closed form ([`Annulus::cut_table`]),
+    /// for a dual, its derivative in the chord `h` in closed form (`cut_table`),
     /// lifted as `Y_k(h₀) + Y_k'(h₀)·(h − h₀)` — exact for first derivatives. Types of higher
     /// derivative order run the same formulas in their own arithmetic.
     #[inline]

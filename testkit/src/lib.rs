@@ -10,7 +10,7 @@
 //! * `derivatives` (feature `models`) — exact parameter derivatives of a model against its own
 //!   f64 code and against finite differences;
 //! * `random` (feature `models`) — random parameter sets and states of any compiled model;
-//! * [`line`] — Womersley's laminar pipe impedance and the uniform transmission line, the
+//! * [`mod@line`] — Womersley's laminar pipe impedance and the uniform transmission line, the
 //!   closed forms the hydraulic models' unsteady friction and supply line are checked against;
 //! * `models` (feature `models`) — small fixture models with known analytic results, written in
 //!   the model DSL, for the runtime's tests and benchmarks.

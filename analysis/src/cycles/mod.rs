@@ -11,7 +11,7 @@
 //! * [`orbit`] — one integrated period: the signal's amplitude, the state ranges (the scales),
 //!   the stiffness that sets the RK4 step, contact separation;
 //! * [`start`] — the start at a Hopf point or on a known orbit (a time history's limit cycle);
-//! * [`branch`] — the continuation, step control, special points, the operating-point branch;
+//! * [`mod@branch`] — the continuation, step control, special points, the operating-point branch;
 //! * [`request`], [`result`] — what is asked for and what comes back.
 
 pub mod branch;

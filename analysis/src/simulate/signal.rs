@@ -39,7 +39,7 @@ pub struct SignalSettings {
 /// * signal amplitude: half the peak-to-peak range over the final
 ///   max(10 % of the record, two periods of the dominant frequency).
 ///
-/// `envelope`: precomputed envelope points (from an [`EnvelopeTracker`] during the run), or
+/// `envelope`: precomputed envelope points (from an [`squeal_runtime::signal::EnvelopeTracker`] during the run), or
 /// `None` to compute them here. Returns the summary fields and the spectrum (full band).
 pub fn analyse_signal(
     x: &[f64],

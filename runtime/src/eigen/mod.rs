@@ -34,7 +34,7 @@
 //! right size; the fallback allocates). The inner loops run over contiguous row slices of the
 //! row-major matrix.
 //!
-//! Eigenvectors ([`eigenvector`]) come from inverse iteration with complex arithmetic on the
+//! Eigenvectors ([`eigenvector()`]) come from inverse iteration with complex arithmetic on the
 //! original (unbalanced) matrix, `(A − σ I) v_{k+1} = v_k`, σ = λ perturbed by ~1e-10·‖A‖, with
 //! a residual check `‖A v − λ v‖∞ ≤ tol · ‖A‖∞ ‖v‖∞`.
 //!
