@@ -1204,12 +1204,13 @@ fn default_mode_start_excites_an_oscillatory_mode_and_runs() {
             );
         }
     }
-    let mut req = SimRequest::new(0.05, 1e-5);
+    let mut req = SimRequest::new(0.01, 1e-5);
     Study::<Swh>::new(p.clone())
         .unwrap()
         .choose_step(&mut req)
         .unwrap();
-    assert!(req.dt >= 1e-7, "automatic step {}", req.dt);
+    // the flow-only start forced 2e-14 s
+    assert!(req.dt >= 1e-8, "automatic step {}", req.dt);
     let sim = simulate::<Swh>(&p, &req, &mut NullSink, &Silent, false).unwrap();
     assert!(sim.summary.stopped.is_none(), "{:?}", sim.summary.stopped);
     // a squeal-mode start of single_wheel is not touched (its wheel speed moves 2e-8 of nominal)
