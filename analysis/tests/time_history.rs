@@ -68,8 +68,8 @@ fn the_automatic_step_meets_the_accuracy_rule_where_the_budget_allows() {
     for part in [
         "--dt not given: 0.000001 s, the largest step of the 1-2-5 series RK4 is stable with",
         "would be 0.0000001 s and take 5.000e6 steps for --t-end 0.5 s, more than the 1e6",
-        "the modes near 284464.4 Hz are integrated inaccurately",
-        "give --dt ≤ 1.76e-7 to resolve them",
+        "the modes near 277264.5 Hz are integrated inaccurately",
+        "give --dt ≤ 1.80e-7 to resolve them",
     ] {
         assert!(note.contains(part), "{part}\n{note}");
     }
@@ -96,7 +96,7 @@ fn an_automatic_step_is_never_blamed_on_a_dt_nobody_gave() {
         w[0].starts_with("--dt 0.000001 s is more than 1/20 of the period"),
         "{w:?}"
     );
-    assert!(w[0].ends_with("use --dt ≤ 1.76e-7"), "{w:?}");
+    assert!(w[0].ends_with("use --dt ≤ 1.80e-7"), "{w:?}");
 }
 
 /// dt = 1 ms is far beyond RK4's stability for single_wheel (dt·|λ|max ≈ 77): the record ends
