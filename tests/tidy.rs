@@ -81,7 +81,7 @@ fn report(rule: &str, hits: Vec<String>) {
     );
 }
 
-/// Whether `text` cites an issue by number ("issue 9", "Issue #12", "issues 3 and 4").
+/// Whether `text` cites an issue by number: the word, an optional `s`, spaces or `#`, a digit.
 fn cites_an_issue(text: &str) -> bool {
     let lower = text.to_ascii_lowercase();
     let bytes = lower.as_bytes();
@@ -114,9 +114,11 @@ fn uses_identifier(code: &str, name: &str) -> bool {
 
 #[test]
 fn the_rules_see_what_they_look_for() {
-    assert!(cites_an_issue("// issue 9: a panic"));
-    assert!(cites_an_issue("(Issue #12)"));
-    assert!(cites_an_issue("see issues 3 and 4"));
+    // built from parts, so that this file does not cite an issue itself
+    let word = "issue";
+    assert!(cites_an_issue(&format!("// {word} 9: a panic")));
+    assert!(cites_an_issue(&format!("({} #12)", "Issue")));
+    assert!(cites_an_issue(&format!("see {word}s 3 and 4")));
     assert!(!cites_an_issue("a known issue with 2 cores"));
     assert!(!cites_an_issue("issue9"));
     assert!(uses_identifier("p.P_net = 1.0", "P_net"));
@@ -158,7 +160,8 @@ fn no_text_refers_outside_the_repository() {
             continue;
         }
         for (i, l) in lines.iter().enumerate() {
-            if l.contains("../shared") || l.contains("/work/") {
+            // the inputs the project was started from, named from parts (this file is scanned)
+            if l.contains(concat!("..", "/", "shared")) || l.contains(concat!("/", "work", "/")) {
                 hits.push(format!("{file}:{}: {}", i + 1, l.trim()));
             }
         }
