@@ -68,6 +68,7 @@ pub mod lyapunov;
 pub mod map;
 pub mod mode_shape;
 pub mod modes;
+pub mod montecarlo;
 pub mod operating_point;
 pub mod params;
 pub mod point_report;
@@ -103,6 +104,7 @@ pub use grid_point::{GridPoint, GridSummary, PointSummary};
 pub use hopf::{HopfPoint, Onset};
 pub use map::{Map, MAP_METHOD};
 pub use modes::{Mode, ModeSet};
+pub use montecarlo::{MonteCarlo, MonteCarloRequest, Outcome, SampleRow, Sampler, MAX_SAMPLES};
 pub use operating_point::OperatingPoint;
 pub use params::{Assignment, Catalog, Value};
 pub use point_report::PointReport;
@@ -112,6 +114,7 @@ pub use simulate::{
     Ensemble, EnsembleMember, Method, NullSink, RowSink, SimRequest, SimSummary, Simulation, Start,
     StepChoice, MIN_OSCILLATION_CYCLES,
 };
+pub use squeal_input::scatter::Scatter;
 pub use stability::{Eigen, Growth, Verdict, STABILITY_TOL};
 pub use sweep::Sweep;
 
@@ -292,6 +295,38 @@ impl<M: Model> Study<M> {
         progress: &dyn Progress,
     ) -> Result<CycleBranch> {
         cycles::branch::<M>(&self.params, start, req, progress)
+    }
+
+    /// The scatter file `path` read for this study's parameters (their values are the default
+    /// means and medians); errors name the file, the line and the parameter
+    /// ([`squeal_input::scatter`], docs/montecarlo.md).
+    pub fn load_scatter(&self, path: &Path) -> Result<Scatter> {
+        montecarlo::load_scatter(&self.params, path)
+    }
+
+    /// The scatter text `text` (from `origin`, named in messages) read for this study.
+    pub fn scatter_from_text(&self, text: &str, origin: &str) -> Result<Scatter> {
+        montecarlo::scatter_from_text(&self.params, text, origin)
+    }
+
+    /// Monte Carlo squeal propensity over the scatter `scatter` ([`montecarlo`]).
+    pub fn montecarlo(
+        &self,
+        scatter: &Scatter,
+        req: &MonteCarloRequest,
+        progress: &dyn Progress,
+    ) -> Result<MonteCarlo> {
+        montecarlo::montecarlo::<M>(&self.params, scatter, req, progress)
+    }
+
+    /// [`Study::montecarlo`] over the scatter file `path` (the one call of a front end).
+    pub fn montecarlo_file(
+        &self,
+        path: &Path,
+        req: &MonteCarloRequest,
+        progress: &dyn Progress,
+    ) -> Result<MonteCarlo> {
+        self.montecarlo(&self.load_scatter(path)?, req, progress)
     }
 
     /// One time history (summary only) per value of `over`.

@@ -16,7 +16,7 @@
 //!
 //! Map: [`load`] (parameter files → the values they set, in the order they apply), [`schema`]
 //! (names → parameters, typed values → numbers), [`assign`] (`NAME=VALUE` text → name and
-//! [`Value`]), [`mod@file`] (reading a file a user names), [`literal`] (numbers that survive
+//! [`Value`]), [`scatter`] (the distributions of a Monte Carlo study), [`mod@file`] (reading a file a user names), [`literal`] (numbers that survive
 //! conversion to `f64`), [`suggest`], [`mod@echo`], [`error`] ([`ParamError`]).
 
 pub mod assign;
@@ -27,6 +27,8 @@ pub mod literal;
 pub mod load;
 #[cfg(feature = "runtime")]
 pub mod params;
+#[cfg(feature = "runtime")]
+pub mod scatter;
 pub mod schema;
 pub mod suggest;
 

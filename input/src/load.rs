@@ -150,12 +150,12 @@ struct Cx<'c, 's> {
 
 /// Byte offsets of the line starts of a text, for 1-based line numbers of byte offsets in
 /// O(log n) each (a scan per key made loading quadratic in the file length).
-struct LineIndex {
+pub(crate) struct LineIndex {
     starts: Vec<usize>,
 }
 
 impl LineIndex {
-    fn new(text: &str) -> Self {
+    pub(crate) fn new(text: &str) -> Self {
         let mut starts = vec![0];
         starts.extend(
             text.bytes()
@@ -167,13 +167,13 @@ impl LineIndex {
     }
 
     /// 1-based line of byte offset `pos` (the number of line starts at or before it).
-    fn line(&self, pos: usize) -> usize {
+    pub(crate) fn line(&self, pos: usize) -> usize {
         self.starts.partition_point(|&s| s <= pos)
     }
 
     /// The text of 1-based line `line`, trimmed and quoted through [`echo`] (at most
     /// [`SNIPPET_CHARS`] characters).
-    fn snippet(&self, text: &str, line: usize) -> String {
+    pub(crate) fn snippet(&self, text: &str, line: usize) -> String {
         let start = self
             .starts
             .get(line.wrapping_sub(1))
