@@ -264,7 +264,11 @@ mod tests {
             (1e-10, -6.361_340_902_404_056),
             (0.841_344_746_068_542_9, 1.0),
         ] {
-            assert!(rel(normal_quantile(p), x) < 2e-15, "Φ⁻¹({p}) = {} vs {x}", normal_quantile(p));
+            assert!(
+                rel(normal_quantile(p), x) < 2e-15,
+                "Φ⁻¹({p}) = {} vs {x}",
+                normal_quantile(p)
+            );
         }
         assert_eq!(normal_quantile(0.5), 0.0);
         assert_eq!(normal_quantile(0.0), f64::NEG_INFINITY);
@@ -275,14 +279,24 @@ mod tests {
             let p = 10f64.powf(-(k as f64));
             let x = normal_quantile(p);
             let tol = 4.0 * f64::EPSILON * (1.0 + x * x);
-            assert!(rel(normal_cdf(x), p) < tol, "p = {p}: {}", rel(normal_cdf(x), p));
+            assert!(
+                rel(normal_cdf(x), p) < tol,
+                "p = {p}: {}",
+                rel(normal_cdf(x), p)
+            );
         }
         for k in 1..1000 {
             let p = k as f64 / 1000.0;
             let x = normal_quantile(p);
-            assert!((normal_cdf(x) - p).abs() < 2e-16 * p.max(1.0 - p) + 1e-17, "p = {p}");
+            assert!(
+                (normal_cdf(x) - p).abs() < 2e-16 * p.max(1.0 - p) + 1e-17,
+                "p = {p}"
+            );
             // symmetric (1 − p is itself rounded: a few ε)
-            assert!((x + normal_quantile(1.0 - p)).abs() <= 8.0 * f64::EPSILON * x.abs().max(1.0), "at {p}");
+            assert!(
+                (x + normal_quantile(1.0 - p)).abs() <= 8.0 * f64::EPSILON * x.abs().max(1.0),
+                "at {p}"
+            );
         }
     }
 
@@ -302,15 +316,53 @@ mod tests {
     #[test]
     fn inverse_cdfs_invert_the_closed_forms() {
         let inf = f64::INFINITY;
-        let us: Vec<f64> = (1..200).map(|k| k as f64 / 200.0).chain([1e-12, 1.0 - 1e-12]).collect();
+        let us: Vec<f64> = (1..200)
+            .map(|k| k as f64 / 200.0)
+            .chain([1e-12, 1.0 - 1e-12])
+            .collect();
         let cases = [
-            entry(Distribution::Normal { mean: 0.4, sd: 0.05 }, -inf, inf),
-            entry(Distribution::Normal { mean: 0.4, sd: 0.05 }, 0.3, 0.45),
+            entry(
+                Distribution::Normal {
+                    mean: 0.4,
+                    sd: 0.05,
+                },
+                -inf,
+                inf,
+            ),
+            entry(
+                Distribution::Normal {
+                    mean: 0.4,
+                    sd: 0.05,
+                },
+                0.3,
+                0.45,
+            ),
             // upper-tail truncation (α = 4): Q is used
             entry(Distribution::Normal { mean: 0.0, sd: 1.0 }, 4.0, 6.0),
-            entry(Distribution::Uniform { min: -2.0, max: 3.0 }, -2.0, 3.0),
-            entry(Distribution::LogNormal { median: 2e5, sigma_log: 0.1 }, -inf, inf),
-            entry(Distribution::LogNormal { median: 2e5, sigma_log: 0.1 }, 1.9e5, 2.3e5),
+            entry(
+                Distribution::Uniform {
+                    min: -2.0,
+                    max: 3.0,
+                },
+                -2.0,
+                3.0,
+            ),
+            entry(
+                Distribution::LogNormal {
+                    median: 2e5,
+                    sigma_log: 0.1,
+                },
+                -inf,
+                inf,
+            ),
+            entry(
+                Distribution::LogNormal {
+                    median: 2e5,
+                    sigma_log: 0.1,
+                },
+                1.9e5,
+                2.3e5,
+            ),
         ];
         for e in &cases {
             let t = Transform::of(e).unwrap();
@@ -328,7 +380,12 @@ mod tests {
         assert_eq!(t.value(0.25), -0.75);
         let t = Transform::of(&cases[4]).unwrap();
         assert!(rel(t.value(0.5), 2e5) < 1e-15);
-        assert!(rel(t.value(0.75), 2e5 * (0.1 * 0.674_489_750_196_081_7f64).exp()) < 1e-14);
+        assert!(
+            rel(
+                t.value(0.75),
+                2e5 * (0.1 * 0.674_489_750_196_081_7f64).exp()
+            ) < 1e-14
+        );
         // a truncation far in the tail keeps too little probability
         let far = entry(Distribution::Normal { mean: 0.0, sd: 1.0 }, 9.0, 10.0);
         assert!(Transform::of(&far).unwrap_err().contains("probability of"));
