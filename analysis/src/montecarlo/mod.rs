@@ -581,14 +581,20 @@ impl MonteCarlo {
     }
 }
 
-/// The scatter file `path` read for the study parameters `p`; errors name the file, the line
-/// and the parameter.
+/// The scatter file `path` read for the study parameters `p`, its truncations checked
+/// ([`Design::new`]); errors name the file, the line and the parameter.
 pub fn load_scatter<P: ParamSet>(p: &P, path: &std::path::Path) -> Result<Scatter> {
-    squeal_input::scatter::load_scatter(p, path).map_err(|e| Error::input(e.to_string()))
+    let s =
+        squeal_input::scatter::load_scatter(p, path).map_err(|e| Error::input(e.to_string()))?;
+    Design::new(&s, Sampler::Random, 0)?;
+    Ok(s)
 }
 
-/// The scatter text `text` (from `origin`) read for the study parameters `p`.
+/// The scatter text `text` (from `origin`) read for the study parameters `p`, as
+/// [`load_scatter`].
 pub fn scatter_from_text<P: ParamSet>(p: &P, text: &str, origin: &str) -> Result<Scatter> {
-    squeal_input::scatter::scatter_from_text(p, text, origin)
-        .map_err(|e| Error::input(e.to_string()))
+    let s = squeal_input::scatter::scatter_from_text(p, text, origin)
+        .map_err(|e| Error::input(e.to_string()))?;
+    Design::new(&s, Sampler::Random, 0)?;
+    Ok(s)
 }
