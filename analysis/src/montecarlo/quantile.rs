@@ -158,7 +158,7 @@ impl Transform {
             (normal_cdf(alpha), normal_cdf(beta))
         };
         let mass = (fb - fa).abs();
-        if !(mass >= MIN_TRUNCATED_MASS) {
+        if mass.is_nan() || mass < MIN_TRUNCATED_MASS {
             return Err(format!(
                 "the bounds [{lo}, {hi}] keep a probability of {mass:.3e} of the {} distribution (less than {MIN_TRUNCATED_MASS:e}): the bounds lie too far in its tail",
                 e.kind

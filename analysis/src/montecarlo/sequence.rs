@@ -131,7 +131,7 @@ pub fn sobol_bits(index: u64, d: usize) -> u32 {
 
 /// Owen's nested uniform scramble of the 32 digits `x` for `(seed, d)` (module docs).
 pub fn owen_scramble(x: u32, seed: u64, d: usize) -> u32 {
-    let base = hash3(seed, d as u64, 0x5c0b_01);
+    let base = hash3(seed, d as u64, 0x005c_0b01);
     let mut out = x;
     for k in 0..32u32 {
         // the k leading digits of the original point, tagged by k
