@@ -203,12 +203,19 @@ fn front_ends_take_verdicts_from_the_library() {
 }
 
 /// One PRNG in tests and benchmarks: `squeal_testkit::Rng`. A second generator is recognised
-/// by splitmix64's or the golden-ratio increment's constants.
+/// by splitmix64's or the golden-ratio increment's constants. The one other home of those
+/// constants is the Monte Carlo study's sampler, a counter-based hash of (seed, index,
+/// dimension) in the library (docs/montecarlo.md), which a test kit cannot provide.
 #[test]
 fn one_prng() {
+    const HOMES: &[&str] = &[
+        "testkit/src/rng.rs",
+        "analysis/src/montecarlo/sequence.rs",
+        "tests/tidy.rs",
+    ];
     let mut hits = Vec::new();
     for (file, lines) in texts(".") {
-        if file.ends_with("testkit/src/rng.rs") || file.ends_with("tests/tidy.rs") {
+        if HOMES.iter().any(|h| file.ends_with(h)) {
             continue;
         }
         for (i, l) in lines.iter().enumerate() {
