@@ -13,7 +13,7 @@ use std::path::PathBuf;
 use clap::builder::TypedValueParser as _;
 use clap::{Args, Parser, Subcommand};
 
-pub use squeal_models::DEFAULT_MODEL;
+pub use squeal_registry::DEFAULT_MODEL;
 /// Parent of the default output directories: `squeal-out/<command>/`, relative to the cwd.
 pub const DEFAULT_OUT_ROOT: &str = "squeal-out";
 /// Default end time of `squeal simulate` (s).

@@ -1,8 +1,8 @@
 //! `squeal`, the command-line front end of the analyses (`squeal-analysis`): argument parsing
-//! ([`cli`], [`spec`]), one dispatch through the model registry (`squeal_models::with_model`) to
-//! the handlers generic over the model ([`commands`]), rendering ([`render`]), figures
-//! ([`plot`]), output files ([`output_dir`], [`csv`], [`stamp`]) and progress bars
-//! ([`progress`]).
+//! ([`cli`], [`spec`]), the model opened by name through the registry (`squeal_registry::open`)
+//! as a trait object that the handlers take ([`commands`]; none of them is generic over the
+//! model), rendering ([`render`]), figures ([`plot`]), output files ([`output_dir`], [`csv`],
+//! [`stamp`]) and progress bars ([`progress`]).
 //!
 //! Exit codes: 0 success, 1 analysis/output failure, 2 usage/input error ([`error`]). See
 //! `squeal --help` for the user-facing contract.
@@ -26,41 +26,9 @@ use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
 
 use clap::Parser;
-use squeal_analysis::suggest::did_you_mean;
-use squeal_models::{with_model, ModelVisitor, MODELS};
-use squeal_runtime::Model;
 
-use crate::cli::{Cli, Command, GlobalArgs};
+use crate::cli::{Cli, Command};
 use crate::error::CliError;
-
-/// Runs the command line for the model the registry resolved.
-struct Dispatch<'a> {
-    cli: &'a Cli,
-    global: &'a GlobalArgs,
-    out: &'a mut dyn Write,
-}
-
-impl ModelVisitor for Dispatch<'_> {
-    type Output = Result<(), CliError>;
-    fn visit<M: Model>(self) -> Self::Output {
-        commands::run::<M>(self.cli, self.global, self.out)
-    }
-}
-
-/// `--model NAME` is not in the registry: the error lists the models and suggests close names.
-fn unknown_model(name: &str) -> CliError {
-    let names: Vec<&str> = MODELS.iter().map(|(n, _)| *n).collect();
-    let list = if names.is_empty() {
-        "none are available in this build".to_string()
-    } else {
-        format!("available: {}", names.join(", "))
-    };
-    let hint = did_you_mean(name, &names).unwrap_or_default();
-    CliError::input(format!(
-        "--model `{}`: no such model{hint} ({list})",
-        squeal_input::echo(name)
-    ))
-}
 
 /// Largest `--jobs`: more threads than this only cost memory and scheduling on any machine the
 /// tool targets (documented in `--help`).
@@ -94,15 +62,8 @@ fn run(cli: &Cli, out: &mut dyn Write) -> Result<(), CliError> {
         Some(Command::Params(a)) => a.model.as_deref().unwrap_or(global.model_name()),
         _ => global.model_name(),
     };
-    with_model(
-        model,
-        Dispatch {
-            cli,
-            global: &global,
-            out,
-        },
-    )
-    .unwrap_or_else(|| Err(unknown_model(model)))
+    let model = commands::model(model)?;
+    commands::run(&*model, cli, &global, out)
 }
 
 /// Parse `args` (including the program name) and run, writing results to `out`. Returns the

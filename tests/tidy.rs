@@ -112,6 +112,25 @@ fn uses_identifier(code: &str, name: &str) -> bool {
     })
 }
 
+/// Whether `code` is generic over the model: a type parameter bounded by `Model` (`M: Model`,
+/// `M: squeal_runtime::Model`) or the registry's generic visitor.
+fn generic_over_the_model(code: &str) -> bool {
+    let c = code.replace(' ', "");
+    let bound = |pat: &str| {
+        c.match_indices(pat).any(|(i, _)| {
+            !c[..i].ends_with(':')
+                && !c[i + pat.len()..]
+                    .chars()
+                    .next()
+                    .is_some_and(|x| x.is_ascii_alphanumeric() || x == '_')
+        })
+    };
+    bound(":Model")
+        || bound(":squeal_runtime::Model")
+        || uses_identifier(code, "ModelVisitor")
+        || uses_identifier(code, "with_model")
+}
+
 #[test]
 fn the_rules_see_what_they_look_for() {
     // built from parts, so that this file does not cite an issue itself
@@ -128,6 +147,22 @@ fn the_rules_see_what_they_look_for() {
             .iter()
             .all(|(_, c)| !uses_identifier(c, "P_net"))
     );
+    assert!(generic_over_the_model(
+        "pub fn run<M: Model>(global: &GlobalArgs)"
+    ));
+    assert!(generic_over_the_model(
+        "fn f<M>() where M: squeal_runtime::Model {"
+    ));
+    assert!(generic_over_the_model("impl ModelVisitor for Open<'_> {"));
+    assert!(!generic_over_the_model(
+        "<squeal_models::NegativeDamping as Model>::default_toml()"
+    ));
+    assert!(!generic_over_the_model(
+        "<NegativeDamping as squeal_runtime::Model>::NAME"
+    ));
+    assert!(!generic_over_the_model(
+        "fn run(model: &dyn AnyStudy, name: ModelName)"
+    ));
 }
 
 /// Comments and docs cite the repository's docs and the paper, never an issue number: an issue
@@ -200,6 +235,27 @@ fn front_ends_take_verdicts_from_the_library() {
         }
     }
     report("a stability decision in a front end", hits);
+}
+
+/// The front ends are not generic over the model: the CLI and the Python binding hold the model
+/// as a trait object opened by the registry (`squeal_registry::open`), the one crate that names
+/// every model type and instantiates the analyses for it (ARCHITECTURE.md, "Invariants").
+#[test]
+fn front_ends_are_not_generic_over_the_model() {
+    let mut hits = Vec::new();
+    for dir in ["src", "python/rust"] {
+        for (file, lines) in texts(dir) {
+            if !file.ends_with(".rs") {
+                continue;
+            }
+            for (n, code) in non_test_code(&lines) {
+                if generic_over_the_model(&code) {
+                    hits.push(format!("{file}:{n}: {}", code.trim()));
+                }
+            }
+        }
+    }
+    report("a front end generic over the model", hits);
 }
 
 /// One PRNG in tests and benchmarks: `squeal_testkit::Rng`. A second generator is recognised

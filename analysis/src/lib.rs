@@ -94,7 +94,7 @@ pub use branch::{
     SpecialPoint,
 };
 pub use cycles::{CycleBranch, CycleRequest, CycleStart, OrbitStart};
-pub use dynamic::AnyStudy;
+pub use dynamic::{AnyStudy, Quantity};
 pub use error::{Error, Message, Part, Ref, Result};
 pub use family::{Family, FamilyInfo, SharedLoad};
 pub use fold::FoldPoint;

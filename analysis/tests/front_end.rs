@@ -1,64 +1,12 @@
-//! What a front end relies on beyond the numbers: the trait object over every registered model
-//! gives the generic study's results, and the progress callback cancels long analyses.
+//! What a front end relies on beyond the numbers: the progress callback cancels long analyses.
+//! (The trait object over every registered model is tested where the registry boxes it,
+//! registry/tests/open.rs.)
 
 use std::ops::ControlFlow;
 use std::sync::atomic::{AtomicU64, Ordering};
 
-use squeal_analysis::{
-    AnyStudy, Axis, Count, Error, NullSink, Progress, Silent, SimRequest, Study,
-};
-use squeal_models::{with_model, ModelVisitor, NegativeDamping, MODELS};
-use squeal_runtime::Model;
-
-struct Open;
-
-impl ModelVisitor for Open {
-    type Output = Box<dyn AnyStudy>;
-    fn visit<M: Model>(self) -> Box<dyn AnyStudy> {
-        Box::new(Study::<M>::defaults().unwrap())
-    }
-}
-
-#[test]
-fn every_registered_model_opens_behind_the_trait_object() {
-    for (name, _) in MODELS {
-        let s = with_model(name, Open).unwrap();
-        assert_eq!(s.model(), *name);
-        assert_eq!(s.parameter_values().len(), s.param_info().len());
-        assert!(
-            s.default_map_axes().is_some(),
-            "{name} declares its map axes"
-        );
-    }
-}
-
-#[test]
-fn the_trait_object_gives_the_generic_results() {
-    let any = with_model("negative_damping", Open).unwrap();
-    let sets = [("P_net".to_string(), 2500.0)];
-    let any = any.with(&sets).unwrap();
-    let generic = Study::<NegativeDamping>::defaults()
-        .unwrap()
-        .with(&sets)
-        .unwrap();
-    assert_eq!(
-        any.operating_points().unwrap(),
-        generic.operating_points().unwrap()
-    );
-    let [x, y] = any.default_map_axes().unwrap();
-    let (x, y) = (
-        Axis::new(x.name, x.values[..5].to_vec()),
-        Axis::new(y.name, y.values[..4].to_vec()),
-    );
-    assert_eq!(
-        any.map(&x, &y, Count::Reduced, &Silent).unwrap(),
-        generic.map(&x, &y, &Silent).unwrap()
-    );
-    let req = SimRequest::new(0.05, 1e-4);
-    let a = any.simulate(&req, &mut NullSink, &Silent).unwrap();
-    let b = generic.simulate(&req, &mut NullSink, &Silent).unwrap();
-    assert_eq!(a.summary, b.summary);
-}
+use squeal_analysis::{Axis, Error, NullSink, Progress, Silent, SimRequest, Study};
+use squeal_models::NegativeDamping;
 
 /// Cancels once `limit` steps were reported.
 struct CancelAfter {

@@ -1,5 +1,5 @@
-//! Brake configurations of squeal, written in the model DSL, and the registry the CLI uses to
-//! pick one by name.
+//! Brake configurations of squeal, written in the model DSL, and the list of them that tests
+//! iterate and the `squeal-registry` crate opens by name for the front ends.
 pub mod hydraulics;
 pub mod multi_stage;
 pub mod multi_stage_hydraulic;

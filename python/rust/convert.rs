@@ -10,7 +10,8 @@ use serde::Serialize;
 use serde_json::{json, Value};
 use squeal_analysis::{
     Boundary, Branch, Codim2Kind, CycleBranch, EdgeCrossing, GridPoint, GridSummary, HopfPoint,
-    ModeSet, Onset, OperatingPoint, PointReport, Special, SpecialPoint,
+    ModeSensitivity, ModeSet, Onset, OperatingPoint, PointReport, PointShift, Sensitivities,
+    Special, SpecialPoint,
 };
 
 /// A Python `dict` of named arrays.
@@ -119,6 +120,33 @@ pub fn grid_points(
 pub fn operating_points(points: &[OperatingPoint]) -> String {
     let reports: Vec<PointReport> = points.iter().map(PointReport::from).collect();
     serde_json::to_string(&reports).expect("operating point reports serialize")
+}
+
+/// Eigenvalue sensitivities: `point` (the primary operating point's [`PointReport`]), then the
+/// library's `modes` (each with `eigen`, `unstable`, `condition`, `relative_gap`,
+/// `not_differentiated` and its ranked `levers`), `unknowns`, `shifts` (`dx*/dp` per
+/// differentiable parameter), `not_differentiable` and `method`, serialized directly.
+#[derive(Serialize)]
+struct SensitivitiesJson<'a> {
+    point: PointReport,
+    modes: &'a [ModeSensitivity],
+    unknowns: &'a [(String, String)],
+    shifts: &'a [PointShift],
+    not_differentiable: &'a [String],
+    method: &'a str,
+}
+
+/// The sensitivities as JSON ([`SensitivitiesJson`]).
+pub fn sensitivities(s: &Sensitivities) -> String {
+    let j = SensitivitiesJson {
+        point: PointReport::from(&s.point),
+        modes: &s.modes,
+        unknowns: &s.unknowns,
+        shifts: &s.shifts,
+        not_differentiable: &s.not_differentiable,
+        method: s.method,
+    };
+    serde_json::to_string(&j).expect("sensitivities serialize")
 }
 
 /// The modes at one operating point: `dofs`, `point` (its [`PointReport`]), `modes` (each with

@@ -1,17 +1,18 @@
 //! `squeal._squeal`: the native half of the `squeal` Python package, a thin binding of
-//! [`squeal_analysis`] for the models of the registry ([`squeal_models::MODELS`]).
+//! [`squeal_analysis`] for the models of the registry ([`squeal_registry::MODELS`]).
 //!
 //! One class, [`PyStudy`] (`squeal._squeal.Study`), holds a model with a resolved parameter set
-//! ([`study::Analyses`]); each analysis method checks and converts its arguments, runs the
-//! analysis without the GIL and interruptibly ([`run`]), and returns its result as JSON text and
-//! named arrays ([`convert`]). The Python layer (`squeal/_model.py`) turns those into NumPy
+//! as the registry opens it by name ([`squeal_registry::open`]: a `Box<dyn AnyStudy>`, so that
+//! this crate compiles none of the analyses itself); each analysis method checks and converts
+//! its arguments, runs the analysis without the GIL and interruptibly ([`run`]), and returns its
+//! result as JSON text and named arrays ([`convert`]). The Python layer (`squeal/_model.py`) turns those into NumPy
 //! arrays and result classes, so that this file changes only when the analysis API does. The
 //! numbers are the analysis crate's, computed by the same code as the CLI's.
 
 mod convert;
 mod errors;
+mod params;
 mod run;
-mod study;
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -23,16 +24,16 @@ use squeal_analysis::cycles::request::{DEFAULT_HOPF_AMPLITUDE, DEFAULT_SIMULATIO
 use squeal_analysis::ser::number_text;
 use squeal_analysis::suggest::did_you_mean;
 use squeal_analysis::{
-    msg, Assignment, Axis, BoundaryOptions, ContinuationOptions, Count, CycleRequest, CycleStart,
-    Error, HopfPoint, Linspace, Message, Method, ParamRange, Ref, RowSink, Silent, SimRequest,
-    Start, MAX_GRID_POINTS,
+    msg, AnyStudy, Axis, BoundaryOptions, ContinuationOptions, Count, CycleRequest, CycleStart,
+    Error, HopfPoint, Linspace, Message, Method, ModeSelection, ParamRange, Ref, RowSink, Silent,
+    SimRequest, Start, MAX_GRID_POINTS,
 };
-use squeal_models::MODELS;
+use squeal_registry::MODELS;
 use squeal_runtime::{Constraint, DofKind};
 
 use crate::convert::Arrays;
+use crate::params::overrides;
 use crate::run::Stop;
-use crate::study::Analyses;
 
 /// Largest number of values (rows × (1 + columns)) of a time history held in memory: 2²⁵
 /// `f64`, 256 MiB.
@@ -41,7 +42,7 @@ pub const MAX_HISTORY_VALUES: usize = 1 << 25;
 /// A model with a resolved, validated parameter set (`squeal.Model` wraps it).
 #[pyclass(frozen, module = "squeal._squeal", name = "Study")]
 struct PyStudy {
-    inner: Box<dyn Analyses>,
+    inner: Box<dyn AnyStudy>,
 }
 
 /// An axis as Python receives it: `(name, values)`.
@@ -298,7 +299,7 @@ impl PyStudy {
         } else {
             Vec::new()
         };
-        match study::open(model, params_file.as_deref(), &params) {
+        match squeal_registry::open(model, params_file.as_deref(), &params) {
             Some(Ok(inner)) => Ok(PyStudy { inner }),
             Some(Err(e)) => Err(errors::to_py(py, &e, model)),
             None => {
@@ -326,11 +327,7 @@ impl PyStudy {
     /// The model's one-line description.
     #[getter]
     fn doc(&self) -> &'static str {
-        let name = self.inner.model();
-        MODELS
-            .iter()
-            .find(|(n, _)| *n == name)
-            .map_or("", |(_, doc)| doc)
+        self.inner.doc()
     }
 
     /// Every parameter: `(name, unit, doc, default, constraint, value)`, in declaration order.
@@ -368,7 +365,7 @@ impl PyStudy {
         params: Vec<(String, Bound<'_, PyAny>)>,
     ) -> PyResult<Self> {
         let params = overrides(py, params)?;
-        match self.inner.with_sets(&params) {
+        match self.inner.assign(&params) {
             Ok(inner) => Ok(PyStudy { inner }),
             Err(e) => Err(self.err(py, &e)),
         }
@@ -431,6 +428,27 @@ impl PyStudy {
         let r = py.detach(|| self.inner.modes());
         let sets = r.map_err(|e| self.err(py, &e))?;
         Ok(convert::mode_sets(&sets))
+    }
+
+    /// Eigenvalue sensitivities of the primary operating point's modes, as `squeal
+    /// sensitivity`: the `modes` least stable ones (default: every unstable mode, else the least
+    /// stable one), as JSON ([`convert::sensitivities`]).
+    #[pyo3(signature = (modes))]
+    fn sensitivities(&self, py: Python<'_>, modes: Option<usize>) -> PyResult<String> {
+        let selection = match modes {
+            None => ModeSelection::default(),
+            Some(0) => {
+                return Err(errors::raise(
+                    py,
+                    "RequestError",
+                    "modes `0`: expected a number of modes ≥ 1".to_string(),
+                ))
+            }
+            Some(k) => ModeSelection::LeastStable(k),
+        };
+        let r = py.detach(|| self.inner.sensitivities(selection));
+        let s = r.map_err(|e| self.err(py, &e))?;
+        Ok(convert::sensitivities(&s))
     }
 
     /// Stability map over `x × y`: `(meta JSON, arrays)`.
@@ -625,7 +643,13 @@ impl PyStudy {
             )?,
         };
         let (branch, (qname, qunit, qvalues)) = run::run(py, progress.as_ref(), None, |p| {
-            self.inner.continuation(&range, &opts, output.as_deref(), p)
+            // a misspelt quantity is refused before the work
+            if let Some(q) = &output {
+                self.inner.check_columns(std::slice::from_ref(q))?;
+            }
+            let branch = self.inner.continuation(&range, &opts, p)?;
+            let quantity = self.inner.branch_quantity(&branch, output.as_deref())?;
+            Ok((branch, quantity))
         })
         .map_err(|s| match s {
             Stop::Analysis(e) => {
@@ -790,14 +814,14 @@ impl PyStudy {
         let (branch, hopf_point) = run::run(py, progress.as_ref(), None, |p| {
             let (start, h): (CycleStart, Option<HopfPoint>) = match &sim {
                 Some((at, sim)) => {
-                    let o = self.inner.orbit_from_simulation(&req, *at, sim, p)?;
+                    let here = self.inner.with(&[(req.param.clone(), *at)])?;
+                    let o = here.orbit_from_simulation(*at, sim, p)?;
                     (CycleStart::Orbit(o), None)
                 }
                 None => {
-                    let branch = self
-                        .inner
-                        .continuation(&range, &ContinuationOptions::default(), None, p)?
-                        .0;
+                    let branch =
+                        self.inner
+                            .continuation(&range, &ContinuationOptions::default(), p)?;
                     let hopfs: Vec<HopfPoint> = branch.hopf_points().cloned().collect();
                     if hopfs.is_empty() {
                         return Err(Error::analysis(format!(
@@ -853,36 +877,6 @@ impl PyStudy {
     }
 }
 
-/// Parameter overrides from Python as typed assignments ([`study::assignment`]): a number, or
-/// a string (a named value, `{"contact_mode": "partial"}`, as `--set contact_mode=partial`);
-/// anything else an `InputError` naming the parameter.
-fn overrides(py: Python<'_>, params: Vec<(String, Bound<'_, PyAny>)>) -> PyResult<Vec<Assignment>> {
-    params
-        .into_iter()
-        .map(|(name, v)| {
-            let value = if let Ok(text) = v.extract::<String>() {
-                squeal_analysis::Value::Named(text)
-            } else if let Ok(x) = v.extract::<f64>() {
-                squeal_analysis::Value::Number(x)
-            } else {
-                let ty = v
-                    .get_type()
-                    .name()
-                    .map_or_else(|_| "?".to_string(), |n| n.to_string());
-                return Err(errors::raise(
-                    py,
-                    "InputError",
-                    format!(
-                        "params: `{}`: expected a number or a named value, got {ty}",
-                        squeal_input::echo(&name)
-                    ),
-                ));
-            };
-            Ok(study::assignment(name, value))
-        })
-        .collect()
-}
-
 /// Every model: `(name, one-line description)`.
 #[pyfunction]
 fn models() -> Vec<(&'static str, &'static str)> {
@@ -925,7 +919,7 @@ fn _squeal(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyStudy>()?;
     m.add_function(wrap_pyfunction!(models, m)?)?;
     m.add_function(wrap_pyfunction!(_bench_map, m)?)?;
-    m.add("DEFAULT_MODEL", squeal_models::DEFAULT_MODEL)?;
+    m.add("DEFAULT_MODEL", squeal_registry::DEFAULT_MODEL)?;
     m.add(
         "DEFAULT_MODE_AMPLITUDE",
         squeal_analysis::simulate::DEFAULT_MODE_AMPLITUDE,

@@ -6,6 +6,7 @@ from __future__ import annotations
 import json
 
 import numpy as np
+import pytest
 
 import squeal
 from conftest import assert_same_bits, column, read_csv, read_json
@@ -126,3 +127,48 @@ def test_simulate(cli, tmp_path):
     assert_same_bits(
         sim.spectrum.amplitude[:n], column(rows, header, "amplitude"), "spectrum amplitude"
     )
+
+
+def test_sensitivities(cli, tmp_path):
+    for flags, modes in [((), None), (("--modes", "3"), 3)]:
+        out = tmp_path / f"sensitivity{len(flags)}"
+        cli("sensitivity", "--quiet", "--out", str(out), *flags)
+        s = squeal.Model("single_wheel").sensitivities(modes=modes)
+        j = read_json(out / "sensitivity.json")
+        assert len(s.modes) == len(j["modes"]) == (modes or len(s.modes))
+        point = j["operating_point"]
+        names = sorted(s.point.state)
+        assert names == sorted(point["state"])
+        assert_same_bits(
+            [s.point.state[n] for n in names], [point["state"][n] for n in names], "state"
+        )
+        for k, (ours, theirs) in enumerate(zip(s.modes, j["modes"])):
+            e = theirs["eigen"]
+            assert_same_bits(
+                [ours.re, ours.im, ours.freq_hz, ours.damping_ratio],
+                [e[f] for f in ("re", "im", "freq_hz", "damping_ratio")],
+                f"mode {k} eigenvalue",
+            )
+            assert ours.unstable == theirs["unstable"]
+            assert_same_bits(ours.condition, theirs["condition"], f"mode {k} condition")
+            assert ours.not_differentiated == theirs["not_differentiated"]
+            levers = theirs["levers"]
+            assert ours.names == [x["name"] for x in levers] and len(ours) == len(levers)
+            assert ours.units == [x["unit"] for x in levers]
+            for f in ("value", "d_re", "d_freq_hz", "p_d_re", "p_d_freq_hz"):
+                assert_same_bits(getattr(ours, f), [x[f] for x in levers], f"mode {k} {f}")
+            # ranked by |p·dRe λ/dp|, largest first
+            assert np.all(np.diff(np.abs(ours.p_d_re)) <= 0)
+        shift = j["operating_point_shift"]
+        assert s.unknowns == [(u["name"], u["unit"]) for u in shift["unknowns"]]
+        assert s.params == [p["name"] for p in shift["parameters"]]
+        assert_same_bits(s.shift, [p["d"] for p in shift["parameters"]], "shift")
+        assert s.not_differentiable == j["not_differentiable"]
+        assert s.method == j["method"]
+        # sensitivity.csv: the first mode's levers in rank order
+        header, rows = read_csv(out / "sensitivity.csv")
+        first = [r for r in rows if r[header.index("mode")] == "1"]
+        assert [r[header.index("parameter")] for r in first] == s.modes[0].names
+        assert_same_bits(s.modes[0].p_d_re, column(first, header, "p_d_re"), "csv p_d_re")
+    with pytest.raises(squeal.RequestError, match="modes"):
+        squeal.Model("single_wheel").sensitivities(modes=0)

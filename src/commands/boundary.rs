@@ -5,12 +5,11 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use serde_json::json;
-use squeal_analysis::{BoundaryOptions, Ref};
-use squeal_runtime::Model;
+use squeal_analysis::{AnyStudy, BoundaryOptions, Ref};
 
 use crate::cli::{BoundaryArgs, GlobalArgs};
 use crate::commands::continuation::interval_or_default;
-use crate::commands::{finish, json_summary, open, out_dir, plot_both, stamp, unit_of};
+use crate::commands::{finish, json_summary, open, out_dir, plot_both, stamp};
 use crate::error::{CliError, Names};
 use crate::output_dir::OutputDir;
 use crate::plot::boundary::boundary_plot;
@@ -20,25 +19,38 @@ use crate::render::boundary::{
 };
 
 /// `squeal boundary`. Returns the output directory.
-pub fn run<M: Model>(
+pub fn run(
+    model: &dyn AnyStudy,
     global: &GlobalArgs,
     args: &BoundaryArgs,
     out: &mut dyn Write,
 ) -> Result<PathBuf, CliError> {
-    let declared = M::analysis().map;
-    let x = interval_or_default::<M>("--x", args.x.as_deref(), declared.map(|a| a[0]), "map axes")?;
-    let y = interval_or_default::<M>("--y", args.y.as_deref(), declared.map(|a| a[1]), "map axes")?;
+    let declared = model.analysis_info().map;
+    let x = interval_or_default(
+        model,
+        "--x",
+        args.x.as_deref(),
+        declared.map(|a| a[0]),
+        "map axes",
+    )?;
+    let y = interval_or_default(
+        model,
+        "--y",
+        args.y.as_deref(),
+        declared.map(|a| a[1]),
+        "map axes",
+    )?;
     let names = Names::default()
         .with(Ref::X, x.to_string())
         .with(Ref::Y, y.to_string());
     let (xr, yr) = (x.to_range(), y.to_range());
-    squeal_analysis::boundary::check_box::<M::Params>(&xr, &yr).map_err(|e| names.error(e))?;
+    model.check_box(&xr, &yr).map_err(|e| names.error(e))?;
     // the map to draw under it, read (and checked) before the work
     let background = match &args.map_from {
         Some(dir) => Some(read_map(dir, &xr.name, &yr.name)?),
         None => None,
     };
-    let study = open::<M>(global)?;
+    let study = open(model, global)?;
     let opts = BoundaryOptions {
         max_points: args.max_points,
         curve_resolution: args.resolution,
@@ -49,11 +61,8 @@ pub fn run<M: Model>(
     let b = study.boundary(&xr, &yr, &opts, &bar);
     bar.finish();
     let b = b.map_err(|e| names.error(e))?;
-    let (ux, uy) = (
-        unit_of::<M::Params>(&xr.name),
-        unit_of::<M::Params>(&yr.name),
-    );
-    let stamp = stamp(&study).with_grid(json!({
+    let (ux, uy) = (model.unit_of(&xr.name), model.unit_of(&yr.name));
+    let stamp = stamp(&*study).with_grid(json!({
         "x": x.to_json(),
         "y": y.to_json(),
         "max_points": args.max_points,
@@ -63,7 +72,7 @@ pub fn run<M: Model>(
     dir.write_csv("boundary.csv", &boundary_csv(&b))?;
     let body = boundary_json(&b, (&ux, &uy), args.map_from.as_deref());
     dir.write_json("boundary.json", &stamp, &body)?;
-    let plot = boundary_plot_data(M::NAME, &b, (&ux, &uy), background);
+    let plot = boundary_plot_data(model.model(), &b, (&ux, &uy), background);
     plot_both(&mut dir, "boundary", &plot, boundary_plot)?;
     json_summary(
         args.json,
@@ -78,5 +87,5 @@ pub fn run<M: Model>(
             "notes": b.notes,
         }),
     )?;
-    finish(global, args.json, out, dir, &summary(M::NAME, &b))
+    finish(global, args.json, out, dir, &summary(model.model(), &b))
 }

@@ -5,11 +5,11 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use serde_json::json;
-use squeal_analysis::{ContinuationOptions, Ref};
-use squeal_runtime::{AxisDefault, Model};
+use squeal_analysis::{AnyStudy, ContinuationOptions, Ref};
+use squeal_runtime::AxisDefault;
 
 use crate::cli::{ContinueArgs, GlobalArgs};
-use crate::commands::{finish, json_summary, open, out_dir, plot_both, stamp, unit_of};
+use crate::commands::{finish, json_summary, open, out_dir, plot_both, stamp};
 use crate::error::{CliError, Names};
 use crate::limits;
 use crate::output_dir::OutputDir;
@@ -20,9 +20,10 @@ use crate::render::continuation::{
 };
 use crate::spec::{parse_interval, IntervalSpec};
 
-/// The interval given to `flag`, else the ends of the axis the model declares (`what` names it
+/// The interval given to `flag`, else the ends of the axis `model` declares (`what` names it
 /// in the error).
-pub(crate) fn interval_or_default<M: Model>(
+pub(crate) fn interval_or_default(
+    model: &dyn AnyStudy,
     flag: &str,
     given: Option<&str>,
     default: Option<AxisDefault>,
@@ -33,39 +34,41 @@ pub(crate) fn interval_or_default<M: Model>(
         (None, Some(d)) => Ok(IntervalSpec::from_default(&d)),
         (None, None) => Err(CliError::usage(format!(
             "{flag}: model `{}` declares no default {what}; give {flag} NAME=START:STOP",
-            M::NAME
+            model.model()
         ))),
     }
 }
 
 /// `squeal continue`. Returns the output directory.
-pub fn run<M: Model>(
+pub fn run(
+    model: &dyn AnyStudy,
     global: &GlobalArgs,
     args: &ContinueArgs,
     out: &mut dyn Write,
 ) -> Result<PathBuf, CliError> {
-    let param = interval_or_default::<M>(
+    let param = interval_or_default(
+        model,
         "--param",
         args.param.as_deref(),
-        M::analysis().sweep,
+        model.analysis_info().sweep,
         "sweep",
     )?;
     let names = Names::default().with(Ref::Param, param.to_string());
     let range = param.to_range();
-    range
-        .check::<M::Params>(Ref::Param)
+    model
+        .check_range(&range, Ref::Param)
         .map_err(|e| names.error(e))?;
     limits::check_output(
         global,
         &format!("continuation over --param `{param}`"),
-        args.max_points as f64 * (M::N2 + M::N1 + 8) as f64 * limits::CSV_BYTES_PER_VALUE,
+        args.max_points as f64 * (model.n2() + model.n1() + 8) as f64 * limits::CSV_BYTES_PER_VALUE,
         &format!(
             "{} steps × {} columns; lower --max-points",
             args.max_points,
-            M::N2 + M::N1 + 8
+            model.n2() + model.n1() + 8
         ),
     )?;
-    let study = open::<M>(global)?;
+    let study = open(model, global)?;
     let opts = ContinuationOptions {
         max_steps: args.max_points,
         resolution: args.resolution,
@@ -78,8 +81,8 @@ pub fn run<M: Model>(
     let (qname, qunit, qvalues) = study
         .branch_quantity(&branch, args.output.as_deref())
         .map_err(|e| names.error(e))?;
-    let unit = unit_of::<M::Params>(&range.name);
-    let stamp = stamp(&study).with_grid(json!({
+    let unit = model.unit_of(&range.name);
+    let stamp = stamp(&*study).with_grid(json!({
         "param": param.to_json(),
         "max_points": args.max_points,
         "resolution": args.resolution,
@@ -93,7 +96,7 @@ pub fn run<M: Model>(
         &stamp,
         &continuation_json(&branch, &unit, (&qname, &qunit)),
     )?;
-    let plot = branch_plot_data(M::NAME, &branch, &unit, (&qname, &qunit), &qvalues);
+    let plot = branch_plot_data(model.model(), &branch, &unit, (&qname, &qunit), &qvalues);
     plot_both(&mut dir, "continuation", &plot, branch_plot)?;
     json_summary(
         args.json,
@@ -123,6 +126,6 @@ pub fn run<M: Model>(
         args.json,
         out,
         dir,
-        &summary(M::NAME, &branch, &unit),
+        &summary(model.model(), &branch, &unit),
     )
 }

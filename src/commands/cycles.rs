@@ -7,14 +7,12 @@ use std::path::PathBuf;
 
 use serde_json::json;
 use squeal_analysis::cycles::request::{DEFAULT_HOPF_AMPLITUDE, DEFAULT_SIMULATION_AMPLITUDE};
-use squeal_analysis::cycles::{orbit_from_simulation, CycleRequest, CycleStart};
+use squeal_analysis::cycles::{CycleRequest, CycleStart};
 use squeal_analysis::ser::number_text;
-use squeal_analysis::simulate::stable_rk4_step;
-use squeal_analysis::{ContinuationOptions, HopfPoint, SimRequest, Start};
-use squeal_runtime::Model;
+use squeal_analysis::{AnyStudy, ContinuationOptions, HopfPoint, SimRequest, Start};
 
 use crate::cli::{CyclesArgs, GlobalArgs, DEFAULT_DT};
-use crate::commands::{finish, json_summary, open, out_dir, plot_both, stamp, unit_of};
+use crate::commands::{finish, json_summary, open, out_dir, plot_both, stamp};
 use crate::error::CliError;
 use crate::limits;
 use crate::output_dir::OutputDir;
@@ -30,31 +28,32 @@ fn bytes_per_point(n_state: usize) -> f64 {
     1024.0 + 300.0 * n_state as f64
 }
 
-/// `--param`, else the range of the sweep the model declares.
-fn interval<M: Model>(args: &CyclesArgs) -> Result<IntervalSpec, CliError> {
-    match (&args.param, M::analysis().sweep) {
+/// `--param`, else the range of the sweep `model` declares.
+fn interval(model: &dyn AnyStudy, args: &CyclesArgs) -> Result<IntervalSpec, CliError> {
+    match (&args.param, model.analysis_info().sweep) {
         (Some(text), _) => Ok(parse_interval("--param", text)?),
         (None, Some(d)) => Ok(IntervalSpec::from_default(&d)),
         (None, None) => Err(CliError::usage(format!(
             "--param: model `{}` declares no default sweep; give --param NAME=START:STOP",
-            M::NAME
+            model.model()
         ))),
     }
 }
 
 /// `squeal cycles`. Returns the output directory.
-pub fn run<M: Model>(
+pub fn run(
+    model: &dyn AnyStudy,
     global: &GlobalArgs,
     args: &CyclesArgs,
     out: &mut dyn Write,
 ) -> Result<PathBuf, CliError> {
-    let range = interval::<M>(args)?;
+    let range = interval(model, args)?;
     let mut req = CycleRequest::new(&range.name, range.start, range.stop);
     req.segments = args.segments;
     req.min_steps_per_period = args.steps_per_period;
     req.max_steps_per_period = args.max_steps_per_period;
     req.max_points = args.max_points;
-    req.check_for::<M::Params>()?;
+    model.check_cycles(&req)?;
     let simulation = args.start == "simulation";
     if !simulation && args.at.is_some() {
         return Err(CliError::usage(
@@ -75,10 +74,10 @@ pub fn run<M: Model>(
     limits::check_output(
         global,
         &format!("cycles over --param `{range}`"),
-        req.max_points as f64 * bytes_per_point(M::N_STATE),
+        req.max_points as f64 * bytes_per_point(model.n_state()),
         &format!("at most {} branch points", req.max_points),
     )?;
-    let study = open::<M>(global)?;
+    let study = open(model, global)?;
     let mut dir = OutputDir::create(&out_dir(&args.out, "cycles"))?;
     let bar = Bar::new(global.quiet);
     let result = (|| -> Result<_, CliError> {
@@ -93,7 +92,7 @@ pub fn run<M: Model>(
             let mut sim = SimRequest::new(args.t_end, args.dt.unwrap_or(DEFAULT_DT));
             sim.start = Start::ModeAmplitude(amplitude);
             if args.dt.is_none() {
-                if let Some((dt, _)) = stable_rk4_step::<M>(here.params(), &sim.start, sim.dt) {
+                if let Some((dt, _)) = here.stable_rk4_step(&sim.start, sim.dt) {
                     sim.dt = dt;
                 }
             }
@@ -104,7 +103,7 @@ pub fn run<M: Model>(
                 sim.t_end / sim.dt,
                 "--t-end / --dt",
             )?;
-            let o = orbit_from_simulation::<M>(here.params(), at, &sim, &bar)?;
+            let o = here.orbit_from_simulation(at, &sim, &bar)?;
             (CycleStart::Orbit(o), None)
         } else {
             let branch =
@@ -115,7 +114,7 @@ pub fn run<M: Model>(
                     "{}: the operating points over --param `{range}` have no Hopf point (their \
                      branch: {}), so no cycle is born in the range; --start simulation --at \
                      VALUE starts from a time history's limit cycle",
-                    M::NAME,
+                    model.model(),
                     branch.end.message
                 )));
             }
@@ -143,7 +142,7 @@ pub fn run<M: Model>(
     })();
     bar.finish();
     let (branch, hopf) = result?;
-    let unit = unit_of::<M::Params>(&range.name);
+    let unit = model.unit_of(&range.name);
     let grid = json!({
         "param": range.to_json(),
         "start": args.start,
@@ -156,7 +155,7 @@ pub fn run<M: Model>(
         "max_steps_per_period": req.max_steps_per_period,
         "max_points": req.max_points,
     });
-    let stamp = stamp(&study).with_grid(grid);
+    let stamp = stamp(&*study).with_grid(grid);
     dir.write_csv("cycles.csv", &cycles_csv(&branch))?;
     dir.write_json(
         "cycles.json",
@@ -166,7 +165,7 @@ pub fn run<M: Model>(
     plot_both(
         &mut dir,
         "cycles",
-        &diagram(M::NAME, &branch, &unit),
+        &diagram(model.model(), &branch, &unit),
         cycle_diagram,
     )?;
     let (n, stable, unstable) = branch.counts();
@@ -182,6 +181,6 @@ pub fn run<M: Model>(
                     .collect::<Vec<_>>(),
                 "stop": branch.stop }),
     )?;
-    let summary = summary_text(M::NAME, &branch, hopf.as_ref());
+    let summary = summary_text(model.model(), &branch, hopf.as_ref());
     finish(global, args.json, out, dir, &summary)
 }

@@ -5,15 +5,14 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use serde_json::{json, Value};
-use squeal_analysis::axis::check_against;
 use squeal_analysis::ser::number_text;
-use squeal_analysis::{Linspace, Ref, MAP_METHOD};
+use squeal_analysis::{AnyStudy, Count, Linspace, Ref, MAP_METHOD};
 use squeal_input::echo;
-use squeal_runtime::{AxisDefault, Model};
+use squeal_runtime::AxisDefault;
 
 use crate::cli::{GlobalArgs, MapArgs};
 use crate::commands::{
-    finish, json_summary, open_with, out_dir, plot_both, sets, stamp, undetermined_note, unit_of,
+    finish, json_summary, open_with, out_dir, plot_both, sets, stamp, undetermined_note,
 };
 use crate::error::{CliError, Names};
 use crate::limits;
@@ -23,8 +22,9 @@ use crate::progress::Bar;
 use crate::render::map::{failed_points, map_csv, map_json, map_plot};
 use crate::spec::parse_range;
 
-/// The axis given to `flag`, else the one the model declares (`what` names it in the error).
-pub(crate) fn axis_or_default<M: Model>(
+/// The axis given to `flag`, else the one `model` declares (`what` names it in the error).
+pub(crate) fn axis_or_default(
+    model: &dyn AnyStudy,
     flag: &str,
     given: Option<&str>,
     default: Option<AxisDefault>,
@@ -35,20 +35,33 @@ pub(crate) fn axis_or_default<M: Model>(
         (None, Some(d)) => Ok(Linspace::from_default(&d)),
         (None, None) => Err(CliError::usage(format!(
             "{flag}: model `{}` declares no default {what}; give {flag} NAME=START:STOP:COUNT",
-            M::NAME
+            model.model()
         ))),
     }
 }
 
 /// `squeal map`. Returns the output directory.
-pub fn run<M: Model>(
+pub fn run(
+    model: &dyn AnyStudy,
     global: &GlobalArgs,
     args: &MapArgs,
     out: &mut dyn Write,
 ) -> Result<PathBuf, CliError> {
-    let declared = M::analysis().map;
-    let x = axis_or_default::<M>("--x", args.x.as_deref(), declared.map(|a| a[0]), "map axes")?;
-    let y = axis_or_default::<M>("--y", args.y.as_deref(), declared.map(|a| a[1]), "map axes")?;
+    let declared = model.analysis_info().map;
+    let x = axis_or_default(
+        model,
+        "--x",
+        args.x.as_deref(),
+        declared.map(|a| a[0]),
+        "map axes",
+    )?;
+    let y = axis_or_default(
+        model,
+        "--y",
+        args.y.as_deref(),
+        declared.map(|a| a[1]),
+        "map axes",
+    )?;
     let names = Names::default()
         .with(Ref::X, echo(&x.to_string()))
         .with(Ref::Y, echo(&y.to_string()));
@@ -59,19 +72,20 @@ pub fn run<M: Model>(
     limits::check_output(
         global,
         &format!("map of {} × {}", echo(&x.to_string()), echo(&y.to_string())),
-        limits::map_bytes(points, M::N2, M::N1),
+        limits::map_bytes(points, model.n2(), model.n1()),
         &format!(
             "{points} grid points × {} eigenvalues, results in memory and files",
-            M::N2 + M::N1
+            model.n2() + model.n1()
         ),
     )?;
     let sets = sets(global)?;
-    let study = open_with::<M>(global, &sets)?;
-    check_against::<M::Params>(&[(Ref::X, &xa), (Ref::Y, &ya)], &sets)
+    let study = open_with(model, global, &sets)?;
+    study
+        .check_against(&[(Ref::X, &xa), (Ref::Y, &ya)], &sets)
         .map_err(|e| names.error(e))?;
     let mut dir = OutputDir::create(&out_dir(&args.out, "map"))?;
     let bar = Bar::new(global.quiet);
-    let map = study.map(&xa, &ya, &bar);
+    let map = study.map(&xa, &ya, Count::Reduced, &bar);
     bar.finish();
     let map = map.map_err(|e| names.error(e))?;
     let counts = map.counts();
@@ -82,12 +96,12 @@ pub fn run<M: Model>(
         return Err(CliError::analysis(match failures.first() {
             None => format!(
                 "{}: no operating point found at any of the {total} grid points",
-                M::NAME
+                model.model()
             ),
             Some((fx, fy, why)) => format!(
                 "{}: no operating point found at any of the {total} grid points; the analysis \
                  failed at {} of them (first at {}={}, {}={}: {why})",
-                M::NAME,
+                model.model(),
                 failures.len(),
                 xa.name,
                 number_text(*fx),
@@ -98,9 +112,9 @@ pub fn run<M: Model>(
     }
     let mut grid = json!({ "x": x, "y": y });
     grid["method"] = Value::String(MAP_METHOD.to_string());
-    let stamp = stamp(&study).with_grid(grid);
+    let stamp = stamp(&*study).with_grid(grid);
     dir.write_csv("map.csv", &map_csv(&map))?;
-    let pd = map_plot(M::NAME, &map, &unit_of::<M::Params>);
+    let pd = map_plot(model.model(), &map, &|name| model.unit_of(name));
     dir.write_json(
         "map.json",
         &stamp,
@@ -128,7 +142,7 @@ pub fn run<M: Model>(
     };
     let summary = format!(
         "{}: map of {x} × {y}: {total} grid points, {found} with an operating point, {unstable} unstable{}{failed_note}",
-        M::NAME,
+        model.model(),
         undetermined_note(undetermined)
     );
     finish(global, args.json, out, dir, &summary)

@@ -1,14 +1,20 @@
-//! The command handlers, generic over the model: each parses and checks its flags, resolves
-//! the parameters, calls the analysis ([`squeal_analysis::Study`]), and writes tables, JSON and
-//! figures ([`crate::render`], [`crate::plot`]) through an atomic [`OutputDir`]. Human-readable
-//! text goes to `out` (stdout in the binary); with `--json` stdout carries only the JSON
-//! document and notes go to stderr.
+//! The command handlers: each parses and checks its flags, resolves the parameters, calls the
+//! analysis through the model's trait object ([`squeal_analysis::AnyStudy`], opened by the
+//! registry, `squeal_registry::open`), and writes tables, JSON and figures ([`crate::render`],
+//! [`crate::plot`]) through an atomic [`OutputDir`]. Human-readable text goes to `out` (stdout
+//! in the binary); with `--json` stdout carries only the JSON document and notes go to stderr.
+//!
+//! Each handler takes the model as `model`: the study of its embedded defaults, for what the
+//! model declares (name, sizes, default axes, parameters) before `--params` and `--set` are
+//! resolved ([`open`]), so that a flag's error comes before a parameter's as the handler
+//! checks them.
 
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use squeal_analysis::{Assignment, Catalog, Study};
-use squeal_runtime::{Model, ParamSet};
+use squeal_analysis::suggest::did_you_mean;
+use squeal_analysis::{AnyStudy, Assignment};
+use squeal_registry::MODELS;
 
 use crate::cli::{default_out, Cli, Command, GlobalArgs, MapArgs};
 use crate::error::CliError;
@@ -29,26 +35,54 @@ pub mod sensitivity;
 pub mod simulate;
 pub mod sweep;
 
-/// Run the parsed command line for model `M` (every command but `models`). No subcommand = the
+/// Run the parsed command line for `model` (every command but `models`). No subcommand = the
 /// default map.
-pub fn run<M: Model>(cli: &Cli, global: &GlobalArgs, out: &mut dyn Write) -> Result<(), CliError> {
+pub fn run(
+    model: &dyn AnyStudy,
+    cli: &Cli,
+    global: &GlobalArgs,
+    out: &mut dyn Write,
+) -> Result<(), CliError> {
     match &cli.command {
-        None => map::run::<M>(global, &MapArgs::default(), out).map(|_| ()),
+        None => map::run(model, global, &MapArgs::default(), out).map(|_| ()),
         Some(Command::Models) => models::run(out),
         Some(Command::Params(a)) => {
             // `--params`/`--set` do not change the listing, but a bad one is still an error
-            open::<M>(global)?;
-            params::run::<M>(a, out)
+            open(model, global)?;
+            params::run(model, a, out)
         }
-        Some(Command::Point(a)) => point::run::<M>(global, a, out),
-        Some(Command::Modes(a)) => modes::run::<M>(global, a, out).map(|_| ()),
-        Some(Command::Map(a)) => map::run::<M>(global, a, out).map(|_| ()),
-        Some(Command::Sweep(a)) => sweep::run::<M>(global, a, out).map(|_| ()),
-        Some(Command::Simulate(a)) => simulate::run::<M>(global, a, out).map(|_| ()),
-        Some(Command::Continue(a)) => continuation::run::<M>(global, a, out).map(|_| ()),
-        Some(Command::Boundary(a)) => boundary::run::<M>(global, a, out).map(|_| ()),
-        Some(Command::Cycles(a)) => cycles::run::<M>(global, a, out).map(|_| ()),
-        Some(Command::Sensitivity(a)) => sensitivity::run::<M>(global, a, out).map(|_| ()),
+        Some(Command::Point(a)) => point::run(model, global, a, out),
+        Some(Command::Modes(a)) => modes::run(model, global, a, out).map(|_| ()),
+        Some(Command::Map(a)) => map::run(model, global, a, out).map(|_| ()),
+        Some(Command::Sweep(a)) => sweep::run(model, global, a, out).map(|_| ()),
+        Some(Command::Simulate(a)) => simulate::run(model, global, a, out).map(|_| ()),
+        Some(Command::Continue(a)) => continuation::run(model, global, a, out).map(|_| ()),
+        Some(Command::Boundary(a)) => boundary::run(model, global, a, out).map(|_| ()),
+        Some(Command::Cycles(a)) => cycles::run(model, global, a, out).map(|_| ()),
+        Some(Command::Sensitivity(a)) => sensitivity::run(model, global, a, out).map(|_| ()),
+    }
+}
+
+/// `--model NAME` is not in the registry: the error lists the models and suggests close names.
+pub(crate) fn unknown_model(name: &str) -> CliError {
+    let names: Vec<&str> = MODELS.iter().map(|(n, _)| *n).collect();
+    let list = if names.is_empty() {
+        "none are available in this build".to_string()
+    } else {
+        format!("available: {}", names.join(", "))
+    };
+    let hint = did_you_mean(name, &names).unwrap_or_default();
+    CliError::input(format!(
+        "--model `{}`: no such model{hint} ({list})",
+        squeal_input::echo(name)
+    ))
+}
+
+/// Model `name` with its embedded defaults: the `model` every handler takes ([`run`]).
+pub(crate) fn model(name: &str) -> Result<Box<dyn AnyStudy>, CliError> {
+    match squeal_registry::open(name, None, &[]) {
+        Some(study) => Ok(study?),
+        None => Err(unknown_model(name)),
     }
 }
 
@@ -58,43 +92,31 @@ pub(crate) fn sets(global: &GlobalArgs) -> Result<Vec<Assignment>, CliError> {
 }
 
 /// The study of `--params` and `--set` on top of the model's embedded defaults.
-pub(crate) fn open<M: Model>(global: &GlobalArgs) -> Result<Study<M>, CliError> {
-    open_with::<M>(global, &sets(global)?)
+pub(crate) fn open(
+    model: &dyn AnyStudy,
+    global: &GlobalArgs,
+) -> Result<Box<dyn AnyStudy>, CliError> {
+    open_with(model, global, &sets(global)?)
 }
 
 /// The study of `--params` and the assignments `sets` (the `--set` values, [`sets`]) on top of
-/// the model's embedded defaults: `squeal_analysis::Study::resolve_in`, the resolution every
-/// front end takes (names checked before values, a file for another model recognized by the
-/// registry's catalog of instance names).
-pub(crate) fn open_with<M: Model>(
+/// the model's embedded defaults: `squeal_registry::open`, the resolution every front end
+/// takes (names checked before values, a file for another model recognized by the registry's
+/// catalog of instance names).
+pub(crate) fn open_with(
+    model: &dyn AnyStudy,
     global: &GlobalArgs,
     sets: &[Assignment],
-) -> Result<Study<M>, CliError> {
-    let catalog = squeal_models::instance_catalog();
-    let catalog = Catalog { models: &catalog };
-    Ok(Study::<M>::resolve_in(
-        global.params.as_deref(),
-        sets,
-        &catalog,
-    )?)
+) -> Result<Box<dyn AnyStudy>, CliError> {
+    match squeal_registry::open(model.model(), global.params.as_deref(), sets) {
+        Some(study) => Ok(study?),
+        None => Err(unknown_model(model.model())),
+    }
 }
 
 /// The provenance stamp of a study's results.
-pub(crate) fn stamp<M: Model>(study: &Study<M>) -> Stamp {
-    Stamp::new(M::NAME, study.parameter_values())
-}
-
-/// Unit of parameter `name` of `P` (a per-instance parameter by its plain name too); `""` if
-/// unknown.
-pub(crate) fn unit_of<P: ParamSet>(name: &str) -> String {
-    let info = P::info();
-    info.iter()
-        .find(|i| i.name == name)
-        .or_else(|| {
-            info.iter()
-                .find(|i| i.name.split_once('.').is_some_and(|(_, n)| n == name))
-        })
-        .map_or(String::new(), |i| i.unit.to_string())
+pub(crate) fn stamp(study: &dyn AnyStudy) -> Stamp {
+    Stamp::new(study.model(), study.parameter_values())
 }
 
 pub(crate) fn write_out(out: &mut dyn Write, text: &str) -> Result<(), CliError> {

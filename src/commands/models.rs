@@ -2,36 +2,29 @@
 
 use std::io::Write;
 
-use squeal_models::{with_model, ModelVisitor, MODELS};
-use squeal_runtime::Model;
+use squeal_registry::MODELS;
 
-use crate::commands::write_out;
+use crate::commands::{model, write_out};
 use crate::error::CliError;
 use crate::render::models::{models_table, ModelSummary};
 
-struct Summary;
-
-impl ModelVisitor for Summary {
-    type Output = ModelSummary;
-    fn visit<M: Model>(self) -> ModelSummary {
-        ModelSummary {
-            name: M::NAME,
-            doc: M::DOC,
-            n2: M::N2,
-            n1: M::N1,
-        }
-    }
-}
-
-/// The listing of every model.
-pub fn summaries() -> Vec<ModelSummary> {
+/// The listing of every model (each opened with its embedded defaults, as `--model NAME`).
+pub fn summaries() -> Result<Vec<ModelSummary>, CliError> {
     MODELS
         .iter()
-        .filter_map(|(name, _)| with_model(name, Summary))
+        .map(|(name, _)| {
+            let m = model(name)?;
+            Ok(ModelSummary {
+                name: m.model(),
+                doc: m.doc(),
+                n2: m.n2(),
+                n1: m.n1(),
+            })
+        })
         .collect()
 }
 
 /// `squeal models`.
 pub fn run(out: &mut dyn Write) -> Result<(), CliError> {
-    write_out(out, &models_table(&summaries()))
+    write_out(out, &models_table(&summaries()?))
 }

@@ -3,7 +3,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use squeal_runtime::Model;
+use squeal_analysis::AnyStudy;
 
 use crate::cli::{GlobalArgs, ModesArgs};
 use crate::commands::{finish, open, out_dir, plot_both, stamp, write_out};
@@ -15,7 +15,8 @@ use crate::render::modes::modes_report;
 use crate::stamp::json_text;
 
 /// `squeal modes`. Returns the output directory.
-pub fn run<M: Model>(
+pub fn run(
+    model: &dyn AnyStudy,
     global: &GlobalArgs,
     args: &ModesArgs,
     out: &mut dyn Write,
@@ -25,11 +26,11 @@ pub fn run<M: Model>(
             "--count `0`: expected a number of modes ≥ 1",
         ));
     }
-    let study = open::<M>(global)?;
+    let study = open(model, global)?;
     let mut dir = OutputDir::create(&out_dir(&args.out, "modes"))?;
     let sets = study.modes()?;
-    let stamp = stamp(&study);
-    let report = modes_report(M::NAME, &sets, args.count)?;
+    let stamp = stamp(&*study);
+    let report = modes_report(model.model(), &sets, args.count)?;
     let figures = report.figures.len();
     let tables = report.table.to_text().len() + json_text(&report.json).len() + report.text.len();
     limits::check_output(
@@ -48,5 +49,11 @@ pub fn run<M: Model>(
     } else {
         write_out(out, &report.text)?;
     }
-    finish(global, args.json, out, dir, &format!("{}: modes", M::NAME))
+    finish(
+        global,
+        args.json,
+        out,
+        dir,
+        &format!("{}: modes", model.model()),
+    )
 }

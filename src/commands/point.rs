@@ -3,7 +3,7 @@
 use std::io::Write;
 
 use serde_json::{json, Value};
-use squeal_runtime::Model;
+use squeal_analysis::AnyStudy;
 
 use crate::cli::{GlobalArgs, PointArgs};
 use crate::commands::{open, stamp, write_out};
@@ -13,16 +13,17 @@ use crate::render::point::{operating_point_json, operating_points_text};
 use crate::stamp::json_text;
 
 /// `squeal point`.
-pub fn run<M: Model>(
+pub fn run(
+    model: &dyn AnyStudy,
     global: &GlobalArgs,
     args: &PointArgs,
     out: &mut dyn Write,
 ) -> Result<(), CliError> {
-    let study = open::<M>(global)?;
+    let study = open(model, global)?;
     if args.json {
         // each eigenvalue with its mode's family (`null` for a model without an instance pair,
         // whose modes are not classified; the mode shapes are computed only for those with one)
-        let points: Vec<Value> = if M::analysis().pair.is_some() {
+        let points: Vec<Value> = if model.analysis_info().pair.is_some() {
             study
                 .modes()?
                 .iter()
@@ -42,10 +43,10 @@ pub fn run<M: Model>(
                 .collect()
         };
         let body = json!({ "operating_points": points });
-        bounded_out(global, out, &json_text(&stamp(&study).document(&body)?))
+        bounded_out(global, out, &json_text(&stamp(&*study).document(&body)?))
     } else {
         let points = study.operating_points()?;
-        bounded_out(global, out, &operating_points_text(M::NAME, &points))
+        bounded_out(global, out, &operating_points_text(model.model(), &points))
     }
 }
 

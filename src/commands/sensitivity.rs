@@ -5,8 +5,7 @@
 use std::io::Write;
 use std::path::PathBuf;
 
-use squeal_analysis::ModeSelection;
-use squeal_runtime::Model;
+use squeal_analysis::{AnyStudy, ModeSelection};
 
 use crate::cli::{GlobalArgs, SensitivityArgs};
 use crate::commands::{finish, note, open, out_dir, plot_both, stamp, write_out};
@@ -17,7 +16,8 @@ use crate::render::sensitivity::sensitivity_report;
 use crate::stamp::json_text;
 
 /// `squeal sensitivity`. Returns the output directory.
-pub fn run<M: Model>(
+pub fn run(
+    model: &dyn AnyStudy,
     global: &GlobalArgs,
     args: &SensitivityArgs,
     out: &mut dyn Write,
@@ -31,11 +31,11 @@ pub fn run<M: Model>(
         }
         Some(k) => ModeSelection::LeastStable(k),
     };
-    let study = open::<M>(global)?;
+    let study = open(model, global)?;
     let s = study.sensitivities(modes)?;
     let mut dir = OutputDir::create(&out_dir(&args.out, "sensitivity"))?;
-    let stamp = stamp(&study);
-    let report = sensitivity_report(M::NAME, &s)?;
+    let stamp = stamp(&*study);
+    let report = sensitivity_report(model.model(), &s)?;
     dir.write_csv("sensitivity.csv", &report.table)?;
     dir.write_json("sensitivity.json", &stamp, &report.json)?;
     match &report.figure {
@@ -55,6 +55,6 @@ pub fn run<M: Model>(
         args.json,
         out,
         dir,
-        &format!("{}: sensitivities", M::NAME),
+        &format!("{}: sensitivities", model.model()),
     )
 }

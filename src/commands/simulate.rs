@@ -5,17 +5,12 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use serde_json::{json, Value};
-use squeal_analysis::axis::{check_against, check_count};
-use squeal_analysis::simulate::columns::signal;
-use squeal_analysis::simulate::default_columns;
-use squeal_analysis::{Linspace, Method, Ref, SimRequest, Start};
+use squeal_analysis::axis::check_count;
+use squeal_analysis::{AnyStudy, Linspace, Method, Ref, SimRequest, Start};
 use squeal_input::echo;
-use squeal_runtime::Model;
 
 use crate::cli::{GlobalArgs, SimulateArgs, DEFAULT_DT};
-use crate::commands::{
-    finish, open, open_with, out_dir, plot_both, sets, stamp, unit_of, write_out,
-};
+use crate::commands::{finish, open, open_with, out_dir, plot_both, sets, stamp, write_out};
 use crate::csv::CsvSink;
 use crate::error::{CliError, Names};
 use crate::limits;
@@ -98,7 +93,8 @@ pub fn request(args: &SimulateArgs) -> Result<SimRequest, CliError> {
 /// rule Python's `simulate(dt=None)` follows too): where it is not [`DEFAULT_DT`] its note goes
 /// to stderr — as a note where the step meets RK4's accuracy rule, else the run warns with it.
 /// A step the user gave is never changed.
-fn automatic_step<M: Model>(
+fn automatic_step(
+    model: &dyn AnyStudy,
     global: &GlobalArgs,
     args: &SimulateArgs,
     req: &mut SimRequest,
@@ -106,7 +102,7 @@ fn automatic_step<M: Model>(
     if args.dt.is_some() {
         return Ok(());
     }
-    let study = open::<M>(global)?;
+    let study = open(model, global)?;
     let names = Names::default();
     study.choose_step(req).map_err(|e| names.error(e))?;
     if let Some(c) = &req.auto_step {
@@ -115,14 +111,6 @@ fn automatic_step<M: Model>(
         }
     }
     Ok(())
-}
-
-/// Whether model `M` has contact patches: `Model::min_contact_compression` is `None` for a
-/// model without (at any state; here its nominal one).
-fn has_contacts<M: Model>(p: &M::Params) -> bool {
-    let mut s = vec![0.0; M::N_STATE];
-    M::initial_state(p, &mut s);
-    M::min_contact_compression(p, &s).is_some()
 }
 
 /// The grid stamp of a run: `t_end`, `dt`, `method` (and tolerances of DOPRI).
@@ -137,13 +125,14 @@ fn grid(req: &SimRequest) -> Value {
 
 /// `squeal simulate`. A run stopped by a non-finite state still writes (and commits) its
 /// partial results, then fails with exit code 1.
-pub fn run<M: Model>(
+pub fn run(
+    model: &dyn AnyStudy,
     global: &GlobalArgs,
     args: &SimulateArgs,
     out: &mut dyn Write,
 ) -> Result<PathBuf, CliError> {
     let mut req = request(args)?;
-    automatic_step::<M>(global, args, &mut req)?;
+    automatic_step(model, global, args, &mut req)?;
     if let Some(e) = &args.ensemble {
         let range = parse_range("--ensemble", e)?;
         let shown = echo(&range.to_string()).into_owned();
@@ -163,7 +152,7 @@ pub fn run<M: Model>(
             limits::ensemble_bytes(n),
             &format!("{n} members, summaries in memory and files"),
         )?;
-        return run_ensemble::<M>(global, args, &req, &range, &names, out);
+        return run_ensemble(model, global, args, &req, &range, &names, out);
     }
     let steps = req.steps();
     limits::check_steps(global, "simulate", steps as f64, "--t-end / --dt")?;
@@ -172,7 +161,7 @@ pub fn run<M: Model>(
         1 + req
             .outputs
             .as_ref()
-            .map_or_else(|| default_columns::<M>().len(), Vec::len),
+            .map_or_else(|| model.default_columns().len(), Vec::len),
     );
     limits::check_output(
         global,
@@ -182,10 +171,10 @@ pub fn run<M: Model>(
             "{rows} rows × {cols} columns; fewer with a larger --every or fewer --output columns"
         ),
     )?;
-    let study = open::<M>(global)?;
+    let study = open(model, global)?;
     let names = Names::default();
     let mut dir = OutputDir::create(&out_dir(&args.out, "simulate"))?;
-    let stamp = stamp(&study).with_grid(grid(&req));
+    let stamp = stamp(&*study).with_grid(grid(&req));
     let csv_path = dir.path_for("time_history.csv")?;
     let file = std::fs::File::create(&csv_path)
         .map_err(|e| CliError::io("cannot create", &csv_path, &e))?;
@@ -203,16 +192,16 @@ pub fn run<M: Model>(
     dir.write_csv("spectrum.csv", &spectrum_csv(&sim, f_csv))?;
     let summary = summary_json(&sim, &names)?;
     dir.write_json("simulate.json", &stamp, &summary)?;
-    if let Some(h) = history_plot(M::NAME, &sim, req.dt) {
+    if let Some(h) = history_plot(model.model(), &sim, req.dt) {
         plot_both(&mut dir, "time_history", &h, time_history)?;
     }
-    if let Some(s) = spectrum_plot(M::NAME, &sim, f_csv) {
+    if let Some(s) = spectrum_plot(model.model(), &sim, f_csv) {
         plot_both(&mut dir, "spectrum", &s, spectrum)?;
     }
     if args.json {
         write_out(out, &json_text(&stamp.document(&summary)?))?;
     }
-    let text = summary_text(M::NAME, &sim, req.dt, has_contacts::<M>(study.params()));
+    let text = summary_text(model.model(), &sim, req.dt, study.has_contacts());
     let stopped = sim.summary.stopped.clone();
     let path = finish(global, args.json, out, dir, &text)?;
     match stopped {
@@ -225,7 +214,8 @@ pub fn run<M: Model>(
 }
 
 /// `squeal simulate --ensemble NAME=START:STOP:COUNT`.
-fn run_ensemble<M: Model>(
+fn run_ensemble(
+    model: &dyn AnyStudy,
     global: &GlobalArgs,
     args: &SimulateArgs,
     req: &SimRequest,
@@ -234,12 +224,15 @@ fn run_ensemble<M: Model>(
     out: &mut dyn Write,
 ) -> Result<PathBuf, CliError> {
     let sets = sets(global)?;
-    let study = open_with::<M>(global, &sets)?;
+    let study = open_with(model, global, &sets)?;
     let axis = range.axis(Ref::Ensemble).map_err(|e| names.error(e))?;
     // the axis is checked here, before its members are (the ensemble checks it again)
-    axis.check::<M::Params>(Ref::Ensemble)
+    study
+        .check_axis(&axis, Ref::Ensemble)
         .map_err(|e| names.error(e))?;
-    check_against::<M::Params>(&[(Ref::Ensemble, &axis)], &sets).map_err(|e| names.error(e))?;
+    study
+        .check_against(&[(Ref::Ensemble, &axis)], &sets)
+        .map_err(|e| names.error(e))?;
     // A value outside a parameter's valid range is an input error before anything runs, not
     // a member that "failed".
     for &v in &axis.values {
@@ -256,17 +249,17 @@ fn run_ensemble<M: Model>(
     let mut dir = OutputDir::create(&out_dir(&args.out, "simulate"))?;
     let mut grid = grid(req);
     grid["ensemble"] = json!(range);
-    let stamp = stamp(&study).with_grid(grid);
+    let stamp = stamp(&*study).with_grid(grid);
     let bar = Bar::new(global.quiet);
     let ens = study.ensemble(req, &axis, &bar);
     bar.finish();
     let ens = ens.map_err(|e| names.error(e))?;
     dir.write_csv("ensemble.csv", &ensemble_csv(&ens))?;
-    let unit = unit_of::<M::Params>(&range.name);
+    let unit = model.unit_of(&range.name);
     let body = ensemble_json(&ens, &unit);
     dir.write_json("ensemble.json", &stamp, &body)?;
-    let (_, sig_name, sig_unit) = signal::<M>()?;
-    let data = ensemble_plot(M::NAME, &ens, &unit, &Axis::new(sig_name, sig_unit));
+    let (sig_name, sig_unit) = model.signal()?;
+    let data = ensemble_plot(model.model(), &ens, &unit, &Axis::new(sig_name, sig_unit));
     plot_both(&mut dir, "ensemble", &data, ensemble)?;
     if args.json {
         write_out(out, &json_text(&stamp.document(&body)?))?;
@@ -274,7 +267,7 @@ fn run_ensemble<M: Model>(
     let (failed, with_lc) = ensemble_counts(&ens);
     let text = format!(
         "{}: ensemble of {} runs over {range}: {with_lc} with a limit cycle, {failed} failed or stopped",
-        M::NAME,
+        model.model(),
         range.count
     );
     let first_error = ens.members.iter().find_map(|m| m.error.clone());

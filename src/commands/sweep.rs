@@ -5,16 +5,15 @@ use std::io::Write;
 use std::path::PathBuf;
 
 use serde_json::json;
-use squeal_analysis::axis::{check_against, check_count};
+use squeal_analysis::axis::check_count;
 use squeal_analysis::ser::number_text;
-use squeal_analysis::Ref;
+use squeal_analysis::{AnyStudy, Ref};
 use squeal_input::echo;
-use squeal_runtime::Model;
 
 use crate::cli::{GlobalArgs, SweepArgs};
 use crate::commands::map::axis_or_default;
 use crate::commands::{
-    finish, json_summary, open_with, out_dir, plot_both, sets, stamp, undetermined_note, unit_of,
+    finish, json_summary, open_with, out_dir, plot_both, sets, stamp, undetermined_note,
 };
 use crate::error::{CliError, Names};
 use crate::limits;
@@ -24,15 +23,17 @@ use crate::progress::Bar;
 use crate::render::sweep::{eigen_csv, locus_plot, sweep_csv, sweep_json};
 
 /// `squeal sweep`. Returns the output directory.
-pub fn run<M: Model>(
+pub fn run(
+    model: &dyn AnyStudy,
     global: &GlobalArgs,
     args: &SweepArgs,
     out: &mut dyn Write,
 ) -> Result<PathBuf, CliError> {
-    let param = axis_or_default::<M>(
+    let param = axis_or_default(
+        model,
         "--param",
         args.param.as_deref(),
-        M::analysis().sweep,
+        model.analysis_info().sweep,
         "sweep",
     )?;
     if let Some(f) = args.max_freq {
@@ -51,13 +52,15 @@ pub fn run<M: Model>(
     limits::check_output(
         global,
         &format!("sweep over --param `{shown}`"),
-        limits::sweep_bytes(n, M::N_STATE),
-        &format!("{n} values × {} states", M::N_STATE),
+        limits::sweep_bytes(n, model.n_state()),
+        &format!("{n} values × {} states", model.n_state()),
     )?;
     let axis = param.axis(Ref::Param).map_err(|e| names.error(e))?;
     let sets = sets(global)?;
-    let study = open_with::<M>(global, &sets)?;
-    check_against::<M::Params>(&[(Ref::Param, &axis)], &sets).map_err(|e| names.error(e))?;
+    let study = open_with(model, global, &sets)?;
+    study
+        .check_against(&[(Ref::Param, &axis)], &sets)
+        .map_err(|e| names.error(e))?;
     let mut dir = OutputDir::create(&out_dir(&args.out, "sweep"))?;
     let bar = Bar::new(global.quiet);
     let sweep = study.sweep(&axis, &bar);
@@ -70,24 +73,24 @@ pub fn run<M: Model>(
         return Err(CliError::analysis(match failures.first() {
             None => format!(
                 "{}: no operating point found at any of the {n} sweep values",
-                M::NAME
+                model.model()
             ),
             Some((v, why)) => format!(
                 "{}: no operating point found at any of the {n} sweep values; the analysis \
                  failed at {} of them (first at {}={}: {why})",
-                M::NAME,
+                model.model(),
                 failures.len(),
                 axis.name,
                 number_text(*v)
             ),
         }));
     }
-    let stamp = stamp(&study).with_grid(json!({ "param": param }));
+    let stamp = stamp(&*study).with_grid(json!({ "param": param }));
     dir.write_csv("sweep.csv", &sweep_csv(&sweep))?;
     dir.write_csv("eigenvalues.csv", &eigen_csv(&sweep))?;
-    let unit = unit_of::<M::Params>(&sweep.param.name);
+    let unit = model.unit_of(&sweep.param.name);
     dir.write_json("sweep.json", &stamp, &sweep_json(&sweep, &unit))?;
-    let locus = locus_plot(M::NAME, &sweep, &unit, args.max_freq);
+    let locus = locus_plot(model.model(), &sweep, &unit, args.max_freq);
     plot_both(&mut dir, "root_locus", &locus, root_locus)?;
     json_summary(
         args.json,
@@ -108,7 +111,7 @@ pub fn run<M: Model>(
     };
     let summary = format!(
         "{}: sweep of {param}: {n} values, {found} with an operating point, {unstable} unstable{}{failed_note}",
-        M::NAME,
+        model.model(),
         undetermined_note(undetermined)
     );
     finish(global, args.json, out, dir, &summary)

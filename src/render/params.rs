@@ -1,6 +1,6 @@
 //! `squeal params`: a model's parameters as an aligned table or JSON.
 
-use squeal_runtime::{Constraint, ParamInfo, ParamSet};
+use squeal_runtime::{Constraint, ParamInfo};
 
 use crate::stamp::{finite_or_null, software_id};
 
@@ -63,12 +63,12 @@ pub fn params_json(model: &str, info: &[ParamInfo]) -> serde_json::Value {
     serde_json::json!({ "model": model, "software": software_id(), "parameters": list })
 }
 
-/// A parameter file of every default in `P`'s model text, for a model without a defaults file
-/// (`squeal params MODEL --toml`): `model = "NAME"`, then one `name = value  # unit, doc` line
-/// per parameter (values in shortest round-trip form, so the file reproduces every default bit
-/// for bit), the per-instance ones of a composite model in their instance's table (`[fore]`).
-pub fn params_toml<P: ParamSet>(model: &str) -> String {
-    let instances = squeal_input::params::instance_prefixes::<P>();
+/// A parameter file of every default of the parameters `info` of `model`'s text, for a model
+/// without a defaults file (`squeal params MODEL --toml`): `model = "NAME"`, then one
+/// `name = value  # unit, doc` line per parameter (values in shortest round-trip form, so the
+/// file reproduces every default bit for bit), the per-instance ones of a composite model in
+/// their instance's table (`[fore]`; `instances` are the model's instance prefixes).
+pub fn params_toml(model: &str, info: &[ParamInfo], instances: &[&str]) -> String {
     let mut s = format!(
         "# The defaults of model `{model}` as its model text declares them (it has no \
          parameter file of its own).\nmodel = \"{model}\"\n"
@@ -89,12 +89,12 @@ pub fn params_toml<P: ParamSet>(model: &str) -> String {
             .filter(|(inst, _)| instances.contains(inst))
             .map(|(inst, key)| (inst.to_string(), key.to_string()))
     };
-    for i in P::info().iter().filter(|i| instance_of(i.name).is_none()) {
+    for i in info.iter().filter(|i| instance_of(i.name).is_none()) {
         line(&mut s, i.name, i);
     }
-    for inst in &instances {
+    for inst in instances {
         s.push_str(&format!("\n[{inst}]\n"));
-        for i in P::info() {
+        for i in info {
             if let Some((_, key)) = instance_of(i.name).filter(|(x, _)| x == inst) {
                 line(&mut s, &key, i);
             }
@@ -167,16 +167,10 @@ mod tests {
     /// differ), for a fixture model and, as generated, for every registered one.
     #[test]
     fn generated_parameter_files_reproduce_the_defaults() {
-        use squeal_runtime::Model;
-        struct RoundTrip;
-        impl squeal_models::ModelVisitor for RoundTrip {
-            type Output = ();
-            fn visit<M: Model>(self) {
-                round_trip::<M::Params>(M::NAME);
-            }
-        }
+        use squeal_runtime::{Model, ParamSet};
         fn round_trip<P: ParamSet>(model: &str) {
-            let text = params_toml::<P>(model);
+            let instances = squeal_input::params::instance_prefixes::<P>();
+            let text = params_toml(model, P::info(), &instances);
             let mut p = P::default();
             for i in P::info() {
                 *p.get_mut(i.name).unwrap() = 2.0 * i.default + 1.0;
@@ -194,21 +188,66 @@ mod tests {
         }
         assert!(Bare::default_toml().is_none());
         round_trip::<<Bare as Model>::Params>("bare");
-        for (name, _) in squeal_models::MODELS {
-            squeal_models::with_model(name, RoundTrip).unwrap();
+        for (name, _) in squeal_registry::MODELS {
+            registered_round_trip(name);
         }
-        let t = params_toml::<<Bare as Model>::Params>("bare");
+        let info = <Bare as Model>::Params::info();
+        let instances = squeal_input::params::instance_prefixes::<<Bare as Model>::Params>();
+        let t = params_toml("bare", info, &instances);
         assert!(t.contains("model = \"bare\"\n"), "{t}");
         assert!(t.contains("\ntau = 0.01   # s, lag time constant\n"), "{t}");
         assert!(t.contains("\nk = 8e300   # lb/in"), "{t}");
         // and `squeal params --toml` prints it
-        let mut out = Vec::new();
-        let args = crate::cli::ParamsArgs {
-            toml: true,
-            ..Default::default()
-        };
-        crate::commands::params::run::<Bare>(&args, &mut out).unwrap();
-        assert_eq!(String::from_utf8(out).unwrap(), t);
+        assert_eq!(
+            crate::commands::params::toml_listing("bare", Bare::default_toml(), info, &instances),
+            t
+        );
         assert_eq!(toml_key("K0[1]"), "\"K0[1]\"");
+    }
+
+    /// The generated file of registered model `name`: every parameter in it, in its instance's
+    /// table, with its default's bits, and loaded on top of the embedded defaults (through the
+    /// registry, as `--params`) it gives the model text's defaults.
+    fn registered_round_trip(name: &str) {
+        let model = squeal_registry::open(name, None, &[]).unwrap().unwrap();
+        let (info, instances) = (model.param_info(), model.instances());
+        let text = params_toml(name, info, &instances);
+        let table: toml::Table = text
+            .parse()
+            .unwrap_or_else(|e| panic!("{name}: {e}\n{text}"));
+        for i in info {
+            let (t, key) = match i.name.split_once('.') {
+                Some((inst, key)) if instances.contains(&inst) => {
+                    (table[inst].as_table().unwrap(), key)
+                }
+                _ => (&table, i.name),
+            };
+            let v = match &t[key] {
+                toml::Value::Float(x) => *x,
+                toml::Value::Integer(k) => *k as f64,
+                v => panic!("{name}: {}: {v}", i.name),
+            };
+            assert_eq!(
+                v.to_bits(),
+                i.default.to_bits(),
+                "{name}: {}\n{text}",
+                i.name
+            );
+        }
+        let path = std::env::temp_dir().join(format!(
+            "squeal-params-toml-{}-{name}.toml",
+            std::process::id()
+        ));
+        std::fs::write(&path, &text).unwrap();
+        let loaded = squeal_registry::open(name, Some(&path), &[]).unwrap();
+        std::fs::remove_file(&path).unwrap();
+        let loaded = loaded.unwrap_or_else(|e| panic!("{name}: {e}\n{text}"));
+        for (i, (n, v)) in info.iter().zip(loaded.parameter_values()) {
+            assert_eq!(
+                (n, v.to_bits()),
+                (i.name, i.default.to_bits()),
+                "{name}\n{text}"
+            );
+        }
     }
 }

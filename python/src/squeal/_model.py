@@ -26,6 +26,7 @@ from ._results import (
     OperatingPoint,
     Output,
     Param,
+    Sensitivities,
     SimSummary,
     Simulation,
     Spectrum,
@@ -252,6 +253,20 @@ class Model:
         """Modes (eigenvalues, normalized shapes, energy shares, dominant DOFs, families) at
         the primary operating point, then at the further ones (as ``squeal modes``)."""
         return [ModeSet._from_json(s) for s in json.loads(self._study.modes())]
+
+    def sensitivities(self, modes: int | None = None) -> Sensitivities:
+        """Eigenvalue sensitivities of the primary operating point's modes in every parameter
+        with a derivative (docs/analyses-sensitivity.md), as ``squeal sensitivity``: ``dRe λ/dp``,
+        ``dIm λ/dp / 2π`` and ``p·dRe λ/dp`` per lever, ranked by ``|p·dRe λ/dp|``, with the
+        operating point's shift ``dx*/dp``.
+
+        ``modes``: differentiate the ``modes`` least stable modes (one per conjugate pair), as
+        ``--modes K``; default every unstable mode, or the least stable one when none is
+        unstable. A nearly defective or nearly repeated mode is reported with the reason
+        instead of derivatives (:attr:`ModeSensitivity.not_differentiated`).
+        """
+        j = json.loads(self._study.sensitivities(_count(modes, "modes")))
+        return Sensitivities._from_json(self.name, j)
 
     def map(
         self,

@@ -41,6 +41,8 @@ __all__ = [
     "Simulation",
     "EnsembleMember",
     "Ensemble",
+    "ModeSensitivity",
+    "Sensitivities",
 ]
 
 #: The per-point columns of a map or sweep, in the order of the command line's map.csv and
@@ -826,3 +828,128 @@ class Ensemble:
                 }
             )
         return pd.DataFrame(rows)
+
+
+@dataclass(frozen=True, eq=False)
+class ModeSensitivity:
+    """The eigenvalue sensitivities of one mode of the primary operating point
+    (docs/analyses-sensitivity.md): its levers, every parameter with a derivative, ranked by
+    ``|p·dRe λ/dp|`` (largest first). The lever arrays are empty when the mode is not
+    differentiated (:attr:`not_differentiated` says why)."""
+
+    #: The eigenvalue: real part (1/s), imaginary part (rad/s), frequency (Hz), damping ratio.
+    re: float
+    im: float
+    freq_hz: float
+    damping_ratio: float
+    #: Whether the mode grows (the analyses' stability tolerance).
+    unstable: bool
+    #: Eigenvalue condition number ``‖y‖ ‖v‖ / |yᵀ v|`` (balanced coordinates).
+    condition: float
+    #: Distance to the nearest other eigenvalue relative to ``|λ|``.
+    relative_gap: float
+    #: Why the mode is not differentiated (nearly defective or nearly repeated), else None.
+    not_differentiated: str | None
+    #: The levers' parameter names and units, ranked.
+    names: list[str]
+    units: list[str]
+    #: Each lever's value in this model.
+    value: np.ndarray
+    #: ``dRe λ/dp`` (1/s per unit of p).
+    d_re: np.ndarray
+    #: ``dIm λ/dp / 2π``, the frequency's change (Hz per unit of p).
+    d_freq_hz: np.ndarray
+    #: ``p·dRe λ/dp`` (1/s): 1 % more of p moves Re λ by a hundredth of it.
+    p_d_re: np.ndarray
+    #: ``p·dIm λ/dp / 2π`` (Hz): 1 % more of p moves the frequency by a hundredth of it.
+    p_d_freq_hz: np.ndarray
+
+    @property
+    def eigenvalue(self) -> complex:
+        """λ = re + i·im (1/s)."""
+        return complex(self.re, self.im)
+
+    def __len__(self) -> int:
+        return len(self.names)
+
+    @classmethod
+    def _from_json(cls, j: Mapping[str, Any]) -> "ModeSensitivity":
+        e = j["eigen"]
+        levers = j["levers"]
+        col = lambda k: np.array([_num(x[k]) for x in levers], dtype=np.float64)  # noqa: E731
+        return cls(
+            re=_num(e["re"]),
+            im=_num(e["im"]),
+            freq_hz=_num(e["freq_hz"]),
+            damping_ratio=_num(e["damping_ratio"]),
+            unstable=bool(j["unstable"]),
+            condition=_num(j["condition"]),
+            relative_gap=_num(j["relative_gap"]),
+            not_differentiated=j["not_differentiated"],
+            names=[x["name"] for x in levers],
+            units=[x["unit"] for x in levers],
+            value=col("value"),
+            d_re=col("d_re"),
+            d_freq_hz=col("d_freq_hz"),
+            p_d_re=col("p_d_re"),
+            p_d_freq_hz=col("p_d_freq_hz"),
+        )
+
+    def to_pandas(self) -> "pandas.DataFrame":
+        """One row per lever, ranked, with the lever columns of the command line's
+        sensitivity.csv (``parameter, unit, value, d_re, d_freq_hz, p_d_re, p_d_freq_hz``)
+        (needs pandas)."""
+        pd = _optional("pandas", "ModeSensitivity.to_pandas()")
+        return pd.DataFrame(
+            {
+                "parameter": self.names,
+                "unit": self.units,
+                "value": self.value,
+                "d_re": self.d_re,
+                "d_freq_hz": self.d_freq_hz,
+                "p_d_re": self.p_d_re,
+                "p_d_freq_hz": self.p_d_freq_hz,
+            }
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class Sensitivities:
+    """Eigenvalue sensitivities at the primary operating point (as ``squeal sensitivity``):
+    per differentiated mode the derivative of its eigenvalue in every parameter with one,
+    including the operating point's own shift ``dx*/dp``."""
+
+    model: str
+    #: The primary operating point.
+    point: OperatingPoint
+    #: The modes differentiated, least stable first.
+    modes: list[ModeSensitivity]
+    #: ``(name, unit)`` of the operating point's unknowns, the columns of :attr:`shift`.
+    unknowns: list[tuple[str, str]]
+    #: The parameters with a derivative, in declaration order: the rows of :attr:`shift`.
+    params: list[str]
+    #: ``dx*/dp``: ``shift[i, k]`` is the derivative of unknown ``k`` in parameter ``params[i]``
+    #: (unit of the unknown per unit of the parameter).
+    shift: np.ndarray
+    #: Parameters without a derivative (discrete selectors), not levers.
+    not_differentiable: list[str]
+    #: How the derivatives were computed (one line).
+    method: str
+
+    @classmethod
+    def _from_json(cls, model: str, j: Mapping[str, Any]) -> "Sensitivities":
+        unknowns = [(n, u) for n, u in j["unknowns"]]
+        shifts = j["shifts"]
+        shift = np.array(
+            [[_num(x) for x in s["d"]] for s in shifts], dtype=np.float64
+        ).reshape(len(shifts), len(unknowns))
+        return cls(
+            model=model,
+            point=OperatingPoint._from_json(j["point"]),
+            modes=[ModeSensitivity._from_json(m) for m in j["modes"]],
+            unknowns=unknowns,
+            params=[s["name"] for s in shifts],
+            shift=shift,
+            not_differentiable=list(j["not_differentiable"]),
+            method=j["method"],
+        )

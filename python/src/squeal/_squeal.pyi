@@ -52,6 +52,8 @@ class Study:
         """JSON list of operating points."""
     def modes(self) -> str:
         """JSON list of mode sets."""
+    def sensitivities(self, modes: Optional[int]) -> str:
+        """JSON of the eigenvalue sensitivities."""
     def map(
         self, x: _Axis, y: _Axis, count: str, threads: Optional[int], progress: _Progress
     ) -> Tuple[str, _Arrays]: ...
