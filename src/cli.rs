@@ -173,6 +173,10 @@ pub enum Command {
     /// Eigenvalue sensitivities: dλ/dp of the least stable modes in every parameter (the
     /// operating point's shift included), ranked by p·dRe λ/dp; CSV, JSON and a bar chart
     Sensitivity(SensitivityArgs),
+    /// Squeal propensity under scatter (Monte Carlo): the fraction of sampled parameter sets
+    /// that are unstable with its interval, the unstable frequencies per mode family and the
+    /// parameters that drive squeal; CSV, JSON and a histogram
+    Montecarlo(MonteCarloArgs),
 }
 
 #[derive(Debug, Clone, Default, Args)]
@@ -284,6 +288,35 @@ pub struct SensitivityArgs {
     /// Output directory: sensitivity.csv (one row per mode and parameter), sensitivity.json,
     /// sensitivity.png/.svg (the 15 strongest levers of the least stable mode)
     /// [default: squeal-out/sensitivity]
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub common: GlobalArgs,
+}
+
+#[derive(Debug, Clone, Args)]
+pub struct MonteCarloArgs {
+    /// Scatter file (TOML): a distribution per parameter around the model's values, and
+    /// optional correlations (docs/montecarlo.md; shipped: models/params/*_scatter.toml)
+    #[arg(long, value_name = "FILE")]
+    pub scatter: PathBuf,
+    /// Number of samples
+    #[arg(long, value_name = "N", default_value_t = 1000,
+          value_parser = clap::value_parser!(u64).range(1..=squeal_analysis::MAX_SAMPLES))]
+    pub samples: u64,
+    /// Seed of the sampler: every sample is a pure function of the seed and its index
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub seed: u64,
+    /// Sampler: random (counter-based pseudo-random; the interval means what it says) or
+    /// sobol (Owen-scrambled Sobol' points, quasi-random)
+    #[arg(long, value_name = "SAMPLER", default_value = "random", value_parser = ["random", "sobol"])]
+    pub sampler: String,
+    /// Print the study as JSON (counts, propensity with its Wilson interval, histogram,
+    /// drivers, convergence; the per-sample rows are in samples.csv) instead of the summary
+    #[arg(long)]
+    pub json: bool,
+    /// Output directory: samples.csv, histogram.csv, drivers.csv, convergence.csv,
+    /// montecarlo.json, frequencies.png/.svg [default: squeal-out/montecarlo]
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
     #[command(flatten)]
@@ -585,6 +618,7 @@ impl Command {
             Command::Boundary(a) => &a.common,
             Command::Cycles(a) => &a.common,
             Command::Sensitivity(a) => &a.common,
+            Command::Montecarlo(a) => &a.common,
         }
     }
 }

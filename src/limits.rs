@@ -34,6 +34,9 @@ pub const MAP_BYTES_PER_EIGENVALUE: f64 = 48.0;
 /// Bytes an ensemble keeps and writes per member (measured on negative_damping ensembles of 200
 /// and 2000 members: 8.7 kB of resident memory and 1.2 kB of files per member).
 pub const ENSEMBLE_BYTES_PER_MEMBER: f64 = 10_000.0;
+/// Bytes per sample of a Monte Carlo study's samples.csv: the fixed columns, up to the scatter
+/// file's 64 scattered values at [`CSV_BYTES_PER_VALUE`] and a reason's text.
+pub const MONTECARLO_BYTES_PER_SAMPLE: f64 = 1_600.0;
 /// Bytes of one mode-shape figure as PNG and SVG without its bars, and per bar (DOF or state)
 /// (measured: 113 kB for the 9 of single_wheel, 235 kB for the 41 of multi_stage).
 pub const MODE_FIGURE_BYTES: f64 = 80_000.0;
@@ -109,6 +112,11 @@ pub fn mode_figures_bytes(figures: usize, dofs: usize) -> f64 {
 /// Estimated bytes of an ensemble of `members` members.
 pub fn ensemble_bytes(members: usize) -> f64 {
     members as f64 * ENSEMBLE_BYTES_PER_MEMBER
+}
+
+/// Estimated bytes of a Monte Carlo study of `samples` samples.
+pub fn montecarlo_bytes(samples: u64) -> f64 {
+    samples as f64 * MONTECARLO_BYTES_PER_SAMPLE
 }
 
 fn positive(v: Option<f64>, flag: &str, default: f64) -> Result<f64, CliError> {

@@ -1200,3 +1200,83 @@ fn converged_roots_outside_the_range_are_named_as_such() {
     );
     assert!(!e.contains("best relative residual 0.00e0"), "{e}");
 }
+
+/// `squeal montecarlo` on negative_damping with mu_nd uniform across its crossing: the files
+/// the command promises, their columns from the library, the propensity of the JSON summary
+/// equal to the samples' verdicts, the figure, and the errors of a bad request.
+#[test]
+fn montecarlo_writes_samples_histogram_and_summary() {
+    let root = scratch("montecarlo");
+    let scatter = root.join("nd_scatter.toml");
+    std::fs::write(
+        &scatter,
+        "model = \"negative_damping\"\n[scatter]\nmu_nd = { distribution = \"uniform\", min = 0.0, max = 0.0015 }\n",
+    )
+    .unwrap();
+    let out = root.join("mc");
+    let (s, o) = (scatter.to_str().unwrap(), out.to_str().unwrap());
+    let args = [
+        "montecarlo",
+        "--model",
+        "negative_damping",
+        "--scatter",
+        s,
+        "--samples",
+        "64",
+        "--seed",
+        "3",
+        "--out",
+        o,
+    ];
+    let (code, text) = run(&args);
+    assert_eq!(code, 0, "{text}");
+    assert!(text.contains("squeal propensity"), "{text}");
+    for f in [
+        "samples.csv",
+        "histogram.csv",
+        "drivers.csv",
+        "convergence.csv",
+        "montecarlo.json",
+        "frequencies.png",
+        "frequencies.svg",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let csv = std::fs::read_to_string(out.join("samples.csv")).unwrap();
+    let lines = data_lines(&csv);
+    assert_eq!(
+        lines[0],
+        "index,mu_nd,outcome,max_real,max_real_freq_hz,dominant_freq_hz,dominant_family,n_unstable,reason"
+    );
+    assert_eq!(lines.len(), 65);
+    let unstable = lines[1..]
+        .iter()
+        .filter(|l| l.split(',').nth(2) == Some("unstable"))
+        .count();
+    let j: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("montecarlo.json")).unwrap())
+            .unwrap();
+    assert_eq!(j["counts"]["samples"], 64);
+    assert_eq!(j["counts"]["unstable"], unstable);
+    assert_eq!(j["propensity"]["successes"], unstable);
+    assert!(j.get("rows").is_none(), "the rows are samples.csv");
+    // --json prints the same document
+    let (code, printed) = run(&[&args[..], &["--json"]].concat());
+    assert_eq!(code, 0);
+    let p: Value = serde_json::from_str(&printed).unwrap();
+    assert_eq!(p["propensity"], j["propensity"]);
+    // a request out of range, an unknown sampler and a bad scatter file are one-line errors
+    let (code, _) = run(&[&args[..5], &["--samples", "0"]].concat());
+    assert_eq!(code, 2);
+    let (code, _) = run(&[&args[..], &["--sampler", "halton"]].concat());
+    assert_eq!(code, 2);
+    std::fs::write(
+        &scatter,
+        "[scatter]\nmu_ndd = { distribution = \"uniform\", min = 0.0, max = 0.0015 }\n",
+    )
+    .unwrap();
+    let (code, e) = error(&args);
+    assert_ne!(code, 0);
+    assert!(e.contains("mu_ndd") && e.contains("mu_nd"), "{e}");
+    std::fs::remove_dir_all(&root).unwrap();
+}

@@ -10,14 +10,16 @@
 //! parameters, declarations) and the checks of a request against the model's parameters that
 //! the generic API takes as a type parameter.
 
+use std::path::Path;
+
 use squeal_runtime::{AnalysisInfo, DofInfo, Model, OutputInfo, ParamInfo, ParamSet};
 
 use crate::cycles::{CycleBranch, CycleRequest, CycleStart, OrbitStart};
 use crate::simulate::columns::{default_columns, parse_columns, signal, valid_columns};
 use crate::{
     Assignment, Axis, Boundary, BoundaryOptions, Branch, ContinuationOptions, Count, Ensemble, Map,
-    ModeSelection, ModeSet, OperatingPoint, ParamRange, Progress, Ref, Result, RowSink,
-    Sensitivities, SimRequest, Simulation, Start, Study, Sweep,
+    ModeSelection, ModeSet, MonteCarlo, MonteCarloRequest, OperatingPoint, ParamRange, Progress,
+    Ref, Result, RowSink, Sensitivities, SimRequest, Simulation, Start, Study, Sweep,
 };
 
 /// A quantity along a branch of operating points: `(name, unit, value per branch point)`
@@ -153,6 +155,13 @@ pub trait AnyStudy: Send + Sync {
         req: &CycleRequest,
         progress: &dyn Progress,
     ) -> Result<CycleBranch>;
+    /// [`Study::montecarlo_file`]: the Monte Carlo study over the scatter file `path`.
+    fn montecarlo_file(
+        &self,
+        path: &Path,
+        req: &MonteCarloRequest,
+        progress: &dyn Progress,
+    ) -> Result<MonteCarlo>;
 }
 
 impl<M: Model> AnyStudy for Study<M> {
@@ -316,5 +325,13 @@ impl<M: Model> AnyStudy for Study<M> {
         progress: &dyn Progress,
     ) -> Result<CycleBranch> {
         Study::cycles(self, start, req, progress)
+    }
+    fn montecarlo_file(
+        &self,
+        path: &Path,
+        req: &MonteCarloRequest,
+        progress: &dyn Progress,
+    ) -> Result<MonteCarlo> {
+        Study::montecarlo_file(self, path, req, progress)
     }
 }

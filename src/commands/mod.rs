@@ -29,6 +29,7 @@ pub mod cycles;
 pub mod map;
 pub mod models;
 pub mod modes;
+pub mod montecarlo;
 pub mod params;
 pub mod point;
 pub mod sensitivity;
@@ -60,6 +61,7 @@ pub fn run(
         Some(Command::Boundary(a)) => boundary::run(model, global, a, out).map(|_| ()),
         Some(Command::Cycles(a)) => cycles::run(model, global, a, out).map(|_| ()),
         Some(Command::Sensitivity(a)) => sensitivity::run(model, global, a, out).map(|_| ()),
+        Some(Command::Montecarlo(a)) => montecarlo::run(model, global, a, out).map(|_| ()),
     }
 }
 

@@ -18,6 +18,8 @@
 //!   points;
 //! * [`boundary`] — the traced stability boundary, by onset and by frequency;
 //! * [`cycle_diagram`] — a limit-cycle branch: amplitude and frequency against its parameter.
+//! * [`histogram`] — the unstable frequencies of a Monte Carlo study per mode family (the
+//!   picture of the paper's Fig. 2);
 //! * [`sensitivity`] — the strongest levers of a mode (change of Re λ per +1 % of each
 //!   parameter).
 //!
@@ -38,6 +40,7 @@ pub mod boundary;
 pub mod branch;
 pub mod cycle_diagram;
 pub mod ensemble;
+pub mod histogram;
 pub mod mode_shape;
 pub mod root_locus;
 pub mod sensitivity;

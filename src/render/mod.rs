@@ -11,6 +11,7 @@ pub mod ensemble;
 pub mod map;
 pub mod models;
 pub mod modes;
+pub mod montecarlo;
 pub mod params;
 pub mod point;
 pub mod sensitivity;

@@ -211,6 +211,22 @@ pub struct UnstableMode {
     pub family: Option<&'static str>,
 }
 
+/// The columns of a table of samples (a front end's samples.csv), in order: `index`, then one
+/// column per scattered parameter (named by its key in the scatter file, inserted after
+/// `index`), then these: the outcome word ([`Outcome::word`]), max Re λ (1/s) and its frequency
+/// (Hz), the dominant unstable mode's frequency (Hz) and family, the number of unstable
+/// oscillatory modes, and the reason of an outcome without a verdict.
+pub const SAMPLE_COLUMNS: [&str; 8] = [
+    "index",
+    "outcome",
+    "max_real",
+    "max_real_freq_hz",
+    "dominant_freq_hz",
+    "dominant_family",
+    "n_unstable",
+    "reason",
+];
+
 /// One sample (a row of the CSV).
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SampleRow {
