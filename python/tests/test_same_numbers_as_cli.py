@@ -191,7 +191,7 @@ def test_montecarlo(cli, tmp_path):
             [p["value"], p["low"], p["high"]],
             "propensity",
         )
-    assert mc.keys == [q["key"] for q in j["parameters"]]
+    assert mc.keys == [q["key"] for q in j["scattered"]]
     assert mc.sampler == j["sampler"] == "sobol" and mc.seed == j["seed"] == 7
     assert {f: list(c) for f, c in mc.histogram.items()} == dict(
         (f, c) for f, c in j["histogram"]["families"]

@@ -95,11 +95,17 @@ pub fn montecarlo_report(mc: &MonteCarlo) -> Result<MonteCarloReport, CliError> 
         ])?;
     }
 
-    // the JSON carries everything but the per-sample rows, which are samples.csv
+    // the JSON carries everything but the per-sample rows, which are samples.csv, and the
+    // model, which is the stamp's; the scattered parameters are `scattered`, beside the
+    // stamp's `parameters` (every parameter's value, the distributions' centres)
     let mut json = serde_json::to_value(mc)
         .map_err(|e| CliError::output(format!("cannot serialise the Monte Carlo study: {e}")))?;
     if let Some(o) = json.as_object_mut() {
         o.remove("rows");
+        o.remove("model");
+        if let Some(p) = o.remove("parameters") {
+            o.insert("scattered".to_string(), p);
+        }
     }
 
     let c = &mc.counts;
