@@ -148,6 +148,16 @@ struct Cx<'c, 's> {
     tables: &'c mut HashSet<String>,
 }
 
+/// A TOML parser message on one line: toml_edit's messages may span several.
+pub(crate) fn one_line(message: &str) -> String {
+    message
+        .lines()
+        .map(str::trim)
+        .filter(|l| !l.is_empty())
+        .collect::<Vec<_>>()
+        .join("; ")
+}
+
 /// Byte offsets of the line starts of a text, for 1-based line numbers of byte offsets in
 /// O(log n) each (a scan per key made loading quadratic in the file length).
 pub(crate) struct LineIndex {
@@ -234,14 +244,7 @@ impl Cx<'_, '_> {
             ParamError::Syntax {
                 origin: origin.to_string(),
                 line,
-                // one line: toml_edit's messages may span several
-                message: e
-                    .message()
-                    .lines()
-                    .map(str::trim)
-                    .filter(|l| !l.is_empty())
-                    .collect::<Vec<_>>()
-                    .join("; "),
+                message: one_line(e.message()),
                 source_line: lines.snippet(text, line),
             }
         })?;

@@ -267,13 +267,7 @@ impl Parser<'_> {
             ScatterError::Syntax {
                 origin: self.origin.to_string(),
                 line,
-                message: e
-                    .message()
-                    .lines()
-                    .map(str::trim)
-                    .filter(|l| !l.is_empty())
-                    .collect::<Vec<_>>()
-                    .join("; "),
+                message: crate::load::one_line(e.message()),
             }
         })?;
         let root = doc.as_table();
