@@ -137,11 +137,9 @@ impl<M: Model> Study<M> {
 
     /// The embedded defaults, then the parameter file `file` if given, then the numeric
     /// overrides `(name, value)` in order (see [`params`]; [`Study::resolve_in`] takes any
-    /// [`Assignment`]).
+    /// [`Assignment`]); checked as [`Study::new`] checks.
     pub fn resolve(file: Option<&Path>, sets: &[(String, f64)]) -> Result<Self> {
-        Ok(Study {
-            params: params::resolve::<M>(file, sets)?,
-        })
+        Self::new(params::resolve::<M>(file, sets)?)
     }
 
     /// The embedded defaults, then the parameter file `file` if given (read with a `catalog` of

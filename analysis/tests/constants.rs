@@ -6,15 +6,15 @@ use squeal_analysis::{Error, Study};
 use squeal_models::{with_model, ModelVisitor, SingleWheelHydraulic, MODELS};
 use squeal_runtime::{Model, ParamSet};
 
-/// `--set d_or=1e-100` (and d_in, C_D) made the orifice coefficients of Eqs. A4–A7 infinite, and
-/// `point` said the wheel skids.
+/// `--set d_or=1e-100` (and d_in, C_D) makes the orifice coefficients of Eqs. A4–A7 infinite;
+/// the error names the first element of the family `K_or[i]` (`K_in[k]`) and the parameters it
+/// comes from, not what the analyses would make of it (`point` would say the wheel skids).
 #[test]
-#[ignore = "K_or and K_in are per-passage families since the orifices are per passage; the finite check of their elements is not yet reached (`--set d_or=1e-100` resolves)"]
 fn an_overflowing_orifice_coefficient_names_its_parameters() {
     for (set, constant, param) in [
-        ("d_or", "K_or", "d_or"),
-        ("d_in", "K_in", "d_in"),
-        ("C_D", "K_or", "C_D"),
+        ("d_or", "K_or[1]", "d_or[1]"),
+        ("d_in", "K_in[1]", "d_in[1]"),
+        ("C_D", "K_or[1]", "C_D"),
     ] {
         let v = if set == "C_D" { 1e-300 } else { 1e-100 };
         let e = Study::<SingleWheelHydraulic>::resolve(None, &[(set.to_string(), v)]).unwrap_err();
@@ -33,27 +33,59 @@ fn an_overflowing_orifice_coefficient_names_its_parameters() {
         let e = study.map(&x, &y, &squeal_analysis::Silent).unwrap_err();
         assert!(matches!(e, Error::Input(_)), "{set}: {e:?}");
     }
+    // one element alone: the error names that element and its own orifice
+    let e = Study::<SingleWheelHydraulic>::resolve(None, &[("d_or[3]".to_string(), 1e-100)])
+        .unwrap_err();
+    let text = e.to_string();
+    assert!(matches!(e, Error::Input(_)), "{e:?}");
+    assert!(
+        text.contains("`K_or[3]`") && text.contains("`d_or[3]`") && !text.contains("`d_or[1]`"),
+        "{text}"
+    );
 }
 
-/// The orifice coefficient of Eq. A4, `K_or = ρ A_L² / (2 (C_D π d_or²/4)²)` with
-/// `A_L = π D_L²/4`, comes from exactly `rho_f`, `D_L`, `d_or`, `C_D`.
+/// The orifice coefficient of Eq. A4 of passage i, `K_or[i] = ρ A_L² / (2 (C_D π d_or[i]²/4)²)`
+/// with `A_L = π D_L²/4`, comes from exactly `rho_f`, `D_L`, `d_or[i]`, `C_D` (the parameters in
+/// declaration order); every element of the family is a prepared constant of its own, and so is
+/// every element of the inlet family `K_in[k]` of Eqs. A6, A7.
 #[test]
-#[ignore = "K_or is the family K_or[1..5] since the orifices are per passage; prepared_info does not name family elements yet"]
 fn prepared_info_names_the_let_and_its_parameters() {
     type M = SingleWheelHydraulic;
     let p = <M as Model>::Params::default();
     let info = M::prepared_info();
     assert_eq!(info.len(), M::prepare(&p).len());
-    let k_or = info
+    let find = |name: &str| {
+        let mut it = info.iter().filter(|i| i.name == Some(name));
+        let found = it
+            .next()
+            .unwrap_or_else(|| panic!("{name} is a prepared constant"));
+        assert!(it.next().is_none(), "{name} names one prepared constant");
+        found
+    };
+    // N_p = 6 pistons: passages 1 … 5 between them, inlet passages 1 and 2
+    for i in 1..=5 {
+        let d = format!("d_or[{i}]");
+        assert_eq!(
+            find(&format!("K_or[{i}]")).params,
+            ["rho_f", "D_L", d.as_str(), "C_D"]
+        );
+    }
+    for k in 1..=2 {
+        let d = format!("d_in[{k}]");
+        assert_eq!(
+            find(&format!("K_in[{k}]")).params,
+            ["rho_f", "D_L0", d.as_str(), "C_D"]
+        );
+    }
+    assert!(info
         .iter()
-        .find(|i| i.name == Some("K_or"))
-        .expect("K_or is a prepared constant");
-    assert_eq!(k_or.params, ["rho_f", "D_L", "d_or", "C_D"]);
+        .all(|i| i.name != Some("K_or") && i.name != Some("K_or[6]")));
 }
 
 /// For every registered model and every prepared constant: changing a parameter that is not
 /// among the ones `prepared_info` names leaves the constant unchanged bit for bit (the
-/// dependencies are complete), and every named parameter exists.
+/// dependencies are complete), every named parameter exists, and no two constants have one
+/// name (each element of a `let` family is named on its own, `K_or[2]`).
 struct Dependencies;
 
 impl ModelVisitor for Dependencies {
@@ -64,7 +96,11 @@ impl ModelVisitor for Dependencies {
         let info = M::prepared_info();
         assert_eq!(info.len(), base.len(), "{}", M::NAME);
         let params = <M as Model>::Params::info();
-        for i in info {
+        for (k, i) in info.iter().enumerate() {
+            if let Some(n) = i.name {
+                let twin = info[..k].iter().any(|j| j.name == Some(n));
+                assert!(!twin, "{}: two prepared constants named {n}", M::NAME);
+            }
             for n in i.params {
                 assert!(params.iter().any(|q| q.name == *n), "{}: {n}", M::NAME);
             }

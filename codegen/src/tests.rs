@@ -1273,3 +1273,94 @@ fn ports_of_instances_connect_with_their_prefix() {
         "{errs:?}"
     );
 }
+
+/// Parameter-only `let`s of families: a family over a family of parameters (`e[i]` from `a`
+/// and `d[i]`), a scalar `let` of one element (`g` from `d[2]`), and a family whose elements
+/// have one value (`h[i] = a²`).
+fn prepared_family() -> TokenStream {
+    quote! {
+        /// Prepared family.
+        pub model Pf {
+            name = "pf";
+            params {
+                /// Stiffness scale.
+                a: "lb/in^3" = 2.0 (positive),
+                /// Diameters.
+                d[i in 1..=3]: "in" = [0.5, 0.25, 0.125] (positive),
+                /// Mass.
+                m: "lb*s^2/in" = 1.0 (positive),
+            }
+            dofs {
+                /// Displacement.
+                x[i in 1..=3]: translation,
+            }
+            /// Cubic stiffness of mass i.
+            let e[i in 1..=3]: "lb/in^3" = a / (d[i] * d[i]);
+            /// Of the second diameter only.
+            let g: "lb/in^3" = 4 * d[2] * a;
+            /// Index-free element value.
+            let h[i in 1..=2]: "lb/in^3" = a * a;
+            eq x[i in 1..=3] {
+                mass m;
+                force -e[i] * x[i]^3;
+                force -g * x[i]^3 if i == 2;
+                force -h[i] * x[i]^3 if i < 3;
+            }
+        }
+    }
+}
+
+/// Every element of an indexed parameter-only `let` is a prepared constant named after the
+/// element (`e[2]`), with exactly the parameters of that element (`d[2]`, not the family), and
+/// `prepared_info` lists one entry per value of `prepare`.
+#[test]
+fn prepared_info_names_every_element_of_a_let_family() {
+    let m = lower_unrolled(prepared_family()).unwrap_or_else(|e| panic!("{e:?}"));
+    let pe = crate::emit::Emitter::prepared(&m);
+    let _ = pe.forces_body();
+    let slots = pe.take_slots();
+    let named: Vec<(String, Vec<String>)> = slots
+        .iter()
+        .filter_map(|s| {
+            let params = s
+                .params
+                .iter()
+                .map(|&i| ast::public_name(&m.params[i].name.to_string()))
+                .collect();
+            Some((s.name.clone()?, params))
+        })
+        .collect();
+    let want = |n: &str, ps: &[&str]| (n.to_string(), ps.iter().map(|p| p.to_string()).collect());
+    for w in [
+        want("e[1]", &["a", "d[1]"]),
+        want("e[2]", &["a", "d[2]"]),
+        want("e[3]", &["a", "d[3]"]),
+        want("g", &["a", "d[2]"]),
+        want("h[1]", &["a"]),
+    ] {
+        assert_eq!(
+            named.iter().filter(|n| **n == w).count(),
+            1,
+            "{w:?} in {named:?}"
+        );
+    }
+    // h[2] has h[1]'s value: one constant, checked once, under the first element's name
+    assert!(!named.iter().any(|n| n.0 == "h[2]"), "{named:?}");
+    // the emitted prepared_info: one entry per prepared value, the family element by name
+    let text = expand_in(prepared_family(), None).unwrap().to_string();
+    let info = section(&text, "fn prepared_info", "fn forces_prepared");
+    assert_eq!(
+        info.matches("PreparedInfo {").count(),
+        slots.len(),
+        "{info}"
+    );
+    assert!(
+        info.contains("Some (\"e[2]\") , params : & [\"a\" , \"d[2]\"]"),
+        "{info}"
+    );
+    let n = slots.len();
+    assert!(
+        section(&text, "fn forces_prepared", "fn outputs").contains(&format!("& [f64 ; {n}usize]")),
+        "forces_prepared reads the {n} values of prepare"
+    );
+}
