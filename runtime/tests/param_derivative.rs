@@ -7,7 +7,9 @@
 use squeal_runtime::jacobian::Workspace;
 use squeal_runtime::{Model, ParamSet, Regime};
 use squeal_testkit::derivatives::{check_fd, check_state_matrix_fd, check_values};
-use squeal_testkit::models::{Chain, Chain8, Duffing, Lag, LagParams, TwoRoot, TwoRootParams};
+use squeal_testkit::models::{
+    Chain, Chain8, Duffing, Lag, LagParams, RootSlope, RootSlopeParams, TwoRoot, TwoRootParams,
+};
 use squeal_testkit::random::{random_params, random_state};
 use squeal_testkit::Rng;
 
@@ -107,5 +109,82 @@ fn residual_parameter_jacobian_gives_the_closed_form_shift() {
                 [dq0, dq1, dz]
             );
         }
+    }
+}
+
+/// RootSlope at `U = 0`: `√U` has an infinite slope, and `0 · ∞ = NaN` in a shared dual pass
+/// would reach every parameter of the pass. The other parameters' columns are their hand
+/// derivatives, `U`'s is not finite, in all three entry points.
+#[test]
+fn an_infinite_slope_stays_in_its_own_column() {
+    let p = RootSlopeParams::default();
+    assert_eq!(p.U, 0.0);
+    let info = RootSlopeParams::info();
+    let ks = RootSlopeParams::differentiable();
+    let name = |c: usize| info[ks[c]].name;
+    let (q, v) = (0.01, 0.3);
+    let s = [q, v];
+    let qdd = (-p.k * q - p.c * v + p.f) / p.m;
+    let hand = |n: &str| match n {
+        "m" => -qdd / p.m,
+        "k" => -q / p.m,
+        "c" => -v / p.m,
+        "c_u" => 0.0,
+        "f" => 1.0 / p.m,
+        other => panic!("{other}"),
+    };
+    let mut ws = Workspace::<RootSlope>::new(p.clone()).unwrap();
+    let nc = ks.len();
+    let mut out = vec![0.0; 2 * nc];
+    ws.param_jacobian(Regime::Linearized, &s, &ks, &mut out);
+    for c in 0..nc {
+        let d = out[nc + c];
+        if name(c) == "U" {
+            assert!(!d.is_finite(), "∂q̈/∂U = {d}");
+        } else {
+            assert!(
+                (d - hand(name(c))).abs() <= 1e-12 * hand(name(c)).abs().max(1.0),
+                "{}: {d}",
+                name(c)
+            );
+        }
+    }
+    // the residual at x = [q]: F = −k q + f (q̇ = 0), ∂F/∂U = −c_u q̇ / (2√U) = 0 · ∞
+    let mut rp = vec![0.0; nc];
+    ws.residual_param_jacobian(Regime::Linearized, &[q], &ks, &mut rp);
+    for c in 0..nc {
+        let want = match name(c) {
+            "k" => -q,
+            "f" => 1.0,
+            "U" => {
+                assert!(!rp[c].is_finite(), "∂F/∂U = {}", rp[c]);
+                continue;
+            }
+            _ => 0.0,
+        };
+        assert_eq!(rp[c], want, "{}", name(c));
+    }
+    // d/dp (A u) at fixed state along u = (0, 1): the q̈ row is −c_eq/m, ∂/∂c = −1/m,
+    // ∂/∂m = c_eq/m², ∂/∂c_u = −√U/m = 0, ∂/∂U = −c_u/(2√U m) (infinite)
+    let u = [0.0, 1.0];
+    let ds = vec![0.0; nc * 2];
+    let mut dav = vec![0.0; nc * 2];
+    ws.state_matrix_param_derivative(Regime::Linearized, &s, &u, &ks, &ds, &mut dav);
+    for c in 0..nc {
+        let d = dav[c * 2 + 1];
+        let want = match name(c) {
+            "c" => -1.0 / p.m,
+            "m" => p.c / (p.m * p.m),
+            "U" => {
+                assert!(!d.is_finite(), "∂(A u)/∂U = {d}");
+                continue;
+            }
+            _ => 0.0,
+        };
+        assert!(
+            (d - want).abs() <= 1e-12 * want.abs().max(1.0),
+            "{}: {d} vs {want}",
+            name(c)
+        );
     }
 }

@@ -25,6 +25,16 @@
 //! differences anywhere; a discrete selector ([`ParamSet::is_differentiable`] false) has no
 //! derivative and is refused.
 //!
+//! # Infinite slopes
+//!
+//! Where the force code has an infinite slope in a parameter — `√U` at `U = 0` (the
+//! describing-function resistance of the hydraulic models grows as `U^0.75` with the amplitude
+//! `U_ring`, 0 by default) — the chain rule multiplies that infinite derivative with every
+//! direction of the pass, and `0 · ∞ = NaN` would reach the columns of the other parameters
+//! of the pass. A pass with a derivative that is not finite is therefore repeated one parameter
+//! at a time: the columns of every other parameter are exact, those of the parameter with the
+//! infinite slope are not finite (it has no derivative there, and the callers say so).
+//!
 //! These functions allocate their dual buffers per call (a few kB): they serve sensitivity
 //! analyses and continuation, not the integrators' hot loop.
 
@@ -84,7 +94,9 @@ impl<M: Model> Workspace<M> {
 
     /// The columns `∂f/∂p_k` for every `k` of `ks` ([`Self::param_derivative`]), row-major
     /// `N_STATE × ks.len()` (`out[i * ks.len() + c] = ∂f_i/∂p_{ks[c]}`), [`PARAM_CHUNK`]
-    /// parameters per forward pass.
+    /// parameters per forward pass. A parameter with an infinite slope has entries that are
+    /// not finite in its own column only (module docs, "Infinite slopes"); so in the other
+    /// two entry points.
     ///
     /// # Panics
     ///
@@ -101,15 +113,14 @@ impl<M: Model> Workspace<M> {
         self.check_params(ks);
         let mut qdd = vec![0.0; n2];
         let mut col = vec![0.0; n2];
-        for (ci, chunk) in ks.chunks(PARAM_CHUNK).enumerate() {
-            let pass = self.first_order_pass(regime, state, chunk, true);
+        for (j0, chunk, pass) in self.first_order_passes(regime, state, ks, true) {
             // q̈ = M⁻¹ F
             for (a, f) in qdd.iter_mut().zip(&pass.force) {
                 *a = f.re;
             }
             self.apply_inv_mass(&mut qdd);
-            for (c, _) in chunk.iter().enumerate() {
-                let j = ci * PARAM_CHUNK + c;
+            for c in 0..chunk {
+                let j = j0 + c;
                 for (i, (ci, f)) in col.iter_mut().zip(&pass.force).enumerate() {
                     let mut v = eps1(f, c);
                     for (l, a) in qdd.iter().enumerate() {
@@ -162,10 +173,9 @@ impl<M: Model> Workspace<M> {
         self.check_params(ks);
         let mut state = vec![0.0; M::N_STATE];
         super::expand_unknowns::<M>(x, &mut state);
-        for (ci, chunk) in ks.chunks(PARAM_CHUNK).enumerate() {
-            let pass = self.first_order_pass(regime, &state, chunk, false);
-            for (c, _) in chunk.iter().enumerate() {
-                let j = ci * PARAM_CHUNK + c;
+        for (j0, chunk, pass) in self.first_order_passes(regime, &state, ks, false) {
+            for c in 0..chunk {
+                let j = j0 + c;
                 for (i, f) in pass.force.iter().enumerate() {
                     out[i * nc + j] = eps1(f, c);
                 }
@@ -174,6 +184,39 @@ impl<M: Model> Workspace<M> {
                 }
             }
         }
+    }
+
+    /// The forward passes over the parameters `ks`, [`PARAM_CHUNK`] per pass, as `(first
+    /// column, number of parameters, pass)`: parameter `ks[first + c]` is direction `c` of the
+    /// pass. A pass with a derivative that is not finite is repeated one parameter at a time
+    /// (module docs, "Infinite slopes").
+    fn first_order_passes(
+        &self,
+        regime: Regime,
+        state: &[f64],
+        ks: &[usize],
+        mass: bool,
+    ) -> Vec<(usize, usize, Pass<D1>)> {
+        let mut out = Vec::new();
+        for (ci, chunk) in ks.chunks(PARAM_CHUNK).enumerate() {
+            let j0 = ci * PARAM_CHUNK;
+            let pass = self.first_order_pass(regime, state, chunk, mass);
+            let finite = pass
+                .force
+                .iter()
+                .chain(&pass.rate)
+                .chain(&pass.mass)
+                .all(|d| (0..chunk.len()).all(|c| eps1(d, c).is_finite()));
+            if finite || chunk.len() == 1 {
+                out.push((j0, chunk.len(), pass));
+            } else {
+                for (c, k) in chunk.iter().enumerate() {
+                    let alone = self.first_order_pass(regime, state, &[*k], mass);
+                    out.push((j0 + c, 1, alone));
+                }
+            }
+        }
+        out
     }
 
     /// One forward pass with the parameters of `chunk` (at most [`PARAM_CHUNK`]) as the dual
@@ -244,7 +287,7 @@ impl<M: Model> Workspace<M> {
         ds: &[f64],
         out: &mut [f64],
     ) {
-        let (n2, n1, n) = (M::N2, M::N1, M::N_STATE);
+        let (n2, n) = (M::N2, M::N_STATE);
         assert_eq!(state.len(), n, "state must have N_STATE entries");
         assert_eq!(
             us.len() % n.max(1),
@@ -270,70 +313,129 @@ impl<M: Model> Workspace<M> {
         let dirs: Vec<usize> = (0..nu).collect();
         for uchunk in dirs.chunks(2) {
             for (ci, chunk) in ks.chunks(P).enumerate() {
-                let mut pv: Vec<H2> = self.param_values.iter().map(|&v| H2::from(v)).collect();
-                for (c, &k) in chunk.iter().enumerate() {
-                    let mut e = SMatrix::<f64, 1, P>::zeros();
-                    e[c] = 1.0;
-                    pv[k].eps2 = Derivative::some(e);
-                }
-                let s: Vec<H2> = (0..n)
-                    .map(|i| {
-                        let mut e1 = SVector::<f64, 2>::zeros();
-                        for (a, &j) in uchunk.iter().enumerate() {
-                            e1[a] = us[j * n + i];
-                        }
-                        let mut e2 = SMatrix::<f64, 1, P>::zeros();
-                        for (c, _) in chunk.iter().enumerate() {
-                            e2[c] = ds[(ci * P + c) * n + i];
-                        }
-                        H2::new(
-                            state[i],
-                            Derivative::some(e1),
-                            Derivative::some(e2),
-                            Derivative::none(),
-                        )
+                let k0 = ci * P;
+                let pass = self.mixed_pass(regime, state, us, uchunk, chunk, &ds[k0 * n..]);
+                let finite = pass.force.iter().chain(&pass.rate).all(|d| {
+                    d.eps1eps2.0.as_ref().is_none_or(|m| {
+                        (0..uchunk.len()).all(|a| (0..chunk.len()).all(|c| m[(a, c)].is_finite()))
                     })
-                    .collect();
-                let mut force = vec![H2::from(0.0); n2];
-                let mut rate = vec![H2::from(0.0); n1];
-                M::forces_params(&self.params, &pv, regime, &s, &mut force, &mut rate);
-                let mut mass = vec![H2::from(0.0); n2 * n2];
-                M::mass_matrix_params(&self.params, &pv, &mut mass);
-                // X1 = M⁻¹ ∂F/∂s u per direction
-                for a in 0..uchunk.len() {
-                    for (i, f) in force.iter().enumerate() {
-                        col[i] = f.eps1.0.as_ref().map_or(0.0, |v| v[a]);
-                    }
-                    self.apply_inv_mass(&mut col);
-                    for i in 0..n2 {
-                        x1[i][a] = col[i];
+                }) && pass.mass.iter().all(|d| {
+                    d.eps2
+                        .0
+                        .as_ref()
+                        .is_none_or(|m| (0..chunk.len()).all(|c| m[(0, c)].is_finite()))
+                });
+                if finite || chunk.len() == 1 {
+                    self.write_mixed(&pass, uchunk, k0, chunk.len(), nu, &mut x1, &mut col, out);
+                } else {
+                    // one parameter at a time (module docs, "Infinite slopes")
+                    for c in 0..chunk.len() {
+                        let k = k0 + c;
+                        let alone =
+                            self.mixed_pass(regime, state, us, uchunk, &chunk[c..=c], &ds[k * n..]);
+                        self.write_mixed(&alone, uchunk, k, 1, nu, &mut x1, &mut col, out);
                     }
                 }
+            }
+        }
+    }
+
+    /// One hyper-dual pass: ε₁ along the directions `uchunk` of `us` (at most two), ε₂ along
+    /// `(δs_k, e_k)` for the parameters of `chunk` (at most [`MIXED_PARAM_CHUNK`]), whose state
+    /// shifts are the first `chunk.len()` rows of `ds`.
+    fn mixed_pass(
+        &self,
+        regime: Regime,
+        state: &[f64],
+        us: &[f64],
+        uchunk: &[usize],
+        chunk: &[usize],
+        ds: &[f64],
+    ) -> Pass<H2> {
+        const P: usize = MIXED_PARAM_CHUNK;
+        let (n2, n1, n) = (M::N2, M::N1, M::N_STATE);
+        let mut pv: Vec<H2> = self.param_values.iter().map(|&v| H2::from(v)).collect();
+        for (c, &k) in chunk.iter().enumerate() {
+            let mut e = SMatrix::<f64, 1, P>::zeros();
+            e[c] = 1.0;
+            pv[k].eps2 = Derivative::some(e);
+        }
+        let s: Vec<H2> = (0..n)
+            .map(|i| {
+                let mut e1 = SVector::<f64, 2>::zeros();
                 for (a, &j) in uchunk.iter().enumerate() {
-                    for (c, _) in chunk.iter().enumerate() {
-                        let kk = ci * P + c;
-                        let row0 = (kk * nu + j) * n;
-                        for i in 0..n2 {
-                            let mut v = force[i].eps1eps2.0.as_ref().map_or(0.0, |m| m[(a, c)]);
-                            for l in 0..n2 {
-                                let mk =
-                                    mass[i * n2 + l].eps2.0.as_ref().map_or(0.0, |m| m[(0, c)]);
-                                if mk != 0.0 {
-                                    v -= mk * x1[l][a];
-                                }
-                            }
-                            col[i] = v;
-                        }
-                        self.apply_inv_mass(&mut col);
-                        for i in 0..n2 {
-                            out[row0 + i] = 0.0;
-                            out[row0 + n2 + i] = col[i];
-                        }
-                        for (k, g) in rate.iter().enumerate() {
-                            out[row0 + 2 * n2 + k] =
-                                g.eps1eps2.0.as_ref().map_or(0.0, |m| m[(a, c)]);
+                    e1[a] = us[j * n + i];
+                }
+                let mut e2 = SMatrix::<f64, 1, P>::zeros();
+                for c in 0..chunk.len() {
+                    e2[c] = ds[c * n + i];
+                }
+                H2::new(
+                    state[i],
+                    Derivative::some(e1),
+                    Derivative::some(e2),
+                    Derivative::none(),
+                )
+            })
+            .collect();
+        let mut force = vec![H2::from(0.0); n2];
+        let mut rate = vec![H2::from(0.0); n1];
+        M::forces_params(&self.params, &pv, regime, &s, &mut force, &mut rate);
+        let mut mass = vec![H2::from(0.0); n2 * n2];
+        M::mass_matrix_params(&self.params, &pv, &mut mass);
+        Pass { force, rate, mass }
+    }
+
+    /// The rows `d/dp_k (A u_j)` of [`Self::state_matrix_param_derivative`] from one
+    /// [`Self::mixed_pass`] over the directions `uchunk` and the `nk` parameters from column
+    /// `k0` on; `x1` and `col` are scratch.
+    #[allow(clippy::too_many_arguments)]
+    fn write_mixed(
+        &self,
+        pass: &Pass<H2>,
+        uchunk: &[usize],
+        k0: usize,
+        nk: usize,
+        nu: usize,
+        x1: &mut [[f64; 2]],
+        col: &mut [f64],
+        out: &mut [f64],
+    ) {
+        let (n2, n) = (M::N2, M::N_STATE);
+        // X1 = M⁻¹ ∂F/∂s u per direction
+        for a in 0..uchunk.len() {
+            for (i, f) in pass.force.iter().enumerate() {
+                col[i] = f.eps1.0.as_ref().map_or(0.0, |v| v[a]);
+            }
+            self.apply_inv_mass(col);
+            for i in 0..n2 {
+                x1[i][a] = col[i];
+            }
+        }
+        for (a, &j) in uchunk.iter().enumerate() {
+            for c in 0..nk {
+                let row0 = ((k0 + c) * nu + j) * n;
+                for i in 0..n2 {
+                    let mut v = pass.force[i].eps1eps2.0.as_ref().map_or(0.0, |m| m[(a, c)]);
+                    for l in 0..n2 {
+                        let mk = pass.mass[i * n2 + l]
+                            .eps2
+                            .0
+                            .as_ref()
+                            .map_or(0.0, |m| m[(0, c)]);
+                        if mk != 0.0 {
+                            v -= mk * x1[l][a];
                         }
                     }
+                    col[i] = v;
+                }
+                self.apply_inv_mass(col);
+                for i in 0..n2 {
+                    out[row0 + i] = 0.0;
+                    out[row0 + n2 + i] = col[i];
+                }
+                for (k, g) in pass.rate.iter().enumerate() {
+                    out[row0 + 2 * n2 + k] = g.eps1eps2.0.as_ref().map_or(0.0, |m| m[(a, c)]);
                 }
             }
         }

@@ -13,7 +13,9 @@
 //! * [`ModeCoupling`] — the two-DOF mode-coupling friction oscillator (flutter threshold and,
 //!   damped, its Hopf point in closed form);
 //! * [`Bautin`] — the generalized Hopf normal form (periodic orbits, their fold and Floquet
-//!   multipliers in closed form).
+//!   multipliers in closed form);
+//! * [`RootSlope`] — an oscillator whose damping grows as `√U` of a parameter `U = 0`: an
+//!   infinite slope in one parameter beside ordinary derivatives in the others.
 
 mod bautin;
 mod chain;
@@ -22,6 +24,7 @@ mod duffing;
 mod hopf_normal_form;
 mod lag;
 mod mode_coupling;
+mod root_slope;
 mod soft_spring;
 mod two_root;
 
@@ -32,5 +35,6 @@ pub use duffing::{Duffing, DuffingParams};
 pub use hopf_normal_form::{HopfNormalForm, HopfNormalFormParams};
 pub use lag::{Lag, LagParams};
 pub use mode_coupling::{ModeCoupling, ModeCouplingParams};
+pub use root_slope::{RootSlope, RootSlopeParams};
 pub use soft_spring::{SoftSpring, SoftSpringParams};
 pub use two_root::{TwoRoot, TwoRootParams};
