@@ -2,7 +2,8 @@
 //!
 //! * [`Rng`] — the one deterministic PRNG of the tests and benchmarks (splitmix64);
 //! * [`fd`] — finite-difference Jacobians (central differences with one Richardson
-//!   extrapolation) to check the exact dual-number Jacobians against;
+//!   extrapolation, or the whole Richardson tableau with an error estimate per entry) to check
+//!   the exact dual-number Jacobians against;
 //! * [`cli`] — running the `squeal` binary in end-to-end tests ([`squeal!`]), scratch
 //!   directories and CSV rows;
 //! * [`quadrature`] — the independent 2-D adaptive quadrature over the compressed part of an
