@@ -77,6 +77,7 @@ fn sensitivity_writes_the_table_json_and_figure() {
         rows[1][11].parse::<f64>().unwrap()
     );
     assert_eq!(j["not_differentiable"][0], "contact_mode");
+    assert_eq!(j["not_differentiable_here"], serde_json::json!([]));
     let shift = &j["operating_point_shift"];
     assert_eq!(shift["unknowns"].as_array().unwrap().len(), 9);
     assert_eq!(shift["parameters"].as_array().unwrap().len(), 55);
@@ -105,5 +106,44 @@ fn bad_modes_is_one_line_and_leaves_nothing() {
         assert!(err.contains(needle), "{err}");
     }
     assert!(!d.join("squeal-out/sensitivity").exists());
+    std::fs::remove_dir_all(&d).unwrap();
+}
+
+/// single_wheel_hydraulic at its defaults (`U_ring = U_inlet = 0`: the describing-function
+/// resistances grow as U^0.75, an infinite slope): the two amplitudes are named as without a
+/// derivative at these values, every other parameter is a lever.
+#[test]
+fn a_parameter_with_an_infinite_slope_is_named_not_a_lever() {
+    let d = scratch("sensitivity-slope");
+    let o = squeal!(
+        &[
+            "sensitivity",
+            "--model",
+            "single_wheel_hydraulic",
+            "--json",
+            "--out",
+            "s"
+        ],
+        &d
+    );
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).expect("stdout is JSON");
+    assert_eq!(
+        j["not_differentiable_here"],
+        serde_json::json!(["U_ring", "U_inlet"])
+    );
+    let levers = j["modes"][0]["levers"].as_array().unwrap();
+    assert!(levers
+        .iter()
+        .all(|l| l["d_re"].is_f64() && l["name"] != "U_ring"));
+    let shifts = j["operating_point_shift"]["parameters"].as_array().unwrap();
+    assert_eq!(levers.len(), shifts.len());
+    let o = squeal!(&["sensitivity", "--model", "single_wheel_hydraulic"], &d);
+    assert!(o.status.success(), "{}", text(&o.stderr));
+    let out = text(&o.stdout);
+    assert!(
+        out.contains("U_ring, U_inlet without at these values: infinite slope"),
+        "{out}"
+    );
     std::fs::remove_dir_all(&d).unwrap();
 }

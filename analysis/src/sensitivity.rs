@@ -38,7 +38,10 @@
 //! eigenvalue), or another eigenvalue lies within [`REPEATED_GAP`] `· |λ|` of it (nearly repeated,
 //! including its own conjugate when Im λ is tiny: two modes about to collide, where the
 //! eigenvalues are not differentiable). Where `∂r/∂x` is singular (a fold of the operating
-//! point) there is no operating-point derivative and the analysis says so.
+//! point) there is no operating-point derivative and the analysis says so. A parameter with an
+//! infinite slope at the point (`√U_ring` at `U_ring = 0` in the hydraulic models) is no lever
+//! and is listed in [`Sensitivities::not_differentiable_here`]; the other parameters'
+//! derivatives are unaffected (squeal_runtime::jacobian::param_derivative, "Infinite slopes").
 //!
 //! # Verified
 //!
@@ -156,6 +159,10 @@ pub struct Sensitivities {
     pub shifts: Vec<PointShift>,
     /// Parameters without a derivative (discrete selectors), not levers.
     pub not_differentiable: Vec<String>,
+    /// Parameters without a finite derivative at this parameter set and operating point, not
+    /// levers either (declaration order): an infinite slope, as of `√U_ring` at `U_ring = 0`
+    /// in the hydraulic models' describing-function resistance (∝ U^0.75).
+    pub not_differentiable_here: Vec<String>,
     /// How the derivatives were computed (one line).
     pub method: &'static str,
 }
@@ -186,8 +193,6 @@ pub fn at_root<M: Model>(
     let rho = spectral_radius(&point.eigenvalues);
     let chosen: Vec<Eigen> = select(&point.eigenvalues, modes, rho)?;
     let info = M::Params::info();
-    let ks = M::Params::differentiable();
-    let np = ks.len();
     let not_differentiable = info
         .iter()
         .filter(|i| !M::Params::is_differentiable(i.name))
@@ -201,8 +206,32 @@ pub fn at_root<M: Model>(
     let (mut r, mut rx) = (vec![0.0; nx], vec![0.0; nx * nx]);
     ws.residual_jacobian(Regime::Linearized, &x, &mut r, &mut rx)
         .map_err(|err| Error::analysis(format!("{}: {err}", M::NAME)))?;
+    // a parameter with an infinite slope at this point has a column of ∂r/∂p that is not
+    // finite (squeal_runtime::jacobian::param_derivative, "Infinite slopes"): no lever
+    let all = M::Params::differentiable();
+    let mut rp_all = vec![0.0; nx * all.len()];
+    ws.residual_param_jacobian(Regime::Linearized, &x, &all, &mut rp_all);
+    let finite: Vec<bool> = (0..all.len())
+        .map(|c| (0..nx).all(|i| rp_all[i * all.len() + c].is_finite()))
+        .collect();
+    let ks: Vec<usize> = (0..all.len())
+        .filter(|&c| finite[c])
+        .map(|c| all[c])
+        .collect();
+    let mut not_differentiable_here: Vec<String> = (0..all.len())
+        .filter(|&c| !finite[c])
+        .map(|c| info[all[c]].name.to_string())
+        .collect();
+    let np = ks.len();
     let mut rp = vec![0.0; nx * np];
-    ws.residual_param_jacobian(Regime::Linearized, &x, &ks, &mut rp);
+    for i in 0..nx {
+        let row = (0..all.len())
+            .filter(|&c| finite[c])
+            .map(|c| rp_all[i * all.len() + c]);
+        for (d, v) in rp[i * np..(i + 1) * np].iter_mut().zip(row) {
+            *d = v;
+        }
+    }
     let dx = solve_shift(nx, np, &rx, &rp).ok_or_else(|| {
         Error::analysis(format!(
             "{}: the operating point is singular (∂r/∂x has no inverse: a fold of the \
@@ -348,6 +377,24 @@ pub fn at_root<M: Model>(
             levers.sort_by(|a, b| b.p_d_re.abs().total_cmp(&a.p_d_re.abs()));
             out_modes[m].levers = levers;
         }
+        // an infinite slope of the state matrix alone (the operating point's shift finite)
+        for &k in &ks {
+            let name = info[k].name;
+            let bad = live.iter().any(|&m| {
+                out_modes[m]
+                    .levers
+                    .iter()
+                    .any(|l| l.name == name && !(l.d_re.is_finite() && l.d_freq_hz.is_finite()))
+            });
+            if bad {
+                not_differentiable_here.push(name.to_string());
+            }
+        }
+        for &m in &live {
+            out_modes[m]
+                .levers
+                .retain(|l| !not_differentiable_here.contains(&l.name));
+        }
     }
 
     let comps = state_components::<M>();
@@ -355,17 +402,21 @@ pub fn at_root<M: Model>(
     let shifts = ks
         .iter()
         .enumerate()
+        .filter(|(_, &k)| !not_differentiable_here.iter().any(|n| n == info[k].name))
         .map(|(c, &k)| PointShift {
             name: info[k].name.to_string(),
             d: (0..nx).map(|i| dx[i * np + c]).collect(),
         })
         .collect();
+    // declaration order
+    not_differentiable_here.sort_by_key(|n| info.iter().position(|i| i.name == n));
     Ok(Sensitivities {
         point,
         modes: out_modes,
         unknowns,
         shifts,
         not_differentiable,
+        not_differentiable_here,
         method: METHOD,
     })
 }

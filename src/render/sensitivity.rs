@@ -39,6 +39,29 @@ pub struct SensitivityReport {
     pub figure: Option<Levers>,
 }
 
+/// The parameters without a derivative, for the header line: discrete selectors, and those with
+/// an infinite slope at this point.
+fn without(s: &Sensitivities) -> String {
+    let mut parts = Vec::new();
+    if !s.not_differentiable.is_empty() {
+        parts.push(format!(
+            "{} without: discrete selector",
+            s.not_differentiable.join(", ")
+        ));
+    }
+    if !s.not_differentiable_here.is_empty() {
+        parts.push(format!(
+            "{} without at these values: infinite slope",
+            s.not_differentiable_here.join(", ")
+        ));
+    }
+    if parts.is_empty() {
+        String::new()
+    } else {
+        format!(" ({})", parts.join("; "))
+    }
+}
+
 /// The report of `s`.
 pub fn sensitivity_report(model: &str, s: &Sensitivities) -> Result<SensitivityReport, CliError> {
     let mut table = CsvTable::new(COLUMNS);
@@ -49,11 +72,7 @@ pub fn sensitivity_report(model: &str, s: &Sensitivities) -> Result<SensitivityR
         if s.modes.len() == 1 { "" } else { "s" },
         s.shifts.len(),
         if s.shifts.len() == 1 { "" } else { "s" },
-        if s.not_differentiable.is_empty() {
-            String::new()
-        } else {
-            format!(" ({} without: discrete selector)", s.not_differentiable.join(", "))
-        }
+        without(s)
     );
     let mut figure = None;
     for (j, m) in s.modes.iter().enumerate() {
@@ -146,6 +165,7 @@ pub fn sensitivity_report(model: &str, s: &Sensitivities) -> Result<SensitivityR
         "method": s.method,
         "modes": serde_json::to_value(&s.modes).map_err(|e| CliError::output(e.to_string()))?,
         "not_differentiable": s.not_differentiable,
+        "not_differentiable_here": s.not_differentiable_here,
         "operating_point_shift": {
             "unknowns": s.unknowns.iter().map(|(n, u)| json!({"name": n, "unit": u})).collect::<Vec<_>>(),
             "parameters": serde_json::to_value(&s.shifts).map_err(|e| CliError::output(e.to_string()))?,
