@@ -1,55 +1,82 @@
 //! Eigenvalue sensitivities (analysis/src/sensitivity.rs) against independent references:
 //!
-//! * every registered model: each `dλ/dp` equals Richardson-extrapolated central differences of
-//!   the recomputed eigenvalue — at `p ± h` the operating point by Newton from the unperturbed
-//!   one (relative residual 1e-13), the state matrix, its eigenvalues, the one nearest λ — at
-//!   20 random parameter sets near the defaults (every differentiable parameter × a factor in
-//!   [0.95, 1.05]); relative error ≤ 1e-6 on every entry above the floor below. All
-//!   parameters are checked on the models of up to 32 states; on the 80- and 160-state models
-//!   (`multi_stage*`) the two strongest levers and [`PARAMS_PER_SET_LARGE`] random parameters
-//!   per set, which keeps the test to seconds (each parameter costs four eigen decompositions);
+//! * every registered model: each `dλ/dp` equals finite differences of the recomputed
+//!   eigenvalue — at `p ± h` the operating point by Newton from the unperturbed one (relative
+//!   residual 1e-13, or twice what the residual's rounding allows), the state matrix there,
+//!   all its eigenvalues, the one nearest λ — at [`SETS`] random parameter sets near the
+//!   defaults (every differentiable parameter × a factor in [0.95, 1.05]), for the two least
+//!   stable modes; relative error ≤ 1e-6 on every entry above the floor below.
+//! * The difference quotient (`squeal_testkit::fd::jacobian_estimated`) is the Richardson
+//!   tableau of central differences at the relative steps [`H0`], `H0/2`, … (at most
+//!   [`LEVELS`]), each entry the tableau value of smallest estimated error together with that
+//!   estimate. A parameter's column is refined until its entries above the floor have an
+//!   estimated error of at most [`FD_SHARE`] of their tolerance, and tried again from larger
+//!   steps where rounding stops it first, so the step and the order are chosen per parameter:
+//!   the recomputed eigenvalues carry rounding noise, and near a coalescence of two modes
+//!   their curvature is strong (on wheel_pair a single central-difference quotient errs by
+//!   1.06e-6 at the relative step 2e-4 from rounding and by 1.6e-5 at 5e-4 from truncation),
+//!   so no single step suits every entry. An entry is compared only where the quotient's own
+//!   estimated error is at most [`FD_SHARE`] of the tolerance; the test reports per model how
+//!   many entries it compared and skipped, above and below the floor, and fails if it skipped
+//!   more than [`MAX_SKIPPED`] of those above the floor or compared fewer than `2 SETS` (a
+//!   check that skips everything cannot fail).
+//! * Parameters: every differentiable one at every set on the models of up to
+//!   [`ALL_PARAMS_UP_TO`] states. On the larger ones (single_wheel_hydraulic and the
+//!   `multi_stage*` models: 65 to 164 states, 105 to 197 parameters) each set checks the two
+//!   strongest levers of its least stable mode and its twentieth of a seeded permutation of
+//!   all the differentiable parameters, so that the [`SETS`] sets together check every
+//!   parameter (asserted): each checked parameter costs four to ten operating points and
+//!   eigen decompositions of the full state matrix, and all of them at every set would make the
+//!   test minutes long. A parameter without a derivative at a set
+//!   (`Sensitivities::not_differentiable_here`: `U_ring`, `U_inlet` = 0 of the hydraulic
+//!   models) is not checked there. The sets run on as many threads as there are cores.
 //! * `negative_damping`: the derivatives of its closed form (Eqs. 1–2, derived in
 //!   docs/analyses-sensitivity.md) in every parameter;
 //! * a double eigenvalue (negative_damping at critical damping: defective) and two identical
 //!   decoupled oscillators (repeated, semi-simple) are reported as not differentiated, with the
-//!   reason.
+//!   reason; a parameter with an infinite slope (`U_ring = 0`) is no lever and is named.
 //!
 //! The floor: an entry is compared as `p̃ dλ/dp` (`p̃ = max(|p|, h)`, the change per relative
 //! change of p) and counts as above the floor when it exceeds both 1e-6 of the mode's largest
 //! such entry and [`FLOOR`] `· |λ|`; below it the error must stay under 1e-6 of the floor
-//! (absolute). The recomputed eigenvalues carry rounding noise: the difference quotients of
-//! relative step 1e-3 scatter by up to ~2e-9 |λ| on multi_stage (~2e-12 |λ| on single_wheel),
-//! ~1e-8 |λ| at the step [`H`], so 1e-6 relative is resolvable only on entries above ~1e-2 |λ|;
-//! 5e-2 |λ| leaves a margin of five.
+//! (absolute). The recomputed eigenvalues carry rounding noise (~1e-8 |λ| in a difference
+//! quotient of relative step 2e-4 on multi_stage, ~1e-11 |λ| on single_wheel), so 1e-6
+//! relative is resolvable only on entries above ~1e-2 |λ|; 5e-2 |λ| leaves a margin of five.
 
 use squeal_analysis::operating_point::Engine;
 use squeal_analysis::sensitivity::{at_root, REPEATED_GAP};
-use squeal_analysis::{ModeSelection, Sensitivities, Study};
+use squeal_analysis::{Lever, ModeSelection, Sensitivities, Study};
 use squeal_models::{with_model, ModelVisitor, NegativeDamping, MODELS};
-use squeal_runtime::eigen::C64;
-use squeal_runtime::equilibrium::{EquilibriumSolver, NewtonOptions};
-use squeal_runtime::{Model, ParamSet};
+use squeal_runtime::eigen::{EigenWorkspace, C64};
+use squeal_runtime::equilibrium::{
+    EquilibriumError, EquilibriumSolver, NewtonOptions, OperatingPoint as Root,
+};
+use squeal_runtime::{Model, ParamSet, Regime};
 use squeal_testkit::fd;
 use squeal_testkit::Rng;
 
-/// Random parameters checked per set on the multi_stage models (besides the two strongest).
-const PARAMS_PER_SET_LARGE: usize = 4;
 /// The floor on `p̃ dλ/dp` relative to `|λ|` (module docs).
 const FLOOR: f64 = 5e-2;
 /// Random parameter sets per model.
 const SETS: usize = 20;
-
-/// Relative step of the differences: at 1e-3 the extrapolated quotient's truncation error
-/// reaches 3.5e-6 relative on single_wheel's strongly curved mode (R_e, near a coalescence);
-/// at 2e-4 it agrees with the exact derivative to 4e-11 there, and wheel_pair's worst entry is
-/// 1.06e-6 from the eigenvalues' rounding (at 5e-4 its truncation gives 1.6e-5).
-const H: f64 = 2e-4;
+/// The first relative step of the tableau.
+const H0: f64 = 1e-3;
+/// At most this many steps in the tableau, `H0, H0/2, …`.
+const LEVELS: usize = 5;
+/// An entry is compared where the difference quotient's estimated error is at most this share
+/// of the tolerance (1e-6 of the entry, or of the floor below it).
+const FD_SHARE: f64 = 0.1;
+/// The largest share of the entries above the floor that may be skipped for an inaccurate
+/// difference quotient, per model.
+const MAX_SKIPPED: f64 = 0.1;
+/// Models with more states check a share of the parameters per set (module docs).
+const ALL_PARAMS_UP_TO: usize = 40;
 
 fn step(v: f64) -> f64 {
     if v == 0.0 {
-        H
+        H0
     } else {
-        H * v.abs()
+        H0 * v.abs()
     }
 }
 
@@ -70,36 +97,298 @@ fn near_defaults<P: ParamSet>(base: &P, rng: &mut Rng) -> P {
     }
 }
 
-fn tight() -> NewtonOptions {
-    NewtonOptions {
-        tol: 1e-13,
-        ..NewtonOptions::default()
+/// The tightest relative residual asked of Newton.
+const TIGHT: f64 = 1e-13;
+
+/// The eigenvalues recomputed from scratch at changed parameters: the operating point by
+/// Newton from the unperturbed one, the state matrix there, all its eigenvalues (balanced
+/// Francis QR), the one nearest each unperturbed λ.
+struct Recompute<M: Model> {
+    solver: EquilibriumSolver<M>,
+    eig: EigenWorkspace,
+    a: Vec<f64>,
+    /// Newton's tolerance: [`TIGHT`], or twice the smallest relative residual a solve could
+    /// reach where the residual's rounding stays above it (~4e-13 on multi_stage, up to ~1e-10
+    /// on the hydraulic models, whose pressure rows cancel terms of 300 psi).
+    tol: f64,
+}
+
+impl<M: Model> Recompute<M> {
+    fn new(p: &M::Params) -> Self {
+        let n = M::N_STATE;
+        Recompute {
+            solver: EquilibriumSolver::<M>::from_params(p.clone()).unwrap(),
+            eig: EigenWorkspace::new(n),
+            a: vec![0.0; n * n],
+            tol: TIGHT,
+        }
+    }
+
+    /// The operating point at `p` by Newton from `guess` to [`Self::tol`] (raised once where
+    /// it cannot be reached, and kept for the following solves). Where Newton from `guess`
+    /// fails (on multi_stage_hydraulic at some sets it does for a change of P_net by 5e-4,
+    /// where the library's continuation fails as well and its full search finds the point
+    /// nearby), the library's primary point ([`Engine::primary`]), then Newton from it.
+    fn root(&mut self, p: &M::Params, guess: &[f64], max_iter: usize) -> Root {
+        self.solver.set_params(p.clone()).unwrap();
+        if let Some(root) = self.newton(guess, max_iter) {
+            return root;
+        }
+        // from the nominal state of `p` (`Model::initial_state`)
+        let mut nominal = vec![0.0; M::N_STATE];
+        M::initial_state(p, &mut nominal);
+        if let Some(root) = self.newton(&nominal, 60) {
+            return root;
+        }
+        let found = Engine::<M>::new(p.clone())
+            .unwrap()
+            .primary(Some(guess))
+            .unwrap_or_else(|e| panic!("{}: {e}", M::NAME))
+            .0;
+        self.newton(&found.state, 60).unwrap_or(found)
+    }
+
+    fn newton(&mut self, guess: &[f64], max_iter: usize) -> Option<Root> {
+        let opts = |tol| NewtonOptions {
+            tol,
+            max_iter,
+            ..NewtonOptions::default()
+        };
+        loop {
+            match self.solver.solve_from(guess, &opts(self.tol)) {
+                Ok(root) => return Some(root),
+                Err(EquilibriumError::NoConvergence { best_residual, .. })
+                    if best_residual <= 1e-9 && best_residual >= self.tol =>
+                {
+                    self.tol = 2.0 * best_residual;
+                }
+                Err(_) => return None,
+            }
+        }
+    }
+
+    fn near(&mut self, p: &M::Params, guess: &[f64], lambdas: &[C64]) -> Vec<C64> {
+        // a step of 1e-3 relative from the converged point: a few iterations
+        let root = self.root(p, guess, 12);
+        // Newton's last Jacobian gives the state matrix at its root
+        self.solver
+            .state_matrix(Regime::Linearized, &root.state, &mut self.a)
+            .unwrap();
+        let eigs = self.eig.eigenvalues(&self.a, M::N_STATE).unwrap();
+        lambdas
+            .iter()
+            .map(|lambda| {
+                *eigs
+                    .iter()
+                    .min_by(|a, b| (*a - lambda).norm().total_cmp(&(*b - lambda).norm()))
+                    .unwrap()
+            })
+            .collect()
     }
 }
 
-/// The eigenvalues nearest each of `lambdas` at the parameters `p`, the operating point by
-/// Newton from `guess` (one solve and one eigen decomposition for all of them).
-fn eigenvalues_near<M: Model>(p: &M::Params, guess: &[f64], lambdas: &[C64]) -> Vec<C64> {
-    let root = EquilibriumSolver::<M>::from_params(p.clone())
-        .unwrap()
-        .solve_from(guess, &tight())
-        .expect("Newton");
+/// A seeded permutation of `0..n` (Fisher–Yates).
+fn permutation(n: usize, rng: &mut Rng) -> Vec<usize> {
+    let mut v: Vec<usize> = (0..n).collect();
+    for i in (1..n).rev() {
+        let j = ((rng.uniform() * (i + 1) as f64) as usize).min(i);
+        v.swap(i, j);
+    }
+    v
+}
+
+/// What the check of one model (or one of its parameter sets) found.
+#[derive(Debug, Default)]
+struct FdReport {
+    /// Entries above the floor compared, and skipped for an inaccurate difference quotient.
+    compared: usize,
+    skipped: usize,
+    /// Entries below the floor compared (absolute error against 1e-6 of the floor), skipped.
+    compared_below: usize,
+    skipped_below: usize,
+    /// The largest relative error of an entry above the floor.
+    worst: f64,
+    /// The largest estimated relative error of a compared difference quotient above the floor.
+    worst_fd: f64,
+    /// Modes not differentiated (nearly defective or repeated).
+    flagged: usize,
+    /// Function evaluations of the difference quotients (operating point and eigenvalues).
+    evaluations: usize,
+    /// Per parameter (`ParamSet::info` order): checked at some set; without a derivative at
+    /// some set (`Sensitivities::not_differentiable_here`).
+    checked: Vec<bool>,
+    no_derivative: Vec<bool>,
+}
+
+impl FdReport {
+    fn merge(&mut self, o: FdReport) {
+        self.compared += o.compared;
+        self.skipped += o.skipped;
+        self.compared_below += o.compared_below;
+        self.skipped_below += o.skipped_below;
+        self.worst = self.worst.max(o.worst);
+        self.worst_fd = self.worst_fd.max(o.worst_fd);
+        self.flagged += o.flagged;
+        self.evaluations += o.evaluations;
+        for (a, b) in self.checked.iter_mut().zip(o.checked) {
+            *a |= b;
+        }
+        for (a, b) in self.no_derivative.iter_mut().zip(o.no_derivative) {
+            *a |= b;
+        }
+    }
+}
+
+/// `dλ/dp` against the difference quotients at the parameter set `p`: every parameter with a
+/// derivative (`share: None`), or on a large model the two strongest levers and `share`.
+fn check_set<M: Model>(p: &M::Params, start: &[f64], share: Option<&[usize]>) -> FdReport {
+    let info = M::Params::info();
+    let mut r = FdReport {
+        checked: vec![false; info.len()],
+        no_derivative: vec![false; info.len()],
+        ..FdReport::default()
+    };
+    let mut rec = Recompute::<M>::new(p);
+    // the set's primary point (continued from the defaults' or by the library's search),
+    // then to the tight tolerance
     let mut e = Engine::<M>::new(p.clone()).unwrap();
-    let eigs: Vec<C64> = e
-        .eigenvalues(&root.state)
-        .unwrap()
-        .iter()
-        .map(|z| C64::new(z.re, z.im))
-        .collect();
-    lambdas
-        .iter()
-        .map(|lambda| {
-            *eigs
+    let nominal = e.nominal().to_vec();
+    let (found, _) = e
+        .primary_from(&[start, &nominal])
+        .unwrap_or_else(|err| panic!("{}: {err}", M::NAME));
+    let root = rec.root(p, &found.state, 60);
+    // the two least stable modes, or the one a one-DOF model has
+    let k = e.eigenvalues(&root.state).unwrap().len().min(2);
+    let sens: Sensitivities = at_root(&mut e, &root, ModeSelection::LeastStable(k))
+        .unwrap_or_else(|err| panic!("{}: {err}", M::NAME));
+    let index = |name: &str| info.iter().position(|i| i.name == name).unwrap();
+    for n in &sens.not_differentiable_here {
+        r.no_derivative[index(n)] = true;
+    }
+    let has = |k: usize| sens.shifts.iter().any(|s| s.name == info[k].name);
+    let mut check: Vec<usize> = match share {
+        None => M::Params::differentiable(),
+        Some(share) => {
+            // the two strongest levers of the least stable differentiated mode
+            let mut c: Vec<usize> = sens
+                .modes
                 .iter()
-                .min_by(|a, b| (*a - lambda).norm().total_cmp(&(*b - lambda).norm()))
-                .unwrap()
-        })
-        .collect()
+                .find(|m| m.not_differentiated.is_none())
+                .map(|m| m.levers.iter().take(2).map(|l| index(&l.name)).collect())
+                .unwrap_or_default();
+            for &k in share {
+                if !c.contains(&k) {
+                    c.push(k);
+                }
+            }
+            c
+        }
+    };
+    check.retain(|&k| has(k));
+    for &k in &check {
+        r.checked[k] = true;
+    }
+    let names: Vec<&str> = check.iter().map(|&k| info[k].name).collect();
+    let x0: Vec<f64> = names.iter().map(|n| p.get(n).unwrap()).collect();
+    let scale: Vec<f64> = x0.iter().map(|v| v.abs().max(step(*v))).collect();
+    let modes: Vec<_> = sens
+        .modes
+        .iter()
+        .filter(|m| m.not_differentiated.is_none())
+        .collect();
+    r.flagged = sens.modes.len() - modes.len();
+    let lambdas: Vec<C64> = modes
+        .iter()
+        .map(|m| C64::new(m.eigen.re, m.eigen.im))
+        .collect();
+    // exact p̃ dλ/dp (rows 2j: Re λ_j, 2j + 1: Im λ_j) and each row's floor
+    let part = |l: &Lever, row: usize| {
+        if row % 2 == 0 {
+            l.d_re
+        } else {
+            l.d_freq_hz * 2.0 * std::f64::consts::PI
+        }
+    };
+    let rows = 2 * modes.len();
+    let mut exact = vec![0.0; rows * names.len()];
+    let mut floor = vec![0.0; rows];
+    for (row, fl) in floor.iter_mut().enumerate() {
+        let m = modes[row / 2];
+        // the mode's largest lever of this part, over every parameter
+        let top = m
+            .levers
+            .iter()
+            .map(|l| (part(l, row) * l.value.abs().max(step(l.value))).abs())
+            .fold(0.0, f64::max);
+        *fl = (1e-6 * top).max(FLOOR * lambdas[row / 2].norm());
+        for c in 0..names.len() {
+            let l = m.levers.iter().find(|l| l.name == names[c]).unwrap();
+            exact[row * names.len() + c] = part(l, row) * scale[c];
+        }
+    }
+    let tol = |row: usize, c: usize| 1e-6 * exact[row * names.len() + c].abs().max(floor[row]);
+    let mut evaluations = 0;
+    let jfd = fd::jacobian_estimated(
+        |x, out| {
+            evaluations += 1;
+            let mut q = p.clone();
+            for (n, &v) in names.iter().zip(x) {
+                *q.get_mut(n).unwrap() = v;
+            }
+            let zs = rec.near(&q, &root.state, &lambdas);
+            for (j, z) in zs.iter().enumerate() {
+                out[2 * j] = z.re;
+                out[2 * j + 1] = z.im;
+            }
+        },
+        &x0,
+        rows,
+        |_, v| step(v),
+        LEVELS,
+        // the entries above the floor decide how far a column is refined
+        |row, c| {
+            if exact[row * names.len() + c].abs() > floor[row] {
+                FD_SHARE * tol(row, c) / scale[c]
+            } else {
+                f64::INFINITY
+            }
+        },
+    );
+    r.evaluations = evaluations;
+    for row in 0..rows {
+        let m = modes[row / 2];
+        for c in 0..names.len() {
+            let ex = exact[row * names.len() + c];
+            let (fdv, fderr) = (jfd.get(row, c) * scale[c], jfd.error(row, c) * scale[c]);
+            let above = ex.abs() > floor[row];
+            if fderr > FD_SHARE * tol(row, c) {
+                if above {
+                    r.skipped += 1;
+                } else {
+                    r.skipped_below += 1;
+                }
+                continue;
+            }
+            let err = (ex - fdv).abs();
+            assert!(
+                err <= tol(row, c),
+                "{}: mode {:.3} Hz, p·d{}λ/d{} = {ex:e}, FD {fdv:e} ± {fderr:e} (floor {:e})",
+                M::NAME,
+                m.eigen.freq_hz,
+                if row % 2 == 0 { "Re" } else { "Im" },
+                names[c],
+                floor[row]
+            );
+            if above {
+                r.compared += 1;
+                r.worst = r.worst.max(err / ex.abs());
+                r.worst_fd = r.worst_fd.max(fderr / ex.abs());
+            } else {
+                r.compared_below += 1;
+            }
+        }
+    }
+    r
 }
 
 struct FdCheck {
@@ -107,149 +396,109 @@ struct FdCheck {
 }
 
 impl ModelVisitor for FdCheck {
-    /// (entries compared, largest relative error, modes flagged)
-    type Output = (usize, f64, usize);
-    fn visit<M: Model>(self) -> (usize, f64, usize) {
+    type Output = FdReport;
+    fn visit<M: Model>(self) -> FdReport {
         let mut rng = Rng(self.seed);
         let base = Study::<M>::defaults().unwrap().params().clone();
         let mut e0 = Engine::<M>::new(base.clone()).unwrap();
-        let start = e0.primary(None).unwrap().0.state;
+        // the defaults' primary point, continued from the nominal state (the full search
+        // costs seconds on the 160-state models)
+        let nominal = e0.nominal().to_vec();
+        let (p0, _) = e0.primary(Some(&nominal)).unwrap();
+        let start = p0.state;
         let info = M::Params::info();
         let ks = M::Params::differentiable();
-        let large = M::N_STATE > 40;
-        let (mut compared, mut worst, mut flagged) = (0, 0.0f64, 0);
-        for _ in 0..SETS {
-            let p = near_defaults(&base, &mut rng);
-            let root = EquilibriumSolver::<M>::from_params(p.clone())
-                .unwrap()
-                .solve_from(&start, &tight())
-                .expect("Newton");
-            let mut e = Engine::<M>::new(p.clone()).unwrap();
-            // the two least stable modes, or the one a one-DOF model has
-            let k = e.eigenvalues(&root.state).unwrap().len().min(2);
-            let sens: Sensitivities = at_root(&mut e, &root, ModeSelection::LeastStable(k))
-                .unwrap_or_else(|err| panic!("{}: {err}", M::NAME));
-            let check: Vec<usize> = if large {
-                // the two strongest levers of the least stable differentiated mode (entries
-                // above the floor in every set) and random ones
-                let mut c: Vec<usize> = sens
-                    .modes
-                    .iter()
-                    .find(|m| m.not_differentiated.is_none())
-                    .map(|m| {
-                        m.levers
-                            .iter()
-                            .take(2)
-                            .map(|l| ks[ks.iter().position(|&k| info[k].name == l.name).unwrap()])
-                            .collect()
+        let sets: Vec<M::Params> = (0..SETS).map(|_| near_defaults(&base, &mut rng)).collect();
+        // on a large model, set s checks its share of a permutation of every parameter
+        let perm: Vec<usize> = permutation(ks.len(), &mut Rng(self.seed + 1000))
+            .into_iter()
+            .map(|i| ks[i])
+            .collect();
+        let share = |s: usize| {
+            (M::N_STATE > ALL_PARAMS_UP_TO)
+                .then(|| &perm[s * ks.len() / SETS..(s + 1) * ks.len() / SETS])
+        };
+        // the sets in parallel (each is deterministic; the report does not depend on the order)
+        let workers = std::thread::available_parallelism()
+            .map_or(1, |n| n.get())
+            .min(SETS);
+        let parts: Vec<FdReport> = std::thread::scope(|sc| {
+            let handles: Vec<_> = (0..workers)
+                .map(|w| {
+                    let (sets, start, share) = (&sets, &start, &share);
+                    sc.spawn(move || {
+                        (w..SETS)
+                            .step_by(workers)
+                            .map(|s| check_set::<M>(&sets[s], start, share(s)))
+                            .collect::<Vec<_>>()
                     })
-                    .unwrap_or_default();
-                for _ in 0..PARAMS_PER_SET_LARGE {
-                    let k = ks[(rng.uniform() * ks.len() as f64) as usize];
-                    if !c.contains(&k) {
-                        c.push(k);
-                    }
-                }
-                c
-            } else {
-                ks.clone()
-            };
-            let names: Vec<&str> = check.iter().map(|&k| info[k].name).collect();
-            let x0: Vec<f64> = names.iter().map(|n| p.get(n).unwrap()).collect();
-            let modes: Vec<_> = sens
-                .modes
-                .iter()
-                .filter(|m| m.not_differentiated.is_none())
+                })
                 .collect();
-            flagged += sens.modes.len() - modes.len();
-            let lambdas: Vec<C64> = modes
-                .iter()
-                .map(|m| C64::new(m.eigen.re, m.eigen.im))
-                .collect();
-            let jfd = fd::jacobian(
-                |x, out| {
-                    let mut q = p.clone();
-                    for (n, &v) in names.iter().zip(x) {
-                        *q.get_mut(n).unwrap() = v;
-                    }
-                    let zs = eigenvalues_near::<M>(&q, &root.state, &lambdas);
-                    for (j, z) in zs.iter().enumerate() {
-                        out[2 * j] = z.re;
-                        out[2 * j + 1] = z.im;
-                    }
-                },
-                &x0,
-                2 * lambdas.len(),
-                |_, v| step(v),
-            );
-            for (j, m) in modes.iter().enumerate() {
-                let lever = |n: &str| m.levers.iter().find(|l| l.name == n).unwrap();
-                let mag = C64::new(m.eigen.re, m.eigen.im).norm();
-                for part in 0..2 {
-                    let exact = |c: usize| {
-                        let l = lever(names[c]);
-                        let d = if part == 0 {
-                            l.d_re
-                        } else {
-                            l.d_freq_hz * 2.0 * std::f64::consts::PI
-                        };
-                        d * x0[c].abs().max(step(x0[c]))
-                    };
-                    // the mode's largest lever of this part, over every parameter
-                    let top = m
-                        .levers
-                        .iter()
-                        .map(|l| {
-                            let d = if part == 0 {
-                                l.d_re
-                            } else {
-                                l.d_freq_hz * 2.0 * std::f64::consts::PI
-                            };
-                            (d * l.value.abs().max(step(l.value))).abs()
-                        })
-                        .fold(0.0, f64::max);
-                    let floor = (1e-6 * top).max(FLOOR * mag);
-                    for c in 0..names.len() {
-                        let s = x0[c].abs().max(step(x0[c]));
-                        let (ex, fdv) = (exact(c), jfd.get(2 * j + part, c) * s);
-                        let err = (ex - fdv).abs();
-                        assert!(
-                            err <= 1e-6 * ex.abs().max(floor),
-                            "{}: mode {:.3} Hz, p·d{}λ/d{} = {ex:e}, FD {fdv:e} (floor {floor:e})",
-                            M::NAME,
-                            m.eigen.freq_hz,
-                            if part == 0 { "Re" } else { "Im" },
-                            names[c]
-                        );
-                        if ex.abs() > floor {
-                            compared += 1;
-                            worst = worst.max(err / ex.abs());
-                        }
-                    }
-                }
-            }
+            handles
+                .into_iter()
+                .flat_map(|h| h.join().unwrap_or_else(|e| std::panic::resume_unwind(e)))
+                .collect()
+        });
+        let mut r = FdReport {
+            checked: vec![false; info.len()],
+            no_derivative: vec![false; info.len()],
+            ..FdReport::default()
+        };
+        for part in parts {
+            r.merge(part);
         }
-        (compared, worst, flagged)
+        for &k in &ks {
+            assert!(
+                r.checked[k] || r.no_derivative[k],
+                "{}: `{}` is never checked",
+                M::NAME,
+                info[k].name
+            );
+        }
+        r
     }
 }
 
 #[test]
-#[ignore = "passes on single_wheel (5.9e-7) and negative_damping (1.2e-12); on wheel_pair the difference quotient's error is 1.06e-6 at a relative step of 2e-4 (rounding) and 1.6e-5 at 5e-4 (truncation, p dRe/dR_o on its 216.7 Hz pair), above the 1e-6 bound"]
 fn sensitivities_equal_finite_differences_of_the_eigenvalue_for_every_model() {
     for (k, (name, _)) in MODELS.iter().enumerate() {
-        let (compared, worst, flagged) = with_model(
+        let r = with_model(
             name,
             FdCheck {
                 seed: 300 + k as u64,
             },
         )
         .expect("registered model");
-        eprintln!(
-            "{name}: {compared} dλ/dp entries compared, worst relative error {worst:e}, \
-             {flagged} modes not differentiated"
+        let (checked, without) = (
+            r.checked.iter().filter(|c| **c).count(),
+            r.no_derivative.iter().filter(|c| **c).count(),
         );
-        assert!(compared >= 2 * SETS, "{name}: only {compared} compared");
-        assert!(worst <= 1e-6, "{name}: {worst:e}");
+        eprintln!(
+            "{name}: above the floor {} dλ/dp entries compared, {} skipped (worst relative \
+             error {:.2e}, of the difference quotient {:.2e}); below it {} compared, {} \
+             skipped; {checked} parameters checked, {without} without a derivative at some \
+             set; {} evaluations; {} modes not differentiated",
+            r.compared,
+            r.skipped,
+            r.worst,
+            r.worst_fd,
+            r.compared_below,
+            r.skipped_below,
+            r.evaluations,
+            r.flagged
+        );
+        assert!(
+            r.compared >= 2 * SETS,
+            "{name}: only {} compared",
+            r.compared
+        );
+        assert!(
+            r.skipped as f64 <= MAX_SKIPPED * (r.compared + r.skipped) as f64,
+            "{name}: {} of {} entries above the floor skipped",
+            r.skipped,
+            r.compared + r.skipped
+        );
+        assert!(r.worst <= 1e-6, "{name}: {:e}", r.worst);
     }
 }
 
@@ -451,4 +700,43 @@ fn mode_selection_defaults_to_the_unstable_modes_and_bounds_k() {
     }
     let json = serde_json::to_value(&s).unwrap();
     assert!(json["modes"][0]["levers"][0]["p_d_re"].is_number());
+}
+
+/// single_wheel_hydraulic at its defaults: the describing-function resistances grow as U^0.75
+/// with `U_ring` and `U_inlet`, both 0, where the slope is infinite. They are no levers and are
+/// named; every other parameter's derivative is finite (no `0 · ∞` from a shared dual pass);
+/// at `U_ring = U_inlet = 10` in/s both are levers again.
+#[test]
+fn a_parameter_with_an_infinite_slope_is_no_lever() {
+    type M = squeal_models::SingleWheelHydraulic;
+    let study = Study::<M>::defaults().unwrap();
+    let s = study.sensitivities(ModeSelection::default()).unwrap();
+    assert_eq!(s.not_differentiable_here, ["U_ring", "U_inlet"]);
+    let n = <M as Model>::Params::differentiable().len();
+    assert_eq!(s.shifts.len(), n - 2);
+    for m in s.modes.iter().filter(|m| m.not_differentiated.is_none()) {
+        assert_eq!(m.levers.len(), n - 2);
+        assert!(m
+            .levers
+            .iter()
+            .all(|l| l.d_re.is_finite() && l.d_freq_hz.is_finite() && !l.name.starts_with("U_")));
+    }
+    assert!(s.shifts.iter().all(|p| p.d.iter().all(|v| v.is_finite())));
+    let s = study
+        .with(&[("U_ring".into(), 10.0), ("U_inlet".into(), 10.0)])
+        .unwrap()
+        .sensitivities(ModeSelection::default())
+        .unwrap();
+    assert!(s.not_differentiable_here.is_empty());
+    let m = s
+        .modes
+        .iter()
+        .find(|m| m.not_differentiated.is_none())
+        .unwrap();
+    let l = m
+        .levers
+        .iter()
+        .find(|l| l.name == "U_ring")
+        .expect("a lever");
+    assert!(l.d_re.is_finite() && l.d_re != 0.0, "{l:?}");
 }
