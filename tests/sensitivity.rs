@@ -303,10 +303,10 @@ fn check_set<M: Model>(p: &M::Params, start: &[f64], share: Option<&[usize]>) ->
         .collect();
     // exact p̃ dλ/dp (rows 2j: Re λ_j, 2j + 1: Im λ_j) and each row's floor
     let part = |l: &Lever, row: usize| {
-        if row % 2 == 0 {
-            l.d_re
-        } else {
+        if row % 2 == 1 {
             l.d_freq_hz * 2.0 * std::f64::consts::PI
+        } else {
+            l.d_re
         }
     };
     let rows = 2 * modes.len();
@@ -375,7 +375,7 @@ fn check_set<M: Model>(p: &M::Params, start: &[f64], share: Option<&[usize]>) ->
                 "{}: mode {:.3} Hz, p·d{}λ/d{} = {ex:e}, FD {fdv:e} ± {fderr:e} (floor {:e})",
                 M::NAME,
                 m.eigen.freq_hz,
-                if row % 2 == 0 { "Re" } else { "Im" },
+                ["Re", "Im"][row % 2],
                 names[c],
                 floor[row]
             );

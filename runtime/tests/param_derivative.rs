@@ -152,17 +152,17 @@ fn an_infinite_slope_stays_in_its_own_column() {
     // the residual at x = [q]: F = −k q + f (q̇ = 0), ∂F/∂U = −c_u q̇ / (2√U) = 0 · ∞
     let mut rp = vec![0.0; nc];
     ws.residual_param_jacobian(Regime::Linearized, &[q], &ks, &mut rp);
-    for c in 0..nc {
+    for (c, &d) in rp.iter().enumerate() {
         let want = match name(c) {
             "k" => -q,
             "f" => 1.0,
             "U" => {
-                assert!(!rp[c].is_finite(), "∂F/∂U = {}", rp[c]);
+                assert!(!d.is_finite(), "∂F/∂U = {d}");
                 continue;
             }
             _ => 0.0,
         };
-        assert_eq!(rp[c], want, "{}", name(c));
+        assert_eq!(d, want, "{}", name(c));
     }
     // d/dp (A u) at fixed state along u = (0, 1): the q̈ row is −c_eq/m, ∂/∂c = −1/m,
     // ∂/∂m = c_eq/m², ∂/∂c_u = −√U/m = 0, ∂/∂U = −c_u/(2√U m) (infinite)

@@ -415,19 +415,19 @@ impl<M: Model> Workspace<M> {
         for (a, &j) in uchunk.iter().enumerate() {
             for c in 0..nk {
                 let row0 = ((k0 + c) * nu + j) * n;
-                for i in 0..n2 {
+                for (i, ci) in col.iter_mut().enumerate() {
                     let mut v = pass.force[i].eps1eps2.0.as_ref().map_or(0.0, |m| m[(a, c)]);
-                    for l in 0..n2 {
+                    for (l, xl) in x1.iter().enumerate() {
                         let mk = pass.mass[i * n2 + l]
                             .eps2
                             .0
                             .as_ref()
                             .map_or(0.0, |m| m[(0, c)]);
                         if mk != 0.0 {
-                            v -= mk * x1[l][a];
+                            v -= mk * xl[a];
                         }
                     }
-                    col[i] = v;
+                    *ci = v;
                 }
                 self.apply_inv_mass(col);
                 for i in 0..n2 {
