@@ -25,8 +25,8 @@
 //!   `multi_stage*` models: 65 to 164 states, 105 to 197 parameters) each set checks the two
 //!   strongest levers of its least stable mode and its twentieth of a seeded permutation of
 //!   all the differentiable parameters, so that the [`SETS`] sets together check every
-//!   parameter (asserted): each checked parameter costs four to ten operating points and
-//!   eigen decompositions of the full state matrix, and all of them at every set would make the
+//!   parameter (asserted): each checked parameter costs at least four (typically five)
+//!   operating points and eigen decompositions of the full state matrix, and all of them at every set would make the
 //!   test minutes long. A parameter without a derivative at a set
 //!   (`Sensitivities::not_differentiable_here`: `U_ring`, `U_inlet` = 0 of the hydraulic
 //!   models) is not checked there. The sets run on as many threads as there are cores.

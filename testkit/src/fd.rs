@@ -151,7 +151,8 @@ pub struct FdEstimate {
     /// the tableau's neighbouring values differ). With noisy values it is the error's size,
     /// not a bound: use it with a margin.
     pub errors: Vec<f64>,
-    /// The first step `h` of each column; the tableau's steps are `h, h/2, …`.
+    /// The first step `h` of each column; the tableau's steps are `h, h/2, …` (and `4h, 2h, …`,
+    /// `16h, 8h, …` where the column is tried again from larger steps).
     pub steps: Vec<f64>,
     /// The levels evaluated per column, tries from larger steps included (two evaluations
     /// each).
