@@ -89,7 +89,7 @@ fn base(extra: TokenStream) -> TokenStream {
                 /// Offset.
                 d: "in" = -0.5,
             }
-            dofs { q: translation, r: rotation }
+            dofs { q: translation, r: translation }
             #extra
         }
     }
@@ -119,7 +119,7 @@ fn expression_precedence_and_powers() {
     let text = format!("{:?}", e.kind);
     assert!(text.starts_with("Bin(Sub, Expr { kind: Bin(Sub, Expr { kind: Neg(Expr { kind: Pow("));
     let m = lower(base(quote! {
-        let a: "-" = -k^2 - m - d * k^2 / m;
+        let a: "lb" = -k^2 * d / k - k * d - d * k^2 / k;
         eq q { mass m; force a; }
         eq r { mass m; }
     }))
@@ -134,8 +134,8 @@ fn expression_precedence_and_powers() {
 fn types_follow_state_dependence() {
     let m = lower(base(quote! {
         let a: "lb" = k * d;
-        let b: "lb" = a * q;
-        let c: "lb" = a + der(r);
+        let b: "lb" = a * q / d;
+        let c: "lb" = a + m * der(r) * der(r) / d;
         eq q { mass m; force b + c; }
         eq r { mass m; }
     }))
@@ -165,7 +165,7 @@ fn elements_assemble_into_k_and_c() {
     let m = lower(base(quote! {
         eq q { mass m; spring k; damper 3.0 to r; }
         eq r { mass m; spring k to q; }
-        stiffness (q, r) = [1.0, d; d, 0.0];
+        stiffness (q, r) = [1.0, k; k, 0.0];
     }))
     .unwrap();
     let k: Vec<_> = m
@@ -223,7 +223,7 @@ fn generated_forces_have_no_allocation_and_only_nonzero_entries() {
     let out = expand_in(
         base(quote! {
             eq q { mass m; spring k; }
-            eq r { mass m; force d * q; }
+            eq r { mass m; force k * q; }
         }),
         None,
     )
@@ -276,7 +276,7 @@ fn defaults_file_keys_are_checked() {
                 defaults = #lit;
                 params { k: "lb/in" = 2.0, m: "lb*s^2/in" = 1.0 (positive), d: "in" = -0.5 }
                 dofs { q: translation }
-                eq q { mass m; spring k; force d; }
+                eq q { mass m; spring k; force k * d; }
             }
         }
     };
@@ -353,10 +353,10 @@ fn pair(defaults: Option<&str>, extra: TokenStream) -> TokenStream {
                 m: "lb*s^2/in" = 1.0 (positive),
                 /// Rod stiffness.
                 k: "lb/in" = 10.0 (positive),
-                /// Offset.
-                d: "in" = 8.0,
+                /// Lever ratio.
+                d: "-" = 8.0,
             }
-            check m < k, "m < k";
+            check m * k > 0.0, "m k > 0";
             dofs { y: translation, lug: translation }
             /// Rod load.
             let F: "lb" = k * (y - d * lug);
@@ -710,7 +710,7 @@ fn chain(n: i64) -> TokenStream {
             contact face[j in 1..=M] {
                 faces = (x[j], phi[j]), (x[j + 1], phi[j + 1]);
                 annulus = r_i..r_o;
-                stress = k[j] * x + k[j] * x^3;
+                stress = k[j] / r_i^2 * x + k[j] / r_i^4 * x^3;
                 friction = 0.3;
                 normal = F_n;
                 moment = M_b;
@@ -725,7 +725,7 @@ fn chain(n: i64) -> TokenStream {
                 force face[i - 1].F_n if i > 1;
                 force -face[i].F_n if i < N && i % 1 == 0;
             }
-            eq phi[i in 1..=N] { mass m; }
+            eq phi[i in 1..=N] { mass m * r_i * r_o; }
             for l in 1..=M if l != 2 {
                 beam (x[l], phi[l]) -- (x[l + 1], phi[l + 1]) EI = 1.0e6, L = 10.0 + l;
             }
@@ -1105,11 +1105,11 @@ fn component_only_model_emits_its_macro_and_no_model() {
         component pub model Push {
             export push_component;
             ports { x_p: translation }
-            params { /** Gain. */ g: "lb*s/in" = 2.0 (positive), }
+            params { /** Gain. */ g: "lb/in" = 2.0 (positive), /** Lag. */ tau: "s" = 1.0 (positive), }
             states { /** Level. */ q: "lb" }
             /// Force.
             let F: "lb" = q;
-            eq q { rate g * der(x_p) - q; }
+            eq q { rate g * der(x_p) - q / tau; }
         }
     };
     let out = expand_in(text.clone(), None)
@@ -1229,11 +1229,11 @@ fn ports_of_instances_connect_with_their_prefix() {
         }
         component pub model Push {
             ports { /** Axial. */ x_p: translation }
-            params { /** Gain. */ g: "lb/in" = 2.0 (positive), }
+            params { /** Gain. */ g: "lb/in" = 2.0 (positive), /** Lag. */ tau: "s" = 1.0 (positive), }
             states { /** Level. */ q: "lb" }
             /// Force.
             let F_q: "lb" = q;
-            eq q { rate g * der(x_p) - q; }
+            eq q { rate g * der(x_p) - q / tau; }
         }
         pub model C {
             name = "c";

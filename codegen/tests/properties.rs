@@ -174,14 +174,22 @@ fn graph() -> impl Strategy<Value = Graph> {
     })
 }
 
-/// The model text of a graph: DOF q_i, mass m_i, element e's coefficient parameter p_e.
+/// The model text of a graph: DOF q_i, mass m_i, element e's coefficient parameter p_e. The
+/// DOFs are all of the kind of the first (`g.rotation[0]`), so that an element between two of
+/// them is dimensionally consistent (model-dsl/README.md, "Units and dimensions").
 fn model_text(g: &Graph) -> String {
+    let rotation = g.rotation.first().copied().unwrap_or(false);
+    let (mass, spring, damper) = if rotation {
+        ("lb*in*s^2", "lb*in/rad", "lb*in*s/rad")
+    } else {
+        ("lb*s^2/in", "lb/in", "lb*s/in")
+    };
     let mut params = String::new();
     for i in 0..g.n {
-        params += &format!("/// Mass {i}.\nm{i}: \"lb*s^2/in\" = 1.0 (positive),\n");
+        params += &format!("/// Mass {i}.\nm{i}: \"{mass}\" = 1.0 (positive),\n");
     }
     for (e, el) in g.elements.iter().enumerate() {
-        let unit = if el.damper { "lb*s/in" } else { "lb/in" };
+        let unit = if el.damper { damper } else { spring };
         params += &format!(
             "/// Element {e}.\np{e}: \"{unit}\" = {:e} (positive),\n",
             el.value
@@ -189,7 +197,7 @@ fn model_text(g: &Graph) -> String {
     }
     let dofs: Vec<String> = (0..g.n)
         .map(|i| {
-            let kind = if g.rotation[i] {
+            let kind = if rotation {
                 "rotation"
             } else {
                 "translation"

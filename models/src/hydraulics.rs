@@ -114,7 +114,7 @@ squeal_model_dsl::model! {
         check Re_lam < Re_turb, "the laminar limit Re_lam lies below the turbulent one Re_turb";
         // Without a linear resistance the flow circulating round the ring has a zero eigenvalue,
         // and the operating point's Jacobian is singular (docs/hydraulics.md §4).
-        check C_lam + U_ring + U_inlet > 0,
+        check C_lam * nu_f / D_L + U_ring + U_inlet > 0,
             "the ring needs a linear resistance: C_lam > 0 (laminar friction) or U_ring, U_inlet > 0";
 
         states {

@@ -8,7 +8,10 @@
 //! * [`contact`] — contact patches (DOF pairs, annulus, stress polynomial);
 //! * [`eqs`] — equations (mass, elements, Coulomb terms, forces, rates);
 //! * [`elements`] — stiffness/damping blocks and beam elements;
-//! * [`analysis`] — the `analysis { ... }` block.
+//! * [`analysis`] — the `analysis { ... }` block;
+//! * [`units`] — unit strings and the dimension algebra;
+//! * [`dimensions`] — dimensional analysis of the lowered model (sums, functions, `let`s,
+//!   equation terms, matrix entries, rates against the declared units).
 //!
 //! Every problem is pushed to the [`Ctxt`] with a span on the offending token, and checking goes
 //! on so that all errors of a model text are reported together.
@@ -16,11 +19,13 @@
 mod analysis;
 mod contact;
 mod decls;
+pub(crate) mod dimensions;
 mod elements;
 mod eqs;
 mod expr;
 mod names;
 mod quantities;
+pub mod units;
 
 use crate::ast::ModelDecl;
 use crate::ctxt::Ctxt;
@@ -120,7 +125,7 @@ impl Lower<'_> {
         let lets: Vec<ir::Let> = lets.into_iter().collect::<Option<_>>()?;
         let contacts: Vec<ir::Contact> = contacts.into_iter().collect::<Option<_>>()?;
         let outputs = self.outputs(&lets, &contacts);
-        Some(ir::Model {
+        let model = ir::Model {
             vis: d.vis.clone(),
             ident: d.ident.clone(),
             docs: d.docs.clone(),
@@ -144,7 +149,9 @@ impl Lower<'_> {
             outputs,
             analysis,
             instances: Vec::new(),
-        })
+        };
+        self.dimensions(&model);
+        (!cx.has_errors()).then_some(model)
     }
 
     /// The model item itself: a command-line name and at least one DOF or state.

@@ -24,6 +24,7 @@ use crate::ast::{
     Name, ParamDecl, Qty, QUAL_SEP,
 };
 use crate::ctxt::Ctxt;
+use crate::check::dimensions::{describe_unit, same_unit};
 use crate::unroll::{self, Families};
 use proc_macro2::{Ident, Span};
 use rename::{referenced_names, Renamer};
@@ -884,9 +885,11 @@ fn replace_lets(m: &ModelDecl, parts: &[Part], out: &mut ModelDecl, cx: &Ctxt) {
                 })
         });
         if let Some(g) = given {
-            if g.trim() != unit.trim() {
+            if !same_unit(&g, &unit) {
                 cx.push(r.expr.sp.error(format!(
-                    "`replace let {shown}`: the replacement has unit \"{g}\", `{shown}` has unit \"{unit}\""
+                    "`replace let {shown}`: the replacement has unit \"{g}\" ({}), `{shown}` has unit \"{unit}\" ({})",
+                    describe_unit(&g),
+                    describe_unit(&unit)
                 )));
                 continue;
             }
@@ -937,16 +940,18 @@ fn flat_params(parts: &[Part], m: &ModelDecl, cx: Option<&Ctxt>) -> Vec<ParamDec
                 continue;
             }
             match out.iter().position(|x| x.name == p.name) {
-                Some(k) if out[k].unit.value() != p.unit.value() => {
+                Some(k) if !same_unit(&out[k].unit.value(), &p.unit.value()) => {
                     if let Some(cx) = cx {
                         cx.error_spanned_by(
                             part.component,
                             format!(
-                                "parameter `{}` has unit \"{}\" in `{}` but \"{}\" in `{}`: a parameter of several components is one parameter of the composite and needs one unit",
+                                "parameter `{}` has unit \"{}\" ({}) in `{}` but \"{}\" ({}) in `{}`: a parameter of several components is one parameter of the composite and needs one dimension",
                                 public_name(&p.name.to_string()),
                                 p.unit.value(),
+                                describe_unit(&p.unit.value()),
                                 part.component,
                                 out[k].unit.value(),
+                                describe_unit(&out[k].unit.value()),
                                 origin[k]
                             ),
                         )
