@@ -1273,3 +1273,50 @@ fn ports_of_instances_connect_with_their_prefix() {
         "{errs:?}"
     );
 }
+
+#[test]
+fn merged_parameters_and_replaced_lets_compare_dimensions_not_strings() {
+    let text = |unit: &str, replace_unit: &str| {
+        let (u, r) = (
+            syn::LitStr::new(unit, proc_macro2::Span::call_site()),
+            syn::LitStr::new(replace_unit, proc_macro2::Span::call_site()),
+        );
+        quote! {
+            component pub model Plate {
+                params { /** Pressure. */ P: "psi" = 1.0, /** Area. */ A: "in^2" = 1.0, /** Mass. */ m: "lb*s^2/in" = 1.0 (positive), }
+                dofs { /** Axial. */ x: translation }
+                /// Load.
+                let F: "lb" = P * A;
+                /// Applied pressure.
+                let P_app: "psi" = P;
+                eq x { mass m; force F; }
+            }
+            component pub model Other {
+                params { /** Pressure. */ P: #u = 1.0, /** Mass. */ m2: "lb*s^2/in" = 1.0 (positive), }
+                dofs { /** Axial. */ y: translation }
+                eq y { mass m2; }
+            }
+            pub model C {
+                name = "c";
+                include Plate;
+                include Other;
+                replace let P_app: #r = 2.0 * P;
+            }
+        }
+    };
+    assert_eq!(errors(text("lb/in^2", "lb/in^2")), Vec::<String>::new());
+    let errs = errors(text("lb", "psi"));
+    assert!(
+        errs.iter().any(|e| e.contains(
+            "parameter `P` has unit \"lb\" (lb) in `Other` but \"psi\" (lb/in^2) in `Plate`"
+        )),
+        "{errs:?}"
+    );
+    let errs = errors(text("psi", "lb*in"));
+    assert!(
+        errs.iter().any(|e| e.contains(
+            "the replacement has unit \"lb*in\" (lb*in), `P_app` has unit \"psi\" (lb/in^2)"
+        )),
+        "{errs:?}"
+    );
+}

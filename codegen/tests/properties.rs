@@ -197,11 +197,7 @@ fn model_text(g: &Graph) -> String {
     }
     let dofs: Vec<String> = (0..g.n)
         .map(|i| {
-            let kind = if rotation {
-                "rotation"
-            } else {
-                "translation"
-            };
+            let kind = if rotation { "rotation" } else { "translation" };
             format!("/// DOF {i}.\nq{i}: {kind},")
         })
         .collect();

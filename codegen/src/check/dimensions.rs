@@ -29,7 +29,9 @@ use std::collections::HashSet;
 #[derive(Clone, Copy, Debug, PartialEq)]
 enum D {
     /// Made of numbers only; `zero` if it is the literal 0.
-    Num { zero: bool },
+    Num {
+        zero: bool,
+    },
     Dim(Dim),
     /// Unknown after an error (an unparsable unit, a reported mismatch): checks that need it
     /// are skipped, so that one mistake is reported once.
@@ -91,7 +93,11 @@ impl Infer<'_, '_> {
         }
         for (i, x) in m.dofs.iter().enumerate() {
             if let Some(e) = &x.init {
-                self.expect(e, self.dof(i), &format!("the `init` of DOF `{}`", pn(&x.name)));
+                self.expect(
+                    e,
+                    self.dof(i),
+                    &format!("the `init` of DOF `{}`", pn(&x.name)),
+                );
             }
         }
         for (k, s) in m.states.iter().enumerate() {
@@ -105,11 +111,7 @@ impl Infer<'_, '_> {
                     let l = &m.lets[i];
                     if let Some(want) = self.lets[i] {
                         let unit = self.l.decl.lets[i].unit.value();
-                        self.expect(
-                            &l.expr,
-                            want,
-                            &format!("`let {}: \"{unit}\"`", pn(&l.name)),
-                        );
+                        self.expect(&l.expr, want, &format!("`let {}: \"{unit}\"`", pn(&l.name)));
                     } else {
                         self.infer(&l.expr);
                     }
@@ -187,12 +189,10 @@ impl Infer<'_, '_> {
                 &format!("a `coulomb` force on {dof} (it is {what})"),
             );
             let rate = self.infer(&c.rate);
-            let eps = self.infer(&c.eps);
-            self.join(
-                (rate, c.rate.sp),
-                (eps, c.eps.sp),
-                "the `eps` of a `coulomb` term is the width of tanh(rate/eps)",
-                "its rate",
+            self.width(
+                rate,
+                &c.eps,
+                "the `eps` of a `coulomb` term (the width of tanh(rate/eps): its rate's dimension)",
             );
             if let D::Dim(r) = rate {
                 self.expect(
@@ -272,13 +272,17 @@ impl Infer<'_, '_> {
         );
         if let Some((s, eps)) = &c.sliding {
             let sd = self.infer(s);
-            let ed = self.infer(eps);
-            self.join(
-                (sd, s.sp),
-                (ed, eps.sp),
-                "the `eps` of a sliding speed is the width of tanh(speed/eps)",
-                "the speed",
-            );
+            self.width(sd, eps, "the `eps` of a sliding speed (the width of tanh(speed/eps): the speed's dimension)");
+        }
+    }
+
+    /// The width `eps` of a regularization `tanh(v/eps)` has the dimension of `v` (`dv`).
+    fn width(&self, dv: D, eps: &TExpr, what: &str) {
+        match dv {
+            D::Dim(v) => self.expect(eps, v, what),
+            _ => {
+                self.infer(eps);
+            }
         }
     }
 
@@ -286,10 +290,9 @@ impl Infer<'_, '_> {
     fn expect(&self, e: &TExpr, want: Dim, what: &str) {
         if let D::Dim(got) = self.infer(e) {
             if got != want {
-                self.l.cx.push(
-                    e.sp
-                        .error(format!("{what} needs {want}, but this has dimension {got}")),
-                );
+                self.l
+                    .cx
+                    .push(e.sp.error(format!("{what} needs {want}, but this has dimension {got}")));
             }
         }
     }
@@ -357,7 +360,9 @@ impl Infer<'_, '_> {
                     (_, D::Unknown) => D::Unknown,
                     (Func::Abs, d) => d,
                     (Func::Sqrt, D::Num { zero }) => D::Num { zero },
-                    (Func::Sqrt, D::Dim(x)) => dim_or_unknown(x.pow(Ratio::new(1, 2).expect("1/2"))),
+                    (Func::Sqrt, D::Dim(x)) => {
+                        dim_or_unknown(x.pow(Ratio::new(1, 2).expect("1/2")))
+                    }
                     (_, D::Num { .. }) => D::Num { zero: false },
                     (_, D::Dim(x)) if x.is_one() => D::Dim(Dim::ONE),
                     (_, D::Dim(x)) => {
@@ -372,14 +377,12 @@ impl Infer<'_, '_> {
             TKind::Bin(op, a, b) => {
                 let (da, db) = (self.infer(a), self.infer(b));
                 match op {
-                    BinOp::Add | BinOp::Sub | BinOp::Rem => {
-                        self.join(
+                    BinOp::Add | BinOp::Sub | BinOp::Rem => self.join(
                         (da, a.sp),
                         (db, b.sp),
                         "the terms of a sum have unlike dimensions",
                         "what it is added to",
-                    )
-                    }
+                    ),
                     BinOp::Mul | BinOp::Div => match (da, db) {
                         (D::Unknown, _) | (_, D::Unknown) => D::Unknown,
                         (D::Num { zero: za }, D::Num { zero: zb }) => D::Num {
@@ -466,5 +469,133 @@ pub(crate) fn describe_unit(u: &str) -> String {
     match units::parse(u) {
         Ok(d) => d.to_string(),
         Err(_) => u.to_string(),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use crate::{ast, check, ctxt::Ctxt};
+    use proc_macro2::TokenStream;
+    use quote::quote;
+
+    /// The errors of lowering a model with parameters `P` (psi), `A` (in²), `R` (in), `k`
+    /// (lb/in), `kr` (lb·in/rad), `m` (lb·s²/in), `J` (lb·in·s²), DOFs `x` (translation) and
+    /// `phi` (rotation) and the items `extra`.
+    fn errors(extra: TokenStream) -> Vec<String> {
+        let ts = quote! {
+            /// Test model.
+            pub model T {
+                name = "t";
+                params {
+                    P: "psi" = 1.0, A: "in^2" = 1.0, R: "in" = 1.0, k: "lb/in" = 1.0,
+                    kr: "lb*in/rad" = 1.0, m: "lb*s^2/in" = 1.0, J: "lb*in*s^2" = 1.0,
+                }
+                dofs { x: translation, phi: rotation }
+                #extra
+            }
+        };
+        let decl: ast::ModelDecl = syn::parse2(ts).expect("parses");
+        let cx = Ctxt::new();
+        let _ = check::lower(&decl, &cx);
+        match cx.check() {
+            Ok(()) => Vec::new(),
+            Err(e) => e.into_iter().map(|e| e.to_string()).collect(),
+        }
+    }
+
+    #[test]
+    fn consistent_models_pass() {
+        let errs = errors(quote! {
+            states { w: "rad/s", init = 0.0 }
+            let F: "lb" = P * A;                      // psi · in² = lb
+            let M: "lb*in" = F * R * phi;             // a moment: rad is dimensionless
+            let s: "in" = R * phi + x - 0;            // an arc plus a displacement, and 0
+            let V: "in/s" = der(x) + R * der(phi);
+            let L: "in" = sqrt(A / m * m);
+            let q: "lb" = P * A * sgnpow(der(x) / V, 1.75) + P * A * sgnpow(der(x), 1.75) / sgnpow(V, 1.75);
+            let n: "-" = 0.5 + 0.5 * tanh(x / R) + sin(phi) + exp(2 * pi);
+            eq x { mass m; spring k; damper 3.0; force F * n - q; force 10.0; }
+            eq phi { mass J; spring kr; force M; force -F * R; }
+            eq w { rate (M - kr * phi) / J * 0.1 * m / m; }
+            check R * L < A, "";
+        });
+        assert!(errs.is_empty(), "{errs:?}");
+    }
+
+    #[test]
+    fn each_rule_reports_both_dimensions() {
+        let cases = [
+            (
+                quote!(let F: "lb" = P * A + x; eq x { mass m; } eq phi { mass J; }),
+                "the terms of a sum have unlike dimensions: this has dimension in, but what it is added to has dimension lb",
+            ),
+            (
+                quote!(let g: "in" = x + 1.0; eq x { mass m; } eq phi { mass J; }),
+                "a number other than 0 beside a quantity of dimension in",
+            ),
+            (
+                quote!(let F: "lb" = P; eq x { mass m; } eq phi { mass J; }),
+                "`let F: \"lb\"` needs lb, but this has dimension lb/in^2",
+            ),
+            (
+                quote!(eq x { mass m; force P * A * R; } eq phi { mass J; }),
+                "a `force` on translation DOF `x` (every term of its equation is a force) needs lb, but this has dimension lb*in",
+            ),
+            (
+                quote!(eq x { mass m; } eq phi { mass J; force P * A; }),
+                "a `force` on rotation DOF `phi` (every term of its equation is a moment) needs lb*in, but this has dimension lb",
+            ),
+            (
+                quote!(eq x { mass J; } eq phi { mass J; }),
+                "the `mass` of translation DOF `x` (its terms are a force) needs lb*s^2/in, but this has dimension lb*in*s^2",
+            ),
+            (
+                quote!(eq x { mass m; spring kr; } eq phi { mass J; }),
+                "this stiffness coefficient has dimension lb*in, but its entry in row `x`, column `x` needs lb/in",
+            ),
+            (
+                quote!(eq x { mass m; spring k to phi; } eq phi { mass J; }),
+                "this stiffness coefficient has dimension lb/in, but its entry in row `x`, column `phi` needs lb",
+            ),
+            (
+                quote!(eq x { mass m; force P * A * tanh(der(x)); } eq phi { mass J; }),
+                "`tanh` needs a dimensionless argument, but this has dimension in/s",
+            ),
+            (
+                quote!(states { p: "psi" } eq x { mass m; } eq phi { mass J; } eq p { rate p; }),
+                "the `rate` of state `p` (unit \"psi\", so its rate is per second) needs lb/(in^2*s), but this has dimension lb/in^2",
+            ),
+            (
+                quote!(eq x { mass m; } eq phi { mass J; } check R < A, "";),
+                "the two sides of a `check` have unlike dimensions: the left is in, the right in^2",
+            ),
+            (
+                quote!(let F: "lb" = P * A * sgnpow(x, m / m); eq x { mass m; } eq phi { mass J; }),
+                "`sgnpow` of an argument of dimension in needs an exponent written as a number",
+            ),
+            (
+                quote!(let F: "lb" = regime(nonlinear = P * A, linearized = k); eq x { mass m; } eq phi { mass J; }),
+                "the two branches of `regime(nonlinear = .., linearized = ..)` have unlike dimensions: this has dimension lb/in, but the `nonlinear` branch has dimension lb",
+            ),
+            (
+                quote!(eq x { mass m; coulomb P * A, eps = R, equiv = k; } eq phi { mass J; }),
+                "the `eps` of a `coulomb` term (the width of tanh(rate/eps): its rate's dimension) needs in/s, but this has dimension in",
+            ),
+        ];
+        for (text, want) in cases {
+            let errs = errors(text.clone());
+            assert!(
+                errs.iter().any(|e| e.contains(want)),
+                "{text}\nwant: {want}\ngot: {errs:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn a_unit_is_compared_by_its_dimension() {
+        assert!(super::same_unit("psi", "lb/in^2"));
+        assert!(super::same_unit("lb*in/rad", "lb*in"));
+        assert!(!super::same_unit("lb", "psi"));
+        assert_eq!(super::describe_unit("psi"), "lb/in^2");
     }
 }

@@ -53,7 +53,9 @@ impl Ratio {
         }
         (1..=1000i64).find_map(|d| {
             let n = (v * d as f64).round();
-            (n / d as f64 == v).then(|| Ratio::new(n as i64, d)).flatten()
+            (n / d as f64 == v)
+                .then(|| Ratio::new(n as i64, d))
+                .flatten()
         })
     }
 
@@ -515,14 +517,19 @@ mod tests {
     #[test]
     fn scaled_and_unknown_units_are_errors_that_say_what_to_write() {
         let e = parse("ft").unwrap_err();
-        assert!(e.contains("1 ft = 12 in") && e.contains("write the quantity in `in`"), "{e}");
+        assert!(
+            e.contains("1 ft = 12 in") && e.contains("write the quantity in `in`"),
+            "{e}"
+        );
         let e = parse("lb*deg").unwrap_err();
         assert!(e.contains("deg") && e.contains("`rad`"), "{e}");
         let e = parse("lbs/in").unwrap_err();
         assert!(e.contains("unknown unit `lbs`; did you mean `lb`?"), "{e}");
         let e = parse("pis").unwrap_err();
         assert!(e.contains("did you mean `psi`?"), "{e}");
-        for bad in ["", "lb*", "lb/(in", "lb^", "2*lb", "lb in", "lb^1.2.3", "lb%in"] {
+        for bad in [
+            "", "lb*", "lb/(in", "lb^", "2*lb", "lb in", "lb^1.2.3", "lb%in",
+        ] {
             let e = parse(bad).unwrap_err();
             assert!(e.contains("unit \""), "{bad}: {e}");
         }

@@ -23,8 +23,8 @@ use crate::ast::{
     family_of, public_name, split_qualified, DofKindKw, EqDecl, Input, InstanceDecl, ModelDecl,
     Name, ParamDecl, Qty, QUAL_SEP,
 };
-use crate::ctxt::Ctxt;
 use crate::check::dimensions::{describe_unit, same_unit};
+use crate::ctxt::Ctxt;
 use crate::unroll::{self, Families};
 use proc_macro2::{Ident, Span};
 use rename::{referenced_names, Renamer};

@@ -86,9 +86,9 @@ mod actuator {
             let M_act: "lb*in" = -sum(i in 1..=N, p[i] * A / N * r * sin(ang[i]));
             eq p[i in 1..=N] {
                 rate (G * (P - p[i]) - A / N * S_dot[i]) / C_c if i == 1;
-                rate (G * (p[i - 1] - p[i]) - A / N * S_dot[i]
-                      - regime(nonlinear = K_l * sgnpow(S_dot[i], 1.5), linearized = R_l * S_dot[i]))
-                      / C_c if i > 1;
+                rate (G * (p[i - 1] - p[i]
+                           - regime(nonlinear = K_l * sgnpow(S_dot[i], 1.5), linearized = R_l * S_dot[i]))
+                      - A / N * S_dot[i]) / C_c if i > 1;
             }
         }
     }
@@ -209,12 +209,12 @@ mod by_hand {
             }
             eq p1 { rate (G * (P - p1) - A / 3 * S1) / C_c; }
             eq p2 {
-                rate (G * (p1 - p2) - A / 3 * S2
-                      - regime(nonlinear = K_l * sgnpow(S2, 1.5), linearized = R_l * S2)) / C_c;
+                rate (G * (p1 - p2 - regime(nonlinear = K_l * sgnpow(S2, 1.5), linearized = R_l * S2))
+                      - A / 3 * S2) / C_c;
             }
             eq p3 {
-                rate (G * (p2 - p3) - A / 3 * S3
-                      - regime(nonlinear = K_l * sgnpow(S3, 1.5), linearized = R_l * S3)) / C_c;
+                rate (G * (p2 - p3 - regime(nonlinear = K_l * sgnpow(S3, 1.5), linearized = R_l * S3))
+                      - A / 3 * S3) / C_c;
             }
         }
     }

@@ -14,15 +14,17 @@ squeal_model_dsl::model! {
             k: "lb/in" = 10.0 (positive),
             /// Lug stiffness.
             k_lug: "lb/in" = 100.0 (positive),
+            /// Time constant of the speed.
+            tau: "s" = 1.0 (positive),
         }
-        check m < k, "m < k";
+        check m / tau^2 < k, "m < k";
         dofs { /** Wheel. */ y: translation, /** Lug. */ lug: translation }
-        states { /** Speed. */ w: "rad/s", init = k / m }
+        states { /** Speed. */ w: "rad/s", init = k / m * tau }
         /// Rod load.
         let F: "lb" = k * (y - lug);
         eq y { mass m; force -F; }
         eq lug { mass m; spring k_lug; force F; }
-        eq w { rate -w; }
+        eq w { rate -w / tau; }
     }
     /// Two wheels on one lug.
     pub model Pair {
@@ -43,7 +45,7 @@ fn composite_model_compiles_and_runs() {
         .iter()
         .map(|i| i.name)
         .collect();
-    assert_eq!(params, ["m", "k_lug", "a.k", "b.k"]);
+    assert_eq!(params, ["m", "k_lug", "tau", "a.k", "b.k"]);
     let outs: Vec<&str> = Pair::output_info().iter().map(|o| o.name).collect();
     assert_eq!(outs, ["a.F", "b.F"]);
     let mut p = <Pair as Model>::Params::default();

@@ -16,6 +16,10 @@ squeal_model_dsl::model! {
             k[i in 1..=N - 1]: "lb/in" = 10.0 (positive),
             /// Mass.
             m: "lb*s^2/in" = 2.0 (positive),
+            /// Yaw inertia.
+            J: "lb*in*s^2" = 2.0 (positive),
+            /// Contact stiffness (stress per compression).
+            K_c: "lb/in^3" = 100.0 (positive),
         }
         dofs {
             /// Axial displacement.
@@ -28,7 +32,7 @@ squeal_model_dsl::model! {
         contact face[j in 1..=N - 1] {
             faces = (x[j], phi[j]), (x[j + 1], phi[j + 1]);
             annulus = 1.0..2.0;
-            stress = 100.0 * x;
+            stress = K_c * x;
             friction = 0.5;
             normal = F_n;
             moment = M_b;
@@ -41,7 +45,7 @@ squeal_model_dsl::model! {
             force -F[i] if i < N;
             force F[i - 1] if i > 1;
         }
-        eq phi[i in 1..=N] { mass m; spring 1.0; }
+        eq phi[i in 1..=N] { mass J; spring 1.0; }
     }
     /// Two stacks, the first with two elements.
     pub model Pair {
@@ -85,7 +89,7 @@ fn flattened_names() {
         .iter()
         .map(|i| i.name)
         .collect();
-    assert_eq!(ps, ["m", "a.k[1]", "b.k[1]", "b.k[2]"]);
+    assert_eq!(ps, ["m", "J", "K_c", "a.k[1]", "b.k[1]", "b.k[2]"]);
     let outs: Vec<&str> = Pair::output_info().iter().map(|o| o.name).collect();
     assert_eq!(
         &outs[..5],

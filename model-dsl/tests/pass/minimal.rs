@@ -18,6 +18,23 @@ squeal_model_dsl::model! {
             r_i: "in" = 1.0 (positive),
             /// Outer radius.
             r_o: "in" = 2.0 (positive),
+            /// Yaw inertia.
+            J: "lb*in*s^2" = 1.0 (positive),
+            /// Yaw stiffness.
+            k_r: "lb*in/rad" = 100.0 (positive),
+            /// Yaw damping.
+            c_r: "lb*in*s/rad" = 0.5 (nonneg),
+            /// Wheel inertia.
+            I_w: "lb*in*s^2" = 100.0 (positive),
+            /// Reference stiffness of the initial speed.
+            k_w: "lb*s/(in*rad)" = 100.0 (positive),
+            /// Contact stress coefficients: constant, x, xdot, x^2 xdot.
+            K0: "psi" = 100.0,
+            K1: "lb/in^3" = 100.0,
+            C1: "psi*s/in" = 0.5,
+            K21: "lb*s/in^5" = 100.0,
+            /// Regularization speeds.
+            w_eps: "rad/s" = 0.01 (positive),
         }
         check r_i < r_o, "the annulus needs r_i < r_o";
         dofs {
@@ -32,7 +49,7 @@ squeal_model_dsl::model! {
         }
         states {
             /// Speed.
-            w: "rad/s", init = 2.0 * k / 100.0,
+            w: "rad/s", init = 2.0 * k / k_w,
         }
         /// Spring force.
         let F_s: "lb" = k * (q - r);
@@ -40,19 +57,19 @@ squeal_model_dsl::model! {
             stator = (q, phi);
             rotor = (r, psi);
             annulus = r_i..r_o;
-            stress = k + k * x + c * xdot + k * x^2 * xdot;
+            stress = K0 + K1 * x + C1 * xdot + K21 * x^2 * xdot;
             friction = mu;
-            sliding = w - der(phi), eps = 0.01;
+            sliding = w - der(phi), eps = w_eps;
             normal = F_n;
             moment = M_b;
             torque = T;
         }
         eq q { mass m; damper c; spring k to r; coulomb mu * abs(F_s), eps = 0.01, equiv = c; force -F_n; }
-        eq phi { mass m; spring k; force M_b; }
+        eq phi { mass J; spring k_r; force M_b; }
         eq r { mass m; spring k; force F_n; }
-        eq psi { mass m; spring k; force -M_b; }
-        eq w { rate -T / 100.0; }
-        damping (phi, psi) = [c, 0.0; 0.0, c];
+        eq psi { mass J; spring k_r; force -M_b; }
+        eq w { rate -T / I_w; }
+        damping (phi, psi) = [c_r, 0.0; 0.0, c_r];
     }
 }
 

@@ -60,6 +60,10 @@ mod parts {
                 A: "in^2" = 2.0 (positive),
                 /// Piston lever arm.
                 r: "in" = 4.0 (positive),
+                /// Pressure rise per stroke rate, per second.
+                B: "psi/in" = 1000.0 (positive),
+                /// Relaxation rate of the cavity pressure.
+                w_q: "1/s" = 1.0 (positive),
             }
             states { /** Cavity pressure. */ q: "psi", init = P }
             /// Stroke rate relative to the housing.
@@ -68,7 +72,7 @@ mod parts {
             let F_q: "lb" = q * A;
             /// Piston moment on the plate.
             let M_q: "lb*in" = -q * A * r;
-            eq q { rate P - q - 1000 * Sdot; }
+            eq q { rate w_q * (P - q) - B * Sdot; }
             eq x_p { force F_q; }
             eq th_p { force M_q; }
             eq x_h { force -F_q; }

@@ -1,4 +1,5 @@
-//! Composition: two included components share a parameter name with different units.
+//! Composition: two included components share a parameter name with units of different
+//! dimensions (a pressure and a force; `"psi"` and `"lb/in^2"` would be one unit).
 squeal_model_dsl::model! {
     component
     /// A plate pushed by a constant pressure.
@@ -23,8 +24,8 @@ squeal_model_dsl::model! {
     pub model Push {
         ports { /** Axial. */ x_p: translation, /** Yaw. */ th_p: rotation }
         params {
-            /// Pressure.
-            P: "lb/in^2" = 100.0 (nonneg),
+            /// Pressure, written as a force.
+            P: "lb" = 100.0 (nonneg),
             /// Area.
             A: "in^2" = 2.0 (positive),
         }
