@@ -513,7 +513,7 @@ mod tests {
             let V: "in/s" = der(x) + R * der(phi);
             let L: "in" = sqrt(A / m * m);
             let q: "lb" = P * A * sgnpow(der(x) / V, 1.75) + P * A * sgnpow(der(x), 1.75) / sgnpow(V, 1.75);
-            let n: "-" = 0.5 + 0.5 * tanh(x / R) + sin(phi) + exp(2 * pi);
+            let n: "-" = 0.5 + 0.5 * tanh(x / R) + sin(phi) + exp(2.0 * 3.14);
             eq x { mass m; spring k; damper 3.0; force F * n - q; force 10.0; }
             eq phi { mass J; spring kr; force M; force -F * R; }
             eq w { rate (M - kr * phi) / J * 0.1 * m / m; }
