@@ -8,6 +8,11 @@
 //! The patch `gap` gives the model its contact compression `d0 − d3` (both sides share the yaw
 //! `d1`, so `b ≡ 0` and `a − R_o |b| = d0 − d3`); its integrals are outputs only — the cubic
 //! contact force is `F_c`.
+//!
+//! Only `d1` is a rotation (the patch's yaw); the springs and dampers to it act at the lever arm
+//! `L` = 1 in (the `stiffness`/`damping` blocks), so that their entries are a force per radian
+//! and a moment per inch (model-dsl/README.md, "Units and dimensions") with the values of plain
+//! springs between two translations.
 
 squeal_model_dsl::model! {
     /// 17-state benchmark model
@@ -31,33 +36,39 @@ squeal_model_dsl::model! {
             /// state time constant
             tau: "s" = 0.05 (positive),
             /// state feedback
-            g: "lb" = 100.0 (finite),
+            g: "lb/in" = 100.0 (finite),
+            /// lever arm of the springs and dampers at the yaw d1
+            L: "in" = 1.0 (positive),
         }
         dofs {
             d0: translation,
             d1: rotation,
-            d2: rotation,
+            d2: translation,
             d3: translation,
-            d4: rotation,
+            d4: translation,
             d5: translation,
-            d6: rotation,
+            d6: translation,
             d7: translation,
         }
-        states { z: "rad/s" }
+        states { z: "in" }
         /// Cubic contact force between DOFs 0 and 3.
         let F_c: "lb" = k3 * (d0 - d3)^3;
         contact gap {
             stator = (d0, d1);
             rotor = (d3, d1);
             annulus = 1.0..2.0;
-            stress = k3 * x^3;
+            stress = k3 * x^3 / L^2;
             friction = 0.0;
             normal = F_gap;
             moment = M_gap;
             torque = T_gap;
         }
-        eq d0 { mass 0.2; spring k; damper c; spring 10.0 * k to d1; damper 10.0 * c to d1; force f0 - F_c; }
-        eq d1 { mass 8.5; spring 144.0 * k to d2; damper 144.0 * c to d2; }
+        eq d0 { mass 0.2; spring k; damper c; force f0 - F_c; }
+        eq d1 { mass 8.5; }
+        stiffness (d0, d1) = [10.0 * k, -10.0 * k * L; -10.0 * k * L, 10.0 * k * L^2];
+        damping (d0, d1) = [10.0 * c, -10.0 * c * L; -10.0 * c * L, 10.0 * c * L^2];
+        stiffness (d1, d2) = [144.0 * k * L^2, -144.0 * k * L; -144.0 * k * L, 144.0 * k];
+        damping (d1, d2) = [144.0 * c * L^2, -144.0 * c * L; -144.0 * c * L, 144.0 * c];
         eq d2 {
             mass 15.5;
             spring 50.0 * k to d3;
