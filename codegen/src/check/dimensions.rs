@@ -123,11 +123,10 @@ impl Infer<'_, '_> {
             self.equation(i);
         }
         for (k, r) in m.rates.iter().enumerate() {
-            let Some(z) = self.states[k] else {
+            let Some(want) = self.states[k].and_then(|z| z.div(Dim::TIME)) else {
                 self.infer(r);
                 continue;
             };
-            let want = z.div(Dim::TIME).expect("small exponents");
             let unit = self.l.decl.states[k].unit.value();
             self.expect(
                 r,
@@ -194,10 +193,13 @@ impl Infer<'_, '_> {
                 &c.eps,
                 "the `eps` of a `coulomb` term (the width of tanh(rate/eps): its rate's dimension)",
             );
-            if let D::Dim(r) = rate {
+            if let Some(want) = match rate {
+                D::Dim(r) => load.div(r),
+                _ => None,
+            } {
                 self.expect(
                     &c.equiv,
-                    per(r),
+                    want,
                     &format!(
                         "the `equiv` damper of a `coulomb` term on {dof} ({what} per unit of its rate)"
                     ),

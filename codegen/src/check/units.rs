@@ -17,11 +17,11 @@ pub struct Ratio {
     d: i64,
 }
 
-fn gcd(a: i64, b: i64) -> i64 {
+fn gcd128(a: i128, b: i128) -> i128 {
     if b == 0 {
         a.abs()
     } else {
-        gcd(b, a % b)
+        gcd128(b, a % b)
     }
 }
 
@@ -30,14 +30,24 @@ impl Ratio {
 
     /// `n/d` reduced; `None` for `d == 0` or an exponent too large to be a unit's.
     pub fn new(n: i64, d: i64) -> Option<Ratio> {
-        if d == 0 || n.abs() > 1 << 40 || d.abs() > 1 << 40 {
+        Ratio::wide(n as i128, d as i128)
+    }
+
+    /// [`Ratio::new`] of a wide numerator and denominator (products of two exponents).
+    fn wide(n: i128, d: i128) -> Option<Ratio> {
+        if d == 0 {
             return None;
         }
-        let g = gcd(n, d).max(1);
+        let g = gcd128(n, d).max(1);
         let s = if d < 0 { -1 } else { 1 };
+        let (n, d) = (s * n / g, s * d / g);
+        const MAX: i128 = 1 << 40;
+        if n.abs() > MAX || d > MAX {
+            return None;
+        }
         Some(Ratio {
-            n: s * n / g,
-            d: s * d / g,
+            n: n as i64,
+            d: d as i64,
         })
     }
 
@@ -60,11 +70,13 @@ impl Ratio {
     }
 
     fn add(self, o: Ratio) -> Option<Ratio> {
-        Ratio::new(self.n * o.d + o.n * self.d, self.d * o.d)
+        let w = |x: i64| x as i128;
+        Ratio::wide(w(self.n) * w(o.d) + w(o.n) * w(self.d), w(self.d) * w(o.d))
     }
 
     fn mul(self, o: Ratio) -> Option<Ratio> {
-        Ratio::new(self.n * o.n, self.d * o.d)
+        let w = |x: i64| x as i128;
+        Ratio::wide(w(self.n) * w(o.n), w(self.d) * w(o.d))
     }
 
     fn is_zero(self) -> bool {
@@ -389,7 +401,9 @@ impl Parser<'_> {
         if paren {
             if self.eat('/') {
                 let d = self.number()?;
-                r = Ratio::new(r.n * d.d, r.d * d.n).ok_or("zero denominator in an exponent")?;
+                r = r
+                    .mul(Ratio::new(d.d, d.n).ok_or("zero denominator in an exponent")?)
+                    .ok_or(TOO_LARGE)?;
             }
             if !self.eat(')') {
                 return Err("missing `)` after the exponent".into());
@@ -533,6 +547,16 @@ mod tests {
             let e = parse(bad).unwrap_err();
             assert!(e.contains("unit \""), "{bad}: {e}");
         }
+    }
+
+    #[test]
+    fn huge_exponents_are_errors_not_overflows() {
+        assert!(parse("in^999999*in^999999").is_ok());
+        let e = parse("((in^999999)^999999)^999999").unwrap_err();
+        assert!(e.contains("exponent too large"), "{e}");
+        assert!(parse("in^(1/0)").is_err());
+        let big = Dim::LENGTH.pow(Ratio::new(1 << 39, 3).unwrap()).unwrap();
+        assert_eq!(big.pow(Ratio::new(1 << 39, 7).unwrap()), None);
     }
 
     #[test]
