@@ -45,6 +45,7 @@ squeal_model_dsl::model! {
             EI: "lb*in^2" = 1.0e9, L: "in" = 4.0 (positive),
             m_t: "lb*s^2/in" = 0.5 (positive), I_t: "lb*in*s^2" = 2.0 (positive),
             c: "lb*s/in" = 10.0, w_eps: "rad/s" = 0.001 (positive), F_hyd: "lb" = 6000.0,
+            c_r: "lb*in*s/rad" = 10.0, I_w: "lb*in*s^2" = 100.0 (positive),
         }
         dofs {
             x[i in 1..=N]: translation, init = 0.001 * i,
@@ -74,18 +75,18 @@ squeal_model_dsl::model! {
         }
         eq phi[i in 1..=N] {
             mass I_el;
-            damper c;
+            damper c_r;
             spring K_yaw to s[i];
             force face[i - 1].M_b if i > 1;
             force -face[i].M_b if i < N;
         }
         eq y[i in 1..=N] { mass m_t; damper c; }
-        eq s[i in 1..=N] { mass I_t; damper c; }
+        eq s[i in 1..=N] { mass I_t; damper c_r; }
         beam ground -- (y[1], s[1]) EI = EI, L = L;
         for k in 1..=N - 1 {
             beam (y[k], s[k]) -- (y[k + 1], s[k + 1]) EI = EI, L = L;
         }
-        eq omega { rate -T_tot / 100.0; }
+        eq omega { rate -T_tot / I_w; }
     }
 }
 

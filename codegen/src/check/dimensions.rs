@@ -50,7 +50,9 @@ struct Infer<'a, 'b> {
 }
 
 fn moment() -> Dim {
-    Dim::FORCE.mul(Dim::LENGTH).expect("small exponents")
+    Dim::FORCE
+        .checked_mul(Dim::LENGTH)
+        .expect("small exponents")
 }
 
 fn dim_or_unknown(d: Option<Dim>) -> D {
@@ -123,7 +125,7 @@ impl Infer<'_, '_> {
             self.equation(i);
         }
         for (k, r) in m.rates.iter().enumerate() {
-            let Some(want) = self.states[k].and_then(|z| z.div(Dim::TIME)) else {
+            let Some(want) = self.states[k].and_then(|z| z.checked_div(Dim::TIME)) else {
                 self.infer(r);
                 continue;
             };
@@ -170,10 +172,10 @@ impl Infer<'_, '_> {
     fn equation(&self, i: usize) {
         let m = self.m;
         let (load, what) = self.load(i);
-        let per = |d: Dim| load.div(d).expect("small exponents");
+        let per = |d: Dim| load.checked_div(d).expect("small exponents");
         let accel = self
             .dof(i)
-            .div(Dim::TIME.pow(Ratio::int(2)).expect("small exponents"))
+            .checked_div(Dim::TIME.pow(Ratio::int(2)).expect("small exponents"))
             .expect("small exponents");
         let dof = self.dof_desc(i);
         self.expect(
@@ -194,7 +196,7 @@ impl Infer<'_, '_> {
                 "the `eps` of a `coulomb` term (the width of tanh(rate/eps): its rate's dimension)",
             );
             if let Some(want) = match rate {
-                D::Dim(r) => load.div(r),
+                D::Dim(r) => load.checked_div(r),
                 _ => None,
             } {
                 self.expect(
@@ -224,9 +226,9 @@ impl Infer<'_, '_> {
             let (load, what) = self.load(*i);
             let motion = self
                 .dof(*j)
-                .div(Dim::TIME.pow(Ratio::int(which as i64)).expect("small"))
+                .checked_div(Dim::TIME.pow(Ratio::int(which as i64)).expect("small"))
                 .expect("small exponents");
-            let want = load.div(motion).expect("small exponents");
+            let want = load.checked_div(motion).expect("small exponents");
             for (_, e) in terms {
                 let key = format!("{:?}", e.sp);
                 if self.reported.borrow().contains(&key) {
@@ -260,7 +262,7 @@ impl Infer<'_, '_> {
             );
         }
         let pressure = Dim::FORCE
-            .div(Dim::LENGTH.pow(Ratio::int(2)).expect("small"))
+            .checked_div(Dim::LENGTH.pow(Ratio::int(2)).expect("small"))
             .expect("small exponents");
         self.expect(
             &c.stress,
@@ -344,7 +346,7 @@ impl Infer<'_, '_> {
             TKind::Ref(r) => match *r {
                 Ref::Param(i) => dim_or_unknown(self.params[i]),
                 Ref::Q(i) => D::Dim(self.dof(i)),
-                Ref::V(i) => dim_or_unknown(self.dof(i).div(Dim::TIME)),
+                Ref::V(i) => dim_or_unknown(self.dof(i).checked_div(Dim::TIME)),
                 Ref::Z(i) => dim_or_unknown(self.states[i]),
                 Ref::Let(i) => dim_or_unknown(self.lets[i]),
                 Ref::Out(_, k) => D::Dim(match k {
@@ -353,7 +355,7 @@ impl Infer<'_, '_> {
                     _ => Dim::ONE,
                 }),
                 Ref::X => D::Dim(Dim::LENGTH),
-                Ref::Xdot => dim_or_unknown(Dim::LENGTH.div(Dim::TIME)),
+                Ref::Xdot => dim_or_unknown(Dim::LENGTH.checked_div(Dim::TIME)),
             },
             TKind::Neg(a) => self.infer(a),
             TKind::Call(f, a) => {
@@ -392,9 +394,11 @@ impl Infer<'_, '_> {
                         },
                         (D::Dim(x), D::Num { .. }) => D::Dim(x),
                         (D::Num { .. }, D::Dim(y)) if *op == BinOp::Mul => D::Dim(y),
-                        (D::Num { .. }, D::Dim(y)) => dim_or_unknown(Dim::ONE.div(y)),
-                        (D::Dim(x), D::Dim(y)) if *op == BinOp::Mul => dim_or_unknown(x.mul(y)),
-                        (D::Dim(x), D::Dim(y)) => dim_or_unknown(x.div(y)),
+                        (D::Num { .. }, D::Dim(y)) => dim_or_unknown(Dim::ONE.checked_div(y)),
+                        (D::Dim(x), D::Dim(y)) if *op == BinOp::Mul => {
+                            dim_or_unknown(x.checked_mul(y))
+                        }
+                        (D::Dim(x), D::Dim(y)) => dim_or_unknown(x.checked_div(y)),
                     },
                 }
             }

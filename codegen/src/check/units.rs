@@ -140,7 +140,7 @@ impl Dim {
     }
 
     /// `self · o`; `None` if an exponent overflows.
-    pub fn mul(self, o: Dim) -> Option<Dim> {
+    pub fn checked_mul(self, o: Dim) -> Option<Dim> {
         let mut e = self.e;
         for (a, b) in e.iter_mut().zip(o.e) {
             *a = a.add(b)?;
@@ -149,8 +149,8 @@ impl Dim {
     }
 
     /// `self / o`.
-    pub fn div(self, o: Dim) -> Option<Dim> {
-        self.mul(o.pow(Ratio::int(-1))?)
+    pub fn checked_div(self, o: Dim) -> Option<Dim> {
+        self.checked_mul(o.pow(Ratio::int(-1))?)
     }
 
     /// `self ^ p`.
@@ -217,8 +217,8 @@ fn unit_dim(name: &str) -> Option<Dim> {
         "in" => Dim::LENGTH,
         "s" => Dim::TIME,
         "rad" => Dim::ONE,
-        "psi" => Dim::FORCE.div(Dim::LENGTH.pow(Ratio::int(2))?)?,
-        "Hz" => Dim::ONE.div(Dim::TIME)?,
+        "psi" => Dim::FORCE.checked_div(Dim::LENGTH.pow(Ratio::int(2))?)?,
+        "Hz" => Dim::ONE.checked_div(Dim::TIME)?,
         _ => return None,
     })
 }
@@ -352,9 +352,9 @@ impl Parser<'_> {
         let mut d = self.factor()?;
         loop {
             if self.eat('*') {
-                d = d.mul(self.factor()?).ok_or(TOO_LARGE)?;
+                d = d.checked_mul(self.factor()?).ok_or(TOO_LARGE)?;
             } else if self.eat('/') {
-                d = d.div(self.factor()?).ok_or(TOO_LARGE)?;
+                d = d.checked_div(self.factor()?).ok_or(TOO_LARGE)?;
             } else {
                 return Ok(d);
             }
@@ -470,8 +470,8 @@ mod tests {
     #[test]
     fn every_unit_of_the_shipped_models_parses_to_its_dimension() {
         let (f, l, t) = (Dim::FORCE, Dim::LENGTH, Dim::TIME);
-        let m = |a: Dim, b: Dim| a.mul(b).unwrap();
-        let q = |a: Dim, b: Dim| a.div(b).unwrap();
+        let m = |a: Dim, b: Dim| a.checked_mul(b).unwrap();
+        let q = |a: Dim, b: Dim| a.checked_div(b).unwrap();
         let psi = q(f, pow(l, 2));
         let cases = [
             ("lb*s^2/in", q(m(f, pow(t, 2)), l)),
