@@ -149,9 +149,11 @@ squeal_model_dsl::model! {
             /// loss exponent
             n_t: "-" = 1.75 (positive),
             /// loss coefficient
-            K_t: "lb*s/in" = 3.0 (positive),
-            /// preload base
-            P0: "lb" = -2.0 (finite),
+            K_t: "lb" = 3.0 (positive),
+            /// reference speed of the loss (its exponent is a parameter, so the speed is scaled)
+            v_ref: "in/s" = 1.0 (positive),
+            /// preload base (F0 = sgnpow(P0, 1.5) is a force)
+            P0: "lb^(2/3)" = -2.0 (finite),
             /// beam stiffness
             EI: "lb*in^2" = 2.0e5 (positive),
             /// beam length
@@ -160,6 +162,8 @@ squeal_model_dsl::model! {
             rhoA: "lb*s^2/in^2" = 0.02 (positive),
             /// node masses
             m[i in 1..=2]: "lb*s^2/in" = [0.5, 0.7] (positive),
+            /// node yaw inertias
+            J[i in 1..=2]: "lb*in*s^2" = [0.0005, 0.0007] (positive),
             /// lag time constant
             tau: "s" = 0.05 (positive),
         }
@@ -170,8 +174,8 @@ squeal_model_dsl::model! {
         let F0: "lb" = sgnpow(P0, 1.5) * L / L;
         beam ground -- (y[1], s[1]) EI = EI, L = L, mass = rhoA;
         beam (y[1], s[1]) -- (y[2], s[2]) EI = EI, L = L, mass = rhoA;
-        eq y[i in 1..=2] { mass m[i]; force F0 - K_t * sgnpow(der(y[i]), n_t) if i == 1; force w * EI / L^3 if i == 2; }
-        eq s[i in 1..=2] { mass 0.001 * m[i]; }
+        eq y[i in 1..=2] { mass m[i]; force F0 - K_t * sgnpow(der(y[i]) / v_ref, n_t) if i == 1; force w * EI / L^3 if i == 2; }
+        eq s[i in 1..=2] { mass J[i]; }
         eq w { rate (y[2] - w) / tau; }
     }
 }
