@@ -25,8 +25,8 @@ use squeal_analysis::ser::number_text;
 use squeal_analysis::suggest::did_you_mean;
 use squeal_analysis::{
     msg, AnyStudy, Axis, BoundaryOptions, ContinuationOptions, Count, CycleRequest, CycleStart,
-    Error, HopfPoint, Linspace, Message, Method, ModeSelection, ParamRange, Ref, RowSink, Silent,
-    SimRequest, Start, MAX_GRID_POINTS,
+    Error, HopfPoint, Linspace, Message, Method, ModeSelection, MonteCarloRequest, ParamRange, Ref,
+    RowSink, Sampler, Silent, SimRequest, Start, MAX_GRID_POINTS,
 };
 use squeal_registry::MODELS;
 use squeal_runtime::{Constraint, DofKind};
@@ -449,6 +449,43 @@ impl PyStudy {
         let r = py.detach(|| self.inner.sensitivities(selection));
         let s = r.map_err(|e| self.err(py, &e))?;
         Ok(convert::sensitivities(&s))
+    }
+
+    /// Monte Carlo squeal propensity over the scatter file `scatter`, as `squeal montecarlo`:
+    /// the study as JSON, the per-sample rows included (the library's serde shape).
+    #[pyo3(signature = (scatter, samples, seed, sampler, threads, progress))]
+    #[allow(clippy::too_many_arguments)]
+    fn montecarlo(
+        &self,
+        py: Python<'_>,
+        scatter: std::path::PathBuf,
+        samples: u64,
+        seed: u64,
+        sampler: &str,
+        threads: Option<usize>,
+        progress: Option<Py<PyAny>>,
+    ) -> PyResult<String> {
+        let Some(sampler) = Sampler::from_word(sampler) else {
+            return Err(errors::raise(
+                py,
+                "RequestError",
+                format!("sampler {sampler:?}: expected \"random\" or \"sobol\""),
+            ));
+        };
+        let mut req = MonteCarloRequest::new(samples, seed);
+        req.sampler = sampler;
+        let pool = run::pool(py, threads)?;
+        let mc = run::run(py, progress.as_ref(), pool.as_ref(), |p| {
+            self.inner.montecarlo_file(&scatter, &req, p)
+        })
+        .map_err(|s| self.stop(py, s))?;
+        Ok(json_text(&serde_json::to_value(&mc).map_err(|e| {
+            errors::raise(
+                py,
+                "AnalysisError",
+                format!("cannot serialise the study: {e}"),
+            )
+        })?))
     }
 
     /// Stability map over `x × y`: `(meta JSON, arrays)`.

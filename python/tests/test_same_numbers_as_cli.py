@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 import squeal
-from conftest import assert_same_bits, column, read_csv, read_json
+from conftest import REPO, assert_same_bits, column, read_csv, read_json
 
 
 def test_operating_points_and_eigenvalues(cli):
@@ -172,3 +172,46 @@ def test_sensitivities(cli, tmp_path):
         assert_same_bits(s.modes[0].p_d_re, column(first, header, "p_d_re"), "csv p_d_re")
     with pytest.raises(squeal.RequestError, match="modes"):
         squeal.Model("single_wheel").sensitivities(modes=0)
+
+
+def test_montecarlo(cli, tmp_path):
+    scatter = REPO / "models" / "params" / "single_wheel_scatter.toml"
+    out = tmp_path / "mc"
+    cli("montecarlo", "--quiet", "--scatter", str(scatter), "--samples", "48",
+        "--seed", "7", "--sampler", "sobol", "--out", str(out))
+    mc = squeal.Model("single_wheel").montecarlo(scatter, samples=48, seed=7, sampler="sobol")
+    j = read_json(out / "montecarlo.json")
+    assert mc.counts == j["counts"] and mc.counts["samples"] == 48
+    p = j["propensity"]
+    assert (mc.propensity is None) == (p is None)
+    if p is not None:
+        assert (mc.propensity.successes, mc.propensity.trials) == (p["successes"], p["trials"])
+        assert_same_bits(
+            [mc.propensity.value, mc.propensity.low, mc.propensity.high],
+            [p["value"], p["low"], p["high"]],
+            "propensity",
+        )
+    assert mc.keys == [q["key"] for q in j["scattered"]]
+    assert mc.sampler == j["sampler"] == "sobol" and mc.seed == j["seed"] == 7
+    assert {f: list(c) for f, c in mc.histogram.items()} == dict(
+        (f, c) for f, c in j["histogram"]["families"]
+    )
+    assert_same_bits(mc.edges_hz, j["histogram"]["edges_hz"], "histogram edges")
+    header, rows = read_csv(out / "samples.csv")
+    assert header[0] == "index" and header[1 : 1 + len(mc.keys)] == mc.keys
+    assert [int(r[0]) for r in rows] == list(mc.index)
+    assert [r[header.index("outcome")] for r in rows] == mc.outcome
+    for k, key in enumerate(mc.keys):
+        assert_same_bits(mc.values[:, k], column(rows, header, key), f"sampled {key}")
+    assert_same_bits(mc.max_real, column(rows, header, "max_real"), "max_real")
+    assert_same_bits(
+        mc.dominant_freq_hz, column(rows, header, "dominant_freq_hz"), "dominant_freq_hz"
+    )
+    # the same request again, on one thread: the same samples, bit for bit
+    again = squeal.Model("single_wheel").montecarlo(
+        scatter, samples=48, seed=7, sampler="sobol", threads=1
+    )
+    assert_same_bits(again.values, mc.values, "values on one thread")
+    assert again.outcome == mc.outcome
+    with pytest.raises(squeal.RequestError, match="sampler"):
+        squeal.Model("single_wheel").montecarlo(scatter, samples=4, sampler="halton")

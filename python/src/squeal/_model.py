@@ -26,6 +26,7 @@ from ._results import (
     OperatingPoint,
     Output,
     Param,
+    MonteCarlo,
     Sensitivities,
     SimSummary,
     Simulation,
@@ -119,6 +120,12 @@ def _count(v: Any, what: str) -> int | None:
         raise RequestError(f"{what} `{v!r}`: expected an integer ≥ 1")
     if v >= 2**63:  # beyond every bound the analyses set, and beyond the native integers
         raise RequestError(f"{what} `{v!r}`: too large")
+    return int(v)
+
+
+def _seed(v: Any) -> int:
+    if not isinstance(v, numbers.Integral) or isinstance(v, bool) or not 0 <= v < 2**64:
+        raise RequestError(f"seed `{v!r}`: expected an integer from 0 to 2**64 - 1")
     return int(v)
 
 
@@ -267,6 +274,36 @@ class Model:
         """
         j = json.loads(self._study.sensitivities(_count(modes, "modes")))
         return Sensitivities._from_json(self.name, j)
+
+    def montecarlo(
+        self,
+        scatter: str | os.PathLike[str],
+        *,
+        samples: int = 1000,
+        seed: int = 1,
+        sampler: str = "random",
+        threads: int | None = None,
+        progress: Progress | None = None,
+    ) -> MonteCarlo:
+        """Squeal propensity under scatter (docs/montecarlo.md), as ``squeal montecarlo``:
+        ``samples`` parameter sets drawn from the scatter file's distributions around this
+        model's values, each a pure function of ``seed`` and its index; per sample the
+        primary operating point's stability verdict, its unstable modes' frequencies and
+        families. ``sampler`` is ``"random"`` (counter-based pseudo-random) or ``"sobol"``
+        (Owen-scrambled Sobol' points). ``threads`` bounds the worker threads; the result does
+        not depend on it.
+        """
+        j = json.loads(
+            self._study.montecarlo(
+                os.fspath(scatter),
+                _count(samples, "samples"),
+                _seed(seed),
+                sampler,
+                threads,
+                progress,
+            )
+        )
+        return MonteCarlo._from_json(j)
 
     def map(
         self,

@@ -953,3 +953,135 @@ class Sensitivities:
             not_differentiable=list(j["not_differentiable"]),
             method=j["method"],
         )
+
+
+@dataclass(frozen=True)
+class Proportion:
+    """A fraction ``successes / trials`` with its Wilson 95 % interval ``[low, high]``."""
+
+    successes: int
+    trials: int
+    value: float
+    low: float
+    high: float
+
+    @classmethod
+    def _from_json(cls, j: Mapping[str, Any] | None) -> "Proportion | None":
+        if j is None:
+            return None
+        return cls(
+            successes=int(j["successes"]),
+            trials=int(j["trials"]),
+            value=_num(j["value"]),
+            low=_num(j["low"]),
+            high=_num(j["high"]),
+        )
+
+
+@dataclass(frozen=True, eq=False)
+class MonteCarlo:
+    """A Monte Carlo squeal-propensity study (as ``squeal montecarlo``, docs/montecarlo.md):
+    per sample of the scatter file's distributions the primary operating point's stability
+    verdict and unstable modes; the propensity with its interval, the unstable frequencies
+    per mode family, the rank correlations of the scattered parameters with squeal."""
+
+    model: str
+    #: The scatter file.
+    scatter: str
+    #: The scatter file's keys, in file order: the columns of :attr:`values`.
+    keys: list[str]
+    #: Each key's distribution, as the library describes it.
+    distributions: list[str]
+    #: ``random`` or ``sobol``.
+    sampler: str
+    seed: int
+    #: How many samples ended how: ``samples``, ``stable``, ``unstable``, ``undetermined``,
+    #: ``no_operating_point``, ``failed``, ``invalid``.
+    counts: dict[str, int]
+    #: Unstable / (stable + unstable) with its Wilson 95 % interval; ``None`` without verdicts.
+    propensity: Proportion | None
+    #: Per sample: its index (a pure function of seed and index gives its values).
+    index: np.ndarray
+    #: Per sample and key: the sampled value.
+    values: np.ndarray
+    #: Per sample: ``stable``, ``unstable``, ``undetermined``, ``no_operating_point``,
+    #: ``failed`` or ``invalid``.
+    outcome: list[str]
+    #: Per sample: largest real part of the eigenvalues (1/s), nan without an operating point.
+    max_real: np.ndarray
+    #: Per sample: the frequency of that eigenvalue (Hz).
+    max_real_freq_hz: np.ndarray
+    #: Per sample: the most unstable oscillatory mode's frequency (Hz), nan if none.
+    dominant_freq_hz: np.ndarray
+    #: Per sample: that mode's family (``in-phase``, ``out-of-phase``, ``localized``) or ``None``.
+    dominant_family: list[str | None]
+    #: Histogram bin edges (Hz) of the unstable modes' frequencies.
+    edges_hz: np.ndarray
+    #: Per family, the count of unstable modes per bin.
+    histogram: dict[str, np.ndarray]
+    #: Per key: Spearman rank correlation with max Re λ and with the unstable indicator.
+    drivers: dict[str, tuple[float, float]]
+    #: ``(samples, propensity, low, high)`` after 1/8, 1/4, 1/2 and all of the samples.
+    convergence: np.ndarray
+    method: str
+
+    @classmethod
+    def _from_json(cls, j: Mapping[str, Any]) -> "MonteCarlo":
+        rows = j["rows"]
+        k = len(j["parameters"])
+
+        def dominant(r: Mapping[str, Any]) -> Mapping[str, Any] | None:
+            return r["unstable_modes"][0] if r["unstable_modes"] else None
+
+        conv = []
+        for c in j["convergence"]:
+            p = Proportion._from_json(c["propensity"])
+            conv.append(
+                (c["samples"],) + ((p.value, p.low, p.high) if p else (math.nan,) * 3)
+            )
+        return cls(
+            model=j["model"],
+            scatter=j["scatter"],
+            keys=[p["key"] for p in j["parameters"]],
+            distributions=[p["distribution"] for p in j["parameters"]],
+            sampler=j["sampler"],
+            seed=int(j["seed"]),
+            counts={n: int(v) for n, v in j["counts"].items()},
+            propensity=Proportion._from_json(j["propensity"]),
+            index=np.array([r["index"] for r in rows], dtype=np.int64),
+            values=np.array(
+                [[_num(v) for v in r["values"]] for r in rows], dtype=np.float64
+            ).reshape(len(rows), k),
+            outcome=[r["outcome"] for r in rows],
+            max_real=np.array([_num(r["max_real"]) for r in rows], dtype=np.float64),
+            max_real_freq_hz=np.array(
+                [_num(r["max_real_freq_hz"]) for r in rows], dtype=np.float64
+            ),
+            dominant_freq_hz=np.array(
+                [_num(d["freq_hz"]) if (d := dominant(r)) else math.nan for r in rows],
+                dtype=np.float64,
+            ),
+            dominant_family=[
+                d["family"] if (d := dominant(r)) else None for r in rows
+            ],
+            edges_hz=np.array([_num(e) for e in j["histogram"]["edges_hz"]]),
+            histogram={
+                f: np.array(c, dtype=np.int64) for f, c in j["histogram"]["families"]
+            },
+            drivers={
+                d["key"]: (_num(d["with_max_real"]), _num(d["with_unstable"]))
+                for d in j["drivers"]
+            },
+            convergence=np.array(conv, dtype=np.float64).reshape(len(conv), 4),
+            method=j["method"],
+        )
+
+    def __repr__(self) -> str:
+        p = self.propensity
+        prop = (
+            f"{p.value:.3f} [{p.low:.3f}, {p.high:.3f}]" if p else "no verdict"
+        )
+        return (
+            f"MonteCarlo({self.model}, {self.counts['samples']} samples, "
+            f"propensity {prop})"
+        )

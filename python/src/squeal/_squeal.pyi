@@ -54,6 +54,16 @@ class Study:
         """JSON list of mode sets."""
     def sensitivities(self, modes: Optional[int]) -> str:
         """JSON of the eigenvalue sensitivities."""
+    def montecarlo(
+        self,
+        scatter: str,
+        samples: Optional[int],
+        seed: int,
+        sampler: str,
+        threads: Optional[int],
+        progress: _Progress,
+    ) -> str:
+        """JSON of the Monte Carlo study, its per-sample rows included."""
     def map(
         self, x: _Axis, y: _Axis, count: str, threads: Optional[int], progress: _Progress
     ) -> Tuple[str, _Arrays]: ...
