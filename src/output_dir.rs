@@ -352,6 +352,10 @@ fn sweep_stale(parent: &Path, name: &str) -> Vec<Swept> {
 
 static SEQ: AtomicU64 = AtomicU64::new(0);
 
+/// How often [`TargetLock::acquire`] makes the parent again when another run's cleanup removed
+/// it (each time needs another run to create and remove it in between, so a few suffice).
+const PARENT_RETRIES: u32 = 8;
+
 /// The advisory lock of one target (module docs, "One run per target").
 #[derive(Debug)]
 struct TargetLock {
@@ -365,14 +369,26 @@ impl TargetLock {
     /// process that holds it.
     fn acquire(target: &Path, parent: &Path, name: &str) -> Result<TargetLock, CliError> {
         let path = parent.join(format!(".{name}.squeal-lock"));
+        let mut vanished = 0;
         loop {
-            let mut file = fs::OpenOptions::new()
+            let open = fs::OpenOptions::new()
                 .read(true)
                 .write(true)
                 .create(true)
                 .truncate(false)
-                .open(&path)
-                .map_err(|e| cannot_create(target, parent, &e))?;
+                .open(&path);
+            let mut file = match open {
+                // Another run that failed removes the parent it created once it is empty,
+                // which it can be between `create_dir_all` and this open: make it again.
+                // Once the lock file is in it, no run's cleanup removes it.
+                Err(e) if e.kind() == io::ErrorKind::NotFound && vanished < PARENT_RETRIES => {
+                    vanished += 1;
+                    fs::create_dir_all(parent)
+                        .map_err(|e| CliError::io("cannot create directory", parent, &e))?;
+                    continue;
+                }
+                open => open.map_err(|e| cannot_create(target, parent, &e))?,
+            };
             if !try_lock(&file).map_err(|e| CliError::io("cannot lock", &path, &e))? {
                 let holder = fs::read_to_string(&path).unwrap_or_default();
                 let holder = holder.trim();
@@ -905,6 +921,28 @@ mod tests {
             .collect();
         v.sort();
         v
+    }
+
+    /// Regression (a race between concurrent runs): a failing run removes the parent it made
+    /// once that is empty, which it can be just after another run's `create_dir_all`; the
+    /// other run's lock then found no directory to open its file in. The lock makes the parent
+    /// again, and holds it from then on.
+    #[test]
+    fn the_lock_makes_its_parent_again_when_another_run_removed_it() {
+        let root = scratch("vanished-parent");
+        let parent = root.join("squeal-out");
+        let target = parent.join("map");
+        // the state the other run leaves: the parent made and removed again
+        fs::create_dir(&parent).unwrap();
+        fs::remove_dir(&parent).unwrap();
+        let lock = TargetLock::acquire(&target, &parent, "map").unwrap();
+        assert!(lock.path.is_file(), "{}", lock.path.display());
+        assert!(
+            fs::remove_dir(&parent).is_err(),
+            "the lock file keeps the parent"
+        );
+        drop(lock);
+        let _ = fs::remove_dir_all(&root);
     }
 
     /// Regression: `--out /proc/x` reported "cannot create directory `/proc/.x.tmp-…`".
