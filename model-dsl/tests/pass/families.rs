@@ -1,8 +1,7 @@
-//! Indexed families compile and run: flattened public names (`x[2]`, `face[1].T`, `k[2]`), a
-//! family parameter set whole (`k = ...`), by element (`k[2] = ...`) or as an array of its
-//! exact length, the same text reused with another size (`Stack(N = 2)`), and the force code
-//! against the equations written out by hand.
-use squeal_input::params;
+//! Indexed families compile and run: flattened public names (`x[2]`, `face[1].T`, `k[2]`),
+//! the same text reused with another size (`Stack(N = 2)`), and the force code against the
+//! equations written out by hand. (Parameter files and `--set` on such families are the input
+//! layer's: input/tests/families.rs.)
 use squeal_runtime::{Model, ParamSet, Regime};
 
 squeal_model_dsl::model! {
@@ -101,27 +100,6 @@ fn flattened_names() {
             "a.T_tot"
         ]
     );
-}
-
-#[test]
-fn family_params_set_whole_by_element_or_as_array() {
-    // whole family (every instance's copy), one element, arrays of the exact length
-    let mut p = <Pair as Model>::Params::default();
-    assert_eq!(params::set_value(&mut p, "k", 3.0), 3);
-    params::apply_set(&mut p, "b.k[2]=7").unwrap();
-    assert_eq!((p.get("a.k[1]"), p.get("b.k[2]")), (Some(3.0), Some(7.0)));
-    let q: <Pair as Model>::Params = params::load_toml("[b]\nk = [1, 2]\n", "t.toml").unwrap();
-    assert_eq!(
-        (q.get("a.k[1]"), q.get("b.k[1]"), q.get("b.k[2]")),
-        (Some(10.0), Some(1.0), Some(2.0))
-    );
-    let e = params::load_toml::<<Pair as Model>::Params>("k = [1, 2]\n", "t.toml").unwrap_err();
-    assert!(e.to_string().contains("the family has 1 elements"), "{e}");
-    let s: <Single as Model>::Params =
-        params::load_toml("k = [4, 5]\n\"k[1]\" = 6\n", "s.toml").unwrap_or_else(|e| panic!("{e}"));
-    assert_eq!((s.get("k[1]"), s.get("k[2]")), (Some(6.0), Some(5.0)));
-    let e = params::load_toml::<<Single as Model>::Params>("m = [1, 2]\n", "s.toml").unwrap_err();
-    assert!(e.to_string().contains("not a family parameter"), "{e}");
 }
 
 #[test]
