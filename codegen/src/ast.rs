@@ -302,6 +302,31 @@ pub enum CondOp {
     Ge,
 }
 
+impl CondOp {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            CondOp::Eq => "==",
+            CondOp::Ne => "!=",
+            CondOp::Lt => "<",
+            CondOp::Le => "<=",
+            CondOp::Gt => ">",
+            CondOp::Ge => ">=",
+        }
+    }
+
+    /// Whether `a OP b` holds.
+    pub fn holds(self, a: i64, b: i64) -> bool {
+        match self {
+            CondOp::Eq => a == b,
+            CondOp::Ne => a != b,
+            CondOp::Lt => a < b,
+            CondOp::Le => a <= b,
+            CondOp::Gt => a > b,
+            CondOp::Ge => a >= b,
+        }
+    }
+}
+
 /// A compile-time condition over constants and index variables (`if i % 2 == 0 && i > 1`).
 #[derive(Clone, Debug)]
 pub enum Cond {
@@ -371,11 +396,24 @@ pub struct LetDecl {
     pub expr: Expr,
 }
 
-/// `const NAME = INTEGER EXPRESSION;`
+/// `const NAME = INTEGER EXPRESSION [(OP BOUND, ..)];` — the optional list is the constant's
+/// range (`(>= 2)`, `(>= 1, <= 12)`, `(== 5)`), which its value and every override must satisfy.
 #[derive(Clone, Debug)]
 pub struct ConstDecl {
     pub name: Ident,
     pub expr: Expr,
+    pub bounds: Vec<(CondOp, Expr)>,
+}
+
+impl ConstDecl {
+    /// The range as written, `>= 2, <= 12` (empty without one).
+    pub fn range_text(&self) -> String {
+        self.bounds
+            .iter()
+            .map(|(op, e)| format!("{} {}", op.as_str(), e.text()))
+            .collect::<Vec<_>>()
+            .join(", ")
+    }
 }
 
 /// Comparison of a `check` clause.
@@ -672,6 +710,9 @@ pub struct AnalysisDecl {
 pub struct Input {
     /// `component <model item>` entries (inline, or supplied by a component macro).
     pub components: Vec<ModelDecl>,
+    /// The tokens of each component's item (without `component`), in the order of
+    /// `components`: a component macro carries those of the components its model uses.
+    pub component_tokens: Vec<TokenStream>,
     pub model: ModelDecl,
     /// The tokens of the model item itself (what `export` re-emits).
     pub model_tokens: TokenStream,

@@ -78,9 +78,8 @@ fn compile(
     if input.component_only {
         return compile_component(input, cx);
     }
-    if !compose::is_composite(input) {
-        if let Some(port) = input.model.ports.first() {
-            cx.error_spanned_by(
+    if let Some(port) = input.model.ports.first() {
+        cx.error_spanned_by(
                 &port.name,
                 format!(
                     "port `{port}` is not connected: a model with ports is a component; export it (`export {mac};`) and include it in a composite (`include {m}; connect {port} = DOF;`)",
@@ -89,8 +88,9 @@ fn compile(
                     m = input.model.ident,
                 ),
             );
-            return None;
-        }
+        return None;
+    }
+    if !compose::is_composite(input) {
         let consts = unroll::constants(&input.model, &[], cx);
         let (decl, _) = unroll::unroll(&input.model, consts, &Default::default(), cx);
         if cx.has_errors() {
@@ -106,7 +106,7 @@ fn compile(
         }
         let mut out = emit::Emitter::new(&model?).items();
         if let Some(mac) = &decl.export {
-            out.extend(component_macro(mac, &input.model_tokens));
+            out.extend(component_macro(mac, input));
         }
         return Some(out);
     }
@@ -128,29 +128,17 @@ fn compile(
     let mut model = model?;
     model.resolved_defaults = resolved;
     model.instances = instances;
-    Some(emit::Emitter::new(&model).items())
+    let mut out = emit::Emitter::new(&model).items();
+    if let Some(mac) = &input.model.export {
+        out.extend(component_macro(mac, input));
+    }
+    Some(out)
 }
 
 /// A component-only model ([`ast::Input::component_only`]): checked as it would be included
 /// (its ports standing for DOFs), then emitted as its component macro only.
 fn compile_component(input: &ast::Input, cx: &ctxt::Ctxt) -> Option<TokenStream> {
     let m = &input.model;
-    if compose::is_composite(input) {
-        let at = m
-            .includes
-            .first()
-            .map(|i| &i.component)
-            .or(m.instances.first().map(|i| &i.name))
-            .unwrap_or(&m.ident);
-        cx.error_spanned_by(
-            at,
-            format!(
-                "component `{}` includes or instances another component; nested composition is not supported",
-                m.ident
-            ),
-        );
-        return None;
-    }
     let Some(mac) = &m.export else {
         cx.error_spanned_by(
             &m.ident,
@@ -162,11 +150,11 @@ fn compile_component(input: &ast::Input, cx: &ctxt::Ctxt) -> Option<TokenStream>
         );
         return None;
     };
-    compose::check_component(m, cx);
+    compose::check_component(input, cx);
     if cx.has_errors() {
         return None;
     }
-    Some(component_macro(mac, &input.model_tokens))
+    Some(component_macro(mac, input))
 }
 
 /// The conventional component macro name of a model (`SingleWheel` → `single_wheel_component`),
@@ -227,14 +215,20 @@ fn stub(input: &TokenStream) -> Option<emit::fallback::Stub> {
 
 /// `export MACRO;`: a `macro_rules!` component macro carrying the model text, so that another
 /// module of the crate can compose it: `crate::path::MACRO! { pub model Pair { instance a = X; ... } }`
-/// expands to `model! { component <this model's text> pub model Pair { ... } }`.
+/// expands to `model! { component <this model's text> pub model Pair { ... } }`. A model that
+/// includes or instances components carries their texts too, before its own (`component B
+/// component A` for an `A` that includes `B`), so a composite can include it without naming
+/// them; a component that arrives twice with the same text is one component.
 ///
 /// Leading `use path::other_component;` lines bring more components: each macro appends its
 /// text to the list carried in `@ [ .. ]` and forwards to the next `use`d macro; the last one
 /// calls `model!` with all of them, in `use` order after the first:
 /// `a_component! { use b; use c; pub model M { .. } }` → `b! { @ [component A] use c; .. }` →
 /// `c! { @ [component A component B] .. }` → `model! { component A component B component C .. }`.
-fn component_macro(mac: &syn::Ident, model_tokens: &TokenStream) -> TokenStream {
+fn component_macro(mac: &syn::Ident, input: &ast::Input) -> TokenStream {
+    let model_tokens = &input.model_tokens;
+    let deps = compose::dependencies(input, &input.model);
+    let model_tokens = quote::quote! { #(#deps component)* #model_tokens };
     quote::quote! {
         #[doc(hidden)]
         #[allow(unused_macros)]

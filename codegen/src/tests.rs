@@ -1411,3 +1411,43 @@ fn merged_parameters_and_replaced_lets_compare_dimensions_not_strings() {
         "{errs:?}"
     );
 }
+
+/// The shipped hydraulics component (models/src/hydraulics.rs) included by a host with one
+/// translation DOF and no rotation: the yaw ports and the housing are on `ground`.
+fn hydraulic_host(overrides: TokenStream) -> TokenStream {
+    let hyd = model_tokens("hydraulics.rs");
+    quote! {
+        #hyd
+        /// A plate on a spring, pushed by the pistons.
+        pub model Host {
+            name = "host";
+            include Hydraulics #overrides;
+            params {
+                /// Plate mass.
+                m: "lb*s^2/in" = 0.1 (positive),
+                /// Plate stiffness.
+                k: "lb/in" = 1.0e6 (positive),
+            }
+            dofs { /// Plate axial.
+                x: translation }
+            eq x { mass m; spring k; }
+            connect x_p = x, phi_p = ground, x_h = ground, phi_h = ground;
+        }
+    }
+}
+
+#[test]
+fn hydraulics_constant_ranges_are_checked_at_the_override() {
+    // N_p = 2 is the smallest ring: it compiles
+    let ok = expand_in(hydraulic_host(quote! { (N_p = 2) }), None);
+    assert!(ok.is_ok(), "{:?}", ok.err().map(|e| e.to_string()));
+    // N_p = 1 is one error, at the override, with the range; none inside hydraulics.rs
+    let e = errors(hydraulic_host(quote! { (N_p = 1) }));
+    assert_eq!(e.len(), 1, "{e:?}");
+    assert!(e[0].contains("`N_p = 1` is outside the range"), "{e:?}");
+    assert!(e[0].contains("N_p >= 2"), "{e:?}");
+    // N_w is fixed by the five weights of Zielke's sum
+    let e = errors(hydraulic_host(quote! { (N_w = 4) }));
+    assert_eq!(e.len(), 1, "{e:?}");
+    assert!(e[0].contains("N_w == 5"), "{e:?}");
+}

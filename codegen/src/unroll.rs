@@ -65,6 +65,8 @@ pub struct Family {
     pub kind: FamKind,
     pub indices: Vec<i64>,
     pub members: Vec<String>,
+    /// The range as written (`1..=N`), for the guard an out-of-range subscript suggests.
+    pub range: Option<Range>,
 }
 
 impl Family {
@@ -114,24 +116,53 @@ pub fn element(base: &str, index: i64) -> String {
     format!("{base}{QUAL_SEP}{index}")
 }
 
+/// Where an index variable is bound, which says where a condition can exclude an element.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum VarKind {
+    /// A family declaration (`let y[i in R]`): no condition, only its range.
+    Decl,
+    /// An equation family (`eq x[i in R]`): a condition at the end of the line.
+    Eq,
+    /// A `for` block: a condition on the line, or on the block.
+    For,
+    /// A `sum`: the sum's condition.
+    Sum,
+}
+
 /// An index variable in scope.
 struct Var {
     name: String,
     value: i64,
     used: Cell<bool>,
+    kind: VarKind,
+    /// Its range as written.
+    range: Range,
 }
 
-/// The compile-time constants of a model: each `const`, in order, or its override.
-pub fn constants(decl: &ModelDecl, overrides: &[(Ident, i64)], cx: &Ctxt) -> Vec<(String, i64)> {
+/// A constant override `N_p = 6` of a reused component, evaluated: its name, value and the
+/// span of the value's expression (where an error about it points).
+#[derive(Clone, Debug)]
+pub struct Override {
+    pub name: Ident,
+    pub value: i64,
+    pub sp: crate::ast::Sp,
+}
+
+/// The compile-time constants of a model: each `const`, in order, or its override. A value
+/// outside the constant's declared range is an error — at the override, naming the range; an
+/// override out of range is replaced by the constant's own value, so that the component's
+/// text is not unrolled with it (no follow-up errors inside the component).
+pub fn constants(decl: &ModelDecl, overrides: &[Override], cx: &Ctxt) -> Vec<(String, i64)> {
     let mut out: Vec<(String, i64)> = Vec::new();
-    for (o, _) in overrides {
-        if !decl.consts.iter().any(|c| c.name == *o) {
+    for o in overrides {
+        if !decl.consts.iter().any(|c| c.name == o.name) {
             let list: Vec<String> = decl.consts.iter().map(|c| c.name.to_string()).collect();
             cx.error_spanned_by(
-                o,
+                &o.name,
                 format!(
-                    "component `{}` has no constant `{o}` to override; its constants: {}",
+                    "component `{}` has no constant `{}` to override; its constants: {}",
                     decl.ident,
+                    o.name,
                     if list.is_empty() {
                         "(none)".to_string()
                     } else {
@@ -151,11 +182,46 @@ pub fn constants(decl: &ModelDecl, overrides: &[(Ident, i64)], cx: &Ctxt) -> Vec
             cx.error_spanned_by(&c.name, "`pi` is a built-in constant");
             continue;
         }
-        let value = match overrides.iter().find(|(o, _)| *o == c.name) {
-            Some((_, v)) => Some(*v),
+        let u = Unroller::new(cx, out.clone(), Families::default());
+        let own = || u.int(&c.expr, "a constant");
+        // the bounds, evaluated with the constants before this one; `None` after an error
+        let bounds: Option<Vec<(crate::ast::CondOp, i64)>> = c
+            .bounds
+            .iter()
+            .map(|(op, e)| u.int(e, "a bound of a constant's range").map(|b| (*op, b)))
+            .collect::<Vec<_>>()
+            .into_iter()
+            .collect();
+        let outside = |v: i64| {
+            bounds.as_ref().and_then(|b| {
+                b.iter()
+                    .find(|(op, b)| !op.holds(v, *b))
+                    .map(|(op, b)| format!("{name} {} {b}", op.as_str()))
+            })
+        };
+        let value = match overrides.iter().find(|o| o.name == c.name) {
+            Some(o) => match outside(o.value) {
+                None => Some(o.value),
+                Some(needs) => {
+                    cx.push(o.sp.error(format!(
+                        "`{name} = {}` is outside the range of constant `{name}` of component `{}`: it needs {needs} (its declaration: `const {name} = {} ({})`)",
+                        o.value,
+                        decl.ident,
+                        c.expr.text(),
+                        c.range_text()
+                    )));
+                    own()
+                }
+            },
             None => {
-                let u = Unroller::new(cx, out.clone(), Families::default());
-                u.int(&c.expr, "a constant")
+                let v = own();
+                if let Some(needs) = v.and_then(outside) {
+                    cx.push(c.expr.sp.error(format!(
+                        "constant `{name}` = {} is outside its own range: it needs {needs}",
+                        v.unwrap_or_default()
+                    )));
+                }
+                v
             }
         };
         if let Some(v) = value {
@@ -171,16 +237,20 @@ pub fn overrides(
     overrides: &[(Ident, Expr)],
     consts: &[(String, i64)],
     cx: &Ctxt,
-) -> Vec<(Ident, i64)> {
+) -> Vec<Override> {
     let u = Unroller::new(cx, consts.to_vec(), Families::default());
-    let mut out: Vec<(Ident, i64)> = Vec::new();
+    let mut out: Vec<Override> = Vec::new();
     for (name, e) in overrides {
-        if out.iter().any(|(n, _)| n == name) {
+        if out.iter().any(|o| o.name == *name) {
             cx.error_spanned_by(name, format!("constant `{name}` is overridden twice"));
             continue;
         }
         if let Some(v) = u.int(e, "a constant override") {
-            out.push((name.clone(), v));
+            out.push(Override {
+                name: name.clone(),
+                value: v,
+                sp: e.sp,
+            });
         }
     }
     out
@@ -210,6 +280,9 @@ struct Unroller<'a> {
     /// Items produced so far (bounded by [`MAX_UNROLLED`]).
     produced: Cell<usize>,
     over_budget: Cell<bool>,
+    /// Subscripts already reported out of range: one mistake is one error, at the first
+    /// element where it shows, not one per element.
+    out_of_range: std::cell::RefCell<Vec<String>>,
 }
 
 impl<'a> Unroller<'a> {
@@ -222,6 +295,7 @@ impl<'a> Unroller<'a> {
             scalars: HashMap::new(),
             produced: Cell::new(0),
             over_budget: Cell::new(false),
+            out_of_range: Default::default(),
         }
     }
 
@@ -432,17 +506,89 @@ impl<'a> Unroller<'a> {
         values
     }
 
-    fn push_var(&mut self, b: &Binder, value: i64) {
+    fn push_var(&mut self, b: &Binder, value: i64, kind: VarKind) {
         self.vars.push(Var {
             name: b.var.to_string(),
             value,
             used: Cell::new(false),
+            kind,
+            range: b.range.clone(),
         });
     }
 
     /// Pop the innermost variable; whether it was used.
     fn pop_var(&mut self) -> bool {
         self.vars.pop().is_some_and(|v| v.used.get())
+    }
+
+    /// What an out-of-range subscript `ix` (value `v`) of family `f` adds to its error: the
+    /// values of the index variables it uses (`at i = 3`) and the condition that leaves out
+    /// the elements where it does not exist (`if i < N`), where the variable allows one.
+    fn out_of_range_hint(&self, ix: &Expr, v: i64, f: &Family) -> String {
+        let mut names = Vec::new();
+        ix.names(&mut names);
+        let mut used: Vec<&Var> = Vec::new();
+        for n in &names {
+            let s = n.head.to_string();
+            if let Some(var) = self.vars.iter().rev().find(|x| x.name == s) {
+                if !used.iter().any(|u| u.name == var.name) {
+                    used.push(var);
+                }
+            }
+        }
+        // the innermost variable of the subscript is the one a condition is written for
+        let Some(var) = used
+            .iter()
+            .copied()
+            .max_by_key(|u| self.vars.iter().position(|x| std::ptr::eq(x, *u)))
+        else {
+            return String::new();
+        };
+        let at: Vec<String> = used
+            .iter()
+            .map(|u| format!("{} = {}", u.name, u.value))
+            .collect();
+        let at = format!(" at {}", at.join(", "));
+        let above = f.indices.last().is_some_and(|hi| v > *hi);
+        let cond = guard(ix, &var.name, above, f);
+        let r = &var.range;
+        let dots = if r.inclusive { "..=" } else { ".." };
+        let step = r
+            .step
+            .as_ref()
+            .map(|s| format!(" step {}", s.text()))
+            .unwrap_or_default();
+        let (lo, hi) = (r.lo.text(), r.hi.text());
+        match var.kind {
+            VarKind::Decl => {
+                // the range that keeps `var ± c` inside: the bound moved by c
+                let narrowed = match (offset(ix, &var.name), above) {
+                    (Some(c), true) if c > 0 => Some(format!("{lo}{dots}{hi} - {c}{step}")),
+                    (Some(c), false) if c < 0 => Some(format!("{lo} + {}{dots}{hi}{step}", -c)),
+                    _ => None,
+                };
+                match narrowed {
+                    Some(n) => format!(
+                        "{at}; a declaration has no condition: narrow the family's range, `{} in {n}`",
+                        var.name
+                    ),
+                    None => format!(
+                        "{at}; a declaration has no condition: narrow the family's range (`{} in {lo}{dots}{hi}{step}`)",
+                        var.name
+                    ),
+                }
+            }
+            VarKind::Eq => format!(
+                "{at}; a condition at the end of the line leaves out the elements where it does not exist: `if {cond}`"
+            ),
+            VarKind::For => format!(
+                "{at}; a condition at the end of the line (or on the `for` block) leaves out the iterations where it does not exist: `if {cond}`"
+            ),
+            VarKind::Sum => format!(
+                "{at}; a condition in the sum leaves out the terms where it does not exist: `sum({} in {lo}{dots}{hi}{step} if {cond}, ..)`",
+                var.name
+            ),
+        }
     }
 
     // ----- names
@@ -486,9 +632,15 @@ impl<'a> Unroller<'a> {
         };
         let v = self.int(ix, "a subscript")?;
         if !f.indices.contains(&v) {
+            let at = format!("{:?} {head}[{}]", ix.sp, ix.text());
+            if self.out_of_range.borrow().contains(&at) {
+                return None;
+            }
+            self.out_of_range.borrow_mut().push(at);
             self.cx.push(ix.sp.error(format!(
-                "index {v} is out of range for `{p}[{}]`",
+                "index {v} is out of range for `{p}[{}]`{}",
                 f.describe_range(),
+                self.out_of_range_hint(ix, v, f),
                 p = crate::ast::public_name(&head)
             )));
             return None;
@@ -612,7 +764,7 @@ impl<'a> Unroller<'a> {
         let mut used = false;
         let mut ok = true;
         for v in values {
-            self.push_var(&s.binder, v);
+            self.push_var(&s.binder, v, VarKind::Sum);
             let keep = self.holds(&s.cond);
             let term = match keep {
                 Some(true) if self.produce(1, sp.lo) => self.expr(&s.body, stress),
@@ -732,6 +884,7 @@ impl<'a> Unroller<'a> {
                         kind,
                         indices,
                         members,
+                        range: Some(b.range.clone()),
                     };
                     own.map.insert(s.clone(), f.clone());
                     u.fams.map.insert(s, f);
@@ -800,7 +953,7 @@ impl<'a> Unroller<'a> {
         let mut out = Vec::new();
         for ix in self.elements(name, fam) {
             if let (Some(v), Some(b)) = (ix, fam) {
-                self.push_var(b, v);
+                self.push_var(b, v, VarKind::Decl);
             }
             let r = f(self, Self::decl_name(name, ix));
             if ix.is_some() {
@@ -1052,7 +1205,7 @@ impl<'a> Unroller<'a> {
             return;
         }
         for v in values {
-            self.push_var(b, v);
+            self.push_var(b, v, VarKind::Eq);
             let name = Name {
                 head: Ident::new(&element(&head, v), eq.name.head.span()),
                 subs: Vec::new(),
@@ -1182,7 +1335,7 @@ impl<'a> Unroller<'a> {
         }
         let mut used = false;
         for v in values {
-            self.push_var(&f.binder, v);
+            self.push_var(&f.binder, v, VarKind::For);
             match self.holds(&f.cond) {
                 Some(true) => self.body_items(body, out),
                 Some(false) => {}
@@ -1322,5 +1475,47 @@ impl<'a> Unroller<'a> {
         }
         out.analysis = d.analysis.as_ref().map(|a| self.analysis(a));
         out
+    }
+}
+
+/// The offset `c` of a subscript `var + c` (`c > 0`), `var - c` (`-c`) or `var` (0).
+fn offset(ix: &Expr, var: &str) -> Option<i64> {
+    let is_var =
+        |e: &Expr| matches!(&e.kind, ExprKind::Name(n) if n.subs.is_empty() && n.head == var);
+    let num = |e: &Expr| match e.kind {
+        ExprKind::Num(v) if v.fract() == 0.0 && v > 0.0 => Some(v as i64),
+        _ => None,
+    };
+    match &ix.kind {
+        ExprKind::Bin(BinOp::Add, a, b) if is_var(a) => num(b),
+        ExprKind::Bin(BinOp::Add, a, b) if is_var(b) => num(a),
+        ExprKind::Bin(BinOp::Sub, a, b) if is_var(a) => num(b).map(|c| -c),
+        _ if is_var(ix) => Some(0),
+        _ => None,
+    }
+}
+
+/// The condition under which subscript `ix` stays inside family `f`'s range, written for the
+/// index variable `var`: for `var ± c` in terms of the range's bound as written (`i < N`,
+/// `i <= N - 2`, `i > 1`), otherwise the subscript against that bound (`2 * i <= N`). `above`:
+/// the subscript overshoots the last index (else it undershoots the first).
+fn guard(ix: &Expr, var: &str, above: bool, f: &Family) -> String {
+    let (lo_t, hi_t, inclusive) = match &f.range {
+        Some(r) if r.step.is_none() => (r.lo.text(), r.hi.text(), r.inclusive),
+        _ => (
+            f.indices.first().map_or_else(String::new, i64::to_string),
+            f.indices.last().map_or_else(String::new, i64::to_string),
+            true,
+        ),
+    };
+    match (above, offset(ix, var)) {
+        (true, Some(1)) if inclusive => format!("{var} < {hi_t}"),
+        (true, Some(c)) if c > 0 && inclusive => format!("{var} <= {hi_t} - {c}"),
+        (true, Some(c)) if c > 0 => format!("{var} < {hi_t} - {c}"),
+        (false, Some(-1)) => format!("{var} > {lo_t}"),
+        (false, Some(c)) if c < 0 => format!("{var} >= {lo_t} + {}", -c),
+        (true, _) if inclusive => format!("{} <= {hi_t}", ix.text()),
+        (true, _) => format!("{} < {hi_t}", ix.text()),
+        (false, _) => format!("{} >= {lo_t}", ix.text()),
     }
 }

@@ -19,10 +19,12 @@ squeal_model_dsl::model! {
     component pub model Hydraulics {
         export hydraulics_component;
 
-        /// Number of pistons on the ring (A9 and A10 sum over 6).
-        const N_p = 6;
-        /// Terms of the exponential sum that approximates Zielke's weighting function.
-        const N_w = 5;
+        /// Number of pistons on the ring (A9 and A10 sum over 6); at least two, so that the ring
+        /// has a passage between neighbours (`V[1..=N_p - 1]`).
+        const N_p = 6 (>= 2);
+        /// Terms of the exponential sum that approximates Zielke's weighting function: fixed by
+        /// the five weights and rates `zk_m`, `zk_n` below.
+        const N_w = 5 (== 5);
 
         ports {
             /// Axial displacement of the pressure plate the pistons push (outboard +).

@@ -16,7 +16,7 @@ squeal_model_dsl::model! {
         export multi_stage_component;
 
         /// Number of rotors; the only stack-size constant (the same text compiles for any N_rot ≥ 1).
-        const N_rot = 5;
+        const N_rot = 5 (>= 1);
         /// Heat-stack elements: pressure plate, rotors, stators, backing plate (Appendix B: 11).
         const N_el = 2 * N_rot + 1;
         /// Rotor–stator friction faces (Appendix B: 10).

@@ -18,9 +18,10 @@ squeal_model_dsl::model! {
         export supply_line_component;
 
         /// Lumped segments of the line.
-        const N_s = 4;
-        /// Terms of the unsteady-friction exponential sum (as models/src/hydraulics.rs).
-        const N_w = 5;
+        const N_s = 4 (>= 1);
+        /// Terms of the unsteady-friction exponential sum (as models/src/hydraulics.rs): fixed by
+        /// the five weights and rates `zk_m`, `zk_n`.
+        const N_w = 5 (== 5);
 
         params {
             /// Supply pressure held at the valve (net of the piston return springs).

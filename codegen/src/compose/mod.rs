@@ -53,13 +53,16 @@ pub fn is_composite(input: &Input) -> bool {
     !input.model.instances.is_empty() || !input.model.includes.is_empty()
 }
 
-/// One part of a composite: an included component or an instance, its text unrolled.
+/// One part of a composite: an included component or an instance, its text unrolled (and,
+/// for a component that is itself a composite, flattened).
 struct Part<'a> {
     /// `Some` for an instance (names prefixed), `None` for an include.
     inst: Option<&'a InstanceDecl>,
     /// The component's name where the part is written (for messages).
     component: &'a Ident,
     decl: ModelDecl,
+    /// The `let`s its port equations apply, at any depth (names in `decl`).
+    applied: Vec<String>,
 }
 
 impl Part<'_> {
@@ -78,29 +81,76 @@ impl Part<'_> {
     }
 }
 
-/// The component `name` of the input, or an error (unknown, or itself a composite).
-fn component<'a>(input: &'a Input, name: &Ident, what: &str, cx: &Ctxt) -> Option<&'a ModelDecl> {
-    if input.components.iter().filter(|c| c.ident == *name).count() > 1 {
+/// A model text unrolled and, if it is a composite, flattened.
+struct Flat {
+    decl: ModelDecl,
+    /// Every family its text names (its own and its parts'), by internal base name.
+    fams: Families,
+    /// The constants its text sees: its own and the visible ones of its includes.
+    consts: Vec<(String, i64)>,
+    /// The `let`s that port equations apply, at any depth (names in `decl`): what a composite
+    /// including it may not apply a second time.
+    applied: Vec<String>,
+}
+
+/// The components `name` resolves to in the input, each with its text.
+fn supplied<'a>(input: &'a Input, name: &Ident) -> Vec<(&'a ModelDecl, String)> {
+    input
+        .components
+        .iter()
+        .enumerate()
+        .filter(|(_, c)| c.ident == *name)
+        .map(|(k, c)| {
+            let text = input
+                .component_tokens
+                .get(k)
+                .map(|t| t.to_string())
+                .unwrap_or_default();
+            (c, text)
+        })
+        .collect()
+}
+
+/// The component `name` of the input, or an error (unknown, supplied twice with different
+/// texts, or including itself through `stack`, the components being flattened).
+fn component<'a>(
+    input: &'a Input,
+    name: &Ident,
+    what: &str,
+    stack: &[String],
+    cx: &Ctxt,
+) -> Option<&'a ModelDecl> {
+    let found = supplied(input, name);
+    // one component arriving twice with the same text (through two component macros that
+    // both carry it) is one component
+    if found.iter().any(|(_, t)| *t != found[0].1) {
         cx.error_spanned_by(
             name,
             format!(
-                "component `{name}` is supplied twice (a `use` line names a component macro already in the chain, or an inline component has its name)"
+                "component `{name}` is supplied twice with different texts (a `use` line names a component macro already in the chain, or an inline component has its name)"
             ),
         );
         return None;
     }
-    match input.components.iter().find(|c| c.ident == *name) {
-        Some(c) if !c.instances.is_empty() || !c.includes.is_empty() => {
-            cx.error_spanned_by(
-                name,
-                format!(
-                    "component `{}` is itself a composite; nested composition is not supported",
-                    c.ident
-                ),
-            );
-            None
-        }
-        Some(c) => Some(c),
+    if stack.iter().any(|s| *s == name.to_string()) {
+        let mut path: Vec<&str> = stack
+            .iter()
+            .skip_while(|s| **s != name.to_string())
+            .map(String::as_str)
+            .collect();
+        let n = name.to_string();
+        path.push(&n);
+        cx.error_spanned_by(
+            name,
+            format!(
+                "component `{name}` includes itself ({}): a composition is a tree",
+                path.join(" → ")
+            ),
+        );
+        return None;
+    }
+    match found.first() {
+        Some((c, _)) => Some(c),
         None => {
             cx.error_spanned_by(
                 name,
@@ -119,29 +169,43 @@ fn component<'a>(input: &'a Input, name: &Ident, what: &str, cx: &Ctxt) -> Optio
 /// qualified name that names nothing, an unconnected port, a `replace`/`extend` of nothing).
 /// `None` after an error.
 pub fn flatten(input: &Input, cx: &Ctxt) -> Option<ModelDecl> {
-    let m = &input.model;
-    if let Some(e) = &m.export {
-        cx.error_spanned_by(
-            e,
-            "a composite model cannot be exported as a component (nested composition is not supported)",
-        );
+    flatten_model(input, &input.model, &[], &[], cx).map(|f| f.decl)
+}
+
+/// Unroll `m` with its constants overridden by `ovr`; a composite is flattened, its parts
+/// (components, which may be composites themselves) first. `stack`: the components being
+/// flattened around it (a component may not include itself). `None` after an error.
+fn flatten_model(
+    input: &Input,
+    m: &ModelDecl,
+    ovr: &[unroll::Override],
+    stack: &[String],
+    cx: &Ctxt,
+) -> Option<Flat> {
+    let consts = unroll::constants(m, ovr, cx);
+    if m.instances.is_empty() && m.includes.is_empty() {
+        let (decl, fams) = unroll::unroll(m, consts.clone(), &Families::default(), cx);
+        // (a text that failed to unroll is incomplete: its port equations are not judged)
+        if !cx.has_errors() {
+            ports::check_component_ports(&decl, cx);
+        }
+        let applied = ports::port_force_lets(&decl);
+        return Some(Flat {
+            decl,
+            fams,
+            consts,
+            applied,
+        });
     }
-    if !m.ports.is_empty() {
-        cx.error_spanned_by(
-            &m.ports[0].name,
-            "a composite cannot declare ports (nested composition is not supported)",
-        );
-    }
-    // --- the composite's constants, then each part's component unrolled with its own constant
-    // overrides; the composite's text sees the parts' families (`x[3]`, `fore.x[3]`)
-    let consts = unroll::constants(m, &[], cx);
+    // --- each part's component flattened with its own constant overrides; the composite's
+    // text sees the parts' families (`x[3]`, `fore.x[3]`)
+    let mut inner = stack.to_vec();
+    inner.push(m.ident.to_string());
     let mut parts: Vec<Part> = Vec::new();
     let mut outer = Families::default();
-    let unrolled = |c: &ModelDecl, overrides, cx: &Ctxt| {
-        let ovr = unroll::overrides(overrides, &consts, cx);
-        let cc = unroll::constants(c, &ovr, cx);
-        let (decl, fams) = unroll::unroll(c, cc.clone(), &Families::default(), cx);
-        (decl, fams, cc)
+    let sub = |c: &ModelDecl, overrides: &[(Ident, crate::ast::Expr)], cx: &Ctxt| {
+        let o = unroll::overrides(overrides, &consts, cx);
+        flatten_model(input, c, &o, &inner, cx)
     };
     // the composite's text also sees the constants of its includes (with their overrides),
     // unless it declares the name itself; one that two includes give different values is
@@ -151,25 +215,29 @@ pub fn flatten(input: &Input, cx: &Ctxt) -> Option<ModelDecl> {
     let mut given: Vec<(String, String)> = Vec::new();
     let mut ambiguous: Vec<String> = Vec::new();
     for inc in &m.includes {
-        if let Some(c) = component(input, &inc.component, "`include`", cx) {
-            let (decl, fams, cc) = unrolled(c, &inc.overrides, cx);
-            for (n, v) in cc {
-                given.push((n.clone(), format!("`{}` gives {v}", inc.component)));
-                match scope.iter().find(|(x, _)| *x == n) {
-                    None => scope.push((n, v)),
-                    Some(&(_, w)) if w != v && !consts.iter().any(|(x, _)| *x == n) => {
-                        ambiguous.push(n)
-                    }
-                    Some(_) => {}
+        let Some(c) = component(input, &inc.component, "`include`", &inner, cx) else {
+            continue;
+        };
+        let Some(f) = sub(c, &inc.overrides, cx) else {
+            continue;
+        };
+        for (n, v) in f.consts {
+            given.push((n.clone(), format!("`{}` gives {v}", inc.component)));
+            match scope.iter().find(|(x, _)| *x == n) {
+                None => scope.push((n, v)),
+                Some(&(_, w)) if w != v && !consts.iter().any(|(x, _)| *x == n) => {
+                    ambiguous.push(n)
                 }
+                Some(_) => {}
             }
-            outer.map.extend(fams.map);
-            parts.push(Part {
-                inst: None,
-                component: &inc.component,
-                decl,
-            });
         }
+        outer.map.extend(f.fams.map);
+        parts.push(Part {
+            inst: None,
+            component: &inc.component,
+            decl: f.decl,
+            applied: f.applied,
+        });
     }
     for inst in &m.instances {
         if m.instances
@@ -192,18 +260,24 @@ pub fn flatten(input: &Input, cx: &Ctxt) -> Option<ModelDecl> {
             );
         }
         let what = format!("instance `{}`", inst.name);
-        if let Some(c) = component(input, &inst.component, &what, cx) {
-            let (decl, fams, _) = unrolled(c, &inst.overrides, cx);
-            outer.map.extend(fams.prefixed(&inst.name.to_string()).map);
-            parts.push(Part {
-                inst: Some(inst),
-                component: &inst.component,
-                decl,
-            });
-        }
+        let Some(c) = component(input, &inst.component, &what, &inner, cx) else {
+            continue;
+        };
+        let Some(f) = sub(c, &inst.overrides, cx) else {
+            continue;
+        };
+        outer
+            .map
+            .extend(f.fams.prefixed(&inst.name.to_string()).map);
+        parts.push(Part {
+            inst: Some(inst),
+            component: &inst.component,
+            decl: f.decl,
+            applied: f.applied,
+        });
     }
     scope.retain(|(n, _)| !ambiguous.contains(n));
-    let (m_flat, _) = unroll::unroll(m, scope, &outer, cx);
+    let (m_flat, own_fams) = unroll::unroll(m, scope.clone(), &outer, cx);
     for r in referenced_names(&m_flat) {
         let n = r.to_string();
         if ambiguous.contains(&n) {
@@ -225,14 +299,11 @@ pub fn flatten(input: &Input, cx: &Ctxt) -> Option<ModelDecl> {
         return None;
     }
     let m = &m_flat;
-    let mut checked: Vec<String> = Vec::new();
+    // the composite's own port equations obey the rules of a component's
+    ports::check_component_ports(m, cx);
     let mut applied: Vec<(String, String)> = Vec::new();
     for part in &parts {
-        if !checked.contains(&part.component.to_string()) {
-            checked.push(part.component.to_string());
-            ports::check_component_ports(&part.decl, cx);
-        }
-        for l in ports::port_force_lets(&part.decl) {
+        for l in &part.applied {
             applied.push((format!("{}{l}", part.prefix()), part.component.to_string()));
         }
     }
@@ -247,22 +318,51 @@ pub fn flatten(input: &Input, cx: &Ctxt) -> Option<ModelDecl> {
     replace_lets(m, &parts, &mut out, cx);
     extend_eqs(m, &mut out, cx);
     check_connected_dofs(m, &parts, &connects, &out, cx);
+    let size = out.dofs.len()
+        + out.states.len()
+        + out.lets.len()
+        + out.contacts.len()
+        + out.eqs.iter().map(|e| e.lines.len()).sum::<usize>();
+    if size > unroll::MAX_UNROLLED {
+        cx.error_spanned_by(
+            &m.ident,
+            format!(
+                "flattening `{}` produces more than {} declarations and equation lines",
+                m.ident,
+                unroll::MAX_UNROLLED
+            ),
+        );
+    }
     if cx.has_errors() {
         return None;
     }
-    Some(out)
+    let mut fams = outer;
+    fams.map.extend(own_fams.map);
+    let mut all: Vec<String> = applied.into_iter().map(|(l, _)| l).collect();
+    for l in ports::port_force_lets(&out) {
+        if !all.contains(&l) {
+            all.push(l);
+        }
+    }
+    Some(Flat {
+        decl: out,
+        fams,
+        consts: scope,
+        applied: all,
+    })
 }
 
 /// Check a component-only model's text on its own, as a composite including it would see it:
 /// its ports stand for DOFs of unit mass, and it gets a command-line name if it has none (a
-/// component's `name` is not used by the composites that include it).
-pub fn check_component(c: &ModelDecl, cx: &Ctxt) {
-    let consts = unroll::constants(c, &[], cx);
-    let (mut d, _) = unroll::unroll(c, consts, &Families::default(), cx);
+/// component's `name` is not used by the composites that include it). A component that is a
+/// composite is flattened first (its parts come from the same input).
+pub fn check_component(input: &Input, cx: &Ctxt) {
+    let Some(Flat { decl: mut d, .. }) = flatten_model(input, &input.model, &[], &[], cx) else {
+        return;
+    };
     if cx.has_errors() {
         return;
     }
-    ports::check_component_ports(&d, cx);
     for port in std::mem::take(&mut d.ports) {
         let at = port.name.span();
         let one = crate::ast::Expr {
@@ -289,6 +389,36 @@ pub fn check_component(c: &ModelDecl, cx: &Ctxt) {
         d.name = Some(syn::LitStr::new("component", d.ident.span()));
     }
     let _ = crate::check::lower(&d, cx);
+}
+
+/// The components `m` uses, at any depth, each once, in the order a composite needs them
+/// (a component before the components that include it): what `m`'s component macro carries
+/// besides `m`'s own text.
+pub fn dependencies<'a>(input: &'a Input, m: &ModelDecl) -> Vec<&'a proc_macro2::TokenStream> {
+    fn visit<'a>(input: &'a Input, m: &ModelDecl, seen: &mut Vec<String>, out: &mut Vec<usize>) {
+        let names = m
+            .includes
+            .iter()
+            .map(|i| &i.component)
+            .chain(m.instances.iter().map(|i| &i.component));
+        for n in names {
+            let s = n.to_string();
+            if seen.contains(&s) {
+                continue;
+            }
+            seen.push(s);
+            if let Some(k) = input.components.iter().position(|c| c.ident == *n) {
+                visit(input, &input.components[k], seen, out);
+                out.push(k);
+            }
+        }
+    }
+    let mut seen = vec![m.ident.to_string()];
+    let mut out = Vec::new();
+    visit(input, m, &mut seen, &mut out);
+    out.into_iter()
+        .filter_map(|k| input.component_tokens.get(k))
+        .collect()
 }
 
 /// The instances' `shared` DOFs and `own` parameters must exist, and every qualified name of
@@ -463,6 +593,7 @@ fn check_includes(m: &ModelDecl, parts: &[Part], cx: &Ctxt) {
     let own: Vec<(String, &Ident)> = m
         .dofs
         .iter()
+        .chain(&m.ports)
         .map(|x| &x.name)
         .chain(m.states.iter().map(|x| &x.name))
         .chain(m.lets.iter().map(|x| &x.name))
@@ -588,7 +719,9 @@ fn check_connected_dofs(
             if target == ports::GROUND {
                 continue;
             }
-            match out.dofs.iter().find(|d| d.name == *target) {
+            // a DOF, or a port of the composite itself (a component that includes a component
+            // passes the inner one's port on to its own)
+            match out.dofs.iter().chain(&out.ports).find(|d| d.name == *target) {
                 Some(d) if d.kind != port.kind => cx.error_spanned_by(
                     at,
                     format!(
@@ -603,9 +736,15 @@ fn check_connected_dofs(
                 None => cx.error_spanned_by(
                     at,
                     format!(
-                        "`{}` is not a second-order DOF of this model; a port connects to a DOF: {}",
+                        "`{}` is not a second-order DOF of this model; a port connects to a DOF{}, or to `ground`: {}",
                         public_name(target),
-                        list(out.dofs.iter().map(|d| public_name(&d.name.to_string())))
+                        if out.ports.is_empty() { "" } else { " or a port of this model" },
+                        list(
+                            out.dofs
+                                .iter()
+                                .chain(&out.ports)
+                                .map(|d| public_name(&d.name.to_string()))
+                        )
                     ),
                 ),
             }
@@ -719,6 +858,7 @@ fn assemble(
         }
     }
     out.dofs.extend(m.dofs.iter().map(|d| me.dof(d)));
+    out.ports.extend(m.ports.iter().map(|d| me.dof(d)));
     for s in &m.shared {
         if m.dofs.iter().any(|d| d.name == *s) {
             continue;
@@ -812,6 +952,9 @@ fn assemble(
                 x.conds.extend(e.lines.iter().map(|_| None));
                 x.lines.extend(e.lines);
             }
+            // a port of the composite: the forces become its port equation's, passed on to
+            // the DOF a composite including it connects it to
+            None if out.ports.iter().any(|p| p.name == target) => out.eqs.push(e),
             None => cx.error_spanned_by(
                 at,
                 format!(
@@ -1007,36 +1150,53 @@ fn flat_params(parts: &[Part], m: &ModelDecl, cx: Option<&Ctxt>) -> Vec<ParamDec
 /// the components that exist, unrolled with their default constants (for the stub items of a
 /// text with errors).
 pub fn param_names(input: &Input) -> Vec<Ident> {
-    let m = &input.model;
     let cx = Ctxt::new();
-    let flat = |c: &ModelDecl| {
-        let consts = unroll::constants(c, &[], &cx);
-        unroll::unroll(c, consts, &Families::default(), &cx).0
-    };
-    let names = if !is_composite(input) {
-        flat(m).params.into_iter().map(|p| p.name).collect()
-    } else {
-        let find = |n: &Ident| input.components.iter().find(|c| c.ident == *n);
-        let mut parts: Vec<Part> = Vec::new();
-        for inc in &m.includes {
-            parts.extend(find(&inc.component).map(|c| Part {
-                inst: None,
-                component: &inc.component,
-                decl: flat(c),
-            }));
-        }
-        for inst in &m.instances {
-            parts.extend(find(&inst.component).map(|c| Part {
-                inst: Some(inst),
-                component: &inst.component,
-                decl: flat(c),
-            }));
-        }
-        flat_params(&parts, &flat(m), None)
-            .into_iter()
-            .map(|p| p.name)
-            .collect()
-    };
+    let names = stub_params(input, &input.model, &mut Vec::new(), &cx)
+        .into_iter()
+        .map(|p| p.name)
+        .collect();
     let _ = cx.check(); // the errors are reported by the compilation itself
     names
+}
+
+/// The parameters of `m` as [`param_names`] tells them, components that are composites
+/// followed (each component once on the path `stack`).
+fn stub_params(input: &Input, m: &ModelDecl, stack: &mut Vec<String>, cx: &Ctxt) -> Vec<ParamDecl> {
+    let consts = unroll::constants(m, &[], cx);
+    let own = unroll::unroll(m, consts, &Families::default(), cx).0;
+    if m.includes.is_empty() && m.instances.is_empty() {
+        return own.params;
+    }
+    stack.push(m.ident.to_string());
+    let part = |name: &Ident, stack: &mut Vec<String>| {
+        let c = input.components.iter().find(|c| c.ident == *name)?;
+        if stack.contains(&c.ident.to_string()) {
+            return None;
+        }
+        let mut decl = ModelDecl::empty(Vec::new(), syn::Visibility::Inherited, c.ident.clone());
+        decl.params = stub_params(input, c, stack, cx);
+        Some(decl)
+    };
+    let mut found: Vec<(Option<&InstanceDecl>, &Ident, ModelDecl)> = Vec::new();
+    for inc in &m.includes {
+        if let Some(d) = part(&inc.component, stack) {
+            found.push((None, &inc.component, d));
+        }
+    }
+    for inst in &m.instances {
+        if let Some(d) = part(&inst.component, stack) {
+            found.push((Some(inst), &inst.component, d));
+        }
+    }
+    stack.pop();
+    let parts: Vec<Part> = found
+        .into_iter()
+        .map(|(inst, component, decl)| Part {
+            inst,
+            component,
+            decl,
+            applied: Vec::new(),
+        })
+        .collect();
+    flat_params(&parts, &own, None)
 }

@@ -5,8 +5,8 @@
 //! component text from those of the composite's own text.
 
 use crate::ast::{
-    AnalysisDecl, AxisDecl, BeamDecl, BlockDecl, CheckDecl, ContactDecl, CoulombLine, DofDecl,
-    EqDecl, EqLine, Expr, ExprKind, HintDecl, LetDecl, ModelDecl, Name, StateDecl,
+    AnalysisDecl, AxisDecl, BeamDecl, BinOp, BlockDecl, CheckDecl, ContactDecl, CoulombLine,
+    DofDecl, EqDecl, EqLine, Expr, ExprKind, HintDecl, LetDecl, ModelDecl, Name, StateDecl,
 };
 use proc_macro2::{Ident, Span};
 use std::collections::HashMap;
@@ -42,6 +42,24 @@ impl Renamer {
     }
 
     pub(super) fn expr(&self, e: &Expr, stress: bool) -> Expr {
+        self.ex(e, stress).0
+    }
+
+    /// `e` renamed, and whether it is identically zero because it reads ports on `ground`.
+    /// Such a zero is folded away (`a - der(x_h)` → `a`, `r * der(phi_h)` → `0`): a port
+    /// reads 0 *of its own dimension*, and a literal `0` left as a factor would be a bare
+    /// number (model-dsl/README.md, "Numbers") and change the dimension of what it multiplies.
+    /// Only these zeros are folded; the rest of the text is kept as written.
+    fn ex(&self, e: &Expr, stress: bool) -> (Expr, bool) {
+        let zero = || {
+            (
+                Expr {
+                    kind: ExprKind::Num(0.0),
+                    sp: e.sp,
+                },
+                true,
+            )
+        };
         let kind = match &e.kind {
             ExprKind::Num(v) => ExprKind::Num(*v),
             ExprKind::Name(i) if stress && (i.head == "x" || i.head == "xdot") => {
@@ -52,28 +70,65 @@ impl Renamer {
                 })
             }
             ExprKind::Name(i) | ExprKind::Der(i) if self.ground.contains(&i.to_string()) => {
-                ExprKind::Num(0.0)
+                return zero()
             }
             ExprKind::Name(i) => ExprKind::Name(self.name(i)),
             ExprKind::Der(i) => ExprKind::Der(self.name(i)),
-            ExprKind::Regime(a, b) => ExprKind::Regime(
-                Box::new(self.expr(a, stress)),
-                Box::new(self.expr(b, stress)),
-            ),
+            ExprKind::Regime(a, b) => {
+                let ((a, za), (b, zb)) = (self.ex(a, stress), self.ex(b, stress));
+                if za && zb {
+                    return zero();
+                }
+                ExprKind::Regime(Box::new(a), Box::new(b))
+            }
             ExprKind::Sum(_) => unreachable!("sums are unrolled before composition"),
-            ExprKind::Call(f, a) => ExprKind::Call(
-                Ident::new(&f.to_string(), f.span().resolved_at(Span::call_site())),
-                a.iter().map(|x| self.expr(x, stress)).collect(),
-            ),
-            ExprKind::Neg(a) => ExprKind::Neg(Box::new(self.expr(a, stress))),
-            ExprKind::Bin(op, a, b) => ExprKind::Bin(
-                *op,
-                Box::new(self.expr(a, stress)),
-                Box::new(self.expr(b, stress)),
-            ),
-            ExprKind::Pow(a, n) => ExprKind::Pow(Box::new(self.expr(a, stress)), *n),
+            ExprKind::Call(f, a) => {
+                let args: Vec<(Expr, bool)> = a.iter().map(|x| self.ex(x, stress)).collect();
+                // |0| and sgnpow(0, p) (p > 1) keep the argument's dimension: zero
+                if (f == "abs" || f == "sgnpow") && args.first().is_some_and(|(_, z)| *z) {
+                    return zero();
+                }
+                ExprKind::Call(
+                    Ident::new(&f.to_string(), f.span().resolved_at(Span::call_site())),
+                    args.into_iter().map(|(x, _)| x).collect(),
+                )
+            }
+            ExprKind::Neg(a) => {
+                let (a, z) = self.ex(a, stress);
+                if z {
+                    return zero();
+                }
+                ExprKind::Neg(Box::new(a))
+            }
+            ExprKind::Bin(op, a, b) => {
+                let ((a, za), (b, zb)) = (self.ex(a, stress), self.ex(b, stress));
+                match op {
+                    BinOp::Add | BinOp::Sub if za && zb => return zero(),
+                    BinOp::Add | BinOp::Sub if zb => return (a, false),
+                    BinOp::Add if za => return (b, false),
+                    BinOp::Sub if za => {
+                        return (
+                            Expr {
+                                kind: ExprKind::Neg(Box::new(b)),
+                                sp: e.sp,
+                            },
+                            false,
+                        )
+                    }
+                    BinOp::Mul if za || zb => return zero(),
+                    BinOp::Div if za => return zero(),
+                    _ => ExprKind::Bin(*op, Box::new(a), Box::new(b)),
+                }
+            }
+            ExprKind::Pow(a, n) => {
+                let (a, z) = self.ex(a, stress);
+                if z && *n > 0 {
+                    return zero();
+                }
+                ExprKind::Pow(Box::new(a), *n)
+            }
         };
-        Expr { kind, sp: e.sp }
+        (Expr { kind, sp: e.sp }, false)
     }
 
     pub(super) fn g(&self, e: &Expr) -> Expr {
@@ -120,6 +175,13 @@ impl Renamer {
         }
     }
 
+    /// The other end of a spring or damper: a port on `ground` is the fixed frame (`spring k;`).
+    fn to(&self, to: &Option<Name>) -> Option<Name> {
+        to.as_ref()
+            .filter(|t| !self.ground.contains(&t.to_string()))
+            .map(|t| self.name(t))
+    }
+
     pub(super) fn pair(&self, p: &Option<(Name, Name)>) -> Option<(Name, Name)> {
         p.as_ref().map(|(a, b)| (self.name(a), self.name(b)))
     }
@@ -152,12 +214,8 @@ impl Renamer {
             .iter()
             .map(|l| match l {
                 EqLine::Mass(k, x) => EqLine::Mass(self.id(k), self.g(x)),
-                EqLine::Damper(k, x, to) => {
-                    EqLine::Damper(self.id(k), self.g(x), to.as_ref().map(|t| self.name(t)))
-                }
-                EqLine::Spring(k, x, to) => {
-                    EqLine::Spring(self.id(k), self.g(x), to.as_ref().map(|t| self.name(t)))
-                }
+                EqLine::Damper(k, x, to) => EqLine::Damper(self.id(k), self.g(x), self.to(to)),
+                EqLine::Spring(k, x, to) => EqLine::Spring(self.id(k), self.g(x), self.to(to)),
                 EqLine::Coulomb(c) => EqLine::Coulomb(Box::new(CoulombLine {
                     kw: self.id(&c.kw),
                     force: self.g(&c.force),

@@ -20,11 +20,12 @@ pub fn parse_name(input: ParseStream) -> syn::Result<Name> {
     let id: Ident = input.parse()?;
     let mut sp = Sp::one(id.span());
     let mut head = id.clone();
-    if input.peek(Token![.]) && !input.peek(Token![..]) && input.peek2(Ident) {
+    // `fore.x_s`, and `a.fore.x_s` for an instance of a composite that has instances
+    while input.peek(Token![.]) && !input.peek(Token![..]) && input.peek2(Ident) {
         let _: Token![.] = input.parse()?;
         let member: Ident = input.parse()?;
         sp = sp.to(Sp::one(member.span()));
-        head = Ident::new(&format!("{id}{QUAL_SEP}{member}"), id.span());
+        head = Ident::new(&format!("{head}{QUAL_SEP}{member}"), id.span());
     }
     let mut subs = Vec::new();
     while input.peek(syn::token::Bracket) {

@@ -11,7 +11,7 @@ pub mod expr;
 mod items;
 
 use crate::ast::{
-    Binder, ConstDecl, ConstraintKw, DofDecl, DofKindKw, Expr, ForDecl, IncludeDecl, Input,
+    Binder, CondOp, ConstDecl, ConstraintKw, DofDecl, DofKindKw, Expr, ForDecl, IncludeDecl, Input,
     InstanceDecl, LetDecl, ModelDecl, ParamDecl, Qty, ReplaceDecl, StateDecl,
 };
 use expr::{parse_binder, parse_cond_opt, parse_expr_what, parse_name, parse_signed_number};
@@ -35,7 +35,7 @@ const MODEL_ITEMS: &str = "name, defaults, const, params, check, dofs, states, p
 impl Parse for Input {
     fn parse(input: ParseStream) -> syn::Result<Self> {
         let mut components = Vec::new();
-        let mut last_tokens = TokenStream::new();
+        let mut component_tokens: Vec<TokenStream> = Vec::new();
         loop {
             if input.peek(Token![use]) {
                 return Err(input.error(USE_OUTSIDE_COMPONENT_MACRO));
@@ -57,16 +57,18 @@ impl Parse for Input {
             }
             components.push(m);
             // the item's tokens without the `component` keyword (the component macro adds it)
-            last_tokens = tokens_between(start, after_docs);
-            last_tokens.extend(tokens_between(after_kw, input.cursor()));
+            let mut tokens = tokens_between(start, after_docs);
+            tokens.extend(tokens_between(after_kw, input.cursor()));
+            component_tokens.push(tokens);
         }
         if input.is_empty() {
             // `component model Name { .. }` and nothing after it: a component-only model
-            if let Some(model) = components.pop() {
+            if let (Some(model), Some(model_tokens)) = (components.pop(), component_tokens.pop()) {
                 return Ok(Input {
                     components,
+                    component_tokens,
                     model,
-                    model_tokens: last_tokens,
+                    model_tokens,
                     component_only: true,
                 });
             }
@@ -84,6 +86,7 @@ impl Parse for Input {
         let component_only = !model.ports.is_empty() && model.export.is_some();
         Ok(Input {
             components,
+            component_tokens,
             model,
             model_tokens,
             component_only,
@@ -270,9 +273,9 @@ fn parse_items(input: ParseStream, m: &mut ModelDecl) -> syn::Result<()> {
                 )));
             }
             let _: Token![=] = input.parse()?;
-            let expr = parse_expr_what(input, "an integer constant expression, e.g. `2 * N + 1`")?;
+            let (expr, bounds) = parse_const_value(input)?;
             expect_semi(input, "the constant")?;
-            m.consts.push(ConstDecl { name, expr });
+            m.consts.push(ConstDecl { name, expr, bounds });
             continue;
         }
         if input.peek(Token![for]) {
@@ -526,6 +529,90 @@ fn parse_items(input: ParseStream, m: &mut ModelDecl) -> syn::Result<()> {
         }
     }
     Ok(())
+}
+
+/// The value of a `const` and its optional range: `6`, `2 * N + 1`, `6 (>= 2)`,
+/// `5 (>= 1, <= N_max)`. The range is the last parenthesized group before the `;` when it
+/// starts with a comparison (so `2 * (N + 1)` stays an expression).
+fn parse_const_value(input: ParseStream) -> syn::Result<(Expr, Vec<(CondOp, Expr)>)> {
+    use proc_macro2::{Delimiter, TokenTree};
+    use syn::parse::Parser;
+    let mut toks: Vec<TokenTree> = Vec::new();
+    let mut c = input.cursor();
+    while let Some((tt, next)) = c.token_tree() {
+        if matches!(&tt, TokenTree::Punct(p) if p.as_char() == ';') {
+            break;
+        }
+        toks.push(tt);
+        c = next;
+    }
+    let is_range = |t: &TokenTree| match t {
+        TokenTree::Group(g) if g.delimiter() == Delimiter::Parenthesis => matches!(
+            g.stream().into_iter().next(),
+            Some(TokenTree::Punct(p)) if matches!(p.as_char(), '<' | '>' | '=')
+        ),
+        _ => false,
+    };
+    let range = toks.last().filter(|t| is_range(t)).cloned();
+    let n_expr = toks.len() - usize::from(range.is_some());
+    for _ in 0..toks.len() {
+        let _: TokenTree = input.parse()?;
+    }
+    let value: TokenStream = toks[..n_expr].iter().cloned().collect();
+    let at = toks.first().map_or(input.span(), TokenTree::span);
+    let expr = (|s: ParseStream| {
+        let e = if s.is_empty() {
+            Err(syn::Error::new(
+                at,
+                "expected an integer constant expression, e.g. `2 * N + 1`",
+            ))
+        } else {
+            parse_expr_what(s, "an integer constant expression, e.g. `2 * N + 1`")
+        }?;
+        if !s.is_empty() {
+            return Err(s.error(
+                "expected `;` after the constant (a range is written last: `const N = 6 (>= 2);`)",
+            ));
+        }
+        Ok(e)
+    })
+    .parse2(value)?;
+    let mut bounds = Vec::new();
+    if let Some(TokenTree::Group(g)) = range {
+        let parse_bounds = |s: ParseStream| {
+            while !s.is_empty() {
+                let op = if s.peek(Token![>=]) {
+                    let _: Token![>=] = s.parse()?;
+                    CondOp::Ge
+                } else if s.peek(Token![<=]) {
+                    let _: Token![<=] = s.parse()?;
+                    CondOp::Le
+                } else if s.peek(Token![==]) {
+                    let _: Token![==] = s.parse()?;
+                    CondOp::Eq
+                } else if s.peek(Token![>]) {
+                    let _: Token![>] = s.parse()?;
+                    CondOp::Gt
+                } else if s.peek(Token![<]) {
+                    let _: Token![<] = s.parse()?;
+                    CondOp::Lt
+                } else {
+                    return Err(s.error(
+                        "expected a bound of the constant's range: `>= 2`, `<= 12`, `> 0`, `< 100` or `== 5`, e.g. `const N = 6 (>= 2, <= 12);`",
+                    ));
+                };
+                let e = parse_expr_what(s, "the bound, an integer constant expression")?;
+                bounds.push((op, e));
+                if s.is_empty() {
+                    break;
+                }
+                let _: Token![,] = s.parse()?;
+            }
+            Ok(())
+        };
+        parse_bounds.parse2(g.stream())?;
+    }
+    Ok((expr, bounds))
 }
 
 /// Optional constant overrides `(N = EXPR, M = EXPR)` after a component name.
