@@ -46,6 +46,12 @@ impl Ctxt {
         self.push(syn::Error::new_spanned(tokens.into_token_stream(), msg));
     }
 
+    /// How many errors were recorded so far: a pass that must stop after its own errors, not
+    /// after those of an independent one, compares it with the count where it started.
+    pub fn count(&self) -> usize {
+        self.errors.borrow().as_ref().map_or(0, Vec::len)
+    }
+
     /// Whether any error was recorded so far.
     pub fn has_errors(&self) -> bool {
         self.errors.borrow().as_ref().is_some_and(|e| !e.is_empty())

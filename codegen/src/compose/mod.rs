@@ -104,11 +104,45 @@ fn supplied<'a>(input: &'a Input, name: &Ident) -> Vec<(&'a ModelDecl, String)> 
             let text = input
                 .component_tokens
                 .get(k)
-                .map(|t| t.to_string())
+                .map(canonical)
                 .unwrap_or_default();
             (c, text)
         })
         .collect()
+}
+
+/// A component text in a form that does not depend on the path its tokens took (through
+/// which macros, with doc comments as `///` or as `#[doc = r"..."]`): token by token, string
+/// literals by their value.
+fn canonical(ts: &proc_macro2::TokenStream) -> String {
+    use proc_macro2::{Delimiter, TokenTree};
+    let mut out = String::new();
+    for tt in ts.clone() {
+        match tt {
+            TokenTree::Group(g) => {
+                let (open, close) = match g.delimiter() {
+                    Delimiter::Parenthesis => ("(", ")"),
+                    Delimiter::Brace => ("{", "}"),
+                    Delimiter::Bracket => ("[", "]"),
+                    Delimiter::None => ("", ""),
+                };
+                out.push_str(open);
+                out.push_str(&canonical(&g.stream()));
+                out.push_str(close);
+            }
+            TokenTree::Literal(l) => {
+                let lit = syn::Lit::new(l.clone());
+                match lit {
+                    syn::Lit::Str(s) => out.push_str(&format!("{:?}", s.value())),
+                    _ => out.push_str(&l.to_string()),
+                }
+            }
+            TokenTree::Ident(i) => out.push_str(&i.to_string()),
+            TokenTree::Punct(p) => out.push(p.as_char()),
+        }
+        out.push(' ');
+    }
+    out
 }
 
 /// The component `name` of the input, or an error (unknown, supplied twice with different
@@ -127,7 +161,7 @@ fn component<'a>(
         cx.error_spanned_by(
             name,
             format!(
-                "component `{name}` is supplied twice with different texts (a `use` line names a component macro already in the chain, or an inline component has its name)"
+                "component `{name}` is supplied twice with different texts (a `use` line names a component macro already in the chain, or an inline component has its name)",
             ),
         );
         return None;
@@ -182,11 +216,14 @@ fn flatten_model(
     stack: &[String],
     cx: &Ctxt,
 ) -> Option<Flat> {
+    // this text's own errors and its parts' stop it; an independent sibling's do not
+    let before = cx.count();
+    let failed = || cx.count() > before;
     let consts = unroll::constants(m, ovr, cx);
     if m.instances.is_empty() && m.includes.is_empty() {
         let (decl, fams) = unroll::unroll(m, consts.clone(), &Families::default(), cx);
         // (a text that failed to unroll is incomplete: its port equations are not judged)
-        if !cx.has_errors() {
+        if !failed() {
             ports::check_component_ports(&decl, cx);
         }
         let applied = ports::port_force_lets(&decl);
@@ -295,7 +332,7 @@ fn flatten_model(
             );
         }
     }
-    if cx.has_errors() {
+    if failed() {
         return None;
     }
     let m = &m_flat;
@@ -311,7 +348,7 @@ fn flatten_model(
     check_instances(m, &parts, cx);
     check_includes(m, &parts, cx);
     let connects = connections(m, &parts, cx);
-    if cx.has_errors() {
+    if failed() {
         return None;
     }
     let mut out = assemble(m, &parts, &connects, cx);
@@ -333,7 +370,7 @@ fn flatten_model(
             ),
         );
     }
-    if cx.has_errors() {
+    if failed() {
         return None;
     }
     let mut fams = outer;
@@ -686,15 +723,41 @@ fn connections(m: &ModelDecl, parts: &[Part], cx: &Ctxt) -> Vec<HashMap<String, 
                 .iter()
                 .map(|x| format!("`{pre}{}`", public_name(x)))
                 .collect();
+            // what the component applies through the missing ports, which a port left
+            // unconnected would lose
+            let mut forces: Vec<String> = Vec::new();
+            for e in part
+                .decl
+                .eqs
+                .iter()
+                .filter(|e| missing.contains(&e.name.to_string()))
+            {
+                for l in &e.lines {
+                    if let crate::ast::EqLine::Force(_, x) = l {
+                        forces.push(format!(
+                            "`{}` on `{pre}{}`",
+                            x.text(),
+                            public_name(&e.name.to_string())
+                        ));
+                    }
+                }
+            }
+            let carried = if forces.is_empty() {
+                String::new()
+            } else {
+                format!(" (`{}` applies {})", part.component, forces.join(" and "))
+            };
+            let ports_too = if m.ports.is_empty() { "" } else { " or port" };
+            let first = format!("{pre}{}", public_name(&missing[0]));
             cx.error_spanned_by(
                 part.component,
                 format!(
-                    "port{} {} of `{}` {} not connected; add `connect {pre}{} = DOF;` naming the DOF of this model it reads",
+                    "port{} {} of `{}` {} not connected{carried}: connect {} to the DOF{ports_too} of this model it stands for (`connect {first} = DOF;`), or to `ground` for a body fixed in that direction (`connect {first} = ground;`: the port reads 0 and the fixed frame takes the component's forces there) — a port cannot be left unconnected, so that no force is dropped without a line that says where it goes",
                     if missing.len() == 1 { "" } else { "s" },
                     shown.join(", "),
                     part.component,
                     if missing.len() == 1 { "is" } else { "are" },
-                    public_name(&missing[0])
+                    if missing.len() == 1 { "it" } else { "each" },
                 ),
             );
         }

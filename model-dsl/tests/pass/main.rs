@@ -8,6 +8,7 @@ mod composition;
 mod fallback_stubs;
 mod families;
 mod minimal;
+mod nested;
 mod port_forces;
 
 /// Every case file is compiled: a file without its `mod` line would silently not be.

@@ -101,7 +101,33 @@ mod parts {
     }
 }
 
+mod slide {
+    crate::port_forces::parts::cavity_component! {
+        /// A plate and a housing that only translate: the cavity's yaw ports are on `ground`.
+        pub model Slide {
+            name = "slide";
+            include Cavity;
+            params {
+                /// Mass.
+                m: "lb*s^2/in" = 0.5 (positive),
+                /// Axial stiffness.
+                k: "lb/in" = 1.0e4 (positive),
+            }
+            dofs {
+                /// Plate axial.
+                x: translation,
+                /// Housing axial.
+                xh: translation,
+            }
+            eq x { mass m; spring k to xh; }
+            eq xh { mass m; spring k; }
+            connect x_p = x, x_h = xh, th_p = ground, th_h = ground;
+        }
+    }
+}
+
 use parts::{Free, Held};
+use slide::Slide;
 
 fn forces<M: Model>(s: &[f64]) -> (Vec<f64>, Vec<f64>) {
     let p = M::Params::default();
@@ -162,4 +188,25 @@ fn a_grounded_port_drops_its_reaction_and_reads_zero_motion() {
     }
     // the stroke reads x only: der(x_h) = 0 (ground), der(th_p) − der(th_h) = 0 (one DOF)
     assert!((r[0] - (300.0 - 310.0 - 1000.0 * 0.7)).abs() <= 1e-9);
+}
+
+#[test]
+fn a_host_without_rotation_grounds_the_yaw_ports() {
+    // the stroke rate `der(x_p) - der(x_h) - r * (der(th_p) - der(th_h))` reads the axial
+    // motion only (its grounded yaw rates are zeros of their dimension), the moments go into
+    // the fixed frame, the axial force and its reaction land on the two bodies
+    assert_eq!((Slide::N2, Slide::N1), (2, 1));
+    let s = [1e-3, -3e-4, 0.7, 0.3, 310.0];
+    let (f, r) = forces::<Slide>(&s);
+    let k = 1.0e4;
+    let fq = 310.0 * 2.0;
+    let expect = [-k * (s[0] - s[1]) + fq, k * (s[0] - s[1]) - k * s[1] - fq];
+    for (i, e) in expect.iter().enumerate() {
+        assert!(
+            (f[i] - e).abs() <= 1e-9 * e.abs().max(1.0),
+            "row {i}: {} vs {e}",
+            f[i]
+        );
+    }
+    assert!((r[0] - (300.0 - 310.0 - 1000.0 * (0.7 - 0.3))).abs() <= 1e-9);
 }
