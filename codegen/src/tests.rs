@@ -1269,7 +1269,7 @@ fn ports_of_instances_connect_with_their_prefix() {
     assert!(
         errs.len() == 1
             && errs[0]
-                .contains("port `b.x_p` of `Push` is not connected; add `connect b.x_p = DOF;`"),
+                .contains("port `b.x_p` of `Push` is not connected: connect it to the DOF of this model it stands for (`connect b.x_p = DOF;`), or to `ground`"),
         "{errs:?}"
     );
 }
