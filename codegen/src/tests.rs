@@ -1451,3 +1451,110 @@ fn hydraulics_constant_ranges_are_checked_at_the_override() {
     assert_eq!(e.len(), 1, "{e:?}");
     assert!(e[0].contains("N_w == 5"), "{e:?}");
 }
+
+/// Nested composition in the flattened tree: a name two instance levels deep (`a.fore.x`), a
+/// component's spring to a port on `ground` (a spring to ground), and an exported composite
+/// (its macro carries the texts of the components it uses).
+#[test]
+fn nested_instances_ground_springs_and_exported_composites() {
+    let ts = quote! {
+        component pub model Leaf {
+            ports { /** Base. */ x_b: translation }
+            params {
+                /// Mass.
+                m: "lb*s^2/in" = 1.0 (positive),
+                /// Stiffness.
+                k: "lb/in" = 10.0 (positive),
+            }
+            dofs { /** Body. */ x: translation }
+            eq x { mass m; spring k to x_b; }
+        }
+        component pub model Branch {
+            ports { /** Base. */ x_r: translation }
+            instance fore = Leaf;
+            instance aft = Leaf;
+            connect fore.x_b = x_r, aft.x_b = ground;
+        }
+        pub model Tree {
+            name = "tree";
+            export tree_component;
+            instance a = Branch;
+            params { /** Root mass. */ m_r: "lb*s^2/in" = 2.0 (positive) }
+            dofs { /** Root. */ r: translation }
+            eq r { mass m_r; }
+            connect a.x_r = r;
+            /// The fore leaf's deflection.
+            let d: "in" = a.fore.x - r;
+        }
+    };
+    let input: ast::Input = syn::parse2(ts.clone()).unwrap();
+    let cx = Ctxt::new();
+    let flat = crate::compose::flatten(&input, &cx).unwrap();
+    let m = check::lower(&flat, &cx).unwrap();
+    cx.check().unwrap();
+    let dofs: Vec<String> = flat
+        .dofs
+        .iter()
+        .map(|d| ast::public_name(&d.name.to_string()))
+        .collect();
+    assert_eq!(dofs, ["a.fore.x", "a.aft.x", "r"]);
+    assert_eq!(m.n2(), 3);
+    let lets: Vec<String> = flat
+        .lets
+        .iter()
+        .map(|l| {
+            format!(
+                "{} = {}",
+                ast::public_name(&l.name.to_string()),
+                l.expr.text()
+            )
+        })
+        .collect();
+    assert_eq!(lets, ["d = a.fore.x - r"]);
+    // the fore leaf's spring couples it to the root, the aft leaf's (on a grounded port) goes
+    // to ground
+    let eqs: Vec<String> = flat
+        .eqs
+        .iter()
+        .map(|e| {
+            let lines: Vec<String> = e
+                .lines
+                .iter()
+                .map(|l| match l {
+                    ast::EqLine::Spring(_, x, to) => format!(
+                        "spring {} to {}",
+                        x.text(),
+                        to.as_ref()
+                            .map_or("ground".into(), |t| ast::public_name(&t.to_string()))
+                    ),
+                    ast::EqLine::Mass(_, x) => format!("mass {}", x.text()),
+                    _ => "other".into(),
+                })
+                .collect();
+            format!(
+                "{}: {}",
+                ast::public_name(&e.name.to_string()),
+                lines.join("; ")
+            )
+        })
+        .collect();
+    assert_eq!(
+        eqs,
+        [
+            "a.fore.x: mass m; spring k to r",
+            "a.aft.x: mass m; spring k to ground",
+            "r: mass m_r"
+        ]
+    );
+    // the exported composite's macro carries Leaf and Branch before Tree
+    let out = expand_in(ts, None).unwrap().to_string();
+    let mac = &out[out
+        .find("macro_rules ! tree_component")
+        .expect("macro emitted")..];
+    let (leaf, branch, tree) = (
+        mac.find("model Leaf").unwrap(),
+        mac.find("model Branch").unwrap(),
+        mac.find("model Tree").unwrap(),
+    );
+    assert!(leaf < branch && branch < tree);
+}

@@ -3,7 +3,8 @@
 //! (see [`crate::ast`]).
 //!
 //! * `const N = 5;` — integer constants (`+ - * / %`, `/` rounding down), overridable where a
-//!   component is reused (`instance s = MultiStage(N_rot = 1);`);
+//!   component is reused (`instance s = MultiStage(N_rot = 1);`), with an optional range
+//!   (`const N_p = 6 (>= 2);`) that the value and every override must satisfy;
 //! * a family `x[i in 1..=N]` (parameter, DOF, state, `let`, contact) becomes one declaration per
 //!   index value, in index order, named `x__i` (public name `x[i]`; a contact family's outputs
 //!   are `face__j__F_n`, public `face[j].F_n`);
@@ -14,7 +15,9 @@
 //!   variables and constants used as numbers become literals, `pi` is π, and `sum(j in R, E)` is
 //!   the sum of its terms.
 //!
-//! Errors name the token: an index out of range, a non-constant range bound, an empty range, an
+//! Errors name the token: an index out of range (with the index variables' values and the
+//! condition that leaves the element out), a constant override outside the constant's range,
+//! a non-constant range bound, an empty range, an
 //! index variable that is unused (in `for` and `sum`) or shadows another name, a family used as
 //! a scalar and a scalar used as a family.
 

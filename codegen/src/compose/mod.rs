@@ -15,6 +15,11 @@
 //! component's `eq PORT { force ..; }` lines act on that DOF, always with their reactions
 //! ([`ports`]). `replace let` gives a part's `let` a new expression, `extend eq` adds lines to a
 //! part's equation.
+//!
+//! A component may itself be a composite: its parts are flattened first, recursively
+//! ([`flatten_model`]), and an inner port may connect to a port of the component, whose
+//! equation then carries the inner forces on to the DOF the outer composite connects it to
+//! (model-dsl/README.md, "Nested composition").
 
 mod ports;
 mod rename;
@@ -166,13 +171,13 @@ fn component<'a>(
         );
         return None;
     }
-    if stack.iter().any(|s| *s == name.to_string()) {
+    let n = name.to_string();
+    if stack.contains(&n) {
         let mut path: Vec<&str> = stack
             .iter()
-            .skip_while(|s| **s != name.to_string())
+            .skip_while(|s| **s != n)
             .map(String::as_str)
             .collect();
-        let n = name.to_string();
         path.push(&n);
         cx.error_spanned_by(
             name,
@@ -432,7 +437,7 @@ pub fn check_component(input: &Input, cx: &Ctxt) {
 /// (a component before the components that include it): what `m`'s component macro carries
 /// besides `m`'s own text.
 pub fn dependencies<'a>(input: &'a Input, m: &ModelDecl) -> Vec<&'a proc_macro2::TokenStream> {
-    fn visit<'a>(input: &'a Input, m: &ModelDecl, seen: &mut Vec<String>, out: &mut Vec<usize>) {
+    fn visit(input: &Input, m: &ModelDecl, seen: &mut Vec<String>, out: &mut Vec<usize>) {
         let names = m
             .includes
             .iter()
