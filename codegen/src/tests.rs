@@ -1269,7 +1269,7 @@ fn ports_of_instances_connect_with_their_prefix() {
     assert!(
         errs.len() == 1
             && errs[0]
-                .contains("port `b.x_p` of `Push` is not connected; add `connect b.x_p = DOF;`"),
+                .contains("port `b.x_p` of `Push` is not connected: connect it to the DOF of this model it stands for (`connect b.x_p = DOF;`), or to `ground`"),
         "{errs:?}"
     );
 }
@@ -1410,4 +1410,151 @@ fn merged_parameters_and_replaced_lets_compare_dimensions_not_strings() {
         )),
         "{errs:?}"
     );
+}
+
+/// The shipped hydraulics component (models/src/hydraulics.rs) included by a host with one
+/// translation DOF and no rotation: the yaw ports and the housing are on `ground`.
+fn hydraulic_host(overrides: TokenStream) -> TokenStream {
+    let hyd = model_tokens("hydraulics.rs");
+    quote! {
+        #hyd
+        /// A plate on a spring, pushed by the pistons.
+        pub model Host {
+            name = "host";
+            include Hydraulics #overrides;
+            params {
+                /// Plate mass.
+                m: "lb*s^2/in" = 0.1 (positive),
+                /// Plate stiffness.
+                k: "lb/in" = 1.0e6 (positive),
+            }
+            dofs { /// Plate axial.
+                x: translation }
+            eq x { mass m; spring k; }
+            connect x_p = x, phi_p = ground, x_h = ground, phi_h = ground;
+        }
+    }
+}
+
+#[test]
+fn hydraulics_constant_ranges_are_checked_at_the_override() {
+    // N_p = 2 is the smallest ring: it compiles
+    let ok = expand_in(hydraulic_host(quote! { (N_p = 2) }), None);
+    assert!(ok.is_ok(), "{:?}", ok.err().map(|e| e.to_string()));
+    // N_p = 1 is one error, at the override, with the range; none inside hydraulics.rs
+    let e = errors(hydraulic_host(quote! { (N_p = 1) }));
+    assert_eq!(e.len(), 1, "{e:?}");
+    assert!(e[0].contains("`N_p = 1` is outside the range"), "{e:?}");
+    assert!(e[0].contains("N_p >= 2"), "{e:?}");
+    // N_w is fixed by the five weights of Zielke's sum
+    let e = errors(hydraulic_host(quote! { (N_w = 4) }));
+    assert_eq!(e.len(), 1, "{e:?}");
+    assert!(e[0].contains("N_w == 5"), "{e:?}");
+}
+
+/// Nested composition in the flattened tree: a name two instance levels deep (`a.fore.x`), a
+/// component's spring to a port on `ground` (a spring to ground), and an exported composite
+/// (its macro carries the texts of the components it uses).
+#[test]
+fn nested_instances_ground_springs_and_exported_composites() {
+    let ts = quote! {
+        component pub model Leaf {
+            ports { /** Base. */ x_b: translation }
+            params {
+                /// Mass.
+                m: "lb*s^2/in" = 1.0 (positive),
+                /// Stiffness.
+                k: "lb/in" = 10.0 (positive),
+            }
+            dofs { /** Body. */ x: translation }
+            eq x { mass m; spring k to x_b; }
+        }
+        component pub model Branch {
+            ports { /** Base. */ x_r: translation }
+            instance fore = Leaf;
+            instance aft = Leaf;
+            connect fore.x_b = x_r, aft.x_b = ground;
+        }
+        pub model Tree {
+            name = "tree";
+            export tree_component;
+            instance a = Branch;
+            params { /** Root mass. */ m_r: "lb*s^2/in" = 2.0 (positive) }
+            dofs { /** Root. */ r: translation }
+            eq r { mass m_r; }
+            connect a.x_r = r;
+            /// The fore leaf's deflection.
+            let d: "in" = a.fore.x - r;
+        }
+    };
+    let input: ast::Input = syn::parse2(ts.clone()).unwrap();
+    let cx = Ctxt::new();
+    let flat = crate::compose::flatten(&input, &cx).unwrap();
+    let m = check::lower(&flat, &cx).unwrap();
+    cx.check().unwrap();
+    let dofs: Vec<String> = flat
+        .dofs
+        .iter()
+        .map(|d| ast::public_name(&d.name.to_string()))
+        .collect();
+    assert_eq!(dofs, ["a.fore.x", "a.aft.x", "r"]);
+    assert_eq!(m.n2(), 3);
+    let lets: Vec<String> = flat
+        .lets
+        .iter()
+        .map(|l| {
+            format!(
+                "{} = {}",
+                ast::public_name(&l.name.to_string()),
+                l.expr.text()
+            )
+        })
+        .collect();
+    assert_eq!(lets, ["d = a.fore.x - r"]);
+    // the fore leaf's spring couples it to the root, the aft leaf's (on a grounded port) goes
+    // to ground
+    let eqs: Vec<String> = flat
+        .eqs
+        .iter()
+        .map(|e| {
+            let lines: Vec<String> = e
+                .lines
+                .iter()
+                .map(|l| match l {
+                    ast::EqLine::Spring(_, x, to) => format!(
+                        "spring {} to {}",
+                        x.text(),
+                        to.as_ref()
+                            .map_or("ground".into(), |t| ast::public_name(&t.to_string()))
+                    ),
+                    ast::EqLine::Mass(_, x) => format!("mass {}", x.text()),
+                    _ => "other".into(),
+                })
+                .collect();
+            format!(
+                "{}: {}",
+                ast::public_name(&e.name.to_string()),
+                lines.join("; ")
+            )
+        })
+        .collect();
+    assert_eq!(
+        eqs,
+        [
+            "a.fore.x: mass m; spring k to r",
+            "a.aft.x: mass m; spring k to ground",
+            "r: mass m_r"
+        ]
+    );
+    // the exported composite's macro carries Leaf and Branch before Tree
+    let out = expand_in(ts, None).unwrap().to_string();
+    let mac = &out[out
+        .find("macro_rules ! tree_component")
+        .expect("macro emitted")..];
+    let (leaf, branch, tree) = (
+        mac.find("model Leaf").unwrap(),
+        mac.find("model Branch").unwrap(),
+        mac.find("model Tree").unwrap(),
+    );
+    assert!(leaf < branch && branch < tree);
 }
