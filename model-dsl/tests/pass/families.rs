@@ -106,7 +106,7 @@ fn flattened_names() {
 fn forces_and_outputs_match_the_equations_by_hand() {
     // forces of the plain stack: springs k[i] between x[i] and x[i+1]
     let mut sp = <Single as Model>::Params::default();
-    params::apply_set(&mut sp, "k[2]=20").unwrap();
+    *sp.get_mut("k[2]").unwrap() = 20.0;
     let mut st = [0.0; 6];
     st[..3].copy_from_slice(&[0.1, 0.3, -0.2]);
     let (mut f, mut z) = ([0.0f64; 3], [0.0f64; 0]);
