@@ -343,3 +343,110 @@ fn scatter_errors_name_file_line_and_parameter() {
         ["L_tt[1]", "L_tt[2]", "L_tt[3]", "L_tt[4]"]
     );
 }
+
+/// The paper's Fig. 2 on the wheel pair (docs/montecarlo.md, "The paper's Fig. 2 on the wheel
+/// pair"): with the shipped wheel_pair_fig2.toml and its scatter, 256 Sobol' samples give both
+/// squeal families of the flight tests in their bands — in-phase at 140–160 Hz, out-of-phase at
+/// 180–250 Hz — not overlapping, the out-of-phase family predominant, the in-phase one at
+/// the lightest pressures and the friction level the strongest driver.
+#[test]
+fn wheel_pair_fig2_gives_both_families_in_their_bands() {
+    let params = params_dir().join("wheel_pair_fig2.toml");
+    let s = Study::<WheelPair>::resolve(Some(params.as_path()), &[]).unwrap();
+    let mut req = MonteCarloRequest::new(256, 1);
+    req.sampler = Sampler::Sobol;
+    let mc = s
+        .montecarlo_file(
+            &params_dir().join("wheel_pair_fig2_scatter.toml"),
+            &req,
+            &Silent,
+        )
+        .unwrap();
+    assert_eq!(
+        mc.counts.stable + mc.counts.unstable,
+        256,
+        "{:?}",
+        mc.counts
+    );
+    // every unstable mode's frequency, per family
+    let modes = |fam: &str| -> Vec<f64> {
+        let mut f: Vec<f64> = mc
+            .rows
+            .iter()
+            .flat_map(|r| r.unstable_modes.iter())
+            .filter(|m| m.family == Some(fam))
+            .map(|m| m.freq_hz)
+            .collect();
+        f.sort_by(f64::total_cmp);
+        f
+    };
+    let (inp, outp) = (modes("in-phase"), modes("out-of-phase"));
+    assert!(modes("localized").is_empty(), "{:?}", modes("localized"));
+    let share = |f: &[f64], lo: f64, hi: f64| {
+        f.iter().filter(|&&x| (lo..=hi).contains(&x)).count() as f64 / f.len() as f64
+    };
+    println!(
+        "propensity {:?}: {} in-phase modes at {:.1}-{:.1} Hz, {} out-of-phase at {:.1}-{:.1} Hz",
+        mc.propensity,
+        inp.len(),
+        inp.first().unwrap_or(&f64::NAN),
+        inp.last().unwrap_or(&f64::NAN),
+        outp.len(),
+        outp.first().unwrap_or(&f64::NAN),
+        outp.last().unwrap_or(&f64::NAN)
+    );
+    // both families occur, the out-of-phase one predominant
+    assert!(inp.len() >= 10, "in-phase modes: {inp:?}");
+    assert!(
+        outp.len() >= 4 * inp.len(),
+        "{} vs {}",
+        outp.len(),
+        inp.len()
+    );
+    // each family in its flight-test band, none far outside, and the families apart
+    assert!(share(&inp, 140.0, 160.0) >= 0.85, "in-phase {inp:?}");
+    assert!(share(&outp, 180.0, 250.0) >= 0.9, "out-of-phase {outp:?}");
+    assert!(
+        inp[0] > 130.0 && inp[inp.len() - 1] < 170.0,
+        "in-phase {inp:?}"
+    );
+    assert!(
+        outp[0] > 165.0 && outp[outp.len() - 1] < 275.0,
+        "out-of-phase {outp:?}"
+    );
+    assert!(
+        inp[inp.len() - 1] < outp[0],
+        "the families overlap: {inp:?} {outp:?}"
+    );
+    // the in-phase family squeals at lighter pressures than the out-of-phase one
+    let k = mc.parameters.iter().position(|p| p.key == "P_net").unwrap();
+    let median_p = |fam: &str| {
+        let mut p: Vec<f64> = mc
+            .rows
+            .iter()
+            .filter(|r| r.dominant().and_then(|m| m.family) == Some(fam))
+            .map(|r| r.values[k])
+            .collect();
+        p.sort_by(f64::total_cmp);
+        p[p.len() / 2]
+    };
+    let (p_in, p_out) = (median_p("in-phase"), median_p("out-of-phase"));
+    assert!(p_in < 120.0 && p_out > 2.0 * p_in, "{p_in} {p_out}");
+    // the friction level drives squeal more than any manufacturing scatter
+    let d = |key: &str| {
+        let d = mc.drivers.iter().find(|d| d.key == key).unwrap();
+        d.with_max_real.unwrap()
+    };
+    assert!(d("mu_brk") > 0.3, "{:?}", mc.drivers);
+    for key in [
+        "K1",
+        "K3",
+        "C_theta",
+        "fore.K_rod",
+        "aft.K_rod",
+        "fore.d_e",
+        "aft.d_e",
+    ] {
+        assert!(d(key).abs() < d("mu_brk"), "{key}: {:?}", mc.drivers);
+    }
+}
