@@ -1,7 +1,8 @@
 //! Monte Carlo squeal propensity (docs/montecarlo.md): the closed-form propensity of the
 //! negative-damping model (paper Eqs. 1–2), reproducibility across shards, the moments and
-//! correlations of the sampled distributions, the shipped scatter files, and the errors of
-//! scatter files (file, line, parameter).
+//! correlations of the sampled distributions, the shipped scatter files, the paper's Fig. 2 on the
+//! wheel pair (both squeal families in their flight-test bands), and the errors of scatter files
+//! (file, line, parameter).
 
 use std::path::PathBuf;
 
