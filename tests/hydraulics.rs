@@ -5,7 +5,7 @@
 //! reactions and the energy of the composites, the friction laws and their equivalent
 //! resistances, the unsteady friction against Womersley's solution, per-passage orifices and
 //! per-cavity volumes, the range of the time histories, and the findings of §9. The
-//! Jacobian-vs-finite-differences check runs for every composite in tests/every_model/jacobian_fd.rs (every
+//! Jacobian-vs-finite-differences check runs for every composite in analysis/tests/every_model/jacobian_fd.rs (every
 //! model of the registry); the supply line against the transmission-line solution is in
 //! models/src/supply_line.rs.
 

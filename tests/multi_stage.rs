@@ -1,6 +1,6 @@
 //! The multi-stage brake (models/src/multi_stage.rs, docs/multi_stage.md): equilibrium facts of
 //! the heat stack at random parameter sets, and its non-diagonal (consistent beam) mass matrix.
-//! The Jacobian-vs-finite-differences check runs for it in tests/every_model/jacobian_fd.rs (every model
+//! The Jacobian-vs-finite-differences check runs for it in analysis/tests/every_model/jacobian_fd.rs (every model
 //! of the registry).
 
 use squeal_models::MultiStage;
@@ -644,7 +644,7 @@ fn rk4_conserves_mechanical_energy_to_fourth_order_without_friction_damping_and_
 
 /// The fore-aft pair of multi-stage brakes sharing the centre lug (models/src/multi_stage_pair.rs).
 /// Its Jacobian is checked against finite differences with every registered model in
-/// tests/every_model/jacobian_fd.rs.
+/// analysis/tests/every_model/jacobian_fd.rs.
 mod pair {
     use super::*;
     use squeal_models::MultiStagePair;

@@ -258,6 +258,64 @@ fn front_ends_are_not_generic_over_the_model() {
     report("a front end generic over the model", hits);
 }
 
+/// Tests that visit every registered model (`with_model`, `ModelVisitor`) instantiate the
+/// runtime's and the analyses' code for all of them: they share one test binary,
+/// `analysis/tests/every_model/`, which compiles those instantiations once and needs neither the
+/// registry nor the command line built first.
+#[test]
+fn tests_over_every_model_share_one_binary() {
+    const HOME: &str = "analysis/tests/every_model/";
+    let mut hits = Vec::new();
+    for dir in [
+        "tests",
+        "analysis/tests",
+        "runtime/tests",
+        "input/tests",
+        "registry/tests",
+    ] {
+        for (file, lines) in texts(dir) {
+            if !file.ends_with(".rs") || file.starts_with(HOME) || file.ends_with("tests/tidy.rs") {
+                continue;
+            }
+            for (i, line) in lines.iter().enumerate() {
+                let code = line.split("//").next().unwrap_or("");
+                if uses_identifier(code, "with_model") || uses_identifier(code, "ModelVisitor") {
+                    hits.push(format!("{file}:{}: {}", i + 1, code.trim()));
+                }
+            }
+        }
+    }
+    report(
+        "a test over every model outside analysis/tests/every_model/",
+        hits,
+    );
+}
+
+/// The model compiler's crates are built for the host. A proc-macro crate's dev-dependencies
+/// share features with its host dependencies, so a dev-dependency of `squeal-model-dsl` on a
+/// crate the compiler uses with other features (squeal-input with `runtime`) changes the
+/// compiler in `cargo test --workspace` only, and every build of another selection (the Python
+/// wheel of tests/python_package.rs) compiles everything below it, the registry included, again.
+#[test]
+fn the_model_compilers_host_crates_resolve_alike_in_every_build() {
+    let manifest = std::fs::read_to_string(root().join("model-dsl/Cargo.toml")).unwrap();
+    let dev = manifest
+        .split("[dev-dependencies]")
+        .nth(1)
+        .map(|d| d.split("\n[").next().unwrap_or(d))
+        .unwrap_or("");
+    let hits: Vec<String> = dev
+        .lines()
+        .filter(|l| !l.trim_start().starts_with('#'))
+        .filter(|l| l.trim_start().starts_with("squeal-input"))
+        .map(|l| format!("model-dsl/Cargo.toml: {}", l.trim()))
+        .collect();
+    report(
+        "a dev-dependency of the proc-macro crate on a crate of the compiler",
+        hits,
+    );
+}
+
 /// One PRNG in tests and benchmarks: `squeal_testkit::Rng`. A second generator is recognised
 /// by splitmix64's or the golden-ratio increment's constants. The one other home of those
 /// constants is the Monte Carlo study's sampler, a counter-based hash of (seed, index,

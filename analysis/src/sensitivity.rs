@@ -45,7 +45,7 @@
 //!
 //! # Verified
 //!
-//! tests/every_model/sensitivity.rs: every entry equals central differences of the recomputed eigenvalue
+//! analysis/tests/every_model/sensitivity.rs: every entry equals central differences of the recomputed eigenvalue
 //! (operating point by Newton, state matrix, eigenvalues at `p ± h`) for every registered model
 //! at random parameter sets, and for `negative_damping` the derivatives of its closed form
 //! (docs/analyses-sensitivity.md).

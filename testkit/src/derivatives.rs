@@ -1,6 +1,6 @@
 //! Checks of the exact parameter derivatives of a compiled model against its own f64 code and
 //! against central finite differences (runtime/src/jacobian/param_derivative.rs;
-//! tests/every_model/param_derivative.rs and runtime/tests/param_derivative.rs use them):
+//! analysis/tests/every_model/param_derivative.rs and runtime/tests/param_derivative.rs use them):
 //!
 //! * [`check_values`] — with the parameters' own values, `forces_params` and
 //!   `mass_matrix_params` give the bits of `forces` and `mass_matrix` in f64 (±0 aside); in

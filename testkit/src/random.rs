@@ -9,7 +9,7 @@ use squeal_runtime::{Constraint, DofKind, Model, ParamInfo, ParamSet};
 /// sign allowed) or [0, 1) (sign-constrained). A parameter with named values (a contact law)
 /// keeps its default, the full law: at random states the compression-only law's boundary may
 /// lie within a difference step, where its second derivative is unbounded (its derivatives are
-/// checked away from the boundary in tests/contact_modes.rs and tests/every_model/param_derivative.rs).
+/// checked away from the boundary in tests/contact_modes.rs and analysis/tests/every_model/param_derivative.rs).
 /// Drawn again until `validate` accepts the set.
 pub fn random_params<P: ParamSet>(rng: &mut Rng) -> P {
     loop {
