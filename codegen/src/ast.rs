@@ -452,21 +452,53 @@ pub struct ContactDecl {
     pub docs: Vec<String>,
     pub name: Ident,
     pub fam: Option<Binder>,
-    /// The first face, `stator = (..)` or the first pair of `faces = (..), (..)`.
-    pub stator: Option<(Name, Name)>,
-    /// The second face, `rotor = (..)` or the second pair of `faces`.
-    pub rotor: Option<(Name, Name)>,
+    /// The first face, `stator = (..)` or the first tuple of `faces = (..), (..)`: a normal
+    /// translation followed by the tilts the shape has (none for a point, one for an annulus or
+    /// a line, two for a sector); `None` is `ground`.
+    pub stator: Option<Vec<Option<Name>>>,
+    /// The second face, `rotor = (..)` or the second tuple of `faces`.
+    pub rotor: Option<Vec<Option<Name>>>,
+    /// `annulus = R_i..R_o;`.
     pub annulus: Option<(Expr, Expr)>,
+    /// `sector = R_i..R_o, theta_1..theta_2;`.
+    pub sector: Option<(Expr, Expr, Expr, Expr)>,
+    /// `line = s_1..s_2;`.
+    pub line: Option<(Expr, Expr)>,
+    /// `point;` (its keyword).
+    pub point: Option<Ident>,
+    /// `stress = ..;` (annulus, sector: a pressure).
     pub stress: Option<Expr>,
+    /// `law = ..;` (point: a force; line: a force per length).
+    pub law: Option<Expr>,
     pub friction: Option<Expr>,
     pub sliding: Option<(Expr, Option<Expr>)>,
     pub normal: Option<Ident>,
+    /// `moment = M;`, or the first of a sector's `moments = (M_1, M_2);`.
     pub moment: Option<Ident>,
     pub torque: Option<Ident>,
     /// `mode = PARAM;`: the parameter that selects the contact law (0 full, 1 compression-only).
     pub mode: Option<Ident>,
-    /// `fraction = NAME;`: output name of the fraction of the annulus in compression.
+    /// `fraction = NAME;`: output name of the fraction of the patch in compression.
     pub fraction: Option<Ident>,
+    /// The second of a sector's `moments = (M_1, M_2);`.
+    pub moment2: Option<Ident>,
+    /// `friction_force = NAME;` (point, line): the friction force sgn·μ·F_n.
+    pub friction_force: Option<Ident>,
+}
+
+impl ContactDecl {
+    /// The output names by output number `k` of `Ref::Out(c, k)`: normal force, (first)
+    /// moment, torque, fraction, second moment, friction force.
+    pub fn outputs(&self) -> [&Option<Ident>; 6] {
+        [
+            &self.normal,
+            &self.moment,
+            &self.torque,
+            &self.fraction,
+            &self.moment2,
+            &self.friction_force,
+        ]
+    }
 }
 
 /// One line of an `eq` block.

@@ -283,29 +283,74 @@ pub struct Check {
     pub params: Vec<usize>,
 }
 
-/// A rotor–stator contact patch (paper Eqs. 3–14).
+/// One face of a contact: its normal translation and its tilts (indices into `Model::dofs`;
+/// `None` is the fixed frame).
+#[derive(Clone, Debug)]
+pub struct Face {
+    pub normal: Option<usize>,
+    /// None for a point, one for an annulus or a line, two for a sector.
+    pub tilts: Vec<Option<usize>>,
+}
+
+/// Where a contact's stress acts (model-dsl/README.md, "Contact patches", "Pads, lines and
+/// points").
+#[derive(Clone, Debug)]
+pub enum Shape {
+    /// The full annulus R_i ≤ r ≤ R_o (paper Eqs. 3–14).
+    Annulus { r_in: TExpr, r_out: TExpr },
+    /// The annular sector R_i ≤ r ≤ R_o, θ₁ ≤ θ ≤ θ₂ of a pad.
+    Sector {
+        r_in: TExpr,
+        r_out: TExpr,
+        th1: TExpr,
+        th2: TExpr,
+    },
+    /// The segment s₁ ≤ s ≤ s₂ of a line contact.
+    Line { s1: TExpr, s2: TExpr },
+    /// A point.
+    Point,
+}
+
+/// Output number `k` of `Ref::Out(c, k)`.
+pub const OUT_NORMAL: usize = 0;
+pub const OUT_MOMENT: usize = 1;
+pub const OUT_TORQUE: usize = 2;
+pub const OUT_FRACTION: usize = 3;
+pub const OUT_MOMENT2: usize = 4;
+pub const OUT_FRICTION: usize = 5;
+
+/// A contact: the rotor–stator patch of the paper (Eqs. 3–14), a pad sector, a line or a point.
 #[derive(Clone, Debug)]
 pub struct Contact {
     pub name: Ident,
     pub docs: Vec<String>,
-    /// (translation DOF, yaw DOF) of the stator.
-    pub stator: (usize, usize),
-    /// (translation DOF, yaw DOF) of the rotor.
-    pub rotor: (usize, usize),
-    pub r_in: TExpr,
-    pub r_out: TExpr,
-    /// The stress polynomial in x, xdot (param-only coefficients).
+    pub shape: Shape,
+    /// The stator's (first) and the rotor's (second) face: a = normal₁ − normal₂, the tilt
+    /// differences b (and c).
+    pub faces: [Face; 2],
+    /// The stress (annulus, sector) or force law (line, point) polynomial in x, xdot
+    /// (param-only coefficients).
     pub stress: TExpr,
     pub friction: TExpr,
     /// Sliding speed and regularization width; `None` = sliding direction always +1.
     pub sliding: Option<(TExpr, TExpr)>,
-    /// Output names: normal force, yaw moment, torque.
-    pub outs: [Ident; 3],
+    /// Output names by output number ([`OUT_NORMAL`] ..= [`OUT_FRICTION`]).
+    pub outs: [Option<Ident>; 6],
     /// The parameter selecting the contact law at run time (0 full contact, the paper's;
     /// 1 compression-only, docs/contact.md); `None` = always full contact.
     pub mode: Option<usize>,
-    /// Output name of the fraction of the annulus in compression (`Ref::Out(c, 3)`).
-    pub fraction: Option<Ident>,
+}
+
+impl Contact {
+    /// The name of output `k`; the checker guarantees those the shape has.
+    pub fn out(&self, k: usize) -> &Ident {
+        self.outs[k].as_ref().expect("output checked in lowering")
+    }
+
+    /// The fraction output's name, if declared.
+    pub fn fraction(&self) -> Option<&Ident> {
+        self.outs[OUT_FRACTION].as_ref()
+    }
 }
 
 /// A quantity evaluated in dependency order.

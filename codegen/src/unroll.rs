@@ -707,6 +707,22 @@ impl<'a> Unroller<'a> {
         }
     }
 
+    fn face(&self, p: &Option<Vec<Option<Name>>>) -> Option<Option<Vec<Option<Name>>>> {
+        match p {
+            None => Some(None),
+            Some(v) => {
+                let v: Vec<Option<Option<Name>>> = v
+                    .iter()
+                    .map(|n| match n {
+                        None => Some(None),
+                        Some(n) => self.name(n).map(Some),
+                    })
+                    .collect();
+                v.into_iter().collect::<Option<Vec<_>>>().map(Some)
+            }
+        }
+    }
+
     // ----- expressions
 
     /// An expression with constants and index variables as numbers, subscripts resolved,
@@ -907,7 +923,8 @@ impl<'a> Unroller<'a> {
             decl_one(self, &p.name, &p.fam, FamKind::Let, Vec::new());
         }
         for c in &decl.contacts {
-            let outs: Vec<&Ident> = [&c.normal, &c.moment, &c.torque, &c.fraction]
+            let outs: Vec<&Ident> = c
+                .outputs()
                 .into_iter()
                 .flatten()
                 .collect();
@@ -1050,8 +1067,8 @@ impl<'a> Unroller<'a> {
                     }
                 })
             };
-            let stator = u.pair(&c.stator);
-            let rotor = u.pair(&c.rotor);
+            let stator = u.face(&c.stator);
+            let rotor = u.face(&c.rotor);
             let annulus = match &c.annulus {
                 None => Some(None),
                 Some((a, b)) => {
@@ -1059,7 +1076,29 @@ impl<'a> Unroller<'a> {
                     a.zip(b).map(Some)
                 }
             };
+            let mut range = |r: &Option<(Expr, Expr)>| match r {
+                None => Some(None),
+                Some((a, b)) => {
+                    let (a, b) = (u.expr(a, false), u.expr(b, false));
+                    a.zip(b).map(Some)
+                }
+            };
+            let line = range(&c.line);
+            let sector = match &c.sector {
+                None => Some(None),
+                Some((a, b, t1, t2)) => {
+                    let v = [a, b, t1, t2].map(|e| u.expr(e, false));
+                    match v {
+                        [Some(a), Some(b), Some(t1), Some(t2)] => Some(Some((a, b, t1, t2))),
+                        _ => None,
+                    }
+                }
+            };
             let stress = match &c.stress {
+                None => Some(None),
+                Some(s) => u.expr(s, true).map(Some),
+            };
+            let law = match &c.law {
                 None => Some(None),
                 Some(s) => u.expr(s, true).map(Some),
             };
@@ -1078,7 +1117,11 @@ impl<'a> Unroller<'a> {
                 stator: stator?,
                 rotor: rotor?,
                 annulus: annulus?,
+                sector: sector?,
+                line: line?,
+                point: c.point.clone(),
                 stress: stress?,
+                law: law?,
                 friction: friction?,
                 sliding: sliding?,
                 normal: out(&c.normal),
@@ -1087,6 +1130,8 @@ impl<'a> Unroller<'a> {
                 // the contact law is one (scalar) parameter for every member of a family
                 mode: c.mode.clone(),
                 fraction: out(&c.fraction),
+                moment2: out(&c.moment2),
+                friction_force: out(&c.friction_force),
             })
         })
     }

@@ -93,6 +93,7 @@ proptest! {
         let atom = |at: Atom| match at {
             Atom::Expr(i) => vals[i],
             Atom::Area(k) => PI * (ro.powi(k as i32) - ri.powi(k as i32)),
+            Atom::Geo(_) => f64::NAN,
         };
         let f_hat = |r: f64, th: f64| {
             let (x, xd) = (a - r * th.sin() * b, ad - r * th.sin() * bd);

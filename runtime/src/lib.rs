@@ -17,6 +17,7 @@
 //! All workspaces and results are `Send + Sync`, so sweeps parallelize over grid points.
 
 pub mod cholesky;
+pub mod contact_shapes;
 pub mod cut_annulus;
 pub mod eigen;
 pub mod elementary;

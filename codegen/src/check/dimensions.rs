@@ -254,21 +254,47 @@ impl Infer<'_, '_> {
 
     fn contact(&self, c: &ir::Contact) {
         let name = pn(&c.name);
-        for r in [&c.r_in, &c.r_out] {
-            self.expect(
-                r,
-                Dim::LENGTH,
-                &format!("a radius of the annulus of contact `{name}`"),
-            );
-        }
-        let pressure = Dim::FORCE
-            .checked_div(Dim::LENGTH.pow(Ratio::int(2)).expect("small"))
-            .expect("small exponents");
-        self.expect(
-            &c.stress,
-            pressure,
-            &format!("the stress of contact `{name}` (a pressure, so that F_n = ∬ F̂n r dr dθ is a force, Eq. 7)"),
-        );
+        let per_length = |d: Dim, k: i64| {
+            d.checked_div(Dim::LENGTH.pow(Ratio::int(k)).expect("small"))
+                .expect("small exponents")
+        };
+        let (law, what) = match &c.shape {
+            ir::Shape::Annulus { r_in, r_out } => {
+                for r in [r_in, r_out] {
+                    self.expect(r, Dim::LENGTH, &format!("a radius of the annulus of contact `{name}`"));
+                }
+                (
+                    per_length(Dim::FORCE, 2),
+                    format!("the stress of contact `{name}` (a pressure, so that F_n = ∬ F̂n r dr dθ is a force, Eq. 7)"),
+                )
+            }
+            ir::Shape::Sector { r_in, r_out, th1, th2 } => {
+                for r in [r_in, r_out] {
+                    self.expect(r, Dim::LENGTH, &format!("a radius of the sector of contact `{name}`"));
+                }
+                for t in [th1, th2] {
+                    self.expect(t, Dim::ONE, &format!("an angle of the sector of contact `{name}` (rad)"));
+                }
+                (
+                    per_length(Dim::FORCE, 2),
+                    format!("the stress of contact `{name}` (a pressure, so that F_n = ∬ F̂n r dr dθ is a force)"),
+                )
+            }
+            ir::Shape::Line { s1, s2 } => {
+                for s in [s1, s2] {
+                    self.expect(s, Dim::LENGTH, &format!("an end of the line of contact `{name}`"));
+                }
+                (
+                    per_length(Dim::FORCE, 1),
+                    format!("the force law of line contact `{name}` (a force per length, so that F_n = ∫ f ds is a force)"),
+                )
+            }
+            ir::Shape::Point => (
+                Dim::FORCE,
+                format!("the force law of point contact `{name}` (a force)"),
+            ),
+        };
+        self.expect(&c.stress, law, &what);
         self.expect(
             &c.friction,
             Dim::ONE,
@@ -350,8 +376,8 @@ impl Infer<'_, '_> {
                 Ref::Z(i) => dim_or_unknown(self.states[i]),
                 Ref::Let(i) => dim_or_unknown(self.lets[i]),
                 Ref::Out(_, k) => D::Dim(match k {
-                    0 => Dim::FORCE,
-                    1 | 2 => moment(),
+                    ir::OUT_NORMAL | ir::OUT_FRICTION => Dim::FORCE,
+                    ir::OUT_MOMENT | ir::OUT_TORQUE | ir::OUT_MOMENT2 => moment(),
                     _ => Dim::ONE,
                 }),
                 Ref::X => D::Dim(Dim::LENGTH),

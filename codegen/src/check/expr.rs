@@ -203,7 +203,7 @@ impl Lower<'_> {
             Ref::Let(i) => format!("`let {}`", pn(&d.lets[i].name)),
             Ref::Out(c, k) => {
                 let c = &d.contacts[c];
-                let o = [&c.normal, &c.moment, &c.torque, &c.fraction][k]
+                let o = c.outputs()[k]
                     .as_ref()
                     .map(|o| o.to_string())
                     .unwrap_or_default();

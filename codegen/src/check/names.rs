@@ -54,7 +54,7 @@ impl Lower<'_> {
             self.declare(&p.name, Sym::Let(i));
         }
         for (ci, c) in d.contacts.iter().enumerate() {
-            for (k, o) in [&c.normal, &c.moment, &c.torque, &c.fraction]
+            for (k, o) in c.outputs()
                 .into_iter()
                 .enumerate()
             {

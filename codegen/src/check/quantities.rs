@@ -15,11 +15,16 @@ impl<'a> Lower<'a> {
             Quantity::Let(i) => d.lets[i].expr.names(&mut names),
             Quantity::Contact(i) => {
                 let c = &d.contacts[i];
-                if let Some((lo, hi)) = &c.annulus {
+                for (lo, hi) in c.annulus.iter().chain(c.line.iter()) {
                     lo.names(&mut names);
                     hi.names(&mut names);
                 }
-                for e in [&c.stress, &c.friction].into_iter().flatten() {
+                if let Some((a, b, t1, t2)) = &c.sector {
+                    for e in [a, b, t1, t2] {
+                        e.names(&mut names);
+                    }
+                }
+                for e in [&c.stress, &c.law, &c.friction].into_iter().flatten() {
                     e.names(&mut names);
                 }
                 if let Some((s, eps)) = &c.sliding {
@@ -144,30 +149,57 @@ impl<'a> Lower<'a> {
                 Qty::Contact(i) => {
                     let c = &contacts[i];
                     let doc0 = c.docs.first().cloned().unwrap_or_default();
-                    let what = [
-                        ("lb", "normal force F_n = ∬ F̂n r dr dθ (Eq. 7)"),
-                        ("lb*in", "yaw moment M_b = ∬ F̂n r² sinθ dr dθ (Eqs. 10, 12)"),
-                        ("lb*in", "friction torque T = sgn·μ ∬ F̂n r² dr dθ (Eq. 9)"),
-                    ];
-                    for (k, o) in c.outs.iter().enumerate() {
-                        outputs.push(ir::Output {
-                            name: crate::ast::public_name(&o.to_string()),
-                            unit: what[k].0.into(),
-                            doc: format!("{} {}", doc0, what[k].1).trim().to_string(),
-                            src: Ref::Out(i, k),
-                        });
-                    }
-                    if let Some(o) = &c.fraction {
-                        outputs.push(ir::Output {
-                            name: crate::ast::public_name(&o.to_string()),
-                            unit: "-".into(),
-                            doc: format!(
-                                "{doc0} fraction of the annulus in compression, x = a − b r sinθ > 0 (docs/contact.md)"
-                            )
-                            .trim()
-                            .to_string(),
-                            src: Ref::Out(i, 3),
-                        });
+                    let what: [(&str, &str); 6] = match &c.shape {
+                        ir::Shape::Annulus { .. } => [
+                            ("lb", "normal force F_n = ∬ F̂n r dr dθ (Eq. 7)"),
+                            ("lb*in", "yaw moment M_b = ∬ F̂n r² sinθ dr dθ (Eqs. 10, 12)"),
+                            ("lb*in", "friction torque T = sgn·μ ∬ F̂n r² dr dθ (Eq. 9)"),
+                            ("-", "fraction of the annulus in compression, x = a − b r sinθ > 0 (docs/contact.md)"),
+                            ("", ""),
+                            ("", ""),
+                        ],
+                        ir::Shape::Sector { .. } => [
+                            ("lb", "normal force F_n = ∬ F̂n dA over the sector"),
+                            ("lb*in", "tilt moment ∬ F̂n r sinθ dA (conjugate to the first tilt)"),
+                            ("lb*in", "friction torque T = sgn·μ ∬ F̂n r dA about the disc axis"),
+                            ("", ""),
+                            ("lb*in", "tilt moment ∬ F̂n r cosθ dA (conjugate to the second tilt)"),
+                            ("", ""),
+                        ],
+                        ir::Shape::Line { .. } => [
+                            ("lb", "normal force F_n = ∫ f ds along the line"),
+                            ("lb*in", "tilt moment ∫ f s ds"),
+                            ("", ""),
+                            ("-", "fraction of the line in compression, x = a − b s > 0"),
+                            ("", ""),
+                            ("lb", "friction force sgn·μ·F_n along the sliding direction"),
+                        ],
+                        ir::Shape::Point => [
+                            ("lb", "normal force F_n = f(x, xdot)"),
+                            ("", ""),
+                            ("", ""),
+                            ("-", "1 while the point is in compression (x > 0), else 0"),
+                            ("", ""),
+                            ("lb", "friction force sgn·μ·F_n along the sliding direction"),
+                        ],
+                    };
+                    // outputs in the order normal, moment(s), torque, friction force, fraction
+                    for k in [
+                        ir::OUT_NORMAL,
+                        ir::OUT_MOMENT,
+                        ir::OUT_MOMENT2,
+                        ir::OUT_TORQUE,
+                        ir::OUT_FRICTION,
+                        ir::OUT_FRACTION,
+                    ] {
+                        if let Some(o) = &c.outs[k] {
+                            outputs.push(ir::Output {
+                                name: crate::ast::public_name(&o.to_string()),
+                                unit: what[k].0.into(),
+                                doc: format!("{} {}", doc0, what[k].1).trim().to_string(),
+                                src: Ref::Out(i, k),
+                            });
+                        }
                     }
                 }
                 Qty::Let(i) => {

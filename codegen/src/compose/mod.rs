@@ -572,7 +572,7 @@ fn check_instances(m: &ModelDecl, parts: &[Part], cx: &Ctxt) {
             || is(&mut c.states.iter().map(|d| &d.name))
             || is(&mut c.lets.iter().map(|d| &d.name))
             || c.contacts.iter().any(|k| {
-                [&k.normal, &k.moment, &k.torque, &k.fraction]
+                k.outputs()
                     .into_iter()
                     .flatten()
                     .any(|x| x == member)
@@ -609,7 +609,7 @@ fn check_includes(m: &ModelDecl, parts: &[Part], cx: &Ctxt) {
         for c in &d.contacts {
             v.push(c.name.to_string());
             v.extend(
-                [&c.normal, &c.moment, &c.torque, &c.fraction]
+                c.outputs()
                     .into_iter()
                     .flatten()
                     .map(|o| o.to_string()),
@@ -880,7 +880,7 @@ fn assemble(
                 }
                 for k in &c.contacts {
                     map.insert(k.name.to_string(), q(&k.name));
-                    for o in [&k.normal, &k.moment, &k.torque, &k.fraction]
+                    for o in k.outputs()
                         .into_iter()
                         .flatten()
                     {

@@ -186,15 +186,35 @@ impl Renamer {
         p.as_ref().map(|(a, b)| (self.name(a), self.name(b)))
     }
 
+    /// A contact face renamed; a port on `ground` is the fixed frame there.
+    pub(super) fn face(&self, p: &Option<Vec<Option<Name>>>) -> Option<Vec<Option<Name>>> {
+        p.as_ref().map(|v| {
+            v.iter()
+                .map(|n| {
+                    n.as_ref()
+                        .filter(|n| !self.ground.contains(&n.to_string()))
+                        .map(|n| self.name(n))
+                })
+                .collect()
+        })
+    }
+
     pub(super) fn contact(&self, c: &ContactDecl) -> ContactDecl {
         ContactDecl {
             docs: c.docs.clone(),
             name: self.id(&c.name),
             fam: None,
-            stator: self.pair(&c.stator),
-            rotor: self.pair(&c.rotor),
+            stator: self.face(&c.stator),
+            rotor: self.face(&c.rotor),
             annulus: c.annulus.as_ref().map(|(a, b)| (self.g(a), self.g(b))),
+            sector: c
+                .sector
+                .as_ref()
+                .map(|(a, b, t1, t2)| (self.g(a), self.g(b), self.g(t1), self.g(t2))),
+            line: c.line.as_ref().map(|(a, b)| (self.g(a), self.g(b))),
+            point: c.point.clone(),
             stress: c.stress.as_ref().map(|e| self.expr(e, true)),
+            law: c.law.as_ref().map(|e| self.expr(e, true)),
             friction: c.friction.as_ref().map(|e| self.g(e)),
             sliding: c
                 .sliding
@@ -205,6 +225,8 @@ impl Renamer {
             torque: c.torque.as_ref().map(|i| self.id(i)),
             mode: c.mode.as_ref().map(|i| self.id(i)),
             fraction: c.fraction.as_ref().map(|i| self.id(i)),
+            moment2: c.moment2.as_ref().map(|i| self.id(i)),
+            friction_force: c.friction_force.as_ref().map(|i| self.id(i)),
         }
     }
 
@@ -315,15 +337,19 @@ pub(super) fn referenced_names(m: &ModelDecl) -> Vec<&Name> {
         ex(&c.rhs, &mut out);
     }
     for c in &m.contacts {
-        for (a, b) in c.stator.iter().chain(c.rotor.iter()) {
-            out.push(a);
-            out.push(b);
+        for n in c.stator.iter().chain(c.rotor.iter()).flatten().flatten() {
+            out.push(n);
         }
-        if let Some((a, b)) = &c.annulus {
+        for (a, b) in c.annulus.iter().chain(c.line.iter()) {
             ex(a, &mut out);
             ex(b, &mut out);
         }
-        for e in [&c.stress, &c.friction].into_iter().flatten() {
+        if let Some((a, b, t1, t2)) = &c.sector {
+            for e in [a, b, t1, t2] {
+                ex(e, &mut out);
+            }
+        }
+        for e in [&c.stress, &c.law, &c.friction].into_iter().flatten() {
             ex(e, &mut out);
         }
         if let Some((s, eps)) = &c.sliding {

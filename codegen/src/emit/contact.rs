@@ -4,9 +4,12 @@
 //! `min_contact_compression`. Everything a contact mode emits lives here.
 
 use super::expr::{dual_path, lit, safe_tanh, signed_sum, Emitter};
-use crate::ir::{Ref, TExpr};
+use crate::ir::{
+    Ref, Shape, TExpr, OUT_FRACTION, OUT_FRICTION, OUT_MOMENT, OUT_MOMENT2, OUT_NORMAL, OUT_TORQUE,
+};
 use crate::symbolic::annulus::{self, Integrals};
 use crate::symbolic::cut;
+use crate::symbolic::shapes::{self, Geo, ShapeIntegrals};
 use crate::symbolic::poly::{Atom, Coef, Poly, Rational};
 use crate::symbolic::stress::{stress_poly, AtomTable};
 use proc_macro2::{Literal, TokenStream};
@@ -33,13 +36,36 @@ fn product(fs: Vec<TokenStream>) -> TokenStream {
 }
 
 impl Emitter<'_> {
-    /// Stress polynomial (with its atom table) and closed-form integrals of contact `ci`.
+    /// Stress polynomial (with its atom table) and closed-form integrals of annulus `ci`.
     pub(crate) fn contact_integrals(&self, ci: usize) -> (AtomTable, Integrals) {
         let c = &self.m.contacts[ci];
         let mut atoms = AtomTable::default();
         let poly = stress_poly(&c.stress, &mut atoms).expect("checked in lowering");
         let integ = annulus::integrate(&poly);
         (atoms, integ)
+    }
+
+    /// The radii of annulus `ci`.
+    fn radii(&self, ci: usize) -> (&TExpr, &TExpr) {
+        match &self.m.contacts[ci].shape {
+            Shape::Annulus { r_in, r_out } => (r_in, r_out),
+            _ => unreachable!("an annulus"),
+        }
+    }
+
+    /// The parameter-only constants of contact `ci`, whatever its shape (in `prepare` and
+    /// ahead of the contact's force code).
+    pub(crate) fn contact_consts_of(&self, ci: usize) -> TokenStream {
+        match self.m.contacts[ci].shape {
+            Shape::Annulus { .. } => {
+                let (atoms, integ) = self.contact_integrals(ci);
+                self.contact_consts(ci, &atoms, &integ)
+            }
+            _ => {
+                let (atoms, si) = self.shape_integrals(ci);
+                self.shape_consts(ci, &atoms, &si)
+            }
+        }
     }
 
     /// The parameter-only constants of contact `ci`: the radii, the annulus constants
@@ -50,15 +76,15 @@ impl Emitter<'_> {
         atoms: &AtomTable,
         integ: &Integrals,
     ) -> TokenStream {
-        let c = &self.m.contacts[ci];
         let id = ci;
+        let (r_in, r_out) = self.radii(ci);
         let ri = format_ident!("__ri_{}", id);
         let ro = format_ident!("__ro_{}", id);
         if self.is_params_dual() {
             // the same constants as `D` values of the parameters (derivatives in the radii
             // and the stress coefficients)
             let dual = dual_path();
-            let (eri, ero) = (self.dyn_expr(&c.r_in), self.dyn_expr(&c.r_out));
+            let (eri, ero) = (self.dyn_expr(r_in), self.dyn_expr(r_out));
             let mut out = quote!(let #ri: D = #eri; let #ro: D = #ero;);
             for k in integ.areas() {
                 let a = format_ident!("__A{}_{}", k, id);
@@ -74,7 +100,7 @@ impl Emitter<'_> {
             }
             return out;
         }
-        let (eri, ero) = (self.expr(&c.r_in), self.expr(&c.r_out));
+        let (eri, ero) = (self.expr(r_in), self.expr(r_out));
         let mut out = quote!(let #ri: f64 = #eri; let #ro: f64 = #ero;);
         // annulus constants A_k = π (R_o^k − R_i^k), each once
         for k in integ.areas() {
@@ -97,7 +123,7 @@ impl Emitter<'_> {
     pub(crate) fn fraction_referenced(&self, ci: usize) -> bool {
         let m = self.m;
         let r = Ref::Out(ci, 3);
-        m.contacts[ci].fraction.is_some()
+        m.contacts[ci].fraction().is_some()
             && (m.lets.iter().any(|l| l.expr.refers_to(r))
                 || m.forces.iter().flatten().any(|e| e.refers_to(r))
                 || m.rates.iter().any(|e| e.refers_to(r))
@@ -118,31 +144,16 @@ impl Emitter<'_> {
     /// 7–13, any degree) and, with a `mode` parameter, the compression-only law over the part of
     /// the annulus in compression (docs/contact.md); `with_fraction`: also the fraction output.
     pub(crate) fn contact(&self, ci: usize, with_fraction: bool) -> TokenStream {
+        if !matches!(self.m.contacts[ci].shape, Shape::Annulus { .. }) {
+            return self.shape_contact(ci, with_fraction);
+        }
         let c = &self.m.contacts[ci];
         let dual = dual_path();
         let (atoms, integ) = self.contact_integrals(ci);
         let id = ci;
+        let (r_in, r_out) = self.radii(ci);
         let mut out = self.contact_consts(ci, &atoms, &integ);
         // relative displacement and velocity of Eqs. 5–6
-        let nm = |i: usize| &self.m.dofs[i].name;
-        let (sx, sy) = c.stator;
-        let (rx, ry) = c.rotor;
-        let qa = (
-            format_ident!("__q_{}", nm(sx)),
-            format_ident!("__q_{}", nm(rx)),
-        );
-        let qb = (
-            format_ident!("__q_{}", nm(sy)),
-            format_ident!("__q_{}", nm(ry)),
-        );
-        let va = (
-            format_ident!("__v_{}", nm(sx)),
-            format_ident!("__v_{}", nm(rx)),
-        );
-        let vb = (
-            format_ident!("__v_{}", nm(sy)),
-            format_ident!("__v_{}", nm(ry)),
-        );
         let vars = [
             format_ident!("__a_{}", id),
             format_ident!("__b_{}", id),
@@ -150,13 +161,13 @@ impl Emitter<'_> {
             format_ident!("__bd_{}", id),
         ];
         let [a, b, ad, bd] = &vars;
-        let (qa0, qa1, qb0, qb1) = (&qa.0, &qa.1, &qb.0, &qb.1);
-        let (va0, va1, vb0, vb1) = (&va.0, &va.1, &vb.0, &vb.1);
+        let (ka, kb) = (self.kinematic(ci, 0, false), self.kinematic(ci, 1, false));
+        let (kad, kbd) = (self.kinematic(ci, 0, true), self.kinematic(ci, 1, true));
         out.extend(quote!(
-            let #a: D = #qa0 - #qa1;
-            let #b: D = #qb0 - #qb1;
-            let #ad: D = #va0 - #va1;
-            let #bd: D = #vb0 - #vb1;
+            let #a: D = #ka;
+            let #b: D = #kb;
+            let #ad: D = #kad;
+            let #bd: D = #kbd;
         ));
         let params_dual = self.is_params_dual();
         let coef = |cf: &Coef| -> TokenStream {
@@ -180,6 +191,7 @@ impl Emitter<'_> {
                                 let n = format_ident!("__A{}_{}", k, id);
                                 quote!(#n)
                             }
+                            Atom::Geo(_) => unreachable!("an annulus has no geometric moments"),
                         });
                     }
                     if params_dual {
@@ -206,7 +218,8 @@ impl Emitter<'_> {
                 for at in atoms_k {
                     match at {
                         Atom::Expr(j) => from.push(&atoms.exprs[*j]),
-                        Atom::Area(_) => from.extend([&c.r_in, &c.r_out]),
+                        Atom::Area(_) => from.extend([r_in, r_out]),
+                        Atom::Geo(_) => unreachable!("an annulus has no geometric moments"),
                     }
                 }
             }
@@ -250,9 +263,9 @@ impl Emitter<'_> {
             signed_sum(terms, quote!(D::from(0.0f64)))
         };
         let [on, om, ot] = [
-            format_ident!("__l_{}", c.outs[0]),
-            format_ident!("__l_{}", c.outs[1]),
-            format_ident!("__l_{}", c.outs[2]),
+            format_ident!("__l_{}", c.out(OUT_NORMAL)),
+            format_ident!("__l_{}", c.out(OUT_MOMENT)),
+            format_ident!("__l_{}", c.out(OUT_TORQUE)),
         ];
         let (pn, pm, pt) = (
             poly_d(&integ.normal),
@@ -273,7 +286,7 @@ impl Emitter<'_> {
             }
         };
         let mu = self.dyn_expr(&c.friction);
-        let with_fraction = with_fraction && c.fraction.is_some();
+        let with_fraction = with_fraction && c.fraction().is_some();
         if c.mode.is_none() && !with_fraction {
             out.extend(quote!(
                 // Eq. 7 (-> Eq. 11 for the cubic)
@@ -352,7 +365,7 @@ impl Emitter<'_> {
         } else {
             (quote!(), quote!())
         };
-        let frac_bind = match (&c.fraction, with_fraction) {
+        let frac_bind = match (c.fraction(), with_fraction) {
             (Some(f), true) => {
                 let f = format_ident!("__l_{}", f);
                 quote!(, #f)
@@ -431,18 +444,42 @@ impl Emitter<'_> {
         quote!(#peak #co)
     }
 
-    /// `Some(min over the patches of a ± R_o |b|)` (`op`: `+` or `-`), with the constant prelude.
+    /// `Some(min over the patches of a ± R_o |b|)` (`op`: `+` or `-`), with the constant prelude;
+    /// for a sector, line or point the least (`-`) or greatest (`+`) compression over it.
     fn min_over_patches(&self, op: TokenStream) -> TokenStream {
         let cpre = self.const_prelude();
-        let parts = self.m.contacts.iter().map(|c| {
-            let ro = self.expr(&c.r_out);
-            let (sx, sy) = c.stator;
-            let (rx, ry) = c.rotor;
-            quote!({
-                let a: f64 = state[#sx] - state[#rx];
-                let b: f64 = state[#sy] - state[#ry];
-                a #op (#ro) * b.abs()
-            })
+        let rt = quote!(::squeal_runtime::contact_shapes);
+        let parts = (0..self.m.contacts.len()).map(|ci| {
+            let c = &self.m.contacts[ci];
+            let kin = |k: usize| self.kinematic_f64(ci, k);
+            // the least (`-`) or greatest (`+`) compression over the patch
+            let pick = if op.to_string() == "+" {
+                quote!(.1)
+            } else {
+                quote!(.0)
+            };
+            match &c.shape {
+                Shape::Annulus { r_out, .. } => {
+                    let ro = self.expr(r_out);
+                    let (ka, kb) = (kin(0), kin(1));
+                    quote!({
+                        let a: f64 = #ka;
+                        let b: f64 = #kb;
+                        a #op (#ro) * b.abs()
+                    })
+                }
+                Shape::Point => kin(0),
+                Shape::Line { s1, s2 } => {
+                    let (s1, s2) = (self.expr(s1), self.expr(s2));
+                    let (ka, kb) = (kin(0), kin(1));
+                    quote!(#rt::segment_extremes(#s1, #s2, #ka, #kb)#pick)
+                }
+                Shape::Sector { r_in, r_out, th1, th2 } => {
+                    let [ri, ro, t1, t2] = [r_in, r_out, th1, th2].map(|e| self.expr(e));
+                    let (ka, kb, kc) = (kin(0), kin(1), kin(2));
+                    quote!(#rt::sector_extremes(#ri, #ro, #t1, #t2, #ka, #kb, #kc)#pick)
+                }
+            }
         });
         quote!(
             #cpre
@@ -465,5 +502,397 @@ impl Emitter<'_> {
                 #mcc
             }
         )
+    }
+}
+
+/// Sector, line and point contacts (model-dsl/README.md, "Pads, lines and points"): the
+/// closed forms of codegen/src/symbolic/shapes.rs over the geometric moments of
+/// `squeal_runtime::contact_shapes`, and for a line or point with a `mode` the
+/// compression-only law.
+impl Emitter<'_> {
+    /// The member `k` (0 the normal translation, 1.. the tilts) of face `f` of contact `ci`.
+    fn member(&self, ci: usize, f: usize, k: usize) -> Option<usize> {
+        let face = &self.m.contacts[ci].faces[f];
+        if k == 0 {
+            face.normal
+        } else {
+            face.tilts.get(k - 1).copied().flatten()
+        }
+    }
+
+    /// The difference of member `k` of the two faces, displacement or (`vel`) velocity, as a
+    /// `D` value; `ground` is 0.
+    fn kinematic(&self, ci: usize, k: usize, vel: bool) -> TokenStream {
+        let id = |i: usize| {
+            let n = &self.m.dofs[i].name;
+            if vel {
+                format_ident!("__v_{}", n)
+            } else {
+                format_ident!("__q_{}", n)
+            }
+        };
+        match (self.member(ci, 0, k), self.member(ci, 1, k)) {
+            (Some(i), Some(j)) => {
+                let (i, j) = (id(i), id(j));
+                quote!(#i - #j)
+            }
+            (Some(i), None) => {
+                let i = id(i);
+                quote!(#i)
+            }
+            (None, Some(j)) => {
+                let j = id(j);
+                quote!(-#j)
+            }
+            (None, None) => quote!(D::from(0.0f64)),
+        }
+    }
+
+    /// [`Emitter::kinematic`] of the displacements in an `f64` state slice `state`.
+    fn kinematic_f64(&self, ci: usize, k: usize) -> TokenStream {
+        match (self.member(ci, 0, k), self.member(ci, 1, k)) {
+            (Some(i), Some(j)) => quote!((state[#i] - state[#j])),
+            (Some(i), None) => quote!(state[#i]),
+            (None, Some(j)) => quote!((-state[#j])),
+            (None, None) => quote!(0.0f64),
+        }
+    }
+
+    /// The law's polynomial and atoms and the integrals of a sector, line or point.
+    pub(crate) fn shape_integrals(&self, ci: usize) -> (AtomTable, ShapeIntegrals) {
+        let c = &self.m.contacts[ci];
+        let mut atoms = AtomTable::default();
+        let poly = stress_poly(&c.stress, &mut atoms).expect("checked in lowering");
+        let si = shapes::integrate(&poly, &c.shape);
+        (atoms, si)
+    }
+
+    /// The parameter-only extent of a sector or line (radii, angles; ends).
+    fn extent(&self, ci: usize) -> Vec<&TExpr> {
+        match &self.m.contacts[ci].shape {
+            Shape::Sector {
+                r_in,
+                r_out,
+                th1,
+                th2,
+            } => vec![r_in, r_out, th1, th2],
+            Shape::Line { s1, s2 } => vec![s1, s2],
+            Shape::Annulus { r_in, r_out } => vec![r_in, r_out],
+            Shape::Point => Vec::new(),
+        }
+    }
+
+    /// The constants of a sector, line or point: the law's atoms `__k{j}` and the geometric
+    /// moments `__G{g}` (`f64`, or `D` in the parameter-derivative code).
+    fn shape_consts(&self, ci: usize, atoms: &AtomTable, si: &ShapeIntegrals) -> TokenStream {
+        let id = ci;
+        let rt = quote!(::squeal_runtime::contact_shapes);
+        let pd = self.is_params_dual();
+        let (ty, e): (TokenStream, Vec<TokenStream>) = if pd {
+            (
+                quote!(D),
+                self.extent(ci).iter().map(|e| self.dyn_expr(e)).collect(),
+            )
+        } else {
+            (
+                quote!(f64),
+                self.extent(ci).iter().map(|e| self.expr(e)).collect(),
+            )
+        };
+        let mut out = TokenStream::new();
+        for (j, ex) in atoms.exprs.iter().enumerate() {
+            let n = format_ident!("__k{}_{}", j, id);
+            let t = if pd { self.dyn_expr(ex) } else { self.expr(ex) };
+            out.extend(quote!(let #n: #ty = #t;));
+        }
+        for (g, geo) in si.geo.iter().enumerate() {
+            let n = format_ident!("__G{}_{}", g, id);
+            let v = match *geo {
+                Geo::Sector { cos, sin, w } => {
+                    let (ri, ro, t1, t2) = (&e[0], &e[1], &e[2], &e[3]);
+                    quote!(#rt::sector_moment::<#ty>(#ri, #ro, #t1, #t2, #cos, #sin, #w))
+                }
+                Geo::Segment { k } => {
+                    let (s1, s2) = (&e[0], &e[1]);
+                    quote!(#rt::segment_moment::<#ty>(#s1, #s2, #k))
+                }
+            };
+            out.extend(quote!(let #n: #ty = #v;));
+        }
+        out
+    }
+
+    /// A coefficient of a sector, line or point polynomial: Σ rational · Π atoms (a prepared
+    /// constant in prepared mode; a `D` value in the parameter-derivative code).
+    fn shape_coef(&self, ci: usize, atoms: &AtomTable, cf: &Coef) -> TokenStream {
+        let id = ci;
+        let pd = self.is_params_dual();
+        let terms: Vec<(bool, TokenStream)> = cf
+            .terms
+            .iter()
+            .map(|(atoms_k, r)| {
+                let neg = r.num() < 0;
+                let mag = if neg { -*r } else { *r };
+                let mut fs: Vec<TokenStream> = Vec::new();
+                for at in atoms_k {
+                    fs.push(match at {
+                        Atom::Expr(j) => {
+                            let n = format_ident!("__k{}_{}", j, id);
+                            quote!(#n)
+                        }
+                        Atom::Geo(g) => {
+                            let n = format_ident!("__G{}_{}", g, id);
+                            quote!(#n)
+                        }
+                        Atom::Area(_) => unreachable!("only an annulus has A_k"),
+                    });
+                }
+                // a rational factor last, so that a `D` atom comes first
+                if mag != Rational::one() || fs.is_empty() {
+                    let r = rational(mag);
+                    if fs.is_empty() && pd {
+                        fs.push(quote!(D::from(#r)));
+                    } else {
+                        fs.push(r);
+                    }
+                }
+                (neg, product(fs))
+            })
+            .collect();
+        if pd {
+            return signed_sum(terms, quote!(D::from(0.0f64)));
+        }
+        let plain = signed_sum(terms, quote!(0.0f64));
+        let mut from: Vec<&TExpr> = Vec::new();
+        for atoms_k in cf.terms.keys() {
+            for at in atoms_k {
+                match at {
+                    Atom::Expr(j) => from.push(&atoms.exprs[*j]),
+                    Atom::Geo(_) => from.extend(self.extent(ci)),
+                    Atom::Area(_) => {}
+                }
+            }
+        }
+        let c = self.slot(format!("contact {id}: {plain}"), plain, &from);
+        quote!(D::from(#c))
+    }
+
+    /// A polynomial in (a, b, ȧ, ḃ, c, ċ) of a sector, line or point as a `D` expression.
+    fn shape_poly(
+        &self,
+        ci: usize,
+        atoms: &AtomTable,
+        p: &Poly<6>,
+        vars: &[proc_macro2::Ident; 6],
+    ) -> TokenStream {
+        let dual = dual_path();
+        let terms: Vec<(bool, TokenStream)> = p
+            .terms
+            .iter()
+            .map(|(e, cf)| {
+                let c = self.shape_coef(ci, atoms, cf);
+                let mut fs: Vec<TokenStream> = Vec::new();
+                for (v, k) in vars.iter().zip(e.iter()) {
+                    match *k {
+                        0 => {}
+                        1 => fs.push(quote!(#v)),
+                        k => {
+                            let k = Literal::i32_suffixed(k as i32);
+                            fs.push(quote!(#dual::powi(&#v, #k)))
+                        }
+                    }
+                }
+                if fs.is_empty() {
+                    (false, c)
+                } else {
+                    let prod = product(fs);
+                    (false, quote!((#prod * #c)))
+                }
+            })
+            .collect();
+        signed_sum(terms, quote!(D::from(0.0f64)))
+    }
+
+    /// The force code of a sector, line or point `ci`.
+    fn shape_contact(&self, ci: usize, with_fraction: bool) -> TokenStream {
+        let c = &self.m.contacts[ci];
+        let id = ci;
+        let rt = quote!(::squeal_runtime::contact_shapes);
+        let (atoms, si) = self.shape_integrals(ci);
+        let mut out = self.shape_consts(ci, &atoms, &si);
+        let vars = [
+            format_ident!("__a_{}", id),
+            format_ident!("__b_{}", id),
+            format_ident!("__ad_{}", id),
+            format_ident!("__bd_{}", id),
+            format_ident!("__c_{}", id),
+            format_ident!("__cd_{}", id),
+        ];
+        // (variable, face member, velocity)
+        let n_members = 1 + c.faces[0].tilts.len();
+        for (v, k, vel) in [
+            (&vars[0], 0, false),
+            (&vars[1], 1, false),
+            (&vars[2], 0, true),
+            (&vars[3], 1, true),
+            (&vars[4], 2, false),
+            (&vars[5], 2, true),
+        ] {
+            let e = if k < n_members {
+                self.kinematic(ci, k, vel)
+            } else {
+                quote!(D::from(0.0f64))
+            };
+            out.extend(quote!(let #v: D = #e;));
+        }
+        let [a, b, ..] = &vars;
+        // every output is bound, declared or not (an undeclared one is unused)
+        let local = |k: usize, tag: &str| match &c.outs[k] {
+            Some(o) => format_ident!("__l_{}", o),
+            None => format_ident!("__{}_{}", tag, id),
+        };
+        let (on, om, om2, otq, ofr, of) = (
+            local(OUT_NORMAL, "fn"),
+            local(OUT_MOMENT, "mo"),
+            local(OUT_MOMENT2, "mo2"),
+            local(OUT_TORQUE, "tq"),
+            local(OUT_FRACTION, "fr"),
+            local(OUT_FRICTION, "ff"),
+        );
+        let full = |k: usize| {
+            si.out(k)
+                .map(|p| self.shape_poly(ci, &atoms, p, &vars))
+                .unwrap_or(quote!(D::from(0.0f64)))
+        };
+        let compression_only = match c.mode {
+            Some(pi) => {
+                let n = &self.m.params[pi].name;
+                quote!((p.#n != 0.0))
+            }
+            None => quote!(false),
+        };
+        let zero = quote!(D::from(0.0f64));
+        let one = quote!(D::from(1.0f64));
+        let with_fraction = with_fraction && c.fraction().is_some();
+        let sgn_e = match &c.sliding {
+            None => quote!(D::from(1.0f64)),
+            Some((s, eps)) => {
+                let s = self.dyn_expr(s);
+                let inv_eps = self.recip(eps);
+                let sgn_tanh = safe_tanh(quote!((#s * #inv_eps)));
+                quote!(match regime {
+                    ::squeal_runtime::Regime::Nonlinear => #sgn_tanh,
+                    ::squeal_runtime::Regime::Linearized => D::from(1.0f64),
+                })
+            }
+        };
+        let mu = self.dyn_expr(&c.friction);
+        let sgn = format_ident!("__sgn_{}", id);
+        match &c.shape {
+            Shape::Point => {
+                let fnorm = full(OUT_NORMAL);
+                // the law where x > 0; under the compression-only law nothing where x ≤ 0
+                out.extend(quote!(
+                    let #on: D = if #compression_only && !(#a.re() > 0.0) { #zero } else { #fnorm };
+                ));
+                if with_fraction {
+                    out.extend(quote!(let #ofr: D = if #a.re() > 0.0 { #one } else { #zero };));
+                }
+            }
+            Shape::Line { s1, s2 } => {
+                let (fnorm, fmom) = (full(OUT_NORMAL), full(OUT_MOMENT));
+                let ends = if self.is_params_dual() {
+                    [self.dyn_expr(s1), self.dyn_expr(s2)]
+                } else {
+                    let (e1, e2) = (self.expr(s1), self.expr(s2));
+                    [quote!(D::from(#e1)), quote!(D::from(#e2))]
+                };
+                let [e1, e2] = &ends;
+                let st = format_ident!("__st_{}", id);
+                let (lo, hi) = (format_ident!("__lo_{}", id), format_ident!("__hi_{}", id));
+                let (s1v, s2v) = (format_ident!("__s1_{}", id), format_ident!("__s2_{}", id));
+                // Σ P_k S_k and Σ P_k S_{k+1} over the compressed part [lo, hi]
+                let pk: Vec<TokenStream> = si
+                    .s_powers
+                    .iter()
+                    .map(|p| self.shape_poly(ci, &atoms, p, &vars))
+                    .collect();
+                let names: Vec<_> = (0..pk.len())
+                    .map(|k| format_ident!("__p{}_{}", k, id))
+                    .collect();
+                let sums = |off: u32| {
+                    let terms: Vec<(bool, TokenStream)> = names
+                        .iter()
+                        .enumerate()
+                        .map(|(k, n)| {
+                            let kk = k as u32 + off;
+                            (false, quote!(#n * #rt::segment_moment::<D>(#lo, #hi, #kk)))
+                        })
+                        .collect();
+                    signed_sum(terms, quote!(D::from(0.0f64)))
+                };
+                let (pn_, pm_) = (sums(0), sums(1));
+                let frac_partial = quote!((#hi - #lo) / (#s2v - #s1v));
+                let frac_full = quote!(match #st {
+                    #rt::SegmentState::Full => #one,
+                    #rt::SegmentState::Separated => #zero,
+                    #rt::SegmentState::Partial => {
+                        let (#lo, #hi) = #rt::compressed_segment::<D>(#s1v, #s2v, #a, #b);
+                        #frac_partial
+                    }
+                });
+                let (fr_bind, fr_zero, fr_part, fr_full) = if with_fraction {
+                    (
+                        quote!(, #ofr),
+                        quote!(, #zero),
+                        quote!(, #frac_partial),
+                        quote!(, #frac_full),
+                    )
+                } else {
+                    (quote!(), quote!(), quote!(), quote!())
+                };
+                if c.mode.is_none() && !with_fraction {
+                    out.extend(quote!(
+                        let #on: D = #fnorm;
+                        let #om: D = #fmom;
+                    ));
+                } else {
+                    out.extend(quote!(
+                        let #s1v: D = #e1;
+                        let #s2v: D = #e2;
+                        let #st = #rt::segment_state(#s1v.re(), #s2v.re(), #a.re(), #b.re());
+                        let (#on, #om #fr_bind) = match (#compression_only, #st) {
+                            (true, #rt::SegmentState::Separated) => (#zero, #zero #fr_zero),
+                            (true, #rt::SegmentState::Partial) => {
+                                let (#lo, #hi) = #rt::compressed_segment::<D>(#s1v, #s2v, #a, #b);
+                                #(let #names: D = #pk;)*
+                                (#pn_, #pm_ #fr_part)
+                            }
+                            _ => (#fnorm, #fmom #fr_full),
+                        };
+                    ));
+                }
+            }
+            Shape::Sector { .. } => {
+                let [fnorm, fm1, fm2, ftq] =
+                    [OUT_NORMAL, OUT_MOMENT, OUT_MOMENT2, OUT_TORQUE].map(full);
+                out.extend(quote!(
+                    let #on: D = #fnorm;
+                    let #om: D = #fm1;
+                    let #om2: D = #fm2;
+                    let #sgn: D = #sgn_e;
+                    let #otq: D = #sgn * #mu * #ftq;
+                ));
+                return out;
+            }
+            Shape::Annulus { .. } => unreachable!("the annulus has its own code"),
+        }
+        if c.outs[OUT_FRICTION].is_some() {
+            out.extend(quote!(
+                let #sgn: D = #sgn_e;
+                let #of: D = #sgn * #mu * #on;
+            ));
+        }
+        out
     }
 }

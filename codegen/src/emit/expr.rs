@@ -240,7 +240,7 @@ impl<'a> Emitter<'a> {
                 let n = format_ident!("__l_{}", m.lets[i].name);
                 quote!(#n)
             }
-            Ref::Out(c, 3) => match &m.contacts[c].fraction {
+            Ref::Out(c, 3) => match m.contacts[c].fraction() {
                 Some(f) => {
                     let n = format_ident!("__l_{}", f);
                     quote!(#n)
@@ -250,7 +250,7 @@ impl<'a> Emitter<'a> {
                 )),
             },
             Ref::Out(c, k) => {
-                let n = format_ident!("__l_{}", m.contacts[c].outs[k]);
+                let n = format_ident!("__l_{}", m.contacts[c].out(k));
                 quote!(#n)
             }
             Ref::X | Ref::Xdot => {

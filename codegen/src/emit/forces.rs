@@ -97,10 +97,7 @@ impl Emitter<'_> {
                 .map(|&i| public_name(&m.params[i].name.to_string()));
             quote!(#rt::PreparedInfo { name: #name, params: &[#(#params),*] },)
         });
-        let contact_consts = (0..m.contacts.len()).map(|ci| {
-            let (atoms, integ) = self.contact_integrals(ci);
-            self.contact_consts(ci, &atoms, &integ)
-        });
+        let contact_consts = (0..m.contacts.len()).map(|ci| self.contact_consts_of(ci));
         quote! {
             fn forces<D: #dual<Primitive = f64> + Copy>(
                 p: &Self::Params,

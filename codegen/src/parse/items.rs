@@ -2,27 +2,63 @@
 
 use super::expr::{parse_cond_opt, parse_expr_what, parse_name};
 use super::{expect_semi, kw, parse_family};
-use crate::ast::{BeamDecl, Binder, BlockDecl, ContactDecl, CoulombLine, EqDecl, EqLine, Name, Sp};
+use crate::ast::{
+    BeamDecl, Binder, BlockDecl, ContactDecl, CoulombLine, EqDecl, EqLine, Expr, Name, Sp,
+};
 use syn::parse::ParseStream;
 use syn::{Ident, Token};
 
-fn parse_dof_pair(input: ParseStream, key: &Ident) -> syn::Result<(Name, Name)> {
+/// One face of a contact: `(translation, tilt, ..)` with 1 to 3 members, or a single name
+/// without parentheses; `ground` is the fixed frame (`None`).
+fn parse_face(input: ParseStream, key: &Ident) -> syn::Result<Vec<Option<Name>>> {
+    let member = |input: ParseStream| -> syn::Result<Option<Name>> {
+        if input.peek(syn::Ident) && input.fork().parse::<Ident>()? == "ground" {
+            let _: Ident = input.parse()?;
+            return Ok(None);
+        }
+        parse_name(input).map(Some)
+    };
     if !input.peek(syn::token::Paren) {
-        return Err(input.error(format!("expected `{key} = (translation_dof, yaw_dof);`")));
+        if input.peek(syn::Ident) {
+            return Ok(vec![member(input)?]);
+        }
+        return Err(input.error(format!(
+            "expected `{key} = (translation_dof, yaw_dof);` (a point contact: `(translation_dof)`)"
+        )));
     }
     let content;
     syn::parenthesized!(content in input);
-    let a = parse_name(&content)?;
-    let _: Token![,] = content.parse()?;
-    let b = parse_name(&content)?;
-    if !content.is_empty() {
-        return Err(content.error("expected exactly two DOFs: `(translation_dof, yaw_dof)`"));
+    let mut v = vec![member(&content)?];
+    while content.peek(Token![,]) {
+        let _: Token![,] = content.parse()?;
+        if content.is_empty() {
+            break;
+        }
+        if v.len() == 3 {
+            return Err(content.error(
+                "a face has at most three DOFs: `(translation_dof, tilt_dof, tilt_dof)`",
+            ));
+        }
+        v.push(member(&content)?);
     }
-    Ok((a, b))
+    if !content.is_empty() {
+        return Err(content.error("expected `,` or `)` after a DOF of the face"));
+    }
+    Ok(v)
 }
 
-const CONTACT_KEYS: &str =
-    "faces, stator, rotor, annulus, stress, friction, sliding, normal, moment, torque, mode, fraction";
+/// `LO..HI` of a contact's extent.
+fn parse_range(input: ParseStream, what: &str, example: &str) -> syn::Result<(Expr, Expr)> {
+    let lo = parse_expr_what(input, &format!("the lower bound of {what}: `{example}`"))?;
+    if !input.peek(Token![..]) || input.peek(Token![..=]) {
+        return Err(input.error(format!("expected `..` between the bounds of {what}: `{example}`")));
+    }
+    let _: Token![..] = input.parse()?;
+    let hi = parse_expr_what(input, &format!("the upper bound of {what}: `{example}`"))?;
+    Ok((lo, hi))
+}
+
+const CONTACT_KEYS: &str = "faces, stator, rotor, annulus, sector, line, point, stress, law, friction, sliding, normal, moment, moments, torque, friction_force, mode, fraction";
 
 pub(super) fn parse_contact(input: ParseStream, docs: Vec<String>) -> syn::Result<ContactDecl> {
     let name: Ident = input.parse()?;
@@ -36,7 +72,11 @@ pub(super) fn parse_contact(input: ParseStream, docs: Vec<String>) -> syn::Resul
         stator: None,
         rotor: None,
         annulus: None,
+        sector: None,
+        line: None,
+        point: None,
         stress: None,
+        law: None,
         friction: None,
         sliding: None,
         normal: None,
@@ -44,10 +84,20 @@ pub(super) fn parse_contact(input: ParseStream, docs: Vec<String>) -> syn::Resul
         torque: None,
         mode: None,
         fraction: None,
+        moment2: None,
+        friction_force: None,
     };
     let input = &body;
     while !input.is_empty() {
         let key: Ident = input.parse()?;
+        if key == "point" && input.peek(Token![;]) {
+            if c.point.is_some() {
+                return Err(syn::Error::new(key.span(), "`point` given twice in contact"));
+            }
+            c.point = Some(key);
+            let _: Token![;] = input.parse()?;
+            continue;
+        }
         if !input.peek(Token![=]) {
             return Err(input.error(format!("expected `=` after `{key}`")));
         }
@@ -55,14 +105,14 @@ pub(super) fn parse_contact(input: ParseStream, docs: Vec<String>) -> syn::Resul
         let dup = || syn::Error::new(key.span(), format!("`{key}` given twice in contact"));
         match key.to_string().as_str() {
             "faces" => {
-                let first = parse_dof_pair(input, &key)?;
+                let first = parse_face(input, &key)?;
                 if !input.peek(Token![,]) {
                     return Err(input.error(
                         "expected `, (translation_dof, yaw_dof)`: `faces = (x_a, phi_a), (x_b, phi_b);`",
                     ));
                 }
                 let _: Token![,] = input.parse()?;
-                let second = parse_dof_pair(input, &key)?;
+                let second = parse_face(input, &key)?;
                 if c.stator.is_some() || c.rotor.is_some() {
                     return Err(syn::Error::new(
                         key.span(),
@@ -73,7 +123,7 @@ pub(super) fn parse_contact(input: ParseStream, docs: Vec<String>) -> syn::Resul
                 c.rotor = Some(second);
             }
             "stator" | "rotor" => {
-                let pair = parse_dof_pair(input, &key)?;
+                let pair = parse_face(input, &key)?;
                 let slot = if key == "stator" {
                     &mut c.stator
                 } else {
@@ -97,6 +147,63 @@ pub(super) fn parse_contact(input: ParseStream, docs: Vec<String>) -> syn::Resul
                     return Err(dup());
                 }
                 c.annulus = Some((lo, hi));
+            }
+            "sector" => {
+                let example = "sector = R_i..R_o, theta_1..theta_2;";
+                let (ri, ro) = parse_range(input, "the sector's radii", example)?;
+                if !input.peek(Token![,]) {
+                    return Err(input.error(format!(
+                        "expected `,` and the sector's angles: `{example}`"
+                    )));
+                }
+                let _: Token![,] = input.parse()?;
+                let (t1, t2) = parse_range(input, "the sector's angles", example)?;
+                if c.sector.is_some() {
+                    return Err(dup());
+                }
+                c.sector = Some((ri, ro, t1, t2));
+            }
+            "line" => {
+                let r = parse_range(input, "the line", "line = s_1..s_2;")?;
+                if c.line.is_some() {
+                    return Err(dup());
+                }
+                c.line = Some(r);
+            }
+            "law" => {
+                let e = parse_expr_what(
+                    input,
+                    "a force law polynomial in `x` (and `xdot`), e.g. `law = N_0 + k_c * x;`",
+                )?;
+                if c.law.is_some() {
+                    return Err(dup());
+                }
+                c.law = Some(e);
+            }
+            "moments" => {
+                let example = "moments = (M_1, M_2);";
+                if !input.peek(syn::token::Paren) {
+                    return Err(input.error(format!("expected the two moments' output names: `{example}`")));
+                }
+                let content;
+                syn::parenthesized!(content in input);
+                let m1: Ident = content.parse()?;
+                let _: Token![,] = content.parse().map_err(|e| syn::Error::new(e.span(), format!("expected two names: `{example}`")))?;
+                let m2: Ident = content.parse()?;
+                if !content.is_empty() {
+                    return Err(content.error(format!("expected two names: `{example}`")));
+                }
+                if c.moment2.is_some() {
+                    return Err(dup());
+                }
+                if c.moment.is_some() {
+                    return Err(syn::Error::new(
+                        key.span(),
+                        "`moments` gives both tilt moments: write either `moment = M;` (annulus, line) or `moments = (M_1, M_2);` (sector)",
+                    ));
+                }
+                c.moment = Some(m1);
+                c.moment2 = Some(m2);
             }
             "stress" => {
                 let e = parse_expr_what(
@@ -144,7 +251,7 @@ pub(super) fn parse_contact(input: ParseStream, docs: Vec<String>) -> syn::Resul
                 }
                 c.mode = Some(id);
             }
-            "normal" | "moment" | "torque" | "fraction" => {
+            "normal" | "moment" | "torque" | "fraction" | "friction_force" => {
                 let id: Ident = input.parse().map_err(|e| {
                     syn::Error::new(
                         e.span(),
@@ -155,6 +262,7 @@ pub(super) fn parse_contact(input: ParseStream, docs: Vec<String>) -> syn::Resul
                     "normal" => &mut c.normal,
                     "moment" => &mut c.moment,
                     "fraction" => &mut c.fraction,
+                    "friction_force" => &mut c.friction_force,
                     _ => &mut c.torque,
                 };
                 if slot.is_some() {

@@ -51,7 +51,7 @@ impl Integrals {
             .flat_map(|k| k.iter())
             .filter_map(|a| match a {
                 Atom::Area(k) => Some(*k),
-                Atom::Expr(_) => None,
+                Atom::Expr(_) | Atom::Geo(_) => None,
             })
             .collect();
         v.sort();
@@ -189,6 +189,7 @@ mod tests {
                         Atom::Area(k) => {
                             std::f64::consts::PI * (ro.powi(k as i32) - ri.powi(k as i32))
                         }
+                        Atom::Geo(_) => f64::NAN,
                     };
                     let integ = integrate(&stress);
                     let f_hat = |r: f64, th: f64| {

@@ -112,6 +112,8 @@ pub enum Atom {
     Expr(usize),
     /// The annulus constant A_k = π(R_o^k − R_i^k) of the patch being integrated.
     Area(u32),
+    /// Geometric moment number `i` of a sector or line contact ([`super::shapes::Geo`]).
+    Geo(u32),
 }
 
 /// A polynomial in atoms: Σ rational · Π atoms (the atom list of a term is sorted).
