@@ -10,6 +10,7 @@ mod families;
 mod minimal;
 mod nested;
 mod port_forces;
+mod shapes;
 
 /// Every case file is compiled: a file without its `mod` line would silently not be.
 #[test]
