@@ -44,10 +44,18 @@ impl Lower<'_> {
     fn extent_order(&self, name: &str, lo: (&TExpr, &Expr), hi: (&TExpr, &Expr), what: &str) {
         if let (Some(a), Some(b)) = (number_value(lo.0), number_value(hi.0)) {
             if a >= b {
+                let show = |e: &Expr, v: f64| {
+                    let t = e.text();
+                    if t == v.to_string() {
+                        t
+                    } else {
+                        format!("{t} = {v}")
+                    }
+                };
                 self.cx.push(lo.0.sp.to(hi.0.sp).error(format!(
-                    "{what} of contact `{name}` is empty: {} = {a} is not below {} = {b}; write the lower bound first",
-                    lo.1.text(),
-                    hi.1.text()
+                    "{what} of contact `{name}` is empty: {} is not below {}; write the lower bound first",
+                    show(lo.1, a),
+                    show(hi.1, b)
                 )));
             }
             return;
@@ -308,7 +316,7 @@ impl Lower<'_> {
         let required: [bool; 6] = match kind {
             "annulus" => [true, true, true, false, false, false],
             "sector" => [true, true, true, false, true, false],
-            _ => [true, kind == "line", false, false, false, false],
+            _ => [true, false, false, false, false, false],
         };
         let mut outs_ok = true;
         for k in 0..6 {
