@@ -254,7 +254,7 @@ fn input_and_usage_errors() {
         (
             &["point", "--model", "single_whel"],
             2,
-            "--model `single_whel`: no such model; did you mean `single_wheel`? (available: single_wheel, negative_damping, wheel_pair, multi_stage, single_wheel_hydraulic, multi_stage_hydraulic, multi_stage_pair, multi_stage_hydraulic_line)",
+            "--model `single_whel`: no such model; did you mean `single_wheel`? (available: single_wheel, negative_damping, wheel_pair, multi_stage, single_wheel_hydraulic, multi_stage_hydraulic, multi_stage_pair, multi_stage_hydraulic_line, pad_disc)",
         ),
         // Regression: `params --set P_nett=1` exited 0, ignoring the bad --set
         (

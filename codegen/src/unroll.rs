@@ -923,11 +923,7 @@ impl<'a> Unroller<'a> {
             decl_one(self, &p.name, &p.fam, FamKind::Let, Vec::new());
         }
         for c in &decl.contacts {
-            let outs: Vec<&Ident> = c
-                .outputs()
-                .into_iter()
-                .flatten()
-                .collect();
+            let outs: Vec<&Ident> = c.outputs().into_iter().flatten().collect();
             decl_one(
                 self,
                 &c.name,

@@ -6,6 +6,7 @@ pub mod multi_stage_hydraulic;
 pub mod multi_stage_hydraulic_line;
 pub mod multi_stage_pair;
 pub mod negative_damping;
+pub mod pad_disc;
 pub mod single_wheel;
 pub mod single_wheel_hydraulic;
 pub mod supply_line;
@@ -16,6 +17,7 @@ pub use multi_stage_hydraulic::MultiStageHydraulic;
 pub use multi_stage_hydraulic_line::MultiStageHydraulicLine;
 pub use multi_stage_pair::MultiStagePair;
 pub use negative_damping::NegativeDamping;
+pub use pad_disc::PadDisc;
 pub use single_wheel::SingleWheel;
 pub use single_wheel_hydraulic::SingleWheelHydraulic;
 pub use wheel_pair::WheelPair;
@@ -59,7 +61,8 @@ registry!(
     SingleWheelHydraulic,
     MultiStageHydraulic,
     MultiStagePair,
-    MultiStageHydraulicLine
+    MultiStageHydraulicLine,
+    PadDisc
 );
 
 /// The model used when none is named.

@@ -20,9 +20,9 @@ squeal_model_dsl::model! {
             /// Inclination of the second support spring to the disc surface.
             alpha_2: "rad" = 0.3490658503988659,
             /// Tangential viscous damping of the support.
-            c_x: "lb*s/in" = 0.0 (nonneg),
+            c_x: "lb*s/in" = 0.05 (nonneg),
             /// Normal viscous damping of the support.
-            c_y: "lb*s/in" = 0.0 (nonneg),
+            c_y: "lb*s/in" = 0.05 (nonneg),
             // [contact]
             /// Normal contact stiffness of the pad lining.
             k_3: "lb/in" = 3.0e4 (positive),
@@ -60,6 +60,7 @@ squeal_model_dsl::model! {
         /// Sliding speed of the disc relative to the pad.
         let v_slip: "in/s" = V - der(x);
 
+        /// Pad-disc lining contact.
         // the lining: a linear spring between the pad and the disc surface (the fixed frame),
         // friction mu N along the sliding direction
         contact lining {
@@ -68,7 +69,6 @@ squeal_model_dsl::model! {
             law = k_3 * x;
             friction = mu;
             sliding = v_slip, eps = v_eps;
-            /// Pad-disc
             normal = N;
             friction_force = F_f;
             mode = contact_mode;

@@ -94,12 +94,7 @@ pub fn segment_state(s1: f64, s2: f64, a: f64, b: f64) -> SegmentState {
 
 /// The compressed part `(lo, hi)` of a segment in [`SegmentState::Partial`]: the end in
 /// tension is replaced by s* = a/b, where x = 0 (b ≠ 0 there, since the ends differ in sign).
-pub fn compressed_segment<D: DualNum<Primitive = f64> + Copy>(
-    s1: D,
-    s2: D,
-    a: D,
-    b: D,
-) -> (D, D) {
+pub fn compressed_segment<D: DualNum<Primitive = f64> + Copy>(s1: D, s2: D, a: D, b: D) -> (D, D) {
     let cut = a / b;
     if (a - b * s1).re() > 0.0 {
         (s1, cut)
@@ -167,7 +162,13 @@ mod tests {
 
     #[test]
     fn trig_moments_equal_quadrature() {
-        for &(t1, t2) in &[(0.0, 1.0), (-0.7, 0.4), (2.0, 5.5), (-3.0, 3.0), (0.3, 0.31)] {
+        for &(t1, t2) in &[
+            (0.0, 1.0),
+            (-0.7, 0.4),
+            (2.0, 5.5),
+            (-3.0, 3.0),
+            (0.3, 0.31),
+        ] {
             for p in 0..7u32 {
                 for q in 0..7u32 {
                     let got = trig_moment(t1, t2, p, q);

@@ -124,7 +124,9 @@ impl Lower<'_> {
                     | (DofKindKw::Rotation, DofKindKw::Rotation)
             ) {
                 let (is, needs) = match want {
-                    DofKindKw::Translation => ("a rotation", "a translation DOF (the normal approach)"),
+                    DofKindKw::Translation => {
+                        ("a rotation", "a translation DOF (the normal approach)")
+                    }
                     DofKindKw::Rotation => ("a translation", "a rotation DOF"),
                 };
                 self.cx.push(n.sp.error(format!(
@@ -219,7 +221,8 @@ impl Lower<'_> {
                 Some((lo, hi)) => {
                     let a = ext(lo, "the annulus inner radius");
                     let b = ext(hi, "the annulus outer radius");
-                    a.zip(b).map(|(r_in, r_out)| ir::Shape::Annulus { r_in, r_out })
+                    a.zip(b)
+                        .map(|(r_in, r_out)| ir::Shape::Annulus { r_in, r_out })
                 }
             },
             "sector" => {
@@ -232,8 +235,18 @@ impl Lower<'_> {
                 ];
                 match v {
                     [Some(r_in), Some(r_out), Some(th1), Some(th2)] => {
-                        self.extent_order(&cname, (&r_in, ri), (&r_out, ro), "the sector's radial extent");
-                        self.extent_order(&cname, (&th1, t1), (&th2, t2), "the sector's angular extent");
+                        self.extent_order(
+                            &cname,
+                            (&r_in, ri),
+                            (&r_out, ro),
+                            "the sector's radial extent",
+                        );
+                        self.extent_order(
+                            &cname,
+                            (&th1, t1),
+                            (&th2, t2),
+                            "the sector's angular extent",
+                        );
                         Some(ir::Shape::Sector {
                             r_in,
                             r_out,
@@ -306,7 +319,14 @@ impl Lower<'_> {
         };
         // the outputs each shape has: (key, example, required)
         let outs = c.outputs();
-        let keys = ["normal", "moment", "torque", "fraction", "moments", "friction_force"];
+        let keys = [
+            "normal",
+            "moment",
+            "torque",
+            "fraction",
+            "moments",
+            "friction_force",
+        ];
         let has: [bool; 6] = match kind {
             "annulus" => [true, true, true, true, false, false],
             "sector" => [true, true, true, false, true, false],

@@ -261,19 +261,36 @@ impl Infer<'_, '_> {
         let (law, what) = match &c.shape {
             ir::Shape::Annulus { r_in, r_out } => {
                 for r in [r_in, r_out] {
-                    self.expect(r, Dim::LENGTH, &format!("a radius of the annulus of contact `{name}`"));
+                    self.expect(
+                        r,
+                        Dim::LENGTH,
+                        &format!("a radius of the annulus of contact `{name}`"),
+                    );
                 }
                 (
                     per_length(Dim::FORCE, 2),
                     format!("the stress of contact `{name}` (a pressure, so that F_n = ∬ F̂n r dr dθ is a force, Eq. 7)"),
                 )
             }
-            ir::Shape::Sector { r_in, r_out, th1, th2 } => {
+            ir::Shape::Sector {
+                r_in,
+                r_out,
+                th1,
+                th2,
+            } => {
                 for r in [r_in, r_out] {
-                    self.expect(r, Dim::LENGTH, &format!("a radius of the sector of contact `{name}`"));
+                    self.expect(
+                        r,
+                        Dim::LENGTH,
+                        &format!("a radius of the sector of contact `{name}`"),
+                    );
                 }
                 for t in [th1, th2] {
-                    self.expect(t, Dim::ONE, &format!("an angle of the sector of contact `{name}` (rad)"));
+                    self.expect(
+                        t,
+                        Dim::ONE,
+                        &format!("an angle of the sector of contact `{name}` (rad)"),
+                    );
                 }
                 (
                     per_length(Dim::FORCE, 2),
@@ -282,7 +299,11 @@ impl Infer<'_, '_> {
             }
             ir::Shape::Line { s1, s2 } => {
                 for s in [s1, s2] {
-                    self.expect(s, Dim::LENGTH, &format!("an end of the line of contact `{name}`"));
+                    self.expect(
+                        s,
+                        Dim::LENGTH,
+                        &format!("an end of the line of contact `{name}`"),
+                    );
                 }
                 (
                     per_length(Dim::FORCE, 1),

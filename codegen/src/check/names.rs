@@ -54,10 +54,7 @@ impl Lower<'_> {
             self.declare(&p.name, Sym::Let(i));
         }
         for (ci, c) in d.contacts.iter().enumerate() {
-            for (k, o) in c.outputs()
-                .into_iter()
-                .enumerate()
-            {
+            for (k, o) in c.outputs().into_iter().enumerate() {
                 if let Some(o) = o {
                     self.declare(o, Sym::Out(ci, k));
                 }

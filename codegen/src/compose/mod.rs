@@ -571,12 +571,9 @@ fn check_instances(m: &ModelDecl, parts: &[Part], cx: &Ctxt) {
         let ok_member = (is(&mut c.dofs.iter().map(|d| &d.name)) && !shared)
             || is(&mut c.states.iter().map(|d| &d.name))
             || is(&mut c.lets.iter().map(|d| &d.name))
-            || c.contacts.iter().any(|k| {
-                k.outputs()
-                    .into_iter()
-                    .flatten()
-                    .any(|x| x == member)
-            })
+            || c.contacts
+                .iter()
+                .any(|k| k.outputs().into_iter().flatten().any(|x| x == member))
             || (own && is(&mut c.params.iter().map(|p| &p.name)));
         if ok_member {
             continue;
@@ -608,12 +605,7 @@ fn check_includes(m: &ModelDecl, parts: &[Part], cx: &Ctxt) {
         v.extend(d.lets.iter().map(|x| x.name.to_string()));
         for c in &d.contacts {
             v.push(c.name.to_string());
-            v.extend(
-                c.outputs()
-                    .into_iter()
-                    .flatten()
-                    .map(|o| o.to_string()),
-            );
+            v.extend(c.outputs().into_iter().flatten().map(|o| o.to_string()));
         }
         v
     }
@@ -880,10 +872,7 @@ fn assemble(
                 }
                 for k in &c.contacts {
                     map.insert(k.name.to_string(), q(&k.name));
-                    for o in k.outputs()
-                        .into_iter()
-                        .flatten()
-                    {
+                    for o in k.outputs().into_iter().flatten() {
                         map.insert(o.to_string(), q(o));
                     }
                 }

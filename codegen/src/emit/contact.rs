@@ -9,8 +9,8 @@ use crate::ir::{
 };
 use crate::symbolic::annulus::{self, Integrals};
 use crate::symbolic::cut;
-use crate::symbolic::shapes::{self, Geo, ShapeIntegrals};
 use crate::symbolic::poly::{Atom, Coef, Poly, Rational};
+use crate::symbolic::shapes::{self, Geo, ShapeIntegrals};
 use crate::symbolic::stress::{stress_poly, AtomTable};
 use proc_macro2::{Literal, TokenStream};
 use quote::{format_ident, quote};
@@ -474,7 +474,12 @@ impl Emitter<'_> {
                     let (ka, kb) = (kin(0), kin(1));
                     quote!(#rt::segment_extremes(#s1, #s2, #ka, #kb)#pick)
                 }
-                Shape::Sector { r_in, r_out, th1, th2 } => {
+                Shape::Sector {
+                    r_in,
+                    r_out,
+                    th1,
+                    th2,
+                } => {
                     let [ri, ro, t1, t2] = [r_in, r_out, th1, th2].map(|e| self.expr(e));
                     let (ka, kb, kc) = (kin(0), kin(1), kin(2));
                     quote!(#rt::sector_extremes(#ri, #ro, #t1, #t2, #ka, #kb, #kc)#pick)

@@ -35,9 +35,8 @@ fn parse_face(input: ParseStream, key: &Ident) -> syn::Result<Vec<Option<Name>>>
             break;
         }
         if v.len() == 3 {
-            return Err(content.error(
-                "a face has at most three DOFs: `(translation_dof, tilt_dof, tilt_dof)`",
-            ));
+            return Err(content
+                .error("a face has at most three DOFs: `(translation_dof, tilt_dof, tilt_dof)`"));
         }
         v.push(member(&content)?);
     }
@@ -51,7 +50,9 @@ fn parse_face(input: ParseStream, key: &Ident) -> syn::Result<Vec<Option<Name>>>
 fn parse_range(input: ParseStream, what: &str, example: &str) -> syn::Result<(Expr, Expr)> {
     let lo = parse_expr_what(input, &format!("the lower bound of {what}: `{example}`"))?;
     if !input.peek(Token![..]) || input.peek(Token![..=]) {
-        return Err(input.error(format!("expected `..` between the bounds of {what}: `{example}`")));
+        return Err(input.error(format!(
+            "expected `..` between the bounds of {what}: `{example}`"
+        )));
     }
     let _: Token![..] = input.parse()?;
     let hi = parse_expr_what(input, &format!("the upper bound of {what}: `{example}`"))?;
@@ -92,7 +93,10 @@ pub(super) fn parse_contact(input: ParseStream, docs: Vec<String>) -> syn::Resul
         let key: Ident = input.parse()?;
         if key == "point" && input.peek(Token![;]) {
             if c.point.is_some() {
-                return Err(syn::Error::new(key.span(), "`point` given twice in contact"));
+                return Err(syn::Error::new(
+                    key.span(),
+                    "`point` given twice in contact",
+                ));
             }
             c.point = Some(key);
             let _: Token![;] = input.parse()?;
@@ -152,9 +156,9 @@ pub(super) fn parse_contact(input: ParseStream, docs: Vec<String>) -> syn::Resul
                 let example = "sector = R_i..R_o, theta_1..theta_2;";
                 let (ri, ro) = parse_range(input, "the sector's radii", example)?;
                 if !input.peek(Token![,]) {
-                    return Err(input.error(format!(
-                        "expected `,` and the sector's angles: `{example}`"
-                    )));
+                    return Err(
+                        input.error(format!("expected `,` and the sector's angles: `{example}`"))
+                    );
                 }
                 let _: Token![,] = input.parse()?;
                 let (t1, t2) = parse_range(input, "the sector's angles", example)?;
@@ -183,12 +187,16 @@ pub(super) fn parse_contact(input: ParseStream, docs: Vec<String>) -> syn::Resul
             "moments" => {
                 let example = "moments = (M_1, M_2);";
                 if !input.peek(syn::token::Paren) {
-                    return Err(input.error(format!("expected the two moments' output names: `{example}`")));
+                    return Err(input.error(format!(
+                        "expected the two moments' output names: `{example}`"
+                    )));
                 }
                 let content;
                 syn::parenthesized!(content in input);
                 let m1: Ident = content.parse()?;
-                let _: Token![,] = content.parse().map_err(|e| syn::Error::new(e.span(), format!("expected two names: `{example}`")))?;
+                let _: Token![,] = content.parse().map_err(|e| {
+                    syn::Error::new(e.span(), format!("expected two names: `{example}`"))
+                })?;
                 let m2: Ident = content.parse()?;
                 if !content.is_empty() {
                     return Err(content.error(format!("expected two names: `{example}`")));

@@ -239,10 +239,12 @@ mod tests {
                 rng.range(-0.3, 0.3),
             ];
             let (a, b, ad, bd, c, cd) = (v6[0], v6[1], v6[2], v6[3], v6[4], v6[5]);
-            let f = |x: f64, xd: f64| st.eval(&[x, xd], &|at| match at {
-                Atom::Expr(i) => vals[i],
-                _ => f64::NAN,
-            });
+            let f = |x: f64, xd: f64| {
+                st.eval(&[x, xd], &|at| match at {
+                    Atom::Expr(i) => vals[i],
+                    _ => f64::NAN,
+                })
+            };
             // the sector
             let (ri, ro) = (rng.range(0.5, 2.0), rng.range(2.5, 4.0));
             let t1 = rng.range(-3.0, 3.0);
@@ -275,9 +277,14 @@ mod tests {
                     scale += w * fv.abs() * r.max(1.0);
                 }
             }
-            for (i, k) in [ir::OUT_NORMAL, ir::OUT_MOMENT, ir::OUT_MOMENT2, ir::OUT_TORQUE]
-                .into_iter()
-                .enumerate()
+            for (i, k) in [
+                ir::OUT_NORMAL,
+                ir::OUT_MOMENT,
+                ir::OUT_MOMENT2,
+                ir::OUT_TORQUE,
+            ]
+            .into_iter()
+            .enumerate()
             {
                 let got = si.out(k).expect("a sector output").eval(&v6, &atom);
                 assert!(

@@ -266,7 +266,12 @@ fn sector_forces_and_moments_equal_quadrature_of_the_stress() {
         for k in 0..4 {
             let err = (got[k] - q[k]).abs() / scale;
             worst = worst.max(err);
-            assert!(err < 1e-12, "output {k}: {} vs quadrature {} ({p:?})", got[k], q[k]);
+            assert!(
+                err < 1e-12,
+                "output {k}: {} vs quadrature {} ({p:?})",
+                got[k],
+                q[k]
+            );
         }
         // the forces apply them beside the springs: −F_n on z_p, F_n on w
         let mut f = [0.0; 5];
@@ -364,7 +369,11 @@ fn line_and_point_forces_equal_quadrature_under_both_laws() {
         for (g, w) in [(got_n, n), (got_m, m)] {
             let err = (g - w).abs() / sc;
             worst = worst.max(err);
-            assert!(err < 1e-12, "line {g} vs quadrature {w} at {s:?} (mode {})", p.contact_mode);
+            assert!(
+                err < 1e-12,
+                "line {g} vs quadrature {w} at {s:?} (mode {})",
+                p.contact_mode
+            );
         }
         // the fraction is geometric, under either law
         let (_, _, _, f_geo) = line_quadrature(&p, &s, true);
@@ -377,8 +386,14 @@ fn line_and_point_forces_equal_quadrature_under_both_laws() {
         let law = p.N0 + p.k_c * x + p.k_c2 * x * x + p.c_c * xd;
         let want = if co && x <= 0.0 { 0.0 } else { law };
         let got = output::<Shoe>(&p, &s, "N_p");
-        assert!((got - want).abs() <= 1e-13 * law.abs().max(1.0), "point {got} vs {want}");
-        assert_eq!(output::<Shoe>(&p, &s, "f_p"), if x > 0.0 { 1.0 } else { 0.0 });
+        assert!(
+            (got - want).abs() <= 1e-13 * law.abs().max(1.0),
+            "point {got} vs {want}"
+        );
+        assert_eq!(
+            output::<Shoe>(&p, &s, "f_p"),
+            if x > 0.0 { 1.0 } else { 0.0 }
+        );
         let f_p = output::<Shoe>(&p, &s, "F_p");
         assert!((f_p - sgn * p.mu_p * got).abs() <= 1e-15 * got.abs().max(1.0));
         check_variants::<Shoe>(&p, &s);
@@ -405,7 +420,12 @@ fn shapes_declare_their_outputs_with_units() {
         .collect();
     assert_eq!(
         units,
-        [("F_n", "lb"), ("M_1", "lb*in"), ("M_2", "lb*in"), ("T", "lb*in")]
+        [
+            ("F_n", "lb"),
+            ("M_1", "lb*in"),
+            ("M_2", "lb*in"),
+            ("T", "lb*in")
+        ]
     );
     let units: Vec<(&str, &str)> = Shoe::output_info()
         .iter()
