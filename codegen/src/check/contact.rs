@@ -373,10 +373,10 @@ impl Lower<'_> {
                 _ => {}
             }
         }
-        if kind == "sector" && c.moment.is_some() && c.moment2.is_none() {
+        if let (true, Some(m), None) = (kind == "sector", &c.moment, &c.moment2) {
             outs_ok = false;
             cx.error_spanned_by(
-                c.moment.as_ref().expect("given"),
+                m,
                 "a sector has two tilt moments: write `moments = (M_1, M_2);` (conjugate to its first and second tilt)",
             );
         }

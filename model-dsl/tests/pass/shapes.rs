@@ -352,11 +352,13 @@ fn line_and_point_forces_equal_quadrature_under_both_laws() {
     let (mut worst, mut worst_j) = (0.0f64, 0.0f64);
     let mut partial = 0;
     for trial in 0..240 {
-        let mut p = ShoeParams::default();
-        p.contact_mode = (trial % 2) as f64;
-        p.k0 = rng.range(-10.0, 10.0);
-        p.c1 = rng.range(-5.0, 5.0);
-        p.N0 = rng.range(-5.0, 5.0);
+        let p = ShoeParams {
+            contact_mode: (trial % 2) as f64,
+            k0: rng.range(-10.0, 10.0),
+            c1: rng.range(-5.0, 5.0),
+            N0: rng.range(-5.0, 5.0),
+            ..Default::default()
+        };
         let s = random_shoe_state(&mut rng, &p);
         let co = p.contact_mode != 0.0;
         let (n, m, scale, frac) = line_quadrature(&p, &s, co);
@@ -451,8 +453,10 @@ fn empty_extents_are_validation_errors_naming_the_contact() {
     p.th_2 = p.th_1;
     let e = p.validate().unwrap_err().join("; ");
     assert!(e.contains("angular extent of contact `pad`"), "{e}");
-    let mut p = ShoeParams::default();
-    p.s_1 = 3.0;
+    let p = ShoeParams {
+        s_1: 3.0,
+        ..Default::default()
+    };
     let e = p.validate().unwrap_err().join("; ");
     assert!(e.contains("the line of contact `shoe`"), "{e}");
 }
