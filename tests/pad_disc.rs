@@ -93,7 +93,7 @@ fn max_real(p: &P) -> f64 {
 #[test]
 fn the_modes_coalesce_at_the_closed_form_friction_coefficient() {
     let mu_c = critical_mu(&P::default());
-    assert!((mu_c - 0.59538).abs() < 1e-5, "mu_c = {mu_c}");
+    assert!((mu_c - 0.595624).abs() < 1e-6, "mu_c = {mu_c}");
     // bisect the library's stability boundary in mu, undamped
     let (mut lo, mut hi) = (0.3, 0.9);
     assert!(max_real(&with_mu(lo, 0.0)) < 1e-6 && max_real(&with_mu(hi, 0.0)) > 1.0);

@@ -14,7 +14,7 @@ squeal_model_dsl::model! {
             /// Stiffness of the first support spring.
             k_1: "lb/in" = 1.0e4 (nonneg),
             /// Inclination of the first support spring to the disc surface.
-            alpha_1: "rad" = 0.7853981633974483,
+            alpha_1: "rad" = 0.75,
             /// Stiffness of the second support spring.
             k_2: "lb/in" = 4.0e4 (nonneg),
             /// Inclination of the second support spring to the disc surface.
@@ -41,7 +41,7 @@ squeal_model_dsl::model! {
 
         // What the analyses use of this model by default: brake force against friction
         // coefficient. The undamped modes coalesce and flutter for mu above
-        // mu_c = ((k_11 - k_22 - k_3)^2 + 4 k_12^2) / (4 k_12 k_3) (docs/pad_disc.md), 0.595
+        // mu_c = ((k_11 - k_22 - k_3)^2 + 4 k_12^2) / (4 k_12 k_3) (docs/pad_disc.md), 0.5956
         // with the defaults, whatever the brake force.
         analysis {
             map = (F_N, 20, 1000, 50), (mu, 0.0, 1.0, 51);
