@@ -72,10 +72,12 @@ fn closed_form_eigenvalues(p: &P) -> Vec<(f64, f64)> {
 }
 
 fn with_mu(mu: f64, c: f64) -> P {
-    let mut p = P::default();
-    p.mu = mu;
-    p.c_x = c;
-    p.c_y = c;
+    let p = P {
+        mu,
+        c_x: c,
+        c_y: c,
+        ..P::default()
+    };
     p.validate().unwrap();
     p
 }

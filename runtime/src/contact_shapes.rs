@@ -175,8 +175,7 @@ mod tests {
                     // Simpson's rule extrapolated once (Richardson, error O(h⁶)): Simpson
                     // alone errs by 6e-12 on I(4, 2) over [−3, 3] at 2000 intervals
                     let f = |t: f64| t.cos().powi(p as i32) * t.sin().powi(q as i32);
-                    let want =
-                        (16.0 * simpson(t1, t2, 4000, f) - simpson(t1, t2, 2000, f)) / 15.0;
+                    let want = (16.0 * simpson(t1, t2, 4000, f) - simpson(t1, t2, 2000, f)) / 15.0;
                     assert!(
                         (got - want).abs() < 1e-12 * (t2 - t1),
                         "I({p},{q}) over [{t1},{t2}]: {got} vs {want}"
