@@ -19,7 +19,7 @@ use std::f64::consts::PI;
 /// (p+q) I(p, q) = −[cos^{p+1} sin^{q−1}] + (q−1) I(p, q−2)       (q ≥ 2)
 /// ```
 ///
-/// down to I(0,0) = θ₂ − θ₁, I(1,0) = [sin], I(0,1) = −[cos], I(1,1) = [sin²]/2 (`[f]` =
+/// down to `I(0,0) = θ₂ − θ₁`, `I(1,0) = [sin]`, `I(0,1) = −[cos]`, `I(1,1) = [sin²]/2` (`[f]` =
 /// f(θ₂) − f(θ₁)).
 pub fn trig_moment<D: DualNum<Primitive = f64> + Copy>(th1: D, th2: D, p: u32, q: u32) -> D {
     let (c1, s1, c2, s2) = (th1.cos(), th1.sin(), th2.cos(), th2.sin());
