@@ -5,7 +5,8 @@
 
 use super::expr::{dual_path, lit, safe_tanh, signed_sum, Emitter};
 use crate::ir::{
-    Ref, Shape, TExpr, OUT_FRACTION, OUT_FRICTION, OUT_MOMENT, OUT_MOMENT2, OUT_NORMAL, OUT_TORQUE,
+    Contact, Ref, Shape, TExpr, OUT_FRACTION, OUT_FRICTION, OUT_MOMENT, OUT_MOMENT2, OUT_NORMAL,
+    OUT_TORQUE,
 };
 use crate::symbolic::annulus::{self, Integrals};
 use crate::symbolic::cut;
@@ -33,6 +34,26 @@ fn product(fs: Vec<TokenStream>) -> TokenStream {
         out = quote!(#out * #f);
     }
     out
+}
+
+impl Emitter<'_> {
+    /// The sign of the sliding speed in the friction terms of every contact shape: its
+    /// regularisation tanh(s / eps) in the nonlinear regime, 1 in the linearized one (sliding
+    /// at the operating point, docs/conventions.md), 1 without a declared `sliding`.
+    fn sliding_sign(&self, c: &Contact) -> TokenStream {
+        match &c.sliding {
+            None => quote!(D::from(1.0f64)),
+            Some((s, eps)) => {
+                let s = self.dyn_expr(s);
+                let inv_eps = self.recip(eps);
+                let sgn_tanh = safe_tanh(quote!((#s * #inv_eps)));
+                quote!(match regime {
+                    ::squeal_runtime::Regime::Nonlinear => #sgn_tanh,
+                    ::squeal_runtime::Regime::Linearized => D::from(1.0f64),
+                })
+            }
+        }
+    }
 }
 
 impl Emitter<'_> {
@@ -273,18 +294,7 @@ impl Emitter<'_> {
             poly_d(&integ.torque),
         );
         let sgn = format_ident!("__sgn_{}", id);
-        let sgn_e = match &c.sliding {
-            None => quote!(D::from(1.0f64)),
-            Some((s, eps)) => {
-                let s = self.dyn_expr(s);
-                let inv_eps = self.recip(eps);
-                let sgn_tanh = safe_tanh(quote!((#s * #inv_eps)));
-                quote!(match regime {
-                    ::squeal_runtime::Regime::Nonlinear => #sgn_tanh,
-                    ::squeal_runtime::Regime::Linearized => D::from(1.0f64),
-                })
-            }
-        };
+        let sgn_e = self.sliding_sign(c);
         let mu = self.dyn_expr(&c.friction);
         let with_fraction = with_fraction && c.fraction().is_some();
         if c.mode.is_none() && !with_fraction {
@@ -779,18 +789,7 @@ impl Emitter<'_> {
         let zero = quote!(D::from(0.0f64));
         let one = quote!(D::from(1.0f64));
         let with_fraction = with_fraction && c.fraction().is_some();
-        let sgn_e = match &c.sliding {
-            None => quote!(D::from(1.0f64)),
-            Some((s, eps)) => {
-                let s = self.dyn_expr(s);
-                let inv_eps = self.recip(eps);
-                let sgn_tanh = safe_tanh(quote!((#s * #inv_eps)));
-                quote!(match regime {
-                    ::squeal_runtime::Regime::Nonlinear => #sgn_tanh,
-                    ::squeal_runtime::Regime::Linearized => D::from(1.0f64),
-                })
-            }
-        };
+        let sgn_e = self.sliding_sign(c);
         let mu = self.dyn_expr(&c.friction);
         let sgn = format_ident!("__sgn_{}", id);
         match &c.shape {
